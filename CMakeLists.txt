@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+project(seqsim VERSION 0.1.0 DESCRIPTION "Shape similarity in 3D mesh sequences" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS "Build libseqsim as a shared library" ON)
+option(SEQSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SEQSIM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+set(SEQSIM_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address,undefined")
+
+include(GNUInstallDirs)
+include(cmake/SeqsimDependencies.cmake)
+
+add_library(seqsim)
+add_library(seqsim::seqsim ALIAS seqsim)
+target_include_directories(seqsim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(seqsim
+  PUBLIC Eigen3::Eigen TBB::tbb
+  PRIVATE OpenVDB::openvdb embree OpenMeshCore nlohmann_json::nlohmann_json nanoflann::nanoflann)
+set_target_properties(seqsim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "$ORIGIN")
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/seqsim/version.hpp @ONLY)
+include(cmake/SeqsimWarnings.cmake)
+seqsim_target_defaults(seqsim)
+
+add_subdirectory(src)
+
+if(SEQSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SEQSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/SeqsimInstall.cmake)

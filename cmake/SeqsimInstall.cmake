@@ -1,0 +1,19 @@
+include(CMakePackageConfigHelpers)
+install(TARGETS seqsim seqsim_cli EXPORT seqsimTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/seqsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/seqsim/version.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/seqsim)
+install(EXPORT seqsimTargets NAMESPACE seqsim::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seqsim)
+configure_package_config_file(cmake/seqsimConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/seqsimConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seqsim)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/seqsimConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/seqsimConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/seqsimConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/seqsim)

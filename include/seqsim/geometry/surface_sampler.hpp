@@ -1,0 +1,25 @@
+#pragma once
+/// \file
+/// Area-weighted uniform random points on a triangle mesh (Osada et al. 2002, section 4.1).
+
+#include <vector>
+
+#include "seqsim/core/random.hpp"
+#include "seqsim/geometry/triangle_soup.hpp"
+
+namespace seqsim {
+
+/// Draws points uniformly per unit area: a triangle by binary search in the cumulative areas,
+/// then a uniform point in it (p = (1 - sqrt r1) a + sqrt r1 (1 - r2) b + sqrt r1 r2 c).
+class SurfaceSampler {
+ public:
+  /// \pre the mesh has positive total area. Keeps a reference to \p mesh.
+  SurfaceSampler(const TriangleSoup& mesh, const Eigen::VectorXd& areas);
+  Eigen::Vector3d sample(Rng& rng) const;
+
+ private:
+  const TriangleSoup& mesh_;
+  std::vector<double> cumulative_;  // normalised to end at 1
+};
+
+}  // namespace seqsim

@@ -1,0 +1,19 @@
+#pragma once
+/// \file
+/// Which files make a sequence, and in what order.
+
+#include <string>
+#include <vector>
+
+namespace seqsim {
+
+/// Natural, numeric-aware order: runs of digits compare as numbers, so "2.obj" < "10.obj"
+/// and "run.obj.9" < "run.obj.10"; ties (e.g. "01" vs "1") fall back to plain comparison.
+bool natural_less(const std::string& a, const std::string& b);
+
+/// Expands the given arguments into frame files: a directory contributes all mesh files in it
+/// (.obj, .off, .ply), a file stands for itself. Sorted in natural order unless \p keep_order.
+/// \throw InputError for an argument that does not exist, or a directory with no mesh files.
+std::vector<std::string> collect_frame_paths(const std::vector<std::string>& arguments, bool keep_order);
+
+}  // namespace seqsim

@@ -1,0 +1,45 @@
+#pragma once
+/// \file
+/// Reading one frame: OBJ (own fast parser), OFF (own parser) and PLY (OpenMesh).
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "seqsim/geometry/triangle_soup.hpp"
+
+namespace seqsim {
+
+/// What the reader repaired on the way; reported per frame in frames.csv.
+struct MeshReadStats {
+  std::size_t degenerate_faces_dropped = 0;  ///< zero area or a repeated corner
+  std::size_t duplicate_faces_dropped = 0;   ///< same three vertices as an earlier face
+  std::size_t polygons_triangulated = 0;     ///< faces with more than three corners, fan-split
+};
+
+struct LoadedMesh {
+  TriangleSoup mesh;
+  MeshReadStats stats;
+};
+
+/// Parses OBJ text. \p path only names the source in error messages.
+/// Reads `v` and `f` (forms i, i/t, i//n, i/t/n, negative indices, n-gons fan-triangulated);
+/// every other OBJ statement is accepted and ignored.
+/// \throw InputError naming the path, the line and what is wrong.
+LoadedMesh parse_obj(std::string_view text, const std::string& path);
+
+/// Parses OFF text (optionally with the ST/C/N/4 prefixes for colours and normals ignored).
+/// \throw InputError naming the path, the line and what is wrong.
+LoadedMesh parse_off(std::string_view text, const std::string& path);
+
+/// Reads a mesh file chosen by its extension (.obj, .off, .ply; case-insensitive).
+/// \throw InputError when the file is missing, unreadable, of another format or malformed.
+LoadedMesh read_mesh(const std::string& path);
+
+/// True for the extensions read_mesh understands.
+bool is_mesh_file_name(const std::string& path);
+
+/// Drops zero-area and duplicate faces in place, counting them in \p stats.
+void drop_degenerate_and_duplicate_faces(TriangleSoup& mesh, MeshReadStats& stats);
+
+}  // namespace seqsim

@@ -1,0 +1,28 @@
+#pragma once
+/// \file
+/// Writing a run's results into its output directory, every file atomically.
+///
+/// frames.csv, <descriptor>.npy (N x N float32 distances), <descriptor>.features.npy
+/// (N x D float32), run.json. See docs/output-formats.md.
+
+#include <string>
+
+#include "seqsim/pipeline/run.hpp"
+
+namespace seqsim {
+
+/// Everything about the invocation that run.json records beyond the result itself.
+struct RunProvenance {
+  std::string command_line;
+  std::string frame_source;  ///< "arguments" or "stdin"
+  bool keep_order = false;
+};
+
+/// Creates \p directory if needed and writes all outputs. \throw OutputError.
+void write_run_outputs(const std::string& directory, const RunConfig& config, const RunResult& result,
+                       const RunProvenance& provenance);
+
+/// RFC 4180 quoting of one CSV field.
+std::string csv_field(const std::string& text);
+
+}  // namespace seqsim

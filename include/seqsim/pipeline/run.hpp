@@ -1,0 +1,79 @@
+#pragma once
+/// \file
+/// One run over a mesh sequence: the streaming TBB flow graph and what it produces.
+
+#include <atomic>
+#include <cstdint>
+#include <istream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "seqsim/descriptors/descriptor.hpp"
+#include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/io/npy.hpp"
+
+namespace seqsim {
+
+enum class OnError {
+  Fail,  ///< stop at the first failed frame; outputs keep the frames before it
+  Skip,  ///< record the failure and leave the frame out of the matrices
+};
+
+struct RunConfig {
+  /// Frame files in the order to use (see collect_frame_paths).
+  std::vector<std::string> frame_paths;
+  /// When set, frame paths are read from this stream one per line instead, in arrival order,
+  /// while the run is going (paths may arrive slowly: streaming).
+  std::istream* path_stream = nullptr;
+  /// The descriptors to compute, each with its parameters and metric already set.
+  std::vector<std::shared_ptr<Descriptor>> descriptors;
+  /// Worker threads; 0 = all cores. Results do not depend on it.
+  int threads = 0;
+  /// Run seed: every random choice derives its seed from it and the frame index.
+  std::uint64_t seed = 1;
+  OnError on_error = OnError::Fail;
+  /// Frames read but not yet through the last stage; bounds memory. 0 = 2 x threads + 2.
+  int max_frames_in_flight = 0;
+  /// A progress line on stderr (the CLI enables it only on a terminal).
+  bool show_progress = false;
+  /// Checked between frames: when it becomes true the run stops reading and finishes cleanly.
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// What became of one input frame.
+struct FrameRecord {
+  std::size_t index = 0;  ///< position in the input
+  std::string path;
+  std::string status;   ///< "ok" or "failed"
+  std::string message;  ///< why it failed, naming the file and line; repairs made otherwise
+  long matrix_row = -1;  ///< row in the distance matrices, -1 when left out
+  std::size_t vertices = 0;
+  std::size_t faces = 0;
+  double area = 0.0;
+  MeshReadStats read_stats;
+  double read_milliseconds = 0.0;
+  std::vector<double> descriptor_milliseconds;  ///< one per descriptor, in config order
+};
+
+struct RunResult {
+  std::vector<std::string> descriptor_names;
+  std::vector<FrameRecord> frames;
+  /// Per descriptor: N x N symmetric distances between the N frames that succeeded.
+  std::vector<MatrixXfRowMajor> distances;
+  /// Per descriptor: N x D descriptor vectors.
+  std::vector<MatrixXfRowMajor> features;
+  double reference_length = 0.0;
+  double wall_seconds = 0.0;
+  int threads = 0;
+  bool stopped_on_error = false;  ///< on_error = fail and a frame failed
+  bool interrupted = false;       ///< stop_requested was set
+  std::size_t failed_frames = 0;
+};
+
+/// Runs the flow graph: serial reader -> limiter -> parallel descriptors -> sequencer ->
+/// serial similarity stage that appends each frame's distances to all earlier frames.
+/// Frame failures are recorded, never thrown; only a broken configuration throws (OptionError).
+RunResult run_sequence(const RunConfig& config);
+
+}  // namespace seqsim

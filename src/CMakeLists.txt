@@ -1,0 +1,37 @@
+# Library sources, one list per module (no globbing: a new file is added here on purpose).
+target_sources(seqsim PRIVATE
+  core/error.cpp
+  geometry/triangle_soup.cpp
+  geometry/surface_sampler.cpp
+  geometry/primitives.cpp
+  io/mesh_reader.cpp
+  io/frame_list.cpp
+  io/atomic_file.cpp
+  io/npy.cpp
+  io/obj_writer.cpp
+  similarity/metrics.cpp
+  descriptors/frame_context.cpp
+  descriptors/descriptor.cpp
+  descriptors/sampled_histogram.cpp
+  descriptors/d2_shape_distribution.cpp
+  descriptors/d1_shape_distribution.cpp
+  descriptors/surface_shell_histogram.cpp
+  descriptors/registry.cpp
+  pipeline/progress.cpp
+  pipeline/run.cpp
+  output/run_outputs.cpp
+)
+include(sequences/sources.cmake OPTIONAL)
+include(evaluation/sources.cmake OPTIONAL)
+
+# The thin command line.
+add_executable(seqsim_cli
+  app/main.cpp
+  app/run_command.cpp
+  app/generate_command.cpp
+  app/eval_command.cpp
+)
+set_target_properties(seqsim_cli PROPERTIES OUTPUT_NAME seqsim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(seqsim_cli PRIVATE seqsim Boost::program_options)
+seqsim_target_defaults(seqsim_cli)

@@ -1,0 +1,21 @@
+#pragma once
+// The seqsim subcommands; each returns the process exit code.
+
+#include <string>
+#include <vector>
+
+namespace seqsim::app {
+
+/// `seqsim [run] FRAMES... [options]`: descriptors and distance matrices of a sequence.
+int run_command(const std::vector<std::string>& args, int argc, char** argv);
+
+/// `seqsim generate --motion NAME -o DIR`: writes a synthetic sequence, one OBJ per frame.
+int generate_command(const std::vector<std::string>& args);
+
+/// `seqsim eval OUTDIR`: ground truth, ROC curves and retrieval statistics for a finished run.
+int eval_command(const std::vector<std::string>& args);
+
+/// Splits "a,b,c" into its non-empty parts.
+std::vector<std::string> split_list(const std::string& text, char separator = ',');
+
+}  // namespace seqsim::app

@@ -1,0 +1,217 @@
+// `seqsim [run]`: options -> RunConfig -> run_sequence -> outputs.
+
+#include <unistd.h>
+
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+
+#include "commands.hpp"
+#include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/registry.hpp"
+#include "seqsim/io/frame_list.hpp"
+#include "seqsim/output/run_outputs.hpp"
+#include "seqsim/pipeline/run.hpp"
+#include "seqsim/version.hpp"
+
+namespace po = boost::program_options;
+
+namespace seqsim::app {
+namespace {
+
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) { stop_requested.store(true); }
+
+std::string usage_text(const po::options_description& options) {
+  std::ostringstream out;
+  out << "Usage: seqsim [run] FRAME... [options]\n"
+         "       seqsim generate --motion NAME -o DIR [options]   (see seqsim generate --help)\n\n"
+         "Computes shape descriptors for every frame of a mesh sequence (OBJ, OFF, PLY; one file\n"
+         "per frame) in a streaming pipeline and writes frame-to-frame distance matrices.\n"
+         "FRAME is a mesh file, a directory (all mesh files in it) or '-' (paths one per line on\n"
+         "standard input, taken in arrival order while the run goes on). Frames are ordered by\n"
+         "natural, numeric-aware file name order (2.obj before 10.obj) unless --keep-order.\n\n"
+      << options
+      << "\nOutputs in the output directory: frames.csv, <descriptor>.npy (N x N float32\n"
+         "distances), <descriptor>.features.npy (N x D), run.json. See docs/output-formats.md.\n"
+         "Exit status: 0 success, 1 a frame failed (with --on-error=fail) or no frame could be\n"
+         "used, 2 bad options, 130 interrupted (finished frames are still written).\n";
+  return out.str();
+}
+
+std::string descriptor_listing() {
+  std::ostringstream out;
+  for (const std::string& name : descriptor_names()) {
+    const auto descriptor = make_descriptor(name);
+    out << name << ": " << descriptor->summary() << "\n"
+        << "  paper: " << descriptor->citation() << "\n"
+        << "  metric: " << metric_name(descriptor->default_metric()) << " (default)\n";
+    for (const ParameterValue& p : descriptor->parameters())
+      out << "  " << name << "." << p.name << " = " << p.default_value << "  " << p.doc << "\n";
+  }
+  return out.str();
+}
+
+/// Applies "--metric l1" (all descriptors) or "--metric d2=chi2,shell=l1".
+void apply_metrics(const std::vector<std::string>& specs, std::vector<std::shared_ptr<Descriptor>>& descriptors) {
+  for (const std::string& spec_list : specs)
+    for (const std::string& spec : split_list(spec_list)) {
+      const auto eq = spec.find('=');
+      if (eq == std::string::npos) {
+        const Metric metric = parse_metric(spec);
+        for (auto& d : descriptors) d->set_metric(metric);
+        continue;
+      }
+      const std::string name = make_descriptor(spec.substr(0, eq))->name().data();
+      const Metric metric = parse_metric(spec.substr(eq + 1));
+      bool found = false;
+      for (auto& d : descriptors)
+        if (d->name() == name) d->set_metric(metric), found = true;
+      if (!found) throw OptionError("--metric " + spec + ": descriptor " + name + " is not selected");
+    }
+}
+
+/// Applies "--param d2.samples=200000,d1.bins=32".
+void apply_parameters(const std::vector<std::string>& specs, std::vector<std::shared_ptr<Descriptor>>& descriptors) {
+  for (const std::string& spec_list : specs)
+    for (const std::string& spec : split_list(spec_list)) {
+      const auto dot = spec.find('.');
+      const auto eq = spec.find('=');
+      if (dot == std::string::npos || eq == std::string::npos || eq < dot)
+        throw OptionError("--param " + spec + ": expected DESCRIPTOR.NAME=VALUE");
+      const std::string name = make_descriptor(spec.substr(0, dot))->name().data();
+      bool found = false;
+      for (auto& d : descriptors)
+        if (d->name() == name) d->set_parameter(spec.substr(dot + 1, eq - dot - 1), spec.substr(eq + 1)), found = true;
+      if (!found) throw OptionError("--param " + spec + ": descriptor " + name + " is not selected");
+    }
+}
+
+}  // namespace
+
+std::vector<std::string> split_list(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, separator))
+    if (!part.empty()) parts.push_back(part);
+  return parts;
+}
+
+int run_command(const std::vector<std::string>& args, int argc, char** argv) {
+  po::options_description options("Options");
+  std::string output_directory, descriptor_list, on_error;
+  std::vector<std::string> metric_specs, parameter_specs, inputs;
+  int threads = 0, max_in_flight = 0;
+  std::uint64_t seed = 1;
+  options.add_options()
+      ("help,h", "print this help and exit")
+      ("version", "print the version and exit")
+      ("list-descriptors", "list descriptors with their parameters, defaults and papers, and exit")
+      ("output,o", po::value(&output_directory)->default_value("seqsim-out"), "output directory")
+      ("descriptors,d", po::value(&descriptor_list)->default_value("all"),
+       "comma-separated descriptors to compute, or 'all'")
+      ("metric,m", po::value(&metric_specs)->composing(),
+       "distance per descriptor, e.g. d2=chi2,shell=l1, or one metric for all: l1, l2, chi2, correlation")
+      ("param,p", po::value(&parameter_specs)->composing(),
+       "descriptor parameter, e.g. d2.samples=200000 (repeatable; see --list-descriptors)")
+      ("threads,j", po::value(&threads)->default_value(0), "worker threads, 0 = all cores (results do not depend on it)")
+      ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it and the frame index")
+      ("on-error", po::value(&on_error)->default_value("fail"),
+       "fail: stop at the first bad frame, keep what finished, exit 1; skip: record it and go on")
+      ("keep-order", "keep frames in the order given instead of natural file-name order")
+      ("max-in-flight", po::value(&max_in_flight)->default_value(0),
+       "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2")
+      ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)");
+  po::options_description hidden;
+  hidden.add_options()("input", po::value(&inputs)->composing());
+  po::positional_options_description positional;
+  positional.add("input", -1);
+  po::options_description all;
+  all.add(options).add(hidden);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& error) {
+    throw OptionError(error.what());
+  }
+  if (vm.count("help")) {
+    std::cout << usage_text(options);
+    return 0;
+  }
+  if (vm.count("version")) {
+    std::cout << "seqsim " << version_string << "\n";
+    return 0;
+  }
+  if (vm.count("list-descriptors")) {
+    std::cout << descriptor_listing();
+    return 0;
+  }
+  if (inputs.empty()) throw OptionError("no frames given");
+  if (threads < 0) throw OptionError("--threads must be 0 or positive");
+  if (max_in_flight < 0) throw OptionError("--max-in-flight must be 0 or positive");
+
+  RunConfig config;
+  config.threads = threads;
+  config.seed = seed;
+  config.max_frames_in_flight = max_in_flight;
+  if (on_error == "fail") config.on_error = OnError::Fail;
+  else if (on_error == "skip") config.on_error = OnError::Skip;
+  else throw OptionError("--on-error must be fail or skip, not '" + on_error + "'");
+  const std::vector<std::string> names = descriptor_list == "all" ? descriptor_names() : split_list(descriptor_list);
+  for (const std::string& name : names) {
+    std::shared_ptr<Descriptor> descriptor = make_descriptor(name);
+    for (const auto& chosen : config.descriptors)
+      if (chosen->name() == descriptor->name()) throw OptionError("descriptor " + name + " given twice");
+    config.descriptors.push_back(std::move(descriptor));
+  }
+  apply_metrics(metric_specs, config.descriptors);
+  apply_parameters(parameter_specs, config.descriptors);
+
+  RunProvenance provenance;
+  provenance.keep_order = vm.count("keep-order") > 0;
+  for (int k = 0; k < argc; ++k) provenance.command_line += (k ? " " : "") + std::string(argv[k]);
+  const bool from_stdin = inputs.size() == 1 && inputs.front() == "-";
+  if (from_stdin) {
+    config.path_stream = &std::cin;
+    provenance.frame_source = "stdin";
+  } else {
+    for (const auto& input : inputs)
+      if (input == "-") throw OptionError("'-' (paths on standard input) cannot be combined with other inputs");
+    config.frame_paths = collect_frame_paths(inputs, provenance.keep_order);
+    provenance.frame_source = "arguments";
+  }
+  config.show_progress = !vm.count("quiet") && ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
+  config.stop_requested = &stop_requested;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+
+  const RunResult result = run_sequence(config);
+  write_run_outputs(output_directory, config, result, provenance);
+
+  std::size_t ok = 0;
+  for (const auto& frame : result.frames) ok += frame.status == "ok";
+  if (!vm.count("quiet"))
+    std::fprintf(stderr, "seqsim: %zu frames, %zu failed, %zu descriptors, %.2f s -> %s\n", result.frames.size(),
+                 result.failed_frames, result.descriptor_names.size(), result.wall_seconds,
+                 output_directory.c_str());
+  for (const auto& frame : result.frames)
+    if (frame.status != "ok") std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
+  if (result.interrupted) {
+    std::fprintf(stderr, "seqsim: interrupted; the %zu finished frames were written\n", ok);
+    return 130;
+  }
+  if (result.stopped_on_error) return 1;
+  if (ok == 0) {
+    std::fprintf(stderr, "seqsim: no frame could be used\n");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace seqsim::app

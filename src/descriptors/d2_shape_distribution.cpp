@@ -1,0 +1,45 @@
+#include "seqsim/descriptors/d2_shape_distribution.hpp"
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/sampled_histogram.hpp"
+#include "seqsim/geometry/surface_sampler.hpp"
+
+namespace seqsim {
+
+std::vector<ParameterField> describe(D2Parameters& p) {
+  return {{"samples", &p.samples, "random point pairs (temporal-sequence paper 5.1.1: N = 1 million)"},
+          {"bins", &p.bins, "histogram bins (Osada et al. 2002, 4.2: 64)"},
+          {"range", &p.range, "histogram covers [0, range x L], L = largest extent of the first frame"}};
+}
+
+void validate(const D2Parameters& p) {
+  if (p.samples < 1) throw OptionError("d2.samples must be at least 1");
+  if (p.bins < 1) throw OptionError("d2.bins must be at least 1");
+  if (!(p.range > 0.0)) throw OptionError("d2.range must be positive");
+}
+
+D2ShapeDistribution::D2ShapeDistribution(D2Parameters params)
+    : DescriptorWithParameters(params, Metric::L2) {
+  validate(params_);
+}
+
+std::string_view D2ShapeDistribution::summary() const {
+  return "histogram of distances between random pairs of area-weighted surface points";
+}
+
+std::string_view D2ShapeDistribution::citation() const {
+  return "Osada et al., Shape distributions, ACM TOG 2002; Huang, Hilton, Starck, IJCV 2010, 3.1";
+}
+
+Eigen::VectorXd D2ShapeDistribution::compute(const FrameContext& frame) const {
+  if (!(frame.total_area() > 0.0)) throw NumericalError("d2: the surface has zero area");
+  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
+  const double upper = params_.range * frame.reference_length();
+  return sampled_histogram(params_.samples, params_.bins, frame.seed(), hash_name(name()), [&](Rng& rng) {
+    const Eigen::Vector3d a = sampler.sample(rng);
+    const Eigen::Vector3d b = sampler.sample(rng);
+    return clamped_bin((a - b).norm(), upper, params_.bins);
+  });
+}
+
+}  // namespace seqsim

@@ -1,0 +1,54 @@
+#include "seqsim/descriptors/descriptor.hpp"
+
+#include <charconv>
+#include <sstream>
+
+#include "seqsim/core/error.hpp"
+
+namespace seqsim {
+
+std::string field_text(const ParameterField& field) {
+  std::ostringstream out;
+  std::visit([&out](auto* value) { out << *value; }, field.field);
+  return out.str();
+}
+
+double Descriptor::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  return metric_distance(metric_, a, b);
+}
+
+std::vector<ParameterValue> Descriptor::parameters() const {
+  // parameter_fields() hands out writable pointers; reading through them does not change *this.
+  auto fields = const_cast<Descriptor*>(this)->parameter_fields();
+  const auto defaults = default_values();
+  std::vector<ParameterValue> values;
+  for (std::size_t k = 0; k < fields.size(); ++k)
+    values.push_back({fields[k].name, field_text(fields[k]), defaults.at(k), fields[k].doc});
+  return values;
+}
+
+void Descriptor::set_parameter(const std::string& name, const std::string& value) {
+  for (ParameterField& field : parameter_fields()) {
+    if (field.name != name) continue;
+    const std::string where = std::string(this->name()) + "." + name;
+    std::visit(
+        [&](auto* target) {
+          using T = std::remove_pointer_t<decltype(target)>;
+          T parsed{};
+          const char* end = value.data() + value.size();
+          const auto [ptr, ec] = std::from_chars(value.data(), end, parsed);
+          if (value.empty() || ec != std::errc() || ptr != end)
+            throw OptionError("parameter " + where + ": cannot read '" + value + "' as a number");
+          *target = parsed;
+        },
+        field.field);
+    validate_parameters();
+    return;
+  }
+  std::string known;
+  for (const ParameterField& field : parameter_fields()) known += (known.empty() ? "" : ", ") + field.name;
+  throw OptionError("descriptor " + std::string(this->name()) + " has no parameter '" + name + "' (it has: " +
+                    known + ")");
+}
+
+}  // namespace seqsim

@@ -1,0 +1,46 @@
+#include "seqsim/descriptors/registry.hpp"
+
+#include <functional>
+#include <utility>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/d1_shape_distribution.hpp"
+#include "seqsim/descriptors/d2_shape_distribution.hpp"
+#include "seqsim/descriptors/surface_shell_histogram.hpp"
+
+namespace seqsim {
+namespace {
+
+using Factory = std::function<std::unique_ptr<Descriptor>()>;
+
+const std::vector<std::pair<std::string, Factory>>& registry() {
+  static const std::vector<std::pair<std::string, Factory>> entries = {
+      {"d2", [] { return std::make_unique<D2ShapeDistribution>(); }},
+      {"d1", [] { return std::make_unique<D1ShapeDistribution>(); }},
+      {"surface-shell", [] { return std::make_unique<SurfaceShellHistogram>(); }},
+  };
+  return entries;
+}
+
+const std::vector<std::pair<std::string, std::string>> aliases = {{"shell", "surface-shell"}};
+
+}  // namespace
+
+std::vector<std::string> descriptor_names() {
+  std::vector<std::string> names;
+  for (const auto& entry : registry()) names.push_back(entry.first);
+  return names;
+}
+
+std::unique_ptr<Descriptor> make_descriptor(const std::string& name) {
+  std::string canonical = name;
+  for (const auto& [alias, target] : aliases)
+    if (alias == name) canonical = target;
+  for (const auto& [entry_name, factory] : registry())
+    if (entry_name == canonical) return factory();
+  std::string known;
+  for (const auto& entry : registry()) known += (known.empty() ? "" : ", ") + entry.first;
+  throw OptionError("unknown descriptor '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace seqsim

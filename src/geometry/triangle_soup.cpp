@@ -1,0 +1,43 @@
+#include "seqsim/geometry/triangle_soup.hpp"
+
+#include <Eigen/Geometry>
+
+namespace seqsim {
+
+Eigen::VectorXd face_areas(const TriangleSoup& mesh) {
+  Eigen::VectorXd areas(mesh.F.rows());
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0));
+    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1));
+    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2));
+    areas[f] = 0.5 * (b - a).cross(c - a).norm();
+  }
+  return areas;
+}
+
+Eigen::Vector3d surface_centroid(const TriangleSoup& mesh, const Eigen::VectorXd& areas) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d centre =
+        (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))) / 3.0;
+    sum += areas[f] * centre;
+  }
+  return sum / areas.sum();
+}
+
+Eigen::Vector3d bounding_box_extent(const TriangleSoup& mesh) {
+  if (mesh.V.rows() == 0) return Eigen::Vector3d::Zero();
+  return (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).transpose();
+}
+
+TriangleSoup transformed(const TriangleSoup& mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                         double scale) {
+  TriangleSoup out{mesh.V, mesh.F};
+  for (Eigen::Index i = 0; i < out.V.rows(); ++i) {
+    const Eigen::Vector3d p = mesh.V.row(i);
+    out.V.row(i) = (scale * (R * p) + t).transpose();
+  }
+  return out;
+}
+
+}  // namespace seqsim

@@ -1,0 +1,107 @@
+#include "seqsim/output/run_outputs.hpp"
+
+#include <filesystem>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/io/atomic_file.hpp"
+#include "seqsim/version.hpp"
+
+namespace seqsim {
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+namespace {
+
+std::string frames_csv(const RunConfig& config, const RunResult& result) {
+  std::ostringstream out;
+  out << std::setprecision(9);
+  out << "index,path,vertices,faces,area,status,message,matrix_row,degenerate_faces_dropped,"
+         "duplicate_faces_dropped,read_ms";
+  for (const auto& name : result.descriptor_names) out << "," << name << "_ms";
+  out << "\n";
+  for (const FrameRecord& frame : result.frames) {
+    out << frame.index << "," << csv_field(frame.path) << "," << frame.vertices << "," << frame.faces << ","
+        << frame.area << "," << frame.status << "," << csv_field(frame.message) << "," << frame.matrix_row << ","
+        << frame.read_stats.degenerate_faces_dropped << "," << frame.read_stats.duplicate_faces_dropped << ","
+        << std::fixed << std::setprecision(3) << frame.read_milliseconds;
+    for (std::size_t d = 0; d < result.descriptor_names.size(); ++d)
+      out << "," << (d < frame.descriptor_milliseconds.size() ? frame.descriptor_milliseconds[d] : 0.0);
+    out << std::defaultfloat << std::setprecision(9) << "\n";
+  }
+  return out.str();
+}
+
+nlohmann::json run_json(const RunConfig& config, const RunResult& result, const RunProvenance& provenance) {
+  using nlohmann::json;
+  json descriptors = json::array();
+  for (std::size_t d = 0; d < config.descriptors.size(); ++d) {
+    const Descriptor& descriptor = *config.descriptors[d];
+    json parameters = json::object();
+    for (const ParameterValue& p : descriptor.parameters()) parameters[p.name] = json::parse(p.value);
+    double total_ms = 0.0;
+    for (const FrameRecord& frame : result.frames)
+      if (d < frame.descriptor_milliseconds.size()) total_ms += frame.descriptor_milliseconds[d];
+    descriptors.push_back({{"name", descriptor.name()},
+                           {"metric", metric_name(descriptor.metric())},
+                           {"parameters", parameters},
+                           {"citation", descriptor.citation()},
+                           {"matrix", std::string(descriptor.name()) + ".npy"},
+                           {"features", std::string(descriptor.name()) + ".features.npy"},
+                           {"feature_dimension", d < result.features.size() ? result.features[d].cols() : 0},
+                           {"total_cpu_ms", total_ms}});
+  }
+  json failures = json::array();
+  std::size_t ok = 0;
+  double read_ms = 0.0;
+  for (const FrameRecord& frame : result.frames) {
+    read_ms += frame.read_milliseconds;
+    if (frame.status == "ok") ++ok;
+    else failures.push_back({{"index", frame.index}, {"path", frame.path}, {"message", frame.message}});
+  }
+  return {{"seqsim_version", version_string},
+          {"command_line", provenance.command_line},
+          {"frame_source", provenance.frame_source},
+          {"keep_order", provenance.keep_order},
+          {"seed", config.seed},
+          {"threads", result.threads},
+          {"on_error", config.on_error == OnError::Fail ? "fail" : "skip"},
+          {"reference_length", result.reference_length},
+          {"frames_total", result.frames.size()},
+          {"frames_ok", ok},
+          {"frames_failed", result.failed_frames},
+          {"stopped_on_error", result.stopped_on_error},
+          {"interrupted", result.interrupted},
+          {"timings", {{"wall_seconds", result.wall_seconds}, {"read_ms_total", read_ms}}},
+          {"descriptors", descriptors},
+          {"failures", failures}};
+}
+
+}  // namespace
+
+void write_run_outputs(const std::string& directory, const RunConfig& config, const RunResult& result,
+                       const RunProvenance& provenance) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) throw OutputError("cannot create output directory " + directory + ": " + ec.message());
+  const std::filesystem::path dir(directory);
+  for (std::size_t d = 0; d < result.descriptor_names.size(); ++d) {
+    write_npy((dir / (result.descriptor_names[d] + ".npy")).string(), result.distances[d]);
+    write_npy((dir / (result.descriptor_names[d] + ".features.npy")).string(), result.features[d]);
+  }
+  write_file_atomically((dir / "frames.csv").string(), frames_csv(config, result));
+  // run.json last: its presence says the rest of the run's files are complete.
+  write_file_atomically((dir / "run.json").string(), run_json(config, result, provenance).dump(2) + "\n");
+}
+
+}  // namespace seqsim

@@ -1,0 +1,228 @@
+#include "seqsim/pipeline/run.hpp"
+
+#include <tbb/flow_graph.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/pipeline/progress.hpp"
+
+namespace seqsim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double milliseconds_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// A frame travelling through the graph; the mesh is dropped as soon as its descriptors exist.
+struct FrameWork {
+  FrameRecord record;
+  std::unique_ptr<TriangleSoup> mesh;
+  double reference_length = 0.0;
+  std::vector<Eigen::VectorXd> features;
+};
+using FramePtr = std::shared_ptr<FrameWork>;
+
+/// Serial reader state: where paths come from and the run's reference length.
+class FrameSource {
+ public:
+  explicit FrameSource(const RunConfig& config) : config_(config) {}
+
+  /// The next path, or false at the end of the input.
+  bool next_path(std::string& path) {
+    if (config_.path_stream) {
+      while (std::getline(*config_.path_stream, path)) {
+        if (!path.empty() && path.back() == '\r') path.pop_back();
+        if (!path.empty()) return true;
+      }
+      return false;
+    }
+    if (next_ >= config_.frame_paths.size()) return false;
+    path = config_.frame_paths[next_++];
+    return true;
+  }
+
+  FramePtr read(std::size_t index, const std::string& path) {
+    auto work = std::make_shared<FrameWork>();
+    work->record.index = index;
+    work->record.path = path;
+    const auto start = Clock::now();
+    try {
+      LoadedMesh loaded = read_mesh(path);
+      work->record.read_stats = loaded.stats;
+      work->record.vertices = static_cast<std::size_t>(loaded.mesh.V.rows());
+      work->record.faces = static_cast<std::size_t>(loaded.mesh.F.rows());
+      if (reference_length_ == 0.0) {
+        // The first frame that reads fixes the run's length unit (see d2_shape_distribution.hpp).
+        const double extent = bounding_box_extent(loaded.mesh).maxCoeff();
+        if (!(extent > 0.0)) throw InputError(path, 0, "all vertices coincide: the frame has no extent");
+        reference_length_ = extent;
+      }
+      work->reference_length = reference_length_;
+      work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
+      work->record.status = "ok";
+    } catch (const Error& error) {
+      work->record.status = "failed";
+      work->record.message = error.what();
+    }
+    work->record.read_milliseconds = milliseconds_since(start);
+    return work;
+  }
+
+  double reference_length() const { return reference_length_; }
+
+ private:
+  const RunConfig& config_;
+  std::size_t next_ = 0;
+  double reference_length_ = 0.0;
+};
+
+void compute_descriptors(FrameWork& work, const RunConfig& config) {
+  const std::size_t count = config.descriptors.size();
+  work.record.descriptor_milliseconds.assign(count, 0.0);
+  if (work.record.status != "ok") return;
+  try {
+    const FrameContext frame(*work.mesh, work.record.index,
+                             derive_seed(config.seed, work.record.index, 0), work.reference_length);
+    work.record.area = frame.total_area();
+    for (std::size_t d = 0; d < count; ++d) {
+      const auto start = Clock::now();
+      Eigen::VectorXd feature = config.descriptors[d]->compute(frame);
+      work.record.descriptor_milliseconds[d] = milliseconds_since(start);
+      if (!feature.allFinite())
+        throw NumericalError(std::string(config.descriptors[d]->name()) + " gave a non-finite value");
+      work.features.push_back(std::move(feature));
+    }
+  } catch (const std::exception& error) {
+    work.record.status = "failed";
+    work.record.message = work.record.path + ": " + error.what();
+    work.features.clear();
+  }
+  work.mesh.reset();
+}
+
+/// The serial last stage: keeps descriptor vectors and the growing lower triangle of distances.
+class SimilarityAccumulator {
+ public:
+  SimilarityAccumulator(const RunConfig& config, RunResult& result, ProgressLine& progress)
+      : config_(config), result_(result), progress_(progress), features_(config.descriptors.size()),
+        rows_(config.descriptors.size()) {}
+
+  void append(FrameWork& work) {
+    if (closed_) return;  // after a failure under on_error = fail, later frames are not taken
+    if (work.record.status != "ok") {
+      ++result_.failed_frames;
+      if (config_.on_error == OnError::Fail) {
+        closed_ = true;
+        result_.stopped_on_error = true;
+      }
+    } else {
+      const std::size_t k = features_.empty() ? 0 : features_.front().size();
+      work.record.matrix_row = static_cast<long>(k);
+      for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
+        const Descriptor& descriptor = *config_.descriptors[d];
+        std::vector<float> row(k);
+        const auto& previous = features_[d];
+        const Eigen::VectorXd& current = work.features[d];
+        tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
+          row[j] = static_cast<float>(descriptor.distance(current, previous[j]));
+        });
+        rows_[d].push_back(std::move(row));
+        features_[d].push_back(std::move(work.features[d]));
+      }
+    }
+    result_.frames.push_back(std::move(work.record));
+    progress_.update(result_.frames.size(), result_.failed_frames);
+  }
+
+  bool closed() const { return closed_; }
+
+  /// Assembles the symmetric matrices and feature tables.
+  void finish() {
+    for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
+      const auto n = static_cast<Eigen::Index>(features_[d].size());
+      MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < i; ++j)
+          distances(i, j) = distances(j, i) = rows_[d][static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      const Eigen::Index dims = n > 0 ? features_[d].front().size() : 0;
+      MatrixXfRowMajor table(n, dims);
+      for (Eigen::Index i = 0; i < n; ++i) table.row(i) = features_[d][static_cast<std::size_t>(i)].cast<float>().transpose();
+      result_.distances.push_back(std::move(distances));
+      result_.features.push_back(std::move(table));
+    }
+  }
+
+ private:
+  const RunConfig& config_;
+  RunResult& result_;
+  ProgressLine& progress_;
+  std::vector<std::vector<Eigen::VectorXd>> features_;   // [descriptor][row]
+  std::vector<std::vector<std::vector<float>>> rows_;    // [descriptor][row][column < row]
+  bool closed_ = false;
+};
+
+}  // namespace
+
+RunResult run_sequence(const RunConfig& config) {
+  if (config.descriptors.empty()) throw OptionError("no descriptors selected");
+  const int threads = config.threads > 0 ? config.threads : tbb::info::default_concurrency();
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  const std::size_t in_flight = config.max_frames_in_flight > 0 ? static_cast<std::size_t>(config.max_frames_in_flight)
+                                                                 : static_cast<std::size_t>(2 * threads + 2);
+  RunResult result;
+  result.threads = threads;
+  for (const auto& descriptor : config.descriptors) result.descriptor_names.emplace_back(descriptor->name());
+  const auto start = Clock::now();
+  ProgressLine progress(config.show_progress, config.path_stream ? 0 : config.frame_paths.size());
+  FrameSource source(config);
+  SimilarityAccumulator accumulator(config, result, progress);
+  std::atomic<bool> closed{false};
+  std::size_t next_index = 0;
+
+  tbb::flow::graph graph;
+  tbb::flow::input_node<FramePtr> reader(graph, [&](tbb::flow_control& control) -> FramePtr {
+    std::string path;
+    const bool stop = closed.load() || (config.stop_requested && config.stop_requested->load());
+    if (stop || !source.next_path(path)) {
+      control.stop();
+      return nullptr;
+    }
+    return source.read(next_index++, path);
+  });
+  tbb::flow::limiter_node<FramePtr> limiter(graph, in_flight);
+  tbb::flow::function_node<FramePtr, FramePtr> describe(graph, tbb::flow::unlimited, [&](FramePtr work) {
+    compute_descriptors(*work, config);
+    return work;
+  });
+  tbb::flow::sequencer_node<FramePtr> reorder(graph, [](const FramePtr& work) { return work->record.index; });
+  tbb::flow::function_node<FramePtr, tbb::flow::continue_msg> similarity(
+      graph, tbb::flow::serial, [&](FramePtr work) {
+        accumulator.append(*work);
+        if (accumulator.closed()) closed.store(true);
+        return tbb::flow::continue_msg();
+      });
+  tbb::flow::make_edge(reader, limiter);
+  tbb::flow::make_edge(limiter, describe);
+  tbb::flow::make_edge(describe, reorder);
+  tbb::flow::make_edge(reorder, similarity);
+  tbb::flow::make_edge(similarity, limiter.decrementer());
+  reader.activate();
+  graph.wait_for_all();
+
+  accumulator.finish();
+  progress.finish();
+  result.reference_length = source.reference_length();
+  result.interrupted = config.stop_requested && config.stop_requested->load();
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace seqsim

@@ -1,0 +1,29 @@
+find_package(Catch2 2 CONFIG REQUIRED)
+include(Catch)
+
+# Shared helpers for tests: shapes, temporary directories, running the CLI.
+add_library(seqsim_test_support STATIC support/test_support.cpp)
+target_include_directories(seqsim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(seqsim_test_support PUBLIC seqsim Catch2::Catch2)
+target_compile_definitions(seqsim_test_support PUBLIC
+  SEQSIM_CLI_PATH="$<TARGET_FILE:seqsim_cli>"
+  SEQSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SEQSIM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# One test executable per module folder: tests/<module>/*_test.cpp listed in its CMakeLists.txt,
+# which calls seqsim_module_tests(<module> files...).
+function(seqsim_module_tests module)
+  add_executable(${module}_tests ${ARGN})
+  target_link_libraries(${module}_tests PRIVATE seqsim_test_support Catch2::Catch2WithMain)
+  seqsim_target_defaults(${module}_tests)
+  add_dependencies(${module}_tests seqsim_cli)
+  # --warn NoTests: a filter that matches nothing fails instead of passing silently.
+  catch_discover_tests(${module}_tests TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests
+    PROPERTIES ENVIRONMENT "SEQSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endfunction()
+
+foreach(module core io geometry similarity descriptors pipeline output sequences evaluation app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

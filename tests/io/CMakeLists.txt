@@ -1,0 +1,3 @@
+seqsim_module_tests(io
+  mesh_reader_test.cpp
+)
