@@ -9,7 +9,7 @@ namespace seqsim {
 std::vector<ParameterField> describe(D1Parameters& p) {
   return {{"samples", &p.samples, "random surface points (as D2: N = 1 million)"},
           {"bins", &p.bins, "histogram bins (Osada et al. 2002, 4.2: 64)"},
-          {"radius", &p.radius, "histogram covers [0, radius x L], L = largest extent of the first frame"}};
+          {"radius", &p.radius, "histogram covers [0, radius x L], L = run length unit (first frame's centroid-ball diameter)"}};
 }
 
 void validate(const D1Parameters& p) {

@@ -9,7 +9,7 @@ namespace seqsim {
 std::vector<ParameterField> describe(D2Parameters& p) {
   return {{"samples", &p.samples, "random point pairs (temporal-sequence paper 5.1.1: N = 1 million)"},
           {"bins", &p.bins, "histogram bins (Osada et al. 2002, 4.2: 64)"},
-          {"range", &p.range, "histogram covers [0, range x L], L = largest extent of the first frame"}};
+          {"range", &p.range, "histogram covers [0, range x L], L = run length unit (first frame's centroid-ball diameter)"}};
 }
 
 void validate(const D2Parameters& p) {

@@ -39,10 +39,16 @@ void Descriptor::set_parameter(const std::string& name, const std::string& value
           const auto [ptr, ec] = std::from_chars(value.data(), end, parsed);
           if (value.empty() || ec != std::errc() || ptr != end)
             throw OptionError("parameter " + where + ": cannot read '" + value + "' as a number");
+          const T previous = *target;
           *target = parsed;
+          try {
+            validate_parameters();
+          } catch (...) {
+            *target = previous;  // a rejected value leaves the descriptor as it was
+            throw;
+          }
         },
         field.field);
-    validate_parameters();
     return;
   }
   std::string known;

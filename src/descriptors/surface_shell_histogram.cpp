@@ -8,7 +8,7 @@ namespace seqsim {
 
 std::vector<ParameterField> describe(SurfaceShellParameters& p) {
   return {{"shells", &p.shells, "concentric shells about the centre of mass (temporal-sequence paper 5.1.3: Ns = 10)"},
-          {"radius", &p.radius, "outer radius in units of L = largest extent of the first frame"},
+          {"radius", &p.radius, "outer radius in units of L = run length unit (first frame's centroid-ball diameter)"},
           {"samples", &p.samples, "area-weighted surface samples (as D2: 1 million)"}};
 }
 

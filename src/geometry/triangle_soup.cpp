@@ -30,6 +30,11 @@ Eigen::Vector3d bounding_box_extent(const TriangleSoup& mesh) {
   return (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).transpose();
 }
 
+double centroid_ball_diameter(const TriangleSoup& mesh) {
+  const Eigen::Vector3d centre = surface_centroid(mesh, face_areas(mesh));
+  return 2.0 * (mesh.V.rowwise() - centre.transpose()).rowwise().norm().maxCoeff();
+}
+
 TriangleSoup transformed(const TriangleSoup& mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                          double scale) {
   TriangleSoup out{mesh.V, mesh.F};

@@ -61,9 +61,9 @@ class FrameSource {
       work->record.faces = static_cast<std::size_t>(loaded.mesh.F.rows());
       if (reference_length_ == 0.0) {
         // The first frame that reads fixes the run's length unit (see d2_shape_distribution.hpp).
-        const double extent = bounding_box_extent(loaded.mesh).maxCoeff();
-        if (!(extent > 0.0)) throw InputError(path, 0, "all vertices coincide: the frame has no extent");
-        reference_length_ = extent;
+        const double length = face_areas(loaded.mesh).sum() > 0.0 ? centroid_ball_diameter(loaded.mesh) : 0.0;
+        if (!(length > 0.0)) throw InputError(path, 0, "the surface has zero area: no length unit for the run");
+        reference_length_ = length;
       }
       work->reference_length = reference_length_;
       work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));

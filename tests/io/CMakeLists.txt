@@ -1,3 +1,5 @@
 seqsim_module_tests(io
   mesh_reader_test.cpp
+  frame_list_test.cpp
+  npy_test.cpp
 )

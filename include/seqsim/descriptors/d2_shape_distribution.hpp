@@ -6,8 +6,8 @@
 /// as used in Huang, Hilton, Starck, "Shape similarity for 3D video sequences of people",
 /// IJCV 2010, section 3.1 and 5.1.1 (N = 1 million pairs, L2 distance).
 ///
-/// Scale: distances are binned over [0, range x L] with L the run's reference length (largest
-/// bounding-box extent of the first frame). A whole sequence scaled uniformly gives the same
+/// Scale: distances are binned over [0, range x L] with L the run's reference length (the
+/// diameter of the centroid-centred ball holding the first frame). A whole sequence scaled uniformly gives the same
 /// descriptors, while frames of one sequence share one scale, so a pose that spreads the body
 /// shows up as longer distances instead of being normalised away (Osada's per-model mean
 /// normalisation would hide exactly the differences a transition finder needs).

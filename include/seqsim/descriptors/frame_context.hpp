@@ -13,8 +13,10 @@ namespace seqsim {
 /// so that many descriptors share one computation (thread-safe).
 class FrameContext {
  public:
-  /// \param reference_length the run's length unit: the largest bounding-box extent of the
-  ///        run's first frame, so that every frame of a run is binned on the same scale.
+  /// \param reference_length the run's length unit L: centroid_ball_diameter() of the run's
+  ///        first frame, so that every frame of a run is binned on the same scale. It is
+  ///        invariant to rigid motion and proportional to scale, so descriptors binned in units
+  ///        of L are invariant to rigid motion and to a uniform scaling of the whole run.
   /// \param seed this frame's seed, derived from the run seed and the frame index.
   FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed, double reference_length);
 

@@ -26,6 +26,11 @@ Eigen::Vector3d surface_centroid(const TriangleSoup& mesh, const Eigen::VectorXd
 /// Side lengths of the axis-aligned bounding box of the vertices (zero for an empty mesh).
 Eigen::Vector3d bounding_box_extent(const TriangleSoup& mesh);
 
+/// Twice the largest distance of a vertex from the surface centroid: a length that, unlike the
+/// bounding box, does not change under rotation. seqsim's run-level length unit (see
+/// descriptors/frame_context.hpp). \pre positive total area.
+double centroid_ball_diameter(const TriangleSoup& mesh);
+
 /// A copy with every vertex mapped by p -> scale * R p + t.
 TriangleSoup transformed(const TriangleSoup& mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                          double scale = 1.0);

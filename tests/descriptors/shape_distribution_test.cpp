@@ -1,0 +1,109 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "descriptor_checks.hpp"
+#include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/d1_shape_distribution.hpp"
+#include "seqsim/descriptors/d2_shape_distribution.hpp"
+#include "seqsim/geometry/primitives.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+
+TEST_CASE("D2 of a sphere follows the density d / (2 R^2) on [0, 2R]") {
+  const double R = 0.8;
+  const TriangleSoup sphere = icosphere(5, R);
+  const D2ShapeDistribution d2;
+  const Eigen::VectorXd h = test::describe_frame(d2, sphere);
+  REQUIRE(h.size() == 64);
+  CHECK(h.sum() == Approx(1.0));
+  const double L = centroid_ball_diameter(sphere);
+  REQUIRE(L == Approx(2 * R));
+  const double width = 1.2 * L / 64;
+  double worst = 0.0;
+  for (int k = 0; k < 64; ++k) {
+    const double a = std::min(k * width, 2 * R), b = std::min((k + 1) * width, 2 * R);
+    const double expected = (b * b - a * a) / (4 * R * R);
+    worst = std::max(worst, std::abs(h[k] - expected));
+  }
+  // One million pairs: sampling noise about 2e-4 per bin; the facets shorten chords slightly.
+  CHECK(worst < 1.5e-3);
+}
+
+TEST_CASE("D1 of a sphere puts all the mass in the bin of R") {
+  const double R = 1.3;
+  const D1ShapeDistribution d1;
+  const Eigen::VectorXd h = test::describe_frame(d1, icosphere(4, R));
+  // Range 0.6 L = 1.2 R over 64 bins: R falls in bin floor(64 / 1.2) = 53.
+  CHECK(h[53] > 0.999);
+  CHECK(h.sum() == Approx(1.0));
+}
+
+TEST_CASE("D1 of a torus matches the closed-form area distribution of distances") {
+  // Torus (R, a): distance^2 = R^2 + a^2 + 2 R a cos v, area element a (R + a cos v) du dv, so
+  // P(distance <= s) = [R (2 pi - 2 t) - 2 a sin t] / (2 pi R) with t = acos((s^2 - R^2 - a^2) / (2 R a)).
+  const double R = 1.0, a = 0.3;
+  const auto cdf = [&](double s) {
+    const double c = std::clamp((s * s - R * R - a * a) / (2 * R * a), -1.0, 1.0);
+    const double t = std::acos(c);
+    return (R * (2 * M_PI - 2 * t) - 2 * a * std::sin(t)) / (2 * M_PI * R);
+  };
+  D1Parameters params;
+  params.bins = 16;
+  const Eigen::VectorXd h = test::describe_frame(D1ShapeDistribution(params), torus(R, a, 192, 96));
+  const double upper = 0.6 * 2 * (R + a);
+  for (int k = 0; k < 16; ++k) {
+    const double expected = cdf((k + 1) * upper / 16) - cdf(k * upper / 16);
+    CHECK(h[k] == Approx(expected).margin(3e-3));
+  }
+}
+
+TEST_CASE("D1 and D2 are invariant to rigid motion, uniform scale and vertex order") {
+  const D2ShapeDistribution d2;
+  const D1ShapeDistribution d1;
+  for (const auto& shape : test::test_shapes()) {
+    for (const Descriptor* descriptor : {static_cast<const Descriptor*>(&d2), static_cast<const Descriptor*>(&d1)}) {
+      INFO(shape.name << " " << descriptor->name());
+      const Eigen::VectorXd base = test::describe_frame(*descriptor, shape.mesh);
+      const TriangleSoup moved = transformed(shape.mesh, test::some_rotation(), Eigen::Vector3d(3, -1, 2));
+      const TriangleSoup scaled = transformed(shape.mesh, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 2.5);
+      // Same seed, same triangles: a rigidly moved or scaled copy draws the moved samples.
+      CHECK(descriptor->distance(base, test::describe_frame(*descriptor, moved)) < 2e-3);
+      CHECK(descriptor->distance(base, test::describe_frame(*descriptor, scaled)) < 2e-3);
+      // Relabelled vertices draw other samples: equal up to sampling noise (about 1.4e-3).
+      CHECK(descriptor->distance(base, test::describe_frame(*descriptor, test::relabelled(shape.mesh))) < 5e-3);
+    }
+  }
+}
+
+TEST_CASE("D2 tells different shapes apart well beyond its sampling noise") {
+  const D2ShapeDistribution d2;
+  const auto shapes = test::test_shapes();
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    for (std::size_t j = i + 1; j < shapes.size(); ++j) {
+      INFO(shapes[i].name << " vs " << shapes[j].name);
+      CHECK(d2.distance(test::describe_frame(d2, shapes[i].mesh), test::describe_frame(d2, shapes[j].mesh)) > 0.02);
+    }
+}
+
+TEST_CASE("D2 is deterministic for a seed and varies with it") {
+  const D2ShapeDistribution d2;
+  const TriangleSoup mesh = torus(1.0, 0.4, 48, 24);
+  CHECK(test::describe_frame(d2, mesh, 3) == test::describe_frame(d2, mesh, 3));
+  CHECK(test::describe_frame(d2, mesh, 3) != test::describe_frame(d2, mesh, 4));
+}
+
+TEST_CASE("D2 rejects bad parameters and a surface without area") {
+  D2ShapeDistribution d2;
+  CHECK_THROWS_AS(d2.set_parameter("bins", "0"), OptionError);
+  CHECK_THROWS_AS(d2.set_parameter("samples", "many"), OptionError);
+  CHECK_THROWS_AS(d2.set_parameter("nonsense", "1"), OptionError);
+  d2.set_parameter("samples", "1000");
+  CHECK(d2.params().samples == 1000);
+  TriangleSoup flat;
+  flat.V = Vertices::Zero(3, 3);
+  flat.F = Faces(1, 3);
+  flat.F << 0, 1, 2;
+  const FrameContext frame(flat, 0, 1, 1.0);
+  CHECK_THROWS_AS(d2.compute(frame), NumericalError);
+}

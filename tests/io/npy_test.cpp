@@ -1,0 +1,36 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "seqsim/io/atomic_file.hpp"
+#include "seqsim/io/npy.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+
+TEST_CASE("NPY files round-trip and carry a v1 header padded to 64 bytes") {
+  const std::string dir = test::fresh_directory("npy");
+  MatrixXfRowMajor m(3, 5);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 5; ++j) m(i, j) = static_cast<float>(i * 10 + j) + 0.25f;
+  write_npy(dir + "/m.npy", m);
+  const std::string bytes = test::read_text(dir + "/m.npy");
+  REQUIRE(bytes.size() > 10);
+  CHECK(bytes.substr(0, 8) == std::string("\x93NUMPY\x01\x00", 8));
+  const std::size_t header = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+  CHECK((10 + header) % 64 == 0);
+  CHECK(bytes.find("'shape': (3, 5)") != std::string::npos);
+  CHECK(bytes.size() == 10 + header + 15 * 4);
+  CHECK(read_npy(dir + "/m.npy") == m);
+}
+
+TEST_CASE("an atomic file that is not committed leaves nothing behind") {
+  const std::string dir = test::fresh_directory("atomic");
+  {
+    AtomicFile file(dir + "/out.csv");
+    file.stream() << "partial";
+  }
+  CHECK(std::filesystem::is_empty(dir));
+  write_file_atomically(dir + "/out.csv", "complete\n");
+  CHECK(test::read_text(dir + "/out.csv") == "complete\n");
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
+}
