@@ -4,7 +4,7 @@ include(Catch)
 # Shared helpers for tests: shapes, temporary directories, running the CLI.
 add_library(seqsim_test_support STATIC support/test_support.cpp)
 target_include_directories(seqsim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(seqsim_test_support PUBLIC seqsim Catch2::Catch2)
+target_link_libraries(seqsim_test_support PUBLIC seqsim Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(seqsim_test_support PUBLIC
   SEQSIM_CLI_PATH="$<TARGET_FILE:seqsim_cli>"
   SEQSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

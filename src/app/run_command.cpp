@@ -68,10 +68,9 @@ void apply_metrics(const std::vector<std::string>& specs, std::vector<std::share
       }
       const std::string name = make_descriptor(spec.substr(0, eq))->name().data();
       const Metric metric = parse_metric(spec.substr(eq + 1));
-      bool found = false;
+      // A known descriptor that is not selected is let be, so one option set serves many -d lists.
       for (auto& d : descriptors)
-        if (d->name() == name) d->set_metric(metric), found = true;
-      if (!found) throw OptionError("--metric " + spec + ": descriptor " + name + " is not selected");
+        if (d->name() == name) d->set_metric(metric);
     }
 }
 
@@ -83,11 +82,11 @@ void apply_parameters(const std::vector<std::string>& specs, std::vector<std::sh
       const auto eq = spec.find('=');
       if (dot == std::string::npos || eq == std::string::npos || eq < dot)
         throw OptionError("--param " + spec + ": expected DESCRIPTOR.NAME=VALUE");
-      const std::string name = make_descriptor(spec.substr(0, dot))->name().data();
-      bool found = false;
+      const auto probe = make_descriptor(spec.substr(0, dot));
+      const std::string name(probe->name());
+      probe->set_parameter(spec.substr(dot + 1, eq - dot - 1), spec.substr(eq + 1));  // rejects bad names and values
       for (auto& d : descriptors)
-        if (d->name() == name) d->set_parameter(spec.substr(dot + 1, eq - dot - 1), spec.substr(eq + 1)), found = true;
-      if (!found) throw OptionError("--param " + spec + ": descriptor " + name + " is not selected");
+        if (d->name() == name) d->set_parameter(spec.substr(dot + 1, eq - dot - 1), spec.substr(eq + 1));
     }
 }
 
@@ -118,7 +117,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("metric,m", po::value(&metric_specs)->composing(),
        "distance per descriptor, e.g. d2=chi2,shell=l1, or one metric for all: l1, l2, chi2, correlation")
       ("param,p", po::value(&parameter_specs)->composing(),
-       "descriptor parameter, e.g. d2.samples=200000 (repeatable; see --list-descriptors)")
+       "descriptor parameter, e.g. d2.samples=200000 (repeatable; see --list-descriptors); settings for descriptors not selected are ignored")
       ("threads,j", po::value(&threads)->default_value(0), "worker threads, 0 = all cores (results do not depend on it)")
       ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it and the frame index")
       ("on-error", po::value(&on_error)->default_value("fail"),

@@ -68,3 +68,20 @@ std::string shared_data_dir() {
 }
 
 }  // namespace seqsim::test
+
+#include "seqsim/io/obj_writer.hpp"
+
+namespace seqsim::test {
+std::vector<std::string> write_breathing_sequence(const std::string& directory, int frames) {
+  std::vector<std::string> paths;
+  const TriangleSoup sphere = icosphere(3, 0.5);
+  for (int k = 0; k < frames; ++k) {
+    TriangleSoup frame = sphere;
+    frame.V.col(0) *= 1.0 + 0.4 * std::sin(0.7 * k);
+    frame.V.col(1) *= 1.0 + 0.2 * std::cos(0.3 * k);
+    paths.push_back(directory + "/frame_" + std::to_string(k) + ".obj");
+    write_obj(paths.back(), frame);
+  }
+  return paths;
+}
+}  // namespace seqsim::test

@@ -36,3 +36,9 @@ int run_cli(const std::string& arguments, std::string* output = nullptr);
 std::string shared_data_dir();
 
 }  // namespace seqsim::test
+
+namespace seqsim::test {
+/// Writes \p frames small OBJ frames (ellipsoids breathing along x) into \p directory as
+/// frame_<k>.obj without zero padding, so natural order differs from plain string order.
+std::vector<std::string> write_breathing_sequence(const std::string& directory, int frames);
+}  // namespace seqsim::test

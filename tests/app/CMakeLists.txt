@@ -1,0 +1,3 @@
+seqsim_module_tests(app
+  cli_test.cpp
+)

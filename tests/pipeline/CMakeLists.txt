@@ -1,0 +1,3 @@
+seqsim_module_tests(pipeline
+  run_test.cpp
+)

@@ -1,0 +1,113 @@
+#include <catch2/catch.hpp>
+#include <sstream>
+
+#include "seqsim/descriptors/registry.hpp"
+#include "seqsim/pipeline/run.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+
+namespace {
+
+RunConfig small_config(const std::vector<std::string>& paths) {
+  RunConfig config;
+  config.frame_paths = paths;
+  for (const std::string& name : descriptor_names()) {
+    std::shared_ptr<Descriptor> d = make_descriptor(name);
+    d->set_parameter("samples", "20000");
+    config.descriptors.push_back(d);
+  }
+  return config;
+}
+
+}  // namespace
+
+TEST_CASE("N frames give symmetric N x N matrices with a zero diagonal and N x D features") {
+  const auto paths = test::write_breathing_sequence(test::fresh_directory("run-matrix"), 9);
+  const RunResult result = run_sequence(small_config(paths));
+  REQUIRE(result.distances.size() == 3);
+  for (std::size_t d = 0; d < 3; ++d) {
+    INFO(result.descriptor_names[d]);
+    const auto& m = result.distances[d];
+    REQUIRE(m.rows() == 9);
+    REQUIRE(m.cols() == 9);
+    CHECK(m == m.transpose());
+    CHECK(m.diagonal().cwiseAbs().maxCoeff() == 0.0f);
+    CHECK(m.maxCoeff() > 0.0f);
+    CHECK(result.features[d].rows() == 9);
+  }
+  CHECK(result.features[0].cols() == 64);
+  CHECK(result.features[2].cols() == 10);
+  CHECK(result.failed_frames == 0);
+  for (std::size_t k = 0; k < 9; ++k) {
+    CHECK(result.frames[k].index == k);
+    CHECK(result.frames[k].matrix_row == static_cast<long>(k));
+    CHECK(result.frames[k].vertices == 642);
+  }
+}
+
+TEST_CASE("results are identical bit for bit for 1 and 2 threads and across runs") {
+  const auto paths = test::write_breathing_sequence(test::fresh_directory("run-threads"), 7);
+  RunConfig one = small_config(paths);
+  one.threads = 1;
+  RunConfig two = small_config(paths);
+  two.threads = 2;
+  two.max_frames_in_flight = 3;
+  const RunResult a = run_sequence(one), b = run_sequence(two), c = run_sequence(two);
+  for (std::size_t d = 0; d < a.distances.size(); ++d) {
+    CHECK(a.distances[d] == b.distances[d]);
+    CHECK(b.distances[d] == c.distances[d]);
+    CHECK(a.features[d] == b.features[d]);
+  }
+  RunConfig reseeded = small_config(paths);
+  reseeded.seed = 99;
+  CHECK(run_sequence(reseeded).features[0] != a.features[0]);
+}
+
+TEST_CASE("a failed frame stops the run under on_error fail and is skipped under skip") {
+  const std::string dir = test::fresh_directory("run-errors");
+  auto paths = test::write_breathing_sequence(dir, 6);
+  test::write_text(paths[3], "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n");  // a truncated face
+  RunConfig fail = small_config(paths);
+  const RunResult stopped = run_sequence(fail);
+  CHECK(stopped.stopped_on_error);
+  REQUIRE(stopped.frames.size() == 4);
+  CHECK(stopped.frames[3].status == "failed");
+  CHECK(stopped.frames[3].message.find(paths[3] + ":4: face with 2 corners") != std::string::npos);
+  CHECK(stopped.distances[0].rows() == 3);
+
+  RunConfig skip = small_config(paths);
+  skip.on_error = OnError::Skip;
+  const RunResult skipped = run_sequence(skip);
+  CHECK_FALSE(skipped.stopped_on_error);
+  REQUIRE(skipped.frames.size() == 6);
+  CHECK(skipped.failed_frames == 1);
+  CHECK(skipped.frames[3].matrix_row == -1);
+  CHECK(skipped.frames[4].matrix_row == 3);
+  CHECK(skipped.distances[0].rows() == 5);
+  // The frames that remain get the same descriptors as in a run without the bad frame.
+  CHECK(skipped.features[0].row(2) == stopped.features[0].row(2));
+}
+
+TEST_CASE("paths streamed one per line are read as they arrive") {
+  const auto paths = test::write_breathing_sequence(test::fresh_directory("run-stream"), 4);
+  std::stringstream lines;
+  lines << paths[2] << "\r\n\n" << paths[0] << "\n" << paths[1];
+  RunConfig config = small_config({});
+  config.path_stream = &lines;
+  const RunResult result = run_sequence(config);
+  REQUIRE(result.frames.size() == 3);
+  CHECK(result.frames[0].path == paths[2]);
+  CHECK(result.frames[2].path == paths[1]);
+}
+
+TEST_CASE("a stop request ends the run cleanly with what finished") {
+  const auto paths = test::write_breathing_sequence(test::fresh_directory("run-stop"), 5);
+  std::atomic<bool> stop{true};
+  RunConfig config = small_config(paths);
+  config.stop_requested = &stop;
+  const RunResult result = run_sequence(config);
+  CHECK(result.interrupted);
+  CHECK(result.frames.empty());
+  CHECK(result.distances[0].rows() == 0);
+}
