@@ -8,18 +8,40 @@
 namespace seqsim {
 
 SurfaceSampler::SurfaceSampler(const TriangleSoup& mesh, const Eigen::VectorXd& areas) : mesh_(mesh) {
-  cumulative_.resize(static_cast<std::size_t>(areas.size()));
-  double sum = 0.0;
-  for (Eigen::Index f = 0; f < areas.size(); ++f) cumulative_[static_cast<std::size_t>(f)] = (sum += areas[f]);
-  if (!(sum > 0.0)) throw NumericalError("cannot sample a surface of zero area");
-  for (double& c : cumulative_) c /= sum;
-  cumulative_.back() = 1.0;
+  const std::size_t n = static_cast<std::size_t>(areas.size());
+  const double total = areas.sum();
+  if (n == 0 || !(total > 0.0)) throw NumericalError("cannot sample a surface of zero area");
+  // Vose's construction of the alias table: scaled probabilities below 1 are topped up by one
+  // face from those above 1. Deterministic: the work lists are filled in face order.
+  keep_probability_.resize(n);
+  alias_.resize(n);
+  std::vector<double> scaled(n);
+  std::vector<int> small, large;
+  for (std::size_t i = 0; i < n; ++i) {
+    scaled[i] = areas[static_cast<Eigen::Index>(i)] * static_cast<double>(n) / total;
+    (scaled[i] < 1.0 ? small : large).push_back(static_cast<int>(i));
+  }
+  while (!small.empty() && !large.empty()) {
+    const int s = small.back(), l = large.back();
+    small.pop_back();
+    keep_probability_[static_cast<std::size_t>(s)] = scaled[static_cast<std::size_t>(s)];
+    alias_[static_cast<std::size_t>(s)] = l;
+    scaled[static_cast<std::size_t>(l)] -= 1.0 - scaled[static_cast<std::size_t>(s)];
+    if (scaled[static_cast<std::size_t>(l)] < 1.0) {
+      large.pop_back();
+      small.push_back(l);
+    }
+  }
+  // What is left is 1 up to rounding.
+  for (int i : small) keep_probability_[static_cast<std::size_t>(i)] = 1.0, alias_[static_cast<std::size_t>(i)] = i;
+  for (int i : large) keep_probability_[static_cast<std::size_t>(i)] = 1.0, alias_[static_cast<std::size_t>(i)] = i;
 }
 
 Eigen::Vector3d SurfaceSampler::sample(Rng& rng) const {
-  const double u = rng.uniform();
-  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), u);
-  const Eigen::Index f = std::min<Eigen::Index>(it - cumulative_.begin(), mesh_.F.rows() - 1);
+  const double u = rng.uniform() * static_cast<double>(alias_.size());
+  const std::size_t slot = std::min(static_cast<std::size_t>(u), alias_.size() - 1);
+  const Eigen::Index f = (u - static_cast<double>(slot) < keep_probability_[slot]) ? static_cast<Eigen::Index>(slot)
+                                                                                   : alias_[slot];
   const double s = std::sqrt(rng.uniform());
   const double r2 = rng.uniform();
   const Eigen::Vector3d a = mesh_.V.row(mesh_.F(f, 0));

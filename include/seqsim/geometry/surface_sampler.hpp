@@ -9,8 +9,10 @@
 
 namespace seqsim {
 
-/// Draws points uniformly per unit area: a triangle by binary search in the cumulative areas,
-/// then a uniform point in it (p = (1 - sqrt r1) a + sqrt r1 (1 - r2) b + sqrt r1 r2 c).
+/// Draws points uniformly per unit area: a triangle with probability proportional to its area
+/// by Walker's alias method (O(1) per draw: a binary search over 20k cumulative areas costs
+/// several cache misses and made D2 twice as slow), then a uniform point in it,
+/// p = (1 - sqrt r1) a + sqrt r1 (1 - r2) b + sqrt r1 r2 c (Osada et al. 2002, 4.1).
 class SurfaceSampler {
  public:
   /// \pre the mesh has positive total area. Keeps a reference to \p mesh.
@@ -19,7 +21,8 @@ class SurfaceSampler {
 
  private:
   const TriangleSoup& mesh_;
-  std::vector<double> cumulative_;  // normalised to end at 1
+  std::vector<double> keep_probability_;  // alias table: keep face i with this probability,
+  std::vector<int> alias_;                // otherwise take alias_[i]
 };
 
 }  // namespace seqsim

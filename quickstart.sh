@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# seqsim quick start on Debian 12 (as root, or with sudo):
+#   bash quickstart.sh demo   install what is missing, build (Release), run seqsim on a generated sequence
+#   bash quickstart.sh test   install what is missing, build (Release), run the whole test suite
+# Both are idempotent: with nothing changed they only re-check and rebuild nothing.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+packages=(cmake make g++ pkg-config libeigen3-dev libopenvdb-dev libboost-iostreams-dev libembree-dev
+  libopenmesh-dev libtbb-dev libboost-program-options-dev catch2 libspectra-dev libnanoflann-dev
+  libfftw3-dev nlohmann-json3-dev libbenchmark-dev)
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  echo "quickstart: installing ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+[ -f build/CMakeCache.txt ] || cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"
+
+case "${1:-demo}" in
+  demo)
+    frames=build/demo/run-circle
+    if [ ! -f "$frames/frame_0059.obj" ]; then
+      ./build/seqsim generate --motion run-circle --frames 60 --vertices 10000 -o "$frames"
+    fi
+    ./build/seqsim "$frames" -o build/demo/out
+    ./build/seqsim eval build/demo/out
+    echo "quickstart: outputs in build/demo/out (see docs/output-formats.md)"
+    ;;
+  test)
+    ctest --test-dir build --output-on-failure -j"$(nproc)"
+    ;;
+  *)
+    echo "usage: bash quickstart.sh demo|test" >&2
+    exit 2
+    ;;
+esac
