@@ -103,7 +103,7 @@ std::vector<std::string> split_list(const std::string& text, char separator) {
 
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
-  std::string output_directory, descriptor_list, on_error;
+  std::string output_directory, descriptor_list, on_error, up;
   std::vector<std::string> metric_specs, parameter_specs, inputs;
   int threads = 0, max_in_flight = 0;
   std::uint64_t seed = 1;
@@ -122,6 +122,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it and the frame index")
       ("on-error", po::value(&on_error)->default_value("fail"),
        "fail: stop at the first bad frame, keep what finished, exit 1; skip: record it and go on")
+      ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2")
@@ -162,6 +163,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   if (on_error == "fail") config.on_error = OnError::Fail;
   else if (on_error == "skip") config.on_error = OnError::Skip;
   else throw OptionError("--on-error must be fail or skip, not '" + on_error + "'");
+  if (up != "x" && up != "y" && up != "z") throw OptionError("--up must be x, y or z, not '" + up + "'");
+  config.up_axis = up[0] - 'x';
   const std::vector<std::string> names = descriptor_list == "all" ? descriptor_names() : split_list(descriptor_list);
   for (const std::string& name : names) {
     std::shared_ptr<Descriptor> descriptor = make_descriptor(name);

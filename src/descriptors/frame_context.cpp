@@ -2,9 +2,21 @@
 
 namespace seqsim {
 
+RunReference RunReference::from_first_frame(const TriangleSoup& mesh, int up_axis) {
+  RunReference reference;
+  reference.length = centroid_ball_diameter(mesh);
+  reference.first_frame_extent = bounding_box_extent(mesh);
+  reference.up_axis = up_axis;
+  return reference;
+}
+
+FrameContext::FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed,
+                           RunReference reference)
+    : mesh_(mesh), frame_index_(frame_index), seed_(seed), reference_(reference) {}
+
 FrameContext::FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed,
                            double reference_length)
-    : mesh_(mesh), frame_index_(frame_index), seed_(seed), reference_length_(reference_length) {}
+    : FrameContext(mesh, frame_index, seed, RunReference{reference_length, bounding_box_extent(mesh), 1}) {}
 
 void FrameContext::compute_areas() const {
   std::call_once(areas_once_, [this] {

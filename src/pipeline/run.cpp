@@ -25,7 +25,7 @@ double milliseconds_since(Clock::time_point start) {
 struct FrameWork {
   FrameRecord record;
   std::unique_ptr<TriangleSoup> mesh;
-  double reference_length = 0.0;
+  RunReference reference;
   std::vector<Eigen::VectorXd> features;
 };
 using FramePtr = std::shared_ptr<FrameWork>;
@@ -59,13 +59,13 @@ class FrameSource {
       work->record.read_stats = loaded.stats;
       work->record.vertices = static_cast<std::size_t>(loaded.mesh.V.rows());
       work->record.faces = static_cast<std::size_t>(loaded.mesh.F.rows());
-      if (reference_length_ == 0.0) {
-        // The first frame that reads fixes the run's length unit (see d2_shape_distribution.hpp).
-        const double length = face_areas(loaded.mesh).sum() > 0.0 ? centroid_ball_diameter(loaded.mesh) : 0.0;
-        if (!(length > 0.0)) throw InputError(path, 0, "the surface has zero area: no length unit for the run");
-        reference_length_ = length;
+      if (reference_.length == 0.0) {
+        // The first frame that reads fixes the run's units (see RunReference).
+        if (!(face_areas(loaded.mesh).sum() > 0.0))
+          throw InputError(path, 0, "the surface has zero area: no length unit for the run");
+        reference_ = RunReference::from_first_frame(loaded.mesh, config_.up_axis);
       }
-      work->reference_length = reference_length_;
+      work->reference = reference_;
       work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
       work->record.status = "ok";
     } catch (const Error& error) {
@@ -76,12 +76,12 @@ class FrameSource {
     return work;
   }
 
-  double reference_length() const { return reference_length_; }
+  const RunReference& reference() const { return reference_; }
 
  private:
   const RunConfig& config_;
   std::size_t next_ = 0;
-  double reference_length_ = 0.0;
+  RunReference reference_;
 };
 
 void compute_descriptors(FrameWork& work, const RunConfig& config) {
@@ -90,7 +90,7 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
   if (work.record.status != "ok") return;
   try {
     const FrameContext frame(*work.mesh, work.record.index,
-                             derive_seed(config.seed, work.record.index, 0), work.reference_length);
+                             derive_seed(config.seed, work.record.index, 0), work.reference);
     work.record.area = frame.total_area();
     for (std::size_t d = 0; d < count; ++d) {
       const auto start = Clock::now();
@@ -219,7 +219,7 @@ RunResult run_sequence(const RunConfig& config) {
 
   accumulator.finish();
   progress.finish();
-  result.reference_length = source.reference_length();
+  result.reference = source.reference();
   result.interrupted = config.stop_requested && config.stop_requested->load();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;

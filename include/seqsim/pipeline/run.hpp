@@ -33,6 +33,8 @@ struct RunConfig {
   /// Run seed: every random choice derives its seed from it and the frame index.
   std::uint64_t seed = 1;
   OnError on_error = OnError::Fail;
+  /// Up axis for descriptors that need one (0 = x, 1 = y, 2 = z).
+  int up_axis = 1;
   /// Frames read but not yet through the last stage; bounds memory. 0 = 2 x threads + 2.
   int max_frames_in_flight = 0;
   /// A progress line on stderr (the CLI enables it only on a terminal).
@@ -63,7 +65,7 @@ struct RunResult {
   std::vector<MatrixXfRowMajor> distances;
   /// Per descriptor: N x D descriptor vectors.
   std::vector<MatrixXfRowMajor> features;
-  double reference_length = 0.0;
+  RunReference reference;  ///< the run's units, from its first good frame
   double wall_seconds = 0.0;
   int threads = 0;
   bool stopped_on_error = false;  ///< on_error = fail and a frame failed
