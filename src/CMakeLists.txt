@@ -21,6 +21,9 @@ target_sources(seqsim PRIVATE
   pipeline/run.cpp
   output/run_outputs.cpp
 )
+# Descriptor families that bring geometry of their own (voxels, rays) list their files here.
+include(descriptors/volume_histogram_sources.cmake OPTIONAL)
+include(descriptors/pose_oblivious_sources.cmake OPTIONAL)
 include(sequences/sources.cmake OPTIONAL)
 include(evaluation/sources.cmake OPTIONAL)
 

@@ -7,6 +7,8 @@
 #include "seqsim/descriptors/d1_shape_distribution.hpp"
 #include "seqsim/descriptors/d2_shape_distribution.hpp"
 #include "seqsim/descriptors/surface_shell_histogram.hpp"
+// Includes of the volume / spherical histogram family (issue 4):
+// Includes of the pose-oblivious family (issue 5):
 
 namespace seqsim {
 namespace {
@@ -18,6 +20,8 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"d2", [] { return std::make_unique<D2ShapeDistribution>(); }},
       {"d1", [] { return std::make_unique<D1ShapeDistribution>(); }},
       {"surface-shell", [] { return std::make_unique<SurfaceShellHistogram>(); }},
+      // Volume / spherical histogram family, spin image, spherical harmonics (issue 4):
+      // Pose-oblivious family: shape diameter, centricity (issue 5):
   };
   return entries;
 }
