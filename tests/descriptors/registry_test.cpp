@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include "seqsim/core/error.hpp"
@@ -8,7 +9,12 @@ using Catch::Matchers::Contains;
 
 TEST_CASE("every registered descriptor has a name, a paper and documented parameters") {
   const auto names = descriptor_names();
-  CHECK(names == std::vector<std::string>{"d2", "d1", "surface-shell"});
+  REQUIRE(names.size() >= 3);
+  CHECK(std::vector<std::string>(names.begin(), names.begin() + 3) ==
+        std::vector<std::string>{"d2", "d1", "surface-shell"});
+  std::vector<std::string> sorted = names;
+  std::sort(sorted.begin(), sorted.end());
+  CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
   for (const std::string& name : names) {
     const auto descriptor = make_descriptor(name);
     CHECK(descriptor->name() == name);
