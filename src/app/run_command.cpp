@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <csignal>
@@ -104,7 +105,7 @@ std::vector<std::string> split_list(const std::string& text, char separator) {
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
   std::string output_directory, descriptor_list, on_error, up;
-  std::vector<std::string> metric_specs, parameter_specs, inputs;
+  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs;
   int threads = 0, max_in_flight = 0;
   std::uint64_t seed = 1;
   options.add_options()
@@ -122,6 +123,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it and the frame index")
       ("on-error", po::value(&on_error)->default_value("fail"),
        "fail: stop at the first bad frame, keep what finished, exit 1; skip: record it and go on")
+      ("clip", po::value(&clip_specs)->multitoken()->composing(),
+       "NAME PATTERN: a named clip of the frames matching the quoted glob PATTERN (or a directory); "
+       "repeatable, clips in the order given. Without it each frame's clip is its directory")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
@@ -152,7 +156,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     std::cout << descriptor_listing();
     return 0;
   }
-  if (inputs.empty()) throw OptionError("no frames given");
+  if (inputs.empty() && clip_specs.empty()) throw OptionError("no frames given");
+  if (clip_specs.size() % 2 != 0) throw OptionError("--clip takes a name and a pattern: --clip walk 'walk/*.obj'");
   if (threads < 0) throw OptionError("--threads must be 0 or positive");
   if (max_in_flight < 0) throw OptionError("--max-in-flight must be 0 or positive");
 
@@ -178,14 +183,22 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   RunProvenance provenance;
   provenance.keep_order = vm.count("keep-order") > 0;
   for (int k = 0; k < argc; ++k) provenance.command_line += (k ? " " : "") + std::string(argv[k]);
-  const bool from_stdin = inputs.size() == 1 && inputs.front() == "-";
+  const bool from_stdin = inputs.size() == 1 && inputs.front() == "-" && clip_specs.empty();
   if (from_stdin) {
     config.path_stream = &std::cin;
     provenance.frame_source = "stdin";
   } else {
     for (const auto& input : inputs)
       if (input == "-") throw OptionError("'-' (paths on standard input) cannot be combined with other inputs");
-    config.frame_paths = collect_frame_paths(inputs, provenance.keep_order);
+    if (!inputs.empty()) config.frame_paths = collect_frame_paths(inputs, provenance.keep_order);
+    config.frame_clips.resize(config.frame_paths.size());
+    std::transform(config.frame_paths.begin(), config.frame_paths.end(), config.frame_clips.begin(), default_clip_name);
+    for (std::size_t k = 0; k + 1 < clip_specs.size(); k += 2) {
+      for (const std::string& path : expand_clip_pattern(clip_specs[k + 1])) {
+        config.frame_paths.push_back(path);
+        config.frame_clips.push_back(clip_specs[k]);
+      }
+    }
     provenance.frame_source = "arguments";
   }
   config.show_progress = !vm.count("quiet") && ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;

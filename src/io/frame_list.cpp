@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <glob.h>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/io/mesh_reader.hpp"
@@ -57,6 +58,25 @@ std::vector<std::string> collect_frame_paths(const std::vector<std::string>& arg
     }
   }
   if (!keep_order) std::stable_sort(paths.begin(), paths.end(), natural_less);
+  return paths;
+}
+
+std::string default_clip_name(const std::string& path) {
+  const std::string parent = std::filesystem::path(path).parent_path().string();
+  return parent.empty() ? "." : parent;
+}
+
+std::vector<std::string> expand_clip_pattern(const std::string& pattern) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(pattern, ec)) return collect_frame_paths({pattern}, false);
+  glob_t matches{};
+  const int status = ::glob(pattern.c_str(), 0, nullptr, &matches);
+  std::vector<std::string> paths;
+  if (status == 0)
+    for (std::size_t k = 0; k < matches.gl_pathc; ++k) paths.emplace_back(matches.gl_pathv[k]);
+  ::globfree(&matches);
+  if (paths.empty()) throw InputError(pattern, 0, "no frame files match this clip pattern");
+  std::sort(paths.begin(), paths.end(), natural_less);
   return paths;
 }
 

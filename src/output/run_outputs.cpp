@@ -1,5 +1,6 @@
 #include "seqsim/output/run_outputs.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -26,12 +27,13 @@ namespace {
 std::string frames_csv(const RunConfig& config, const RunResult& result) {
   std::ostringstream out;
   out << std::setprecision(9);
-  out << "index,path,vertices,faces,area,status,message,matrix_row,degenerate_faces_dropped,"
+  out << "index,path,clip,frame_in_clip,vertices,faces,area,status,message,matrix_row,degenerate_faces_dropped,"
          "duplicate_faces_dropped,read_ms";
   for (const auto& name : result.descriptor_names) out << "," << name << "_ms";
   out << "\n";
   for (const FrameRecord& frame : result.frames) {
-    out << frame.index << "," << csv_field(frame.path) << "," << frame.vertices << "," << frame.faces << ","
+    out << frame.index << "," << csv_field(frame.path) << "," << csv_field(frame.clip) << ","
+        << frame.frame_in_clip << "," << frame.vertices << "," << frame.faces << ","
         << frame.area << "," << frame.status << "," << csv_field(frame.message) << "," << frame.matrix_row << ","
         << frame.read_stats.degenerate_faces_dropped << "," << frame.read_stats.duplicate_faces_dropped << ","
         << std::fixed << std::setprecision(3) << frame.read_milliseconds;
@@ -69,6 +71,15 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
     if (frame.status == "ok") ++ok;
     else failures.push_back({{"index", frame.index}, {"path", frame.path}, {"message", frame.message}});
   }
+  // Clips in order of first appearance, with their frame counts.
+  std::vector<std::pair<std::string, std::size_t>> clip_counts;
+  for (const FrameRecord& frame : result.frames) {
+    auto it = std::find_if(clip_counts.begin(), clip_counts.end(), [&](const auto& c) { return c.first == frame.clip; });
+    if (it == clip_counts.end()) clip_counts.emplace_back(frame.clip, 1);
+    else ++it->second;
+  }
+  json clips = json::array();
+  for (const auto& [name, frames] : clip_counts) clips.push_back({{"name", name}, {"frames", frames}});
   return {{"seqsim_version", version_string},
           {"command_line", provenance.command_line},
           {"frame_source", provenance.frame_source},
@@ -87,6 +98,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"stopped_on_error", result.stopped_on_error},
           {"interrupted", result.interrupted},
           {"timings", {{"wall_seconds", result.wall_seconds}, {"read_ms_total", read_ms}}},
+          {"clips", clips},
           {"descriptors", descriptors},
           {"failures", failures}};
 }

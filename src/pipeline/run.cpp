@@ -7,9 +7,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
+#include "seqsim/io/frame_list.hpp"
 #include "seqsim/pipeline/progress.hpp"
 
 namespace seqsim {
@@ -35,24 +37,30 @@ class FrameSource {
  public:
   explicit FrameSource(const RunConfig& config) : config_(config) {}
 
-  /// The next path, or false at the end of the input.
-  bool next_path(std::string& path) {
+  /// The next path and its clip, or false at the end of the input.
+  bool next_path(std::string& path, std::string& clip) {
     if (config_.path_stream) {
       while (std::getline(*config_.path_stream, path)) {
         if (!path.empty() && path.back() == '\r') path.pop_back();
-        if (!path.empty()) return true;
+        if (path.empty()) continue;
+        clip = default_clip_name(path);
+        return true;
       }
       return false;
     }
     if (next_ >= config_.frame_paths.size()) return false;
-    path = config_.frame_paths[next_++];
+    path = config_.frame_paths[next_];
+    clip = next_ < config_.frame_clips.size() ? config_.frame_clips[next_] : default_clip_name(path);
+    ++next_;
     return true;
   }
 
-  FramePtr read(std::size_t index, const std::string& path) {
+  FramePtr read(std::size_t index, const std::string& path, const std::string& clip) {
     auto work = std::make_shared<FrameWork>();
     work->record.index = index;
     work->record.path = path;
+    work->record.clip = clip;
+    work->record.frame_in_clip = frames_in_clip_[clip]++;
     const auto start = Clock::now();
     try {
       LoadedMesh loaded = read_mesh(path);
@@ -81,6 +89,7 @@ class FrameSource {
  private:
   const RunConfig& config_;
   std::size_t next_ = 0;
+  std::map<std::string, std::size_t> frames_in_clip_;
   RunReference reference_;
 };
 
@@ -173,6 +182,8 @@ class SimilarityAccumulator {
 
 RunResult run_sequence(const RunConfig& config) {
   if (config.descriptors.empty()) throw OptionError("no descriptors selected");
+  if (!config.frame_clips.empty() && config.frame_clips.size() != config.frame_paths.size())
+    throw OptionError("frame_clips must name one clip per frame path");
   const int threads = config.threads > 0 ? config.threads : tbb::info::default_concurrency();
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   const std::size_t in_flight = config.max_frames_in_flight > 0 ? static_cast<std::size_t>(config.max_frames_in_flight)
@@ -189,13 +200,13 @@ RunResult run_sequence(const RunConfig& config) {
 
   tbb::flow::graph graph;
   tbb::flow::input_node<FramePtr> reader(graph, [&](tbb::flow_control& control) -> FramePtr {
-    std::string path;
+    std::string path, clip;
     const bool stop = closed.load() || (config.stop_requested && config.stop_requested->load());
-    if (stop || !source.next_path(path)) {
+    if (stop || !source.next_path(path, clip)) {
       control.stop();
       return nullptr;
     }
-    return source.read(next_index++, path);
+    return source.read(next_index++, path, clip);
   });
   tbb::flow::limiter_node<FramePtr> limiter(graph, in_flight);
   tbb::flow::function_node<FramePtr, FramePtr> describe(graph, tbb::flow::unlimited, [&](FramePtr work) {

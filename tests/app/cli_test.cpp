@@ -20,12 +20,17 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string fast = " -q --param d2.samples=20000,d1.samples=20000,surface-shell.samples=20000";
+const std::string first_three = " -d d2,d1,surface-shell";
 
-std::vector<std::string> csv_column(const std::string& csv, std::size_t column) {
+/// The values of the column named \p name (the files here have no quoted fields).
+std::vector<std::string> csv_column(const std::string& csv, const std::string& name) {
   std::vector<std::string> values;
   std::istringstream lines(csv);
-  std::string line;
-  std::getline(lines, line);  // header
+  std::string line, field;
+  std::getline(lines, line);
+  std::istringstream header(line);
+  std::size_t column = 0;
+  while (std::getline(header, field, ',') && field != name) ++column;
   while (std::getline(lines, line)) {
     std::istringstream fields(line);
     std::string field;
@@ -42,7 +47,7 @@ TEST_CASE("seqsim on a directory writes matrices, features, frames.csv and run.j
   const auto paths = test::write_breathing_sequence(frames, 12);
   const std::string out = test::fresh_directory("cli-out");
   std::string log;
-  REQUIRE(test::run_cli(frames + " -o " + out + fast, &log) == 0);
+  REQUIRE(test::run_cli(frames + " -o " + out + first_three + fast, &log) == 0);
   for (const char* name : {"d2", "d1", "surface-shell"}) {
     INFO(name);
     const MatrixXfRowMajor m = read_npy(out + "/" + name + ".npy");
@@ -52,7 +57,7 @@ TEST_CASE("seqsim on a directory writes matrices, features, frames.csv and run.j
     CHECK(read_npy(out + "/" + name + ".features.npy").rows() == 12);
   }
   // Natural order: frame_2 before frame_10, whatever the directory listing says.
-  const auto listed = csv_column(test::read_text(out + "/frames.csv"), 1);
+  const auto listed = csv_column(test::read_text(out + "/frames.csv"), "path");
   REQUIRE(listed.size() == 12);
   for (int k = 0; k < 12; ++k) CHECK(listed[k] == frames + "/frame_" + std::to_string(k) + ".obj");
   const auto run = nlohmann::json::parse(test::read_text(out + "/run.json"));
@@ -71,11 +76,41 @@ TEST_CASE("seqsim sorts shell-glob order naturally and keeps the given order wit
   const std::string shuffled = paths[10] + " " + paths[2] + " " + paths[1] + " " + paths[0];
   const std::string out = test::fresh_directory("cli-order-out");
   REQUIRE(test::run_cli(shuffled + " -o " + out + " -d d1" + fast) == 0);
-  CHECK(csv_column(test::read_text(out + "/frames.csv"), 1) ==
+  CHECK(csv_column(test::read_text(out + "/frames.csv"), "path") ==
         std::vector<std::string>{paths[0], paths[1], paths[2], paths[10]});
   REQUIRE(test::run_cli(shuffled + " --keep-order -o " + out + " -d d1" + fast) == 0);
-  CHECK(csv_column(test::read_text(out + "/frames.csv"), 1) ==
+  CHECK(csv_column(test::read_text(out + "/frames.csv"), "path") ==
         std::vector<std::string>{paths[10], paths[2], paths[1], paths[0]});
+}
+
+TEST_CASE("frames are grouped into clips by directory, or by --clip NAME PATTERN") {
+  const std::string root = test::fresh_directory("cli-clips");
+  std::filesystem::create_directories(root + "/walk");
+  std::filesystem::create_directories(root + "/run");
+  const auto walk = test::write_breathing_sequence(root + "/walk", 3);
+  const auto run = test::write_breathing_sequence(root + "/run", 2);
+  const std::string out = test::fresh_directory("cli-clips-out");
+  REQUIRE(test::run_cli(root + "/walk " + root + "/run -o " + out + " -d d1" + fast) == 0);
+  std::string csv = test::read_text(out + "/frames.csv");
+  // Natural order of the full paths: run/ sorts before walk/.
+  CHECK(csv_column(csv, "clip") ==
+        std::vector<std::string>{root + "/run", root + "/run", root + "/walk", root + "/walk", root + "/walk"});
+  CHECK(csv_column(csv, "frame_in_clip") == std::vector<std::string>{"0", "1", "0", "1", "2"});
+  CHECK(read_npy(out + "/d1.npy").rows() == 5);
+
+  REQUIRE(test::run_cli("--clip walk '" + root + "/walk/*.obj' --clip run " + root + "/run -o " + out + " -d d1" +
+                        fast) == 0);
+  csv = test::read_text(out + "/frames.csv");
+  CHECK(csv_column(csv, "clip") == std::vector<std::string>{"walk", "walk", "walk", "run", "run"});
+  CHECK(csv_column(csv, "path")[2] == walk[2]);
+  const auto clips = nlohmann::json::parse(test::read_text(out + "/run.json"))["clips"];
+  CHECK(clips.size() == 2);
+  CHECK(clips[1]["name"] == "run");
+  CHECK(clips[1]["frames"] == 2);
+  std::string log;
+  CHECK(test::run_cli("--clip walk -o " + out, &log) == 2);
+  CHECK(test::run_cli("--clip walk '" + root + "/nothing*.obj' -o " + out, &log) == 1);
+  CHECK_THAT(log, Contains("no frame files match"));
 }
 
 TEST_CASE("seqsim reads frame paths from standard input with -") {
@@ -95,18 +130,18 @@ TEST_CASE("--on-error fail exits 1 keeping the finished frames, skip leaves the 
   test::write_text(paths[2], "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 nan\n");
   const std::string out = test::fresh_directory("cli-bad-out");
   std::string log;
-  CHECK(test::run_cli(frames + " -o " + out + fast, &log) == 1);
+  CHECK(test::run_cli(frames + " -o " + out + first_three + fast, &log) == 1);
   CHECK_THAT(log, Contains("frame 2 failed") && Contains(paths[2] + ":4: malformed face index 'nan'"));
   CHECK(read_npy(out + "/d2.npy").rows() == 2);
   const auto failed = nlohmann::json::parse(test::read_text(out + "/run.json"));
   CHECK(failed["stopped_on_error"] == true);
   CHECK(failed["failures"][0]["index"] == 2);
 
-  CHECK(test::run_cli(frames + " -o " + out + " --on-error=skip" + fast, &log) == 0);
+  CHECK(test::run_cli(frames + " -o " + out + " --on-error=skip" + first_three + fast, &log) == 0);
   CHECK(read_npy(out + "/d2.npy").rows() == 4);
   const std::string csv = test::read_text(out + "/frames.csv");
   CHECK_THAT(csv, Contains(",failed,") && Contains("malformed face index"));
-  CHECK(csv_column(csv, 7) == std::vector<std::string>{"0", "1", "-1", "2", "3"});
+  CHECK(csv_column(csv, "matrix_row") == std::vector<std::string>{"0", "1", "-1", "2", "3"});
 }
 
 TEST_CASE("bad options give one clear line and exit 2") {
@@ -130,7 +165,7 @@ TEST_CASE("bad options give one clear line and exit 2") {
 TEST_CASE("a missing frame file fails with its name") {
   const std::string out = test::fresh_directory("cli-missing");
   std::string log;
-  CHECK(test::run_cli("/no/such/frame.obj -o " + out + fast, &log) == 1);
+  CHECK(test::run_cli("/no/such/frame.obj -o " + out + first_three + fast, &log) == 1);
   CHECK_THAT(log, Contains("/no/such/frame.obj: cannot open file"));
 }
 
@@ -144,8 +179,8 @@ TEST_CASE("a killed run leaves no partial file under a final name, an interrupte
     REQUIRE(child >= 0);
     if (child == 0) {
       // Full sample counts: slow enough (about a second) to be interrupted mid-run.
-      ::execl(SEQSIM_CLI_PATH, SEQSIM_CLI_PATH, frames.c_str(), "-o", out.c_str(), "-q", "-j", "1",
-              static_cast<char*>(nullptr));
+      ::execl(SEQSIM_CLI_PATH, SEQSIM_CLI_PATH, frames.c_str(), "-o", out.c_str(), "-q", "-j", "1", "-d",
+              "d2,d1,surface-shell", static_cast<char*>(nullptr));
       ::_exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
@@ -169,5 +204,15 @@ TEST_CASE("a killed run leaves no partial file under a final name, an interrupte
       if (entry.path().extension() == ".npy") CHECK_NOTHROW(read_npy(entry.path().string()));
       if (name == "run.json") CHECK_NOTHROW(nlohmann::json::parse(test::read_text(entry.path().string())));
     }
+  }
+}
+
+TEST_CASE("docs/cli.md holds the current --help texts") {
+  const std::string doc = test::read_text(std::string(SEQSIM_SOURCE_DIR) + "/docs/cli.md");
+  for (const char* command : {"--help", "generate --help", "eval --help"}) {
+    INFO(command << ": run bash docs/update-cli-md.sh to refresh docs/cli.md");
+    std::string help;
+    REQUIRE(test::run_cli(command, &help) == 0);
+    CHECK(doc.find("```\n" + help + "```") != std::string::npos);
   }
 }

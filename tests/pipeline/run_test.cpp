@@ -12,7 +12,7 @@ namespace {
 RunConfig small_config(const std::vector<std::string>& paths) {
   RunConfig config;
   config.frame_paths = paths;
-  for (const std::string& name : descriptor_names()) {
+  for (const std::string name : {"d2", "d1", "surface-shell"}) {
     std::shared_ptr<Descriptor> d = make_descriptor(name);
     d->set_parameter("samples", "20000");
     config.descriptors.push_back(d);

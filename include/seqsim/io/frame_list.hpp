@@ -16,4 +16,13 @@ bool natural_less(const std::string& a, const std::string& b);
 /// \throw InputError for an argument that does not exist, or a directory with no mesh files.
 std::vector<std::string> collect_frame_paths(const std::vector<std::string>& arguments, bool keep_order);
 
+/// The clip a frame belongs to when none is named: its directory as given ("." when none),
+/// so `seqsim walk/*.obj run/*.obj` makes two clips, walk and run.
+std::string default_clip_name(const std::string& path);
+
+/// The frames of one named clip: \p pattern is a shell glob (quoted so the shell leaves it), a
+/// directory or a file; the matches in natural order.
+/// \throw InputError when nothing matches.
+std::vector<std::string> expand_clip_pattern(const std::string& pattern);
+
 }  // namespace seqsim

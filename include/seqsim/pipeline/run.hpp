@@ -23,6 +23,9 @@ enum class OnError {
 struct RunConfig {
   /// Frame files in the order to use (see collect_frame_paths).
   std::vector<std::string> frame_paths;
+  /// The clip of each frame_paths entry; when empty (and for streamed paths) each frame's clip
+  /// is default_clip_name(path), its directory.
+  std::vector<std::string> frame_clips;
   /// When set, frame paths are read from this stream one per line instead, in arrival order,
   /// while the run is going (paths may arrive slowly: streaming).
   std::istream* path_stream = nullptr;
@@ -47,6 +50,8 @@ struct RunConfig {
 struct FrameRecord {
   std::size_t index = 0;  ///< position in the input
   std::string path;
+  std::string clip;                ///< clip name (a directory, or a --clip name)
+  std::size_t frame_in_clip = 0;  ///< position among the clip's input frames
   std::string status;   ///< "ok" or "failed"
   std::string message;  ///< why it failed, naming the file and line; repairs made otherwise
   long matrix_row = -1;  ///< row in the distance matrices, -1 when left out
