@@ -24,6 +24,9 @@ target_sources(seqsim PRIVATE
 # Descriptor families that bring geometry of their own (voxels, rays) list their files here.
 include(descriptors/volume_histogram_sources.cmake OPTIONAL)
 include(descriptors/pose_oblivious_sources.cmake OPTIONAL)
+include(descriptors/spectral_sources.cmake OPTIONAL)
+include(descriptors/template_sources.cmake OPTIONAL)
+include(transitions/sources.cmake OPTIONAL)
 include(sequences/sources.cmake OPTIONAL)
 include(evaluation/sources.cmake OPTIONAL)
 

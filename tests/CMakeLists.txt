@@ -22,7 +22,7 @@ function(seqsim_module_tests module)
     PROPERTIES ENVIRONMENT "SEQSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-foreach(module core io geometry similarity descriptors pipeline output sequences evaluation app)
+foreach(module core io geometry similarity descriptors pipeline output sequences evaluation transitions app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -9,6 +9,8 @@
 #include "seqsim/descriptors/surface_shell_histogram.hpp"
 // Includes of the volume / spherical histogram family (issue 4):
 // Includes of the pose-oblivious family (issue 5):
+// Includes of the spectral family (issue 7):
+// Includes of the template family (issue 8):
 
 namespace seqsim {
 namespace {
@@ -22,6 +24,8 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"surface-shell", [] { return std::make_unique<SurfaceShellHistogram>(); }},
       // Volume / spherical histogram family, spin image, spherical harmonics (issue 4):
       // Pose-oblivious family: shape diameter, centricity (issue 5):
+      // Spectral family: HKS, SIHKS, WKS, IWKS on LBO and KLBO (issue 7):
+      // Template family (issue 8):
   };
   return entries;
 }
