@@ -1,0 +1,11 @@
+seqsim_module_tests(sequences
+  implicit_primitives_test.cpp
+  mesh_topology_test.cpp
+  level_set_mesher_test.cpp
+  skeleton_test.cpp
+  humanoid_test.cpp
+  skinning_test.cpp
+  motions_test.cpp
+  synthetic_sequence_test.cpp
+  generate_command_test.cpp
+)
