@@ -7,6 +7,7 @@ RunReference RunReference::from_first_frame(const TriangleSoup& mesh, int up_axi
   reference.length = centroid_ball_diameter(mesh);
   reference.first_frame_extent = bounding_box_extent(mesh);
   reference.up_axis = up_axis;
+  reference.first_frame = std::make_shared<const TriangleSoup>(mesh);
   return reference;
 }
 
@@ -16,7 +17,7 @@ FrameContext::FrameContext(const TriangleSoup& mesh, std::size_t frame_index, st
 
 FrameContext::FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed,
                            double reference_length)
-    : FrameContext(mesh, frame_index, seed, RunReference{reference_length, bounding_box_extent(mesh), 1}) {}
+    : FrameContext(mesh, frame_index, seed, RunReference{reference_length, bounding_box_extent(mesh), 1, nullptr}) {}
 
 void FrameContext::compute_areas() const {
   std::call_once(areas_once_, [this] {

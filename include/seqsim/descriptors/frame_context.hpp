@@ -24,6 +24,10 @@ struct RunReference {
   Eigen::Vector3d first_frame_extent = Eigen::Vector3d::Zero();
   /// The up axis (0 = x, 1 = y, 2 = z); y is the convention of OBJ files and of the captures.
   int up_axis = 1;
+  /// The first frame itself, for run-level data learned from it (the spectral family's GMM
+  /// dictionary and signature grid; a template taken from the run). Null when the reference was
+  /// made from a length alone. Shared, so copies of the reference cost a pointer.
+  std::shared_ptr<const TriangleSoup> first_frame;
 
   /// The reference a run whose first frame is \p mesh gets. \pre positive area.
   static RunReference from_first_frame(const TriangleSoup& mesh, int up_axis = 1);
