@@ -36,6 +36,8 @@ add_executable(seqsim_cli
   app/run_command.cpp
   app/generate_command.cpp
   app/eval_command.cpp
+  app/transition_options.cpp
+  app/transitions_command.cpp
 )
 set_target_properties(seqsim_cli PROPERTIES OUTPUT_NAME seqsim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

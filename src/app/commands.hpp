@@ -15,6 +15,12 @@ int generate_command(const std::vector<std::string>& args);
 /// `seqsim eval OUTDIR`: ground truth, ROC curves and retrieval statistics for a finished run.
 int eval_command(const std::vector<std::string>& args);
 
+/// `seqsim transitions OUTDIR`: transitions and motion graph again, with other settings.
+int transitions_command(const std::vector<std::string>& args);
+
+/// `seqsim path OUTDIR`: a playlist through the motion graph (cheapest path or random walk).
+int path_command(const std::vector<std::string>& args);
+
 /// Splits "a,b,c" into its non-empty parts.
 std::vector<std::string> split_list(const std::string& text, char separator = ',');
 

@@ -21,6 +21,14 @@ int main(int argc, char** argv) {
       args.erase(args.begin());
       return seqsim::app::eval_command(args);
     }
+    if (!args.empty() && args.front() == "transitions") {
+      args.erase(args.begin());
+      return seqsim::app::transitions_command(args);
+    }
+    if (!args.empty() && args.front() == "path") {
+      args.erase(args.begin());
+      return seqsim::app::path_command(args);
+    }
     if (!args.empty() && args.front() == "run") args.erase(args.begin());
     return seqsim::app::run_command(args, argc, argv);
   } catch (const seqsim::OptionError& error) {

@@ -12,7 +12,9 @@
 #include <map>
 
 #include "commands.hpp"
+#include "transition_options.hpp"
 #include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/pose_oblivious_values.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/output/run_outputs.hpp"
@@ -104,7 +106,7 @@ std::vector<std::string> split_list(const std::string& text, char separator) {
 
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
-  std::string output_directory, descriptor_list, on_error, up;
+  std::string output_directory, descriptor_list, on_error, up, per_vertex;
   std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs;
   int threads = 0, max_in_flight = 0;
   std::uint64_t seed = 1;
@@ -130,13 +132,19 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2")
+      ("per-vertex", po::value(&per_vertex),
+       "df,cf: also write each frame's per-vertex DF / CF values (normalised, as binned by df, cf, cdf) to "
+       "OUTPUT/per_vertex/<frame index>_<df|cf>.npy, #V x 1 float32")
       ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)");
+  TransitionOptions transition_options;
+  options.add_options()("no-transitions", "do not search for motion-graph transitions");
+  const po::options_description transition_group = transition_options_description(transition_options);
   po::options_description hidden;
   hidden.add_options()("input", po::value(&inputs)->composing());
   po::positional_options_description positional;
   positional.add("input", -1);
   po::options_description all;
-  all.add(options).add(hidden);
+  all.add(options).add(transition_group).add(hidden);
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
@@ -145,7 +153,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     throw OptionError(error.what());
   }
   if (vm.count("help")) {
-    std::cout << usage_text(options);
+    po::options_description shown;
+    shown.add(options).add(transition_group);
+    std::cout << usage_text(shown);
     return 0;
   }
   if (vm.count("version")) {
@@ -179,6 +189,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   }
   apply_metrics(metric_specs, config.descriptors);
   apply_parameters(parameter_specs, config.descriptors);
+  if (!per_vertex.empty())
+    config.frame_hook = per_vertex_writer(output_directory + "/per_vertex", split_list(per_vertex), config.descriptors);
 
   RunProvenance provenance;
   provenance.keep_order = vm.count("keep-order") > 0;
@@ -207,7 +219,18 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   std::signal(SIGTERM, request_stop);
 
   const RunResult result = run_sequence(config);
-  write_run_outputs(output_directory, config, result, provenance);
+  write_run_tables(output_directory, result);
+  std::string transition_summary;
+  const std::size_t rows = result.distances.empty() ? 0 : static_cast<std::size_t>(result.distances.front().rows());
+  if (!vm.count("no-transitions") && rows >= 2) {
+    std::vector<std::string> clips;
+    std::vector<int> frames;
+    for (const FrameRecord& frame : result.frames)
+      if (frame.matrix_row >= 0) clips.push_back(frame.clip), frames.push_back(static_cast<int>(frame.frame_in_clip));
+    transition_summary = find_and_write_transitions(output_directory, result.descriptor_names, result.distances,
+                                                    ClipLayout::from_rows(clips, frames), transition_options);
+  }
+  write_run_json(output_directory, config, result, provenance);
 
   std::size_t ok = 0;
   for (const auto& frame : result.frames) ok += frame.status == "ok";
@@ -215,6 +238,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     std::fprintf(stderr, "seqsim: %zu frames, %zu failed, %zu descriptors, %.2f s -> %s\n", result.frames.size(),
                  result.failed_frames, result.descriptor_names.size(), result.wall_seconds,
                  output_directory.c_str());
+  if (!vm.count("quiet") && !transition_summary.empty()) std::fprintf(stderr, "seqsim: %s\n", transition_summary.c_str());
   for (const auto& frame : result.frames)
     if (frame.status != "ok") std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
   if (result.interrupted) {

@@ -24,7 +24,7 @@ std::string csv_field(const std::string& text) {
 
 namespace {
 
-std::string frames_csv(const RunConfig& config, const RunResult& result) {
+std::string frames_csv(const RunResult& result) {
   std::ostringstream out;
   out << std::setprecision(9);
   out << "index,path,clip,frame_in_clip,vertices,faces,area,status,message,matrix_row,degenerate_faces_dropped,"
@@ -105,8 +105,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
 
 }  // namespace
 
-void write_run_outputs(const std::string& directory, const RunConfig& config, const RunResult& result,
-                       const RunProvenance& provenance) {
+void write_run_tables(const std::string& directory, const RunResult& result) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec) throw OutputError("cannot create output directory " + directory + ": " + ec.message());
@@ -115,9 +114,19 @@ void write_run_outputs(const std::string& directory, const RunConfig& config, co
     write_npy((dir / (result.descriptor_names[d] + ".npy")).string(), result.distances[d]);
     write_npy((dir / (result.descriptor_names[d] + ".features.npy")).string(), result.features[d]);
   }
-  write_file_atomically((dir / "frames.csv").string(), frames_csv(config, result));
-  // run.json last: its presence says the rest of the run's files are complete.
+  write_file_atomically((dir / "frames.csv").string(), frames_csv(result));
+}
+
+void write_run_json(const std::string& directory, const RunConfig& config, const RunResult& result,
+                    const RunProvenance& provenance) {
+  const std::filesystem::path dir(directory);
   write_file_atomically((dir / "run.json").string(), run_json(config, result, provenance).dump(2) + "\n");
+}
+
+void write_run_outputs(const std::string& directory, const RunConfig& config, const RunResult& result,
+                       const RunProvenance& provenance) {
+  write_run_tables(directory, result);
+  write_run_json(directory, config, result, provenance);
 }
 
 }  // namespace seqsim

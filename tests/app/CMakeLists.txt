@@ -1,3 +1,4 @@
 seqsim_module_tests(app
   cli_test.cpp
+  transitions_cli_test.cpp
 )

@@ -18,9 +18,17 @@ struct RunProvenance {
   bool keep_order = false;
 };
 
-/// Creates \p directory if needed and writes all outputs. \throw OutputError.
+/// Creates \p directory if needed and writes all outputs: write_run_tables, then write_run_json.
+/// \throw OutputError.
 void write_run_outputs(const std::string& directory, const RunConfig& config, const RunResult& result,
                        const RunProvenance& provenance);
+
+/// The matrices, feature tables and frames.csv. Creates \p directory. \throw OutputError.
+void write_run_tables(const std::string& directory, const RunResult& result);
+
+/// run.json; written last, after anything else a command adds, as the mark of a complete run.
+void write_run_json(const std::string& directory, const RunConfig& config, const RunResult& result,
+                    const RunProvenance& provenance);
 
 /// RFC 4180 quoting of one CSV field.
 std::string csv_field(const std::string& text);

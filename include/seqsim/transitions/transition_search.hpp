@@ -1,0 +1,76 @@
+#pragma once
+/// \file
+/// Candidate motion-graph transitions from a frame-to-frame distance matrix.
+///
+/// Kovar, Gleicher, Pighin, "Motion graphs", SIGGRAPH 2002, section 3 (windowed distances,
+/// local minima below a threshold); on surfaces: Huang, Hilton, Starck, "Human motion synthesis
+/// from 3D video", CVPR 2009 (surface motion graphs with shape-similarity matrices).
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "seqsim/transitions/clip_layout.hpp"
+
+namespace seqsim {
+
+struct TransitionParameters {
+  /// Frame rate of the clips, to turn the times below into frames.
+  double fps = 25.0;
+  /// Half-window w: D_w compares 2w + 1 frames; about a third of a second in all (Kovar et al.
+  /// compare windows of a few tenths of a second).
+  double window_seconds = 1.0 / 3.0;
+  /// Pairs of one clip closer than this are playback, not transitions.
+  double min_gap_seconds = 1.0;
+  /// Absolute threshold on D_w; 0 = relative (below).
+  double threshold = 0.0;
+  /// Relative threshold: this multiple of the median distance between consecutive frames,
+  /// i.e. a transition may look at most this much worse than ordinary playback. Unlike a
+  /// quantile it finds nothing when no frames are alike.
+  double threshold_factor = 1.5;
+  /// Minima closer than this many frames (in both indices) to a better one are dropped;
+  /// 0 = the window length 2w + 1.
+  int neighbourhood_frames = 0;
+
+  /// 2w + 1 rounded to frames: w = round(window_seconds * fps / 2), at least 0.
+  int half_window() const;
+  int min_gap_frames() const;
+};
+
+/// A transition: from row `from` jump to row `to`; the frames around them look alike, and
+/// playback continues with the frames after `to`. Cost is D_w(from, to).
+struct Transition {
+  int from = 0;
+  int to = 0;
+  double cost = 0.0;
+  int blend_frames = 0;  ///< frames to cross-fade over (the window length)
+};
+
+/// D_w(i, j) = sum_k c_k D(i+k, j+k) / sum_k c_k over k = -w..w with triangular weights
+/// c_k = w + 1 - |k|, using only offsets where both frames exist in their clips (windows are
+/// clipped at clip ends and renormalised, so edges stay comparable).
+Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const ClipLayout& layout, int half_window);
+
+/// Weighted sum of matrices each divided by its median off-diagonal value, so descriptors of
+/// different units combine (`--transition-descriptor shvr:0.7,d2:0.3`).
+/// \pre equal square sizes.
+Eigen::MatrixXd combine_normalised(const std::vector<std::pair<Eigen::MatrixXd, double>>& weighted);
+
+/// The median over rows of D_w(i, next(i)): what one frame of ordinary playback costs.
+double median_consecutive_distance(const Eigen::MatrixXd& filtered, const ClipLayout& layout);
+
+struct TransitionSearchResult {
+  Eigen::MatrixXd filtered;              ///< D_w
+  std::vector<Transition> transitions;  ///< both directions of each pair, sorted by cost then rows
+  double threshold = 0.0;               ///< the threshold used (absolute)
+  int half_window = 0;
+  int min_gap_frames = 0;
+};
+
+/// Local minima of D_w below the threshold, outside each clip's playback band, with
+/// non-minimum suppression within the neighbourhood. Deterministic.
+TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const ClipLayout& layout,
+                                        const TransitionParameters& params);
+
+}  // namespace seqsim

@@ -1,0 +1,220 @@
+// `seqsim transitions OUTDIR` (search again with other settings) and `seqsim path OUTDIR`
+// (playlists for animation synthesis), both on a finished run directory.
+
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "seqsim/core/error.hpp"
+#include "seqsim/evaluation/rigid_registration.hpp"
+#include "seqsim/io/atomic_file.hpp"
+#include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/io/obj_writer.hpp"
+#include "seqsim/output/run_outputs.hpp"
+#include "transition_options.hpp"
+
+namespace po = boost::program_options;
+
+namespace seqsim::app {
+namespace {
+
+po::variables_map parse(const std::vector<std::string>& args, const po::options_description& options,
+                        std::string& directory) {
+  po::options_description hidden;
+  hidden.add_options()("directory", po::value(&directory));
+  po::positional_options_description positional;
+  positional.add("directory", 1);
+  po::options_description all;
+  all.add(options).add(hidden);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& error) {
+    throw OptionError(error.what());
+  }
+  return vm;
+}
+
+/// Settings of the transitions.json a run left, so `path` uses the graph the user saw.
+void load_saved_parameters(const std::string& directory, TransitionOptions& options) {
+  std::ifstream in((std::filesystem::path(directory) / "transitions.json").string());
+  if (!in) return;
+  const nlohmann::json saved = nlohmann::json::parse(in, nullptr, false);
+  if (saved.is_discarded() || !saved.contains("parameters")) return;
+  const auto& p = saved["parameters"];
+  options.parameters.fps = p.value("fps", options.parameters.fps);
+  options.parameters.window_seconds = p.value("window_seconds", options.parameters.window_seconds);
+  options.parameters.min_gap_seconds = p.value("min_gap_seconds", options.parameters.min_gap_seconds);
+  options.parameters.threshold = p.value("threshold", options.parameters.threshold);
+  options.parameters.threshold_factor = p.value("threshold_factor", options.parameters.threshold_factor);
+  options.parameters.neighbourhood_frames = p.value("neighbourhood_frames", options.parameters.neighbourhood_frames);
+  std::string spec;
+  for (const auto& d : saved.value("descriptors", nlohmann::json::array()))
+    spec += (spec.empty() ? "" : ",") + d.value("name", std::string()) + ":" + std::to_string(d.value("weight", 1.0));
+  if (!spec.empty()) options.descriptors = spec;
+}
+
+void write_playlist(const std::string& base, const std::vector<PlaylistEntry>& playlist, const RunDirectory& run) {
+  const ClipLayout& layout = run.layout;
+  auto clip_of = [&](int row) { return layout.clip_names[static_cast<std::size_t>(layout.clip_of_row[static_cast<std::size_t>(row)])]; };
+  std::ostringstream csv;
+  csv << "output_frame,clip,frame,row,via_transition,blend_from_clip,blend_from_frame,blend_weight,path\n";
+  nlohmann::json entries = nlohmann::json::array();
+  for (std::size_t k = 0; k < playlist.size(); ++k) {
+    const PlaylistEntry& e = playlist[k];
+    const bool blends = e.blend_from_row >= 0;
+    csv << k << "," << csv_field(clip_of(e.row)) << "," << layout.frame_of_row[static_cast<std::size_t>(e.row)] << "," << e.row
+        << "," << (e.via_transition ? 1 : 0) << "," << (blends ? csv_field(clip_of(e.blend_from_row)) : "") << ","
+        << (blends ? std::to_string(layout.frame_of_row[static_cast<std::size_t>(e.blend_from_row)]) : "") << ","
+        << e.blend_weight << "," << csv_field(run.row_paths[static_cast<std::size_t>(e.row)]) << "\n";
+    nlohmann::json entry = {{"output_frame", k},
+                            {"clip", clip_of(e.row)},
+                            {"frame", layout.frame_of_row[static_cast<std::size_t>(e.row)]},
+                            {"row", e.row},
+                            {"via_transition", e.via_transition},
+                            {"blend_weight", e.blend_weight},
+                            {"path", run.row_paths[static_cast<std::size_t>(e.row)]}};
+    if (blends) {
+      entry["blend_from_clip"] = clip_of(e.blend_from_row);
+      entry["blend_from_frame"] = layout.frame_of_row[static_cast<std::size_t>(e.blend_from_row)];
+    }
+    entries.push_back(entry);
+  }
+  write_file_atomically(base + ".csv", csv.str());
+  write_file_atomically(base + ".json", nlohmann::json{{"frames", entries}}.dump(2) + "\n");
+}
+
+/// The playlist as an OBJ sequence; cross-fades need the two frames to share topology.
+void write_playlist_meshes(const std::string& directory, const std::vector<PlaylistEntry>& playlist,
+                           const RunDirectory& run, bool blend) {
+  std::filesystem::create_directories(directory);
+  for (std::size_t k = 0; k < playlist.size(); ++k) {
+    const PlaylistEntry& e = playlist[k];
+    TriangleSoup frame = read_mesh(run.row_paths[static_cast<std::size_t>(e.row)]).mesh;
+    if (blend && e.blend_from_row >= 0) {
+      const std::string& old_path = run.row_paths[static_cast<std::size_t>(e.blend_from_row)];
+      const TriangleSoup old = read_mesh(old_path).mesh;
+      if (old.V.rows() != frame.V.rows() || old.F.rows() != frame.F.rows() || old.F != frame.F)
+        throw Error("cannot blend " + old_path + " into " + run.row_paths[static_cast<std::size_t>(e.row)] +
+                    ": the frames do not share vertices and faces (use --no-blend to copy frames instead)");
+      // Rigidly align the outgoing frame to the incoming one, then cross-fade vertex positions.
+      const RigidTransform align = kabsch(old.V, frame.V);
+      for (Eigen::Index i = 0; i < frame.V.rows(); ++i) {
+        const Eigen::Vector3d from = align.apply(old.V.row(i).transpose());
+        frame.V.row(i) = ((1.0 - e.blend_weight) * from + e.blend_weight * frame.V.row(i).transpose()).transpose();
+      }
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04zu.obj", k);
+    write_obj((std::filesystem::path(directory) / name).string(), frame);
+  }
+}
+
+/// The row of \p reference, which must be a frame of the pruned motion graph.
+int graph_row(const std::string& reference, const RunDirectory& run, const MotionGraph& graph) {
+  const int row = parse_frame_reference(reference, run.layout);
+  if (!graph.kept[static_cast<std::size_t>(row)])
+    throw Error("frame " + reference + " is not in the motion graph: pruning to its largest strongly connected " +
+                "component kept " + std::to_string(graph.node_count()) + " of " + std::to_string(graph.rows) +
+                " frames (see transitions.json; a looser --transition-factor in `seqsim transitions` keeps more)");
+  return row;
+}
+
+}  // namespace
+
+int transitions_command(const std::vector<std::string>& args) {
+  TransitionOptions options;
+  po::options_description general("Options");
+  general.add_options()("help,h", "print this help and exit")("quiet,q", "no summary line");
+  general.add(transition_options_description(options));
+  std::string directory;
+  const auto vm = parse(args, general, directory);
+  if (vm.count("help")) {
+    std::cout << "Usage: seqsim transitions RUN_DIR [options]\n\n"
+                 "Searches a finished run's distance matrices again for motion-graph transitions and\n"
+                 "rewrites RUN_DIR/transitions.json, transitions.csv and motion_graph.dot.\n\n"
+              << general;
+    return 0;
+  }
+  if (directory.empty()) throw OptionError("no run directory given");
+  const RunDirectory run = read_run_directory(directory);
+  const std::string summary = find_and_write_transitions(directory, run.descriptor_names, run.matrices, run.layout, options);
+  if (!vm.count("quiet")) std::fprintf(stderr, "seqsim: %s\n", summary.c_str());
+  return 0;
+}
+
+int path_command(const std::vector<std::string>& args) {
+  std::string from, to, start, name = "playlist", obj_directory;
+  int walk = 0;
+  double penalty = -1.0;
+  std::uint64_t seed = 1;
+  po::options_description general("Options");
+  general.add_options()
+      ("help,h", "print this help and exit")
+      ("from", po::value(&from), "CLIP:FRAME (or FRAME for a one-clip run) where the cheapest path starts")
+      ("to", po::value(&to), "CLIP:FRAME where it ends")
+      ("walk", po::value(&walk), "instead: a random walk of this many frames that avoids repeating itself")
+      ("start", po::value(&start), "first frame of the walk (default: the first frame in the graph)")
+      ("seed", po::value(&seed)->default_value(1), "seed of the walk")
+      ("penalty", po::value(&penalty)->default_value(-1.0, "auto"),
+       "cost added per transition so paths do not hop needlessly; auto = the transition threshold")
+      ("name", po::value(&name)->default_value(name), "playlist file names in RUN_DIR: NAME.csv and NAME.json")
+      ("write-obj", po::value(&obj_directory), "also write the playlist as an OBJ sequence into this directory")
+      ("no-blend", "with --write-obj: copy frames instead of cross-fading after transitions")
+      ("quiet,q", "no summary line");
+  std::string directory;
+  const auto vm = parse(args, general, directory);
+  if (vm.count("help")) {
+    std::cout << "Usage: seqsim path RUN_DIR --from CLIP:FRAME --to CLIP:FRAME [options]\n"
+                 "       seqsim path RUN_DIR --walk FRAMES [--start CLIP:FRAME] [options]\n\n"
+                 "Plays a finished run's motion graph (with the transition settings saved in\n"
+                 "RUN_DIR/transitions.json): the cheapest frame sequence between two frames, or a\n"
+                 "random walk. Writes RUN_DIR/NAME.csv and NAME.json (output frame -> clip, frame,\n"
+                 "via_transition, blend weight) and, on request, the frames as OBJ files.\n\n"
+              << general;
+    return 0;
+  }
+  if (directory.empty()) throw OptionError("no run directory given");
+  if ((walk > 0) == (!from.empty() || !to.empty()))
+    throw OptionError("give either --from and --to, or --walk");
+  if (walk == 0 && (from.empty() || to.empty())) throw OptionError("--from and --to go together");
+  const RunDirectory run = read_run_directory(directory);
+  TransitionOptions options;
+  load_saved_parameters(directory, options);
+  const auto descriptors = options.descriptors == "auto" ? default_transition_descriptors(run.descriptor_names)
+                                                         : parse_transition_descriptors(options.descriptors);
+  const RunTransitions t = compute_run_transitions(run.descriptor_names, run.matrices, run.layout, descriptors, options.parameters);
+  std::vector<PlaylistEntry> playlist;
+  if (walk > 0) {
+    int first = -1;
+    if (!start.empty()) first = graph_row(start, run, t.graph);
+    else
+      for (int row = 0; row < run.layout.rows() && first < 0; ++row)
+        if (t.graph.kept[static_cast<std::size_t>(row)]) first = row;
+    if (first < 0) throw Error("the motion graph is empty: no transitions form a loop (try a looser --transition-factor)");
+    playlist = random_walk_playlist(t.graph, first, walk, seed);
+    assign_blend_weights(playlist, t.graph, run.layout);
+  } else {
+    const double hop = penalty >= 0.0 ? penalty : t.search.threshold;
+    playlist = shortest_playlist(t.graph, run.layout, t.search.filtered, graph_row(from, run, t.graph),
+                                 graph_row(to, run, t.graph), hop);
+  }
+  const std::string base = (std::filesystem::path(directory) / name).string();
+  write_playlist(base, playlist, run);
+  if (!obj_directory.empty()) write_playlist_meshes(obj_directory, playlist, run, !vm.count("no-blend"));
+  std::size_t hops = 0;
+  for (const auto& e : playlist) hops += e.via_transition;
+  if (!vm.count("quiet"))
+    std::fprintf(stderr, "seqsim: playlist of %zu frames with %zu transitions -> %s.csv\n", playlist.size(), hops,
+                 base.c_str());
+  return 0;
+}
+
+}  // namespace seqsim::app

@@ -1,0 +1,139 @@
+#include "seqsim/transitions/transition_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "seqsim/core/error.hpp"
+
+namespace seqsim {
+
+int TransitionParameters::half_window() const {
+  return std::max(0, static_cast<int>(std::lround(window_seconds * fps / 2.0)));
+}
+
+int TransitionParameters::min_gap_frames() const {
+  return std::max(1, static_cast<int>(std::lround(min_gap_seconds * fps)));
+}
+
+Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const ClipLayout& layout, int half_window) {
+  const int n = layout.rows();
+  if (distance.rows() != n || distance.cols() != n)
+    throw OptionError("time filter: the matrix is " + std::to_string(distance.rows()) + " x " +
+                      std::to_string(distance.cols()) + " but the layout has " + std::to_string(n) + " rows");
+  if (half_window == 0) return distance;
+  // Offsets of each row within its clip, computed once: -1 where the clip ends.
+  Eigen::MatrixXi offset_rows(n, 2 * half_window + 1);
+  for (int i = 0; i < n; ++i)
+    for (int k = -half_window; k <= half_window; ++k) offset_rows(i, k + half_window) = layout.row_at_offset(i, k);
+  Eigen::MatrixXd filtered(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      double sum = 0.0, weight = 0.0;
+      for (int k = -half_window; k <= half_window; ++k) {
+        const int a = offset_rows(i, k + half_window), b = offset_rows(j, k + half_window);
+        if (a < 0 || b < 0) continue;
+        const double c = half_window + 1 - std::abs(k);
+        sum += c * distance(a, b);
+        weight += c;
+      }
+      filtered(i, j) = sum / weight;  // k = 0 always exists
+    }
+  return filtered;
+}
+
+Eigen::MatrixXd combine_normalised(const std::vector<std::pair<Eigen::MatrixXd, double>>& weighted) {
+  if (weighted.empty()) throw OptionError("no matrices to combine");
+  const Eigen::Index n = weighted.front().first.rows();
+  Eigen::MatrixXd combined = Eigen::MatrixXd::Zero(n, n);
+  for (const auto& [matrix, weight] : weighted) {
+    if (matrix.rows() != n || matrix.cols() != n) throw OptionError("matrices to combine differ in size");
+    std::vector<double> off_diagonal;
+    off_diagonal.reserve(static_cast<std::size_t>(n * (n - 1) / 2));
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = i + 1; j < n; ++j) off_diagonal.push_back(matrix(i, j));
+    double median = 1.0;
+    if (!off_diagonal.empty()) {
+      auto middle = off_diagonal.begin() + static_cast<std::ptrdiff_t>(off_diagonal.size() / 2);
+      std::nth_element(off_diagonal.begin(), middle, off_diagonal.end());
+      if (*middle > 0.0) median = *middle;
+    }
+    combined += (weight / median) * matrix;
+  }
+  return combined;
+}
+
+double median_consecutive_distance(const Eigen::MatrixXd& filtered, const ClipLayout& layout) {
+  std::vector<double> steps;
+  for (int i = 0; i < layout.rows(); ++i) {
+    const int next = layout.next_row(i);
+    if (next >= 0) steps.push_back(filtered(i, next));
+  }
+  if (steps.empty()) return 0.0;
+  auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  return *middle;
+}
+
+TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const ClipLayout& layout,
+                                        const TransitionParameters& params) {
+  if (!(params.fps > 0.0)) throw OptionError("--fps must be positive");
+  TransitionSearchResult result;
+  result.half_window = params.half_window();
+  result.min_gap_frames = params.min_gap_frames();
+  result.filtered = time_filtered_distance(distance, layout, result.half_window);
+  const Eigen::MatrixXd& filtered = result.filtered;
+  result.threshold =
+      params.threshold > 0.0 ? params.threshold : params.threshold_factor * median_consecutive_distance(filtered, layout);
+  const int radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2 * result.half_window + 1;
+  const int n = layout.rows();
+  auto allowed = [&](int a, int b) {
+    if (a == b) return false;
+    if (layout.clip_of_row[static_cast<std::size_t>(a)] != layout.clip_of_row[static_cast<std::size_t>(b)]) return true;
+    return std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) >=
+           result.min_gap_frames;
+  };
+  // Candidates: allowed pairs i < j below the threshold that no allowed neighbour undercuts.
+  std::vector<std::tuple<double, int, int>> candidates;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double cost = filtered(i, j);
+      if (!(cost < result.threshold) || !allowed(i, j)) continue;
+      bool minimum = true;
+      for (int a = -radius; a <= radius && minimum; ++a) {
+        const int p = layout.row_at_offset(i, a);
+        if (p < 0) continue;
+        for (int b = -radius; b <= radius; ++b) {
+          const int q = layout.row_at_offset(j, b);
+          if (q < 0 || !allowed(p, q)) continue;
+          if (filtered(p, q) < cost) {
+            minimum = false;
+            break;
+          }
+        }
+      }
+      if (minimum) candidates.emplace_back(cost, i, j);
+    }
+  std::sort(candidates.begin(), candidates.end());
+  // Plateaus give several equal minima side by side: keep the first of each neighbourhood.
+  std::vector<std::pair<int, int>> accepted;
+  auto near = [&](int a, int b) {
+    return layout.clip_of_row[static_cast<std::size_t>(a)] == layout.clip_of_row[static_cast<std::size_t>(b)] &&
+           std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) <= radius;
+  };
+  for (const auto& [cost, i, j] : candidates) {
+    const bool suppressed = std::any_of(accepted.begin(), accepted.end(),
+                                        [&](const auto& kept) { return near(kept.first, i) && near(kept.second, j); });
+    if (suppressed) continue;
+    accepted.emplace_back(i, j);
+    const int blend = 2 * result.half_window + 1;
+    result.transitions.push_back({i, j, cost, blend});
+    result.transitions.push_back({j, i, cost, blend});
+  }
+  std::stable_sort(result.transitions.begin(), result.transitions.end(), [](const Transition& a, const Transition& b) {
+    return std::tie(a.cost, a.from, a.to) < std::tie(b.cost, b.from, b.to);
+  });
+  return result;
+}
+
+}  // namespace seqsim

@@ -1,0 +1,4 @@
+seqsim_module_tests(transitions
+  transition_search_test.cpp
+  motion_graph_test.cpp
+)

@@ -1,0 +1,90 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "seqsim/transitions/transition_search.hpp"
+
+using namespace seqsim;
+
+namespace {
+
+/// Distances between frames that show the "poses" given: |pose_a - pose_b|.
+Eigen::MatrixXd pose_distances(const std::vector<double>& poses) {
+  const auto n = static_cast<Eigen::Index>(poses.size());
+  Eigen::MatrixXd d(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) d(i, j) = std::abs(poses[static_cast<std::size_t>(i)] - poses[static_cast<std::size_t>(j)]);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("time filtering averages aligned windows and clips them at clip ends") {
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(6, 6);
+  d(2, 4) = d(4, 2) = 6.0;
+  const ClipLayout one = ClipLayout::single_clip(6);
+  const Eigen::MatrixXd f = time_filtered_distance(d, one, 1);
+  // Weights 1, 2, 1: D_w(2, 4) = 2 * 6 / 4, and the pair (1, 3) sees D(2, 4) with weight 1.
+  CHECK(f(2, 4) == Approx(3.0));
+  CHECK(f(1, 3) == Approx(1.5));
+  CHECK(f(3, 5) == Approx(6.0 / 3.0));  // offset +1 leaves the clip: weights 1 and 2 remain
+  CHECK(f(0, 0) == 0.0);
+  CHECK(f == f.transpose());
+}
+
+TEST_CASE("a cycle played twice gives transitions exactly one period apart") {
+  std::vector<double> poses;
+  for (int k = 0; k < 90; ++k) poses.push_back(k % 30);
+  TransitionParameters params;  // 25 fps: half window 4, minimum gap 25 frames
+  const auto found = find_transitions(pose_distances(poses), ClipLayout::single_clip(90), params);
+  REQUIRE_FALSE(found.transitions.empty());
+  CHECK(found.half_window == 4);
+  CHECK(found.min_gap_frames == 25);
+  for (const Transition& t : found.transitions) {
+    INFO(t.from << " -> " << t.to);
+    CHECK(std::abs(t.from - t.to) % 30 == 0);
+    CHECK(t.cost == Approx(0.0).margin(1e-12));
+    CHECK(t.blend_frames == 9);
+  }
+}
+
+TEST_CASE("clip B = clip A shifted by 20 frames: transitions exactly at the matching frames") {
+  std::vector<double> poses;
+  std::vector<std::string> clips;
+  std::vector<int> frames;
+  for (int k = 0; k < 50; ++k) poses.push_back(k), clips.push_back("A"), frames.push_back(k);
+  for (int k = 0; k < 50; ++k) poses.push_back(k + 20), clips.push_back("B"), frames.push_back(k);
+  const ClipLayout layout = ClipLayout::from_rows(clips, frames);
+  const auto found = find_transitions(pose_distances(poses), layout, TransitionParameters{});
+  REQUIRE_FALSE(found.transitions.empty());
+  for (const Transition& t : found.transitions) {
+    const int a = t.from < 50 ? t.from : t.to, b = t.from < 50 ? t.to : t.from;
+    REQUIRE(layout.clip_of_row[static_cast<std::size_t>(a)] != layout.clip_of_row[static_cast<std::size_t>(b)]);
+    CHECK(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)] == 20);
+  }
+}
+
+TEST_CASE("no transitions when the clips share no similar frames, and the threshold is respected") {
+  std::vector<double> poses;
+  std::vector<std::string> clips;
+  std::vector<int> frames;
+  for (int k = 0; k < 40; ++k) poses.push_back(k), clips.push_back("A"), frames.push_back(k);
+  for (int k = 0; k < 40; ++k) poses.push_back(100 + k), clips.push_back("B"), frames.push_back(k);
+  const ClipLayout layout = ClipLayout::from_rows(clips, frames);
+  const Eigen::MatrixXd d = pose_distances(poses);
+  const auto none = find_transitions(d, layout, TransitionParameters{});
+  CHECK(none.transitions.empty());
+  CHECK(none.threshold == Approx(1.5));  // 1.5 x the consecutive-frame distance of 1
+  TransitionParameters loose;
+  loose.threshold = 70.0;  // absolute: now the closest cross-clip windows qualify
+  const auto some = find_transitions(d, layout, loose);
+  REQUIRE_FALSE(some.transitions.empty());
+  for (const Transition& t : some.transitions) CHECK(t.cost < 70.0);
+}
+
+TEST_CASE("normalised combination weights matrices of different units alike") {
+  Eigen::MatrixXd a(3, 3), b(3, 3);
+  a << 0, 1, 2, 1, 0, 3, 2, 3, 0;
+  b = 100.0 * a;
+  const Eigen::MatrixXd c = combine_normalised({{a, 0.5}, {b, 0.5}});
+  CHECK(c.isApprox(a / 2.0));  // both medians are 2 and 200
+}
