@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 
 packages=(cmake make g++ pkg-config libeigen3-dev libopenvdb-dev libboost-iostreams-dev libembree-dev
   libopenmesh-dev libtbb-dev libboost-program-options-dev catch2 libspectra-dev libnanoflann-dev
-  libfftw3-dev nlohmann-json3-dev libbenchmark-dev)
+  libfftw3-dev nlohmann-json3-dev libbenchmark-dev python3-matplotlib python3-numpy)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
@@ -32,7 +32,8 @@ case "${1:-demo}" in
     fi
     ./build/seqsim "$frames" -o build/demo/out
     ./build/seqsim eval build/demo/out
-    echo "quickstart: outputs in build/demo/out (see docs/output-formats.md)"
+    ./build/seqsim plot build/demo/out --frame 0 > /dev/null
+    echo "quickstart: outputs in build/demo/out, plots in build/demo/out/plots (see docs/output-formats.md)"
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"$(nproc)"

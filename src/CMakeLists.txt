@@ -38,7 +38,9 @@ add_executable(seqsim_cli
   app/eval_command.cpp
   app/transition_options.cpp
   app/transitions_command.cpp
+  app/plot_command.cpp
 )
+target_compile_definitions(seqsim_cli PRIVATE SEQSIM_SOURCE_VIZ_DIR="${PROJECT_SOURCE_DIR}/viz")
 set_target_properties(seqsim_cli PROPERTIES OUTPUT_NAME seqsim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(seqsim_cli PRIVATE seqsim Boost::program_options)

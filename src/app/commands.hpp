@@ -21,6 +21,9 @@ int transitions_command(const std::vector<std::string>& args);
 /// `seqsim path OUTDIR`: a playlist through the motion graph (cheapest path or random walk).
 int path_command(const std::vector<std::string>& args);
 
+/// `seqsim plot OUTDIR`: similarity curves, matrices and ROC curves as PNG files (viz/plot.py).
+int plot_command(const std::vector<std::string>& args);
+
 /// Splits "a,b,c" into its non-empty parts.
 std::vector<std::string> split_list(const std::string& text, char separator = ',');
 

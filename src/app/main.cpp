@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
       args.erase(args.begin());
       return seqsim::app::transitions_command(args);
     }
+    if (!args.empty() && args.front() == "plot") {
+      args.erase(args.begin());
+      return seqsim::app::plot_command(args);
+    }
     if (!args.empty() && args.front() == "path") {
       args.erase(args.begin());
       return seqsim::app::path_command(args);

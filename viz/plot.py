@@ -1,0 +1,210 @@
+#!/usr/bin/env python3
+"""Plots of a finished seqsim run: similarity curves, distance matrices, ROC curves.
+
+Usage: plot.py RUN_DIR [--frame K] [--descriptor NAME]   (normally through `seqsim plot`)
+
+Writes PNG files (800 x 600 pixels) into RUN_DIR/plots/:
+  similarity_<descriptor>_frame<K>.png  distance of matrix row K to every row (the temporal-
+                                        sequence paper's Figs. 4 and 5), clip boundaries and the
+                                        valleys below the threshold marked
+  matrix_<descriptor>.png               the distance matrix as a heat map, transitions marked
+  roc.png                               ROC curves of every descriptor (after `seqsim eval`)
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+try:
+    import numpy as np
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as error:  # a clear message, not a traceback
+    sys.stderr.write(
+        f"seqsim plot: {error.name or 'matplotlib'} is not installed for {sys.executable}: "
+        "apt-get install python3-matplotlib python3-numpy\n")
+    sys.exit(3)
+
+FIGSIZE = (8, 6)
+DPI = 100
+
+
+def load_run(directory):
+    with open(os.path.join(directory, "run.json")) as f:
+        run = json.load(f)
+    rows = []
+    with open(os.path.join(directory, "frames.csv"), newline="") as f:
+        for record in csv.DictReader(f):
+            row = int(record["matrix_row"])
+            if row >= 0:
+                rows.append((row, record.get("clip", "."), int(record.get("frame_in_clip", row))))
+    rows.sort()
+    transitions = None
+    path = os.path.join(directory, "transitions.json")
+    if os.path.exists(path):
+        with open(path) as f:
+            transitions = json.load(f)
+    return run, rows, transitions
+
+
+def clip_boundaries(rows):
+    """Matrix rows where a new clip starts, and (middle row, name) for labels."""
+    starts, labels = [], []
+    for k, (_, clip, _) in enumerate(rows):
+        if k == 0 or clip != rows[k - 1][1]:
+            starts.append(k)
+    for i, start in enumerate(starts):
+        end = starts[i + 1] if i + 1 < len(starts) else len(rows)
+        labels.append(((start + end - 1) / 2, rows[start][1]))
+    return starts, labels
+
+
+def metric_label(descriptor):
+    return f"{descriptor['metric']} distance ({descriptor['name']} units)"
+
+
+def relative_threshold(matrix, rows, factor):
+    """The C++ default rule on the raw matrix: factor x median distance between consecutive frames."""
+    steps = [matrix[k, k + 1] for k in range(len(rows) - 1)
+             if rows[k][1] == rows[k + 1][1] and rows[k + 1][2] == rows[k][2] + 1]
+    return factor * float(np.median(steps)) if steps else None
+
+
+def plot_similarity(directory, descriptor, matrix, rows, frame, transitions, out):
+    curve = matrix[frame]
+    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+    ax.plot(np.arange(len(curve)), curve, color="tab:blue", label=f"distance to frame {frame}")
+    factor = transitions["parameters"]["threshold_factor"] if transitions else 1.5
+    threshold = relative_threshold(matrix, rows, factor)
+    if threshold is not None:
+        ax.axhline(threshold, color="tab:red", linestyle="--", linewidth=1,
+                   label=f"threshold ({factor:g} x median step)")
+        valleys = [j for j in range(1, len(curve) - 1)
+                   if j != frame and curve[j] <= curve[j - 1] and curve[j] <= curve[j + 1] and curve[j] < threshold]
+        if valleys:
+            ax.plot(valleys, curve[valleys], "v", color="tab:red", label="valleys below threshold")
+    starts, labels = clip_boundaries(rows)
+    for start in starts[1:]:
+        ax.axvline(start - 0.5, color="grey", linewidth=0.8)
+    ax.axvline(frame, color="tab:green", linewidth=0.8, label="query frame")
+    ax.set_xlabel("frame (matrix row; grey lines separate clips)")
+    ax.set_ylabel(metric_label(descriptor))
+    clip, in_clip = rows[frame][1], rows[frame][2]
+    ax.set_title(f"Similarity curve: {descriptor['name']}, query {os.path.basename(clip)} frame {in_clip}")
+    ax.legend(loc="upper right")
+    ax.set_xlim(0, len(curve) - 1)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def plot_matrix(descriptor, matrix, rows, transitions, out):
+    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+    image = ax.imshow(matrix, cmap="viridis", origin="upper", interpolation="nearest")
+    fig.colorbar(image, ax=ax, label=metric_label(descriptor))
+    if transitions and transitions["transitions"]:
+        kept = [t for t in transitions["transitions"] if t["in_graph"]]
+        dropped = [t for t in transitions["transitions"] if not t["in_graph"]]
+        if kept:
+            ax.plot([t["to_row"] for t in kept], [t["from_row"] for t in kept], "o", markersize=5,
+                    markerfacecolor="none", markeredgecolor="red", label="transition in motion graph")
+        if dropped:
+            ax.plot([t["to_row"] for t in dropped], [t["from_row"] for t in dropped], "x", markersize=4,
+                    color="orange", label="transition pruned")
+        ax.legend(loc="upper right", fontsize=8)
+    starts, _ = clip_boundaries(rows)
+    for start in starts[1:]:
+        ax.axhline(start - 0.5, color="white", linewidth=0.8)
+        ax.axvline(start - 0.5, color="white", linewidth=0.8)
+    ax.set_xlabel("frame (matrix row)")
+    ax.set_ylabel("frame (matrix row)")
+    driver = ", ".join(d["name"] for d in transitions["descriptors"]) if transitions else "none"
+    ax.set_title(f"Distance matrix: {descriptor['name']} (transitions found with {driver})")
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def plot_roc(directory, run, out):
+    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+    drawn = 0
+    for descriptor in run["descriptors"]:
+        path = os.path.join(directory, "roc", descriptor["name"] + ".csv")
+        if not os.path.exists(path):
+            continue
+        with open(path, newline="") as f:
+            points = [(float(r["fpr"]), float(r["tpr"])) for r in csv.DictReader(f)]
+        if not points:
+            continue
+        points.sort()
+        fpr = np.array([p[0] for p in points])
+        tpr = np.array([p[1] for p in points])
+        auc = float(np.sum(np.diff(fpr) * (tpr[1:] + tpr[:-1]) / 2))
+        ax.plot(fpr, tpr, label=f"{descriptor['name']} (AUC {auc:.3f})")
+        drawn += 1
+    if drawn == 0:
+        plt.close(fig)
+        return False
+    ax.plot([0, 1], [0, 1], color="grey", linestyle=":", linewidth=1, label="chance")
+    ax.set_xlabel("false positive rate FPR = fs / (fs + td)")
+    ax.set_ylabel("true positive rate TPR = ts / (ts + fd)")
+    ax.set_title("ROC against the Hausdorff ground truth")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1.02)
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return True
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("directory")
+    parser.add_argument("--frame", type=int, default=0, help="matrix row of the similarity-curve query")
+    parser.add_argument("--descriptor", default=None, help="only this descriptor (default: all)")
+    args = parser.parse_args()
+    try:
+        run, rows, transitions = load_run(args.directory)
+    except (OSError, ValueError, KeyError) as error:
+        sys.stderr.write(f"seqsim plot: cannot read the run in {args.directory}: {error}\n")
+        return 1
+    if not rows:
+        sys.stderr.write(f"seqsim plot: {args.directory} has no frames with a matrix row\n")
+        return 1
+    if not 0 <= args.frame < len(rows):
+        sys.stderr.write(f"seqsim plot: --frame {args.frame} is outside 0..{len(rows) - 1}\n")
+        return 2
+    descriptors = [d for d in run["descriptors"] if args.descriptor in (None, d["name"])]
+    if not descriptors:
+        sys.stderr.write(f"seqsim plot: the run has no descriptor {args.descriptor}\n")
+        return 2
+    plots = os.path.join(args.directory, "plots")
+    os.makedirs(plots, exist_ok=True)
+    written = []
+
+    def save(name, draw, *draw_args):
+        # Atomic like every seqsim output: draw to a temporary name, then rename.
+        final = os.path.join(plots, name)
+        temporary = os.path.join(plots, f".{name}.tmp.{os.getpid()}.png")
+        if draw(*draw_args, temporary) is False:
+            return
+        os.replace(temporary, final)
+        written.append(final)
+
+    for descriptor in descriptors:
+        matrix = np.load(os.path.join(args.directory, descriptor["matrix"]))
+        save(f"similarity_{descriptor['name']}_frame{args.frame}.png", plot_similarity, args.directory, descriptor,
+             matrix, rows, args.frame, transitions)
+        save(f"matrix_{descriptor['name']}.png", plot_matrix, descriptor, matrix, rows, transitions)
+    save("roc.png", plot_roc, args.directory, run)
+    for path in written:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
