@@ -28,7 +28,7 @@ std::string_view D2ShapeDistribution::summary() const {
 }
 
 std::string_view D2ShapeDistribution::citation() const {
-  return "Osada et al., Shape distributions, ACM TOG 2002; Huang, Hilton, Starck, IJCV 2010, 3.1";
+  return "Osada et al., Shape distributions, ACM TOG 2002; Huang, Hilton, Starck, 3DIM 2007, 3.1";
 }
 
 Eigen::VectorXd D2ShapeDistribution::compute(const FrameContext& frame) const {

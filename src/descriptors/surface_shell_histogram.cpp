@@ -28,7 +28,7 @@ std::string_view SurfaceShellHistogram::summary() const {
 }
 
 std::string_view SurfaceShellHistogram::citation() const {
-  return "Ankerst et al., 3D shape histograms, SSD 1999; Huang, Hilton, Starck, IJCV 2010, 3.3";
+  return "Ankerst et al., 3D shape histograms, SSD 1999; Huang, Hilton, Starck, 3DIM 2007, 3.3";
 }
 
 Eigen::VectorXd SurfaceShellHistogram::compute(const FrameContext& frame) const {

@@ -3,8 +3,9 @@
 /// Shape distribution D2: the histogram of distances between random pairs of surface points.
 ///
 /// Osada, Funkhouser, Chazelle, Dobkin, "Shape distributions", ACM TOG 21(4), 2002;
-/// as used in Huang, Hilton, Starck, "Shape similarity for 3D video sequences of people",
-/// IJCV 2010, section 3.1 and 5.1.1 (N = 1 million pairs, L2 distance).
+/// as used in Huang, Hilton, Starck, "A study of shape similarity for temporal surface sequences
+/// of people",
+/// 3DIM 2007, section 3.1 and 5.1.1 (N = 1 million pairs, L2 distance).
 ///
 /// Scale: distances are binned over [0, range x L] with L the run's reference length (the
 /// diameter of the centroid-centred ball holding the first frame). A whole sequence scaled uniformly gives the same

@@ -4,7 +4,7 @@
 /// Ns concentric shells about the centre of mass. Rotation invariant by construction.
 ///
 /// Ankerst, Kastenmueller, Kriegel, Seidl, "3D shape histograms for similarity search and
-/// classification in spatial databases", SSD 1999; Huang, Hilton, Starck, IJCV 2010, section 3.3
+/// classification in spatial databases", SSD 1999; Huang, Hilton, Starck, 3DIM 2007, section 3.3
 /// (Ns = 10, L2 distance).
 ///
 /// Samples are area-weighted random surface points rather than vertices, so the histogram
