@@ -27,3 +27,8 @@ foreach(module core io geometry similarity descriptors pipeline output sequences
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The library installs and another CMake project finds it.
+add_test(NAME "install: find_package(seqsim) from another project"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/install-test)
