@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
 
@@ -49,19 +50,7 @@ int plot_command(const std::vector<std::string>& args) {
       ("help,h", "print this help and exit")
       ("frame", po::value(&frame)->default_value(0), "matrix row whose similarity curve is drawn")
       ("descriptor", po::value(&descriptor), "only this descriptor (default: all)");
-  po::options_description hidden;
-  hidden.add_options()("directory", po::value(&directory));
-  po::positional_options_description positional;
-  positional.add("directory", 1);
-  po::options_description all;
-  all.add(options).add(hidden);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& error) {
-    throw OptionError(error.what());
-  }
+  const auto vm = parse_with_directory(args, options, directory);
   if (vm.count("help")) {
     std::cout << "Usage: seqsim plot RUN_DIR [--frame K] [--descriptor NAME]\n\n"
                  "Draws PNG plots of a finished run into RUN_DIR/plots/ with matplotlib (Debian\n"

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/evaluation/rigid_registration.hpp"
@@ -23,24 +24,6 @@ namespace po = boost::program_options;
 
 namespace seqsim::app {
 namespace {
-
-po::variables_map parse(const std::vector<std::string>& args, const po::options_description& options,
-                        std::string& directory) {
-  po::options_description hidden;
-  hidden.add_options()("directory", po::value(&directory));
-  po::positional_options_description positional;
-  positional.add("directory", 1);
-  po::options_description all;
-  all.add(options).add(hidden);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& error) {
-    throw OptionError(error.what());
-  }
-  return vm;
-}
 
 /// Settings of the transitions.json a run left, so `path` uses the graph the user saw.
 void load_saved_parameters(const std::string& directory, TransitionOptions& options) {
@@ -135,7 +118,7 @@ int transitions_command(const std::vector<std::string>& args) {
   general.add_options()("help,h", "print this help and exit")("quiet,q", "no summary line");
   general.add(transition_options_description(options));
   std::string directory;
-  const auto vm = parse(args, general, directory);
+  const auto vm = parse_with_directory(args, general, directory);
   if (vm.count("help")) {
     std::cout << "Usage: seqsim transitions RUN_DIR [options]\n\n"
                  "Searches a finished run's distance matrices again for motion-graph transitions and\n"
@@ -170,7 +153,7 @@ int path_command(const std::vector<std::string>& args) {
       ("no-blend", "with --write-obj: copy frames instead of cross-fading after transitions")
       ("quiet,q", "no summary line");
   std::string directory;
-  const auto vm = parse(args, general, directory);
+  const auto vm = parse_with_directory(args, general, directory);
   if (vm.count("help")) {
     std::cout << "Usage: seqsim path RUN_DIR --from CLIP:FRAME --to CLIP:FRAME [options]\n"
                  "       seqsim path RUN_DIR --walk FRAMES [--start CLIP:FRAME] [options]\n\n"
