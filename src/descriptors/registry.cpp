@@ -8,6 +8,11 @@
 #include "seqsim/descriptors/d2_shape_distribution.hpp"
 #include "seqsim/descriptors/surface_shell_histogram.hpp"
 // Includes of the volume / spherical histogram family (issue 4):
+#include "seqsim/descriptors/spherical_harmonics.hpp"
+#include "seqsim/descriptors/spherical_histogram_pca.hpp"
+#include "seqsim/descriptors/spherical_histogram_rotation.hpp"
+#include "seqsim/descriptors/spin_image.hpp"
+#include "seqsim/descriptors/volume_shell_histogram.hpp"
 // Includes of the pose-oblivious family (issue 5):
 // Includes of the spectral family (issue 7):
 // Includes of the template family (issue 8):
@@ -23,6 +28,13 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"d1", [] { return std::make_unique<D1ShapeDistribution>(); }},
       {"surface-shell", [] { return std::make_unique<SurfaceShellHistogram>(); }},
       // Volume / spherical histogram family, spin image, spherical harmonics (issue 4):
+      {"surface-spherical-pca", [] { return std::make_unique<SurfaceSphericalPcaHistogram>(); }},
+      {"surface-spherical-rotation", [] { return std::make_unique<SurfaceSphericalRotationHistogram>(); }},
+      {"volume-shell", [] { return std::make_unique<VolumeShellHistogram>(); }},
+      {"volume-spherical-pca", [] { return std::make_unique<VolumeSphericalPcaHistogram>(); }},
+      {"volume-spherical-rotation", [] { return std::make_unique<VolumeSphericalRotationHistogram>(); }},
+      {"spin-image", [] { return std::make_unique<SpinImage>(); }},
+      {"spherical-harmonics", [] { return std::make_unique<SphericalHarmonicsDescriptor>(); }},
       // Pose-oblivious family: shape diameter, centricity (issue 5):
       // Spectral family: HKS, SIHKS, WKS, IWKS on LBO and KLBO (issue 7):
       // Template family (issue 8):

@@ -1,0 +1,175 @@
+#include "seqsim/descriptors/shape_histogram.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/descriptors/frame_volume.hpp"
+#include "seqsim/descriptors/sampled_histogram.hpp"
+#include "seqsim/geometry/surface_sampler.hpp"
+
+namespace seqsim {
+
+WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint64_t stream) {
+  if (!(frame.total_area() > 0.0)) throw NumericalError("surface sampling: the surface has zero area");
+  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
+  WeightedPoints out;
+  out.points.resize(samples, 3);
+  constexpr int chunk_size = 1 << 15;  // as sampled_histogram(): fixed chunks, one generator each
+  const int chunks = (samples + chunk_size - 1) / chunk_size;
+  tbb::parallel_for(0, chunks, [&](int chunk) {
+    Rng rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk)));
+    const int first = chunk * chunk_size, last = std::min(samples, first + chunk_size);
+    for (int k = first; k < last; ++k) out.points.row(k) = sampler.sample(rng).transpose();
+  });
+  out.weights = Eigen::VectorXd::Constant(samples, 1.0 / samples);
+  out.centre = frame.surface_centroid();
+  return out;
+}
+
+void describe_volume_sampling(VolumeSamplingParameters& volume, std::vector<ParameterField>& fields) {
+  fields.push_back({"voxels", &volume.voxels,
+                    "voxels across the largest side of the run's first-frame bounding box (issue 4: 64); interior "
+                    "voxels from OpenVDB distances and an exterior flood fill, weighted by their inside fraction"});
+  fields.push_back({"subsamples", &volume.subsamples,
+                    "samples per voxel and axis (seqsim choice, 3: 27 per voxel; 1 = voxel centres, whose spherical "
+                    "histograms change 4x more when the shape moves by a fraction of a voxel)"});
+  fields.push_back({"hole_closing", &volume.hole_closing,
+                    "extra wall thickness in voxels sealing holes up to 2 (hole_closing + 0.87) voxels wide, and filling "
+                    "gaps as narrow (seqsim choice: 0, as OpenVDB's signed conversion)"});
+}
+
+void validate_volume_sampling(const VolumeSamplingParameters& volume, const std::string& descriptor) {
+  if (volume.voxels < 4 || volume.voxels > 1024) throw OptionError(descriptor + ".voxels must be in [4, 1024]");
+  if (volume.subsamples < 1 || volume.subsamples > 8) throw OptionError(descriptor + ".subsamples must be in [1, 8]");
+  if (!(volume.hole_closing >= 0.0 && volume.hole_closing <= 8.0))
+    throw OptionError(descriptor + ".hole_closing must be in [0, 8] voxels");
+}
+
+WeightedPoints volume_points(const FrameContext& frame, const VolumeSamplingParameters& parameters) {
+  const VolumeSamples& volume = frame_volume(frame, parameters);
+  WeightedPoints out;
+  out.points = volume.points;
+  out.weights = volume.weights / volume.weights.sum();
+  out.centre = out.points.transpose() * out.weights;
+  return out;
+}
+
+WeightedPoints rotated_about_centre(const WeightedPoints& points, const Eigen::Matrix3d& R) {
+  WeightedPoints out;
+  out.points = ((points.points.rowwise() - points.centre.transpose()) * R.transpose()).rowwise() +
+               points.centre.transpose();
+  out.weights = points.weights;
+  out.centre = points.centre;
+  return out;
+}
+
+SphericalAxes up_axes(int up_axis) {
+  if (up_axis < 0 || up_axis > 2) throw OptionError("up axis must be 0 (x), 1 (y) or 2 (z)");
+  SphericalAxes axes = SphericalAxes::Zero();
+  // Cyclic order (a, b, u) = (u+1, u+2, u) keeps the frame right-handed.
+  axes(0, (up_axis + 1) % 3) = 1.0;
+  axes(1, (up_axis + 2) % 3) = 1.0;
+  axes(2, up_axis) = 1.0;
+  return axes;
+}
+
+SphericalAxes principal_axes(const WeightedPoints& points) {
+  const Eigen::Index n = points.points.rows();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = points.points.row(i).transpose() - points.centre;
+    covariance.noalias() += points.weights[i] * d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);  // ascending eigenvalues
+  Eigen::Vector3d u = solver.eigenvectors().col(2), a = solver.eigenvectors().col(1);
+  double skew_u = 0.0, skew_a = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = points.points.row(i).transpose() - points.centre;
+    const double x = d.dot(u), y = d.dot(a);
+    skew_u += points.weights[i] * x * x * x;
+    skew_a += points.weights[i] * y * y * y;
+  }
+  if (skew_u < 0.0) u = -u;
+  if (skew_a < 0.0) a = -a;
+  SphericalAxes axes;
+  axes.row(0) = a.transpose();
+  axes.row(1) = u.cross(a).transpose();
+  axes.row(2) = u.transpose();
+  return axes;
+}
+
+Eigen::Index SphericalGrid::bin(const Eigen::Vector3d& d, const SphericalAxes& axes) const {
+  const Eigen::Vector3d p = axes * d;
+  const double r = p.norm();
+  if (!(r > 0.0)) return 0;
+  const int shell = clamped_bin(r, outer_radius, shells);
+  const double polar_angle = std::acos(std::clamp(p[2] / r, -1.0, 1.0));
+  const int polar = std::min(polar_bins - 1, static_cast<int>(polar_angle * (polar_bins / M_PI)));
+  double azimuth_angle = std::atan2(p[1], p[0]);
+  if (azimuth_angle < 0.0) azimuth_angle += 2.0 * M_PI;
+  const int azimuth =
+      std::clamp(static_cast<int>(azimuth_angle * (azimuth_bins / (2.0 * M_PI))), 0, azimuth_bins - 1);
+  return index(shell, polar, azimuth);
+}
+
+namespace {
+
+/// Sums weights into bins found by \p bin_of in parallel; summation in point order keeps the
+/// result independent of scheduling.
+template <class BinOf>
+Eigen::VectorXd accumulate(const WeightedPoints& points, Eigen::Index bins, BinOf bin_of) {
+  const Eigen::Index n = points.points.rows();
+  std::vector<Eigen::Index> bin(static_cast<std::size_t>(n));
+  tbb::parallel_for(Eigen::Index{0}, n, [&](Eigen::Index i) {
+    bin[static_cast<std::size_t>(i)] = bin_of(points.points.row(i).transpose() - points.centre);
+  });
+  Eigen::VectorXd histogram = Eigen::VectorXd::Zero(bins);
+  for (Eigen::Index i = 0; i < n; ++i) histogram[bin[static_cast<std::size_t>(i)]] += points.weights[i];
+  const double total = histogram.sum();
+  if (!(total > 0.0)) throw NumericalError("shape histogram: no samples");
+  return histogram / total;
+}
+
+}  // namespace
+
+Eigen::VectorXd spherical_histogram(const WeightedPoints& points, const SphericalAxes& axes,
+                                    const SphericalGrid& grid) {
+  return accumulate(points, grid.size(), [&](const Eigen::Vector3d& d) { return grid.bin(d, axes); });
+}
+
+Eigen::VectorXd shell_histogram(const WeightedPoints& points, double outer, int shells) {
+  return accumulate(points, shells, [&](const Eigen::Vector3d& d) { return clamped_bin(d.norm(), outer, shells); });
+}
+
+void describe_spherical_bins(SphericalBinParameters& bins, std::vector<ParameterField>& fields) {
+  fields.push_back({"shells", &bins.shells, "shells Ns (temporal-sequence paper 5.1.3: Ns = 10)"});
+  fields.push_back({"polar_bins", &bins.polar_bins,
+                    "polar bins Nb; the azimuth gets 2 Nb (paper 5.1.3: Nb = 20, 9 degree bins)"});
+  fields.push_back({"radius", &bins.radius,
+                    "outer radius in units of L = run length unit (first frame's centroid-ball diameter); the "
+                    "outermost shell also holds everything beyond"});
+}
+
+void validate_spherical_bins(const SphericalBinParameters& bins, const std::string& descriptor) {
+  if (bins.shells < 1) throw OptionError(descriptor + ".shells must be at least 1");
+  if (bins.polar_bins < 1 || bins.polar_bins > 360) throw OptionError(descriptor + ".polar_bins must be in [1, 360]");
+  if (!(bins.radius > 0.0)) throw OptionError(descriptor + ".radius must be positive");
+}
+
+SphericalGrid spherical_grid(const SphericalBinParameters& bins, double length) {
+  return SphericalGrid{bins.shells, bins.polar_bins, 2 * bins.polar_bins, bins.radius * length};
+}
+
+void validate_samples(int samples, const std::string& descriptor) {
+  if (samples < 1) throw OptionError(descriptor + ".samples must be at least 1");
+}
+
+
+}  // namespace seqsim

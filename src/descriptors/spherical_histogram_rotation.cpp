@@ -1,0 +1,242 @@
+#include "seqsim/descriptors/spherical_histogram_rotation.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/descriptors/azimuth_rotation_search.hpp"
+
+namespace seqsim {
+namespace {
+
+/// f = (180 / Nb) / step when that is a whole number, else 0.
+int fine_per_coarse(const SphericalBinParameters& bins, double step) {
+  const double coarse_degrees = 180.0 / bins.polar_bins;
+  const double ratio = coarse_degrees / step;
+  const long rounded = std::lround(ratio);
+  if (rounded < 1 || rounded > 3600 || std::abs(ratio - static_cast<double>(rounded)) > 1e-6 * ratio) return 0;
+  return static_cast<int>(rounded);
+}
+
+/// Integer tilt grid points (i, j), (0, 0) first.
+std::vector<std::pair<int, int>> tilt_grid(const RotationSearchParameters& search) {
+  std::vector<std::pair<int, int>> grid{{0, 0}};
+  if (!(search.tilt_max > 0.0)) return grid;
+  const double reach = search.tilt_max / search.tilt_step;
+  const int n = static_cast<int>(std::floor(reach + 1e-9));
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+      if ((i != 0 || j != 0) && i * i + j * j <= reach * reach + 1e-9) grid.emplace_back(i, j);
+  return grid;
+}
+
+void validate_search(const SphericalBinParameters& bins, const RotationSearchParameters& search,
+                     const std::string& descriptor) {
+  if (!(search.step > 0.0) || fine_per_coarse(bins, search.step) == 0)
+    throw OptionError(descriptor + ".step must divide the coarse azimuth bin of 180 / polar_bins degrees into a whole "
+                                   "number (1 to 3600) of steps");
+  if (!(search.tilt_max >= 0.0 && search.tilt_max <= 90.0))
+    throw OptionError(descriptor + ".tilt_max must be in [0, 90] degrees");
+  if (!(search.tilt_step > 0.0)) throw OptionError(descriptor + ".tilt_step must be positive");
+  if (search.tilt_max / search.tilt_step > 12.0)
+    throw OptionError(descriptor + ".tilt_max / tilt_step must be at most 12 (at most 441 tilts, each an FFT per pair)");
+  if (search.brute_force != 0 && search.brute_force != 1) throw OptionError(descriptor + ".brute_force must be 0 or 1");
+}
+
+void describe_search(RotationSearchParameters& search, std::vector<ParameterField>& fields) {
+  fields.push_back({"step", &search.step,
+                    "rotation search step in degrees: fine azimuth bin width (temporal-sequence paper 3.3: 1 degree)"});
+  fields.push_back({"tilt_max", &search.tilt_max,
+                    "largest tilt of the up axis searched, degrees (0 = rotation about the up axis only, as adopted "
+                    "for people; paper 3.3 also searches the polar angle)"});
+  fields.push_back({"tilt_step", &search.tilt_step,
+                    "tilt grid spacing, degrees (seqsim choice: each tilt adds one FFT product per pair)"});
+  fields.push_back({"brute_force", &search.brute_force,
+                    "1 = try every shift one by one (the paper's loop, for comparison), 0 = FFT cross-correlation; same "
+                    "minimum"});
+}
+
+const AzimuthRotationSearch& search_for(const RotationHistogramLayout& layout) {
+  return azimuth_rotation_search(layout.rings, layout.coarse_bins, layout.fine_per_coarse);
+}
+
+}  // namespace
+
+RotationHistogramLayout rotation_layout(const SphericalBinParameters& bins, const RotationSearchParameters& search) {
+  RotationHistogramLayout layout;
+  layout.rings = bins.shells * bins.polar_bins;
+  layout.coarse_bins = 2 * bins.polar_bins;
+  layout.fine_per_coarse = fine_per_coarse(bins, search.step);
+  layout.tilts = static_cast<int>(tilt_grid(search).size());
+  const AzimuthRotationSearch& fft = search_for(layout);
+  layout.histogram_size = static_cast<Eigen::Index>(layout.rings) * layout.coarse_bins;
+  layout.target_offset = layout.histogram_size;
+  layout.target_size = fft.target_size();
+  layout.query_offset = layout.target_offset + layout.target_size;
+  layout.query_size = fft.query_size();
+  return layout;
+}
+
+std::vector<Eigen::Matrix3d> tilt_rotations(const RotationSearchParameters& search, const SphericalAxes& axes) {
+  std::vector<Eigen::Matrix3d> rotations;
+  const Eigen::Vector3d a = axes.row(0).transpose(), b = axes.row(1).transpose(), u = axes.row(2).transpose();
+  for (const auto& [i, j] : tilt_grid(search)) {
+    if (i == 0 && j == 0) {
+      rotations.push_back(Eigen::Matrix3d::Identity());
+      continue;
+    }
+    const double length = std::hypot(static_cast<double>(i), static_cast<double>(j));
+    const Eigen::Vector3d towards = (i * a + j * b) / length;
+    // Rotating about u x towards by a positive angle moves u towards `towards`.
+    rotations.push_back(
+        Eigen::AngleAxisd(length * search.tilt_step * M_PI / 180.0, u.cross(towards).normalized()).toRotationMatrix());
+  }
+  return rotations;
+}
+
+Eigen::VectorXd rotation_histogram_vector(const WeightedPoints& points, const SphericalBinParameters& bins,
+                                          const RotationSearchParameters& search, double length, int up_axis) {
+  const RotationHistogramLayout layout = rotation_layout(bins, search);
+  const AzimuthRotationSearch& fft = search_for(layout);
+  const SphericalAxes axes = up_axes(up_axis);
+  const SphericalGrid coarse_grid = spherical_grid(bins, length);
+  SphericalGrid fine_grid = coarse_grid;
+  fine_grid.azimuth_bins = fft.fine_bins();
+  const Eigen::VectorXd fine = spherical_histogram(points, axes, fine_grid);
+
+  Eigen::VectorXd out(layout.total_size());
+  // The coarse histogram is the re-binned fine one, so that a frame is at distance 0 from itself.
+  const int M = layout.coarse_bins, f = layout.fine_per_coarse, Nf = fft.fine_bins();
+  for (int r = 0; r < layout.rings; ++r)
+    for (int m = 0; m < M; ++m)
+      out[static_cast<Eigen::Index>(r) * M + m] =
+          fine.segment(static_cast<Eigen::Index>(r) * Nf + static_cast<Eigen::Index>(m) * f, f).sum();
+  fft.make_target(fine.data(), out.data() + layout.target_offset);
+  fft.make_query(out.data(), out.data() + layout.query_offset);
+  const std::vector<Eigen::Matrix3d> tilts = tilt_rotations(search, axes);
+  for (std::size_t t = 1; t < tilts.size(); ++t) {
+    const Eigen::VectorXd tilted = spherical_histogram(rotated_about_centre(points, tilts[t]), axes, coarse_grid);
+    fft.make_query(tilted.data(), out.data() + layout.query_offset + static_cast<Eigen::Index>(t) * layout.query_size);
+  }
+  return out;
+}
+
+double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                                   const SphericalBinParameters& bins, const RotationSearchParameters& search,
+                                   Metric metric) {
+  const RotationHistogramLayout layout = rotation_layout(bins, search);
+  if (a.size() != layout.total_size() || b.size() != layout.total_size())
+    throw NumericalError("rotation-searched histogram: descriptor vectors of size " + std::to_string(a.size()) +
+                         " and " + std::to_string(b.size()) + " do not match the parameters (size " +
+                         std::to_string(layout.total_size()) + ")");
+  const AzimuthRotationSearch& fft = search_for(layout);
+  const auto query = [&](const Eigen::VectorXd& v, int t) {
+    return v.data() + layout.query_offset + static_cast<Eigen::Index>(t) * layout.query_size;
+  };
+  const auto target = [&](const Eigen::VectorXd& v) { return v.data() + layout.target_offset; };
+
+  if (metric == Metric::L2 && search.brute_force == 0) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int t = 0; t < layout.tilts; ++t) {
+      best = std::min(best, fft.min_squared_distance(query(a, t), target(b)));
+      best = std::min(best, fft.min_squared_distance(query(b, t), target(a)));
+    }
+    return std::sqrt(best);
+  }
+
+  // Every shift one by one, on histograms recovered from the stored spectra.
+  const Eigen::Index fine_size = static_cast<Eigen::Index>(layout.rings) * fft.fine_bins();
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd fine(fine_size), coarse(layout.histogram_size), shifted(layout.histogram_size);
+  for (const auto& [q, other] : {std::pair{&a, &b}, std::pair{&b, &a}}) {
+    fft.fine_from_target(target(*other), fine.data());
+    for (int t = 0; t < layout.tilts; ++t) {
+      if (t == 0)
+        coarse = q->head(layout.histogram_size);
+      else
+        fft.coarse_from_query(query(*q, t), coarse.data());
+      if (metric == Metric::L2) {
+        best = std::min(best, fft.min_squared_distance_brute_force(coarse.data(), fine.data()));
+      } else {
+        for (int s = 0; s < fft.fine_bins(); ++s) {
+          fft.shifted_coarse(fine.data(), s, shifted.data());
+          best = std::min(best, metric_distance(metric, coarse, shifted));
+        }
+      }
+    }
+  }
+  return metric == Metric::L2 ? std::sqrt(std::max(0.0, best)) : best;
+}
+
+std::vector<ParameterField> describe(SurfaceSphericalRotationParameters& p) {
+  std::vector<ParameterField> fields;
+  describe_spherical_bins(p.bins, fields);
+  fields.push_back({"samples", &p.samples, surface_samples_parameter_doc});
+  describe_search(p.search, fields);
+  return fields;
+}
+
+void validate(const SurfaceSphericalRotationParameters& p) {
+  validate_spherical_bins(p.bins, "surface-spherical-rotation");
+  validate_samples(p.samples, "surface-spherical-rotation");
+  validate_search(p.bins, p.search, "surface-spherical-rotation");
+}
+
+SurfaceSphericalRotationHistogram::SurfaceSphericalRotationHistogram(SurfaceSphericalRotationParameters params)
+    : DescriptorWithParameters(params, Metric::L2) {
+  validate(params_);
+}
+
+std::string_view SurfaceSphericalRotationHistogram::summary() const {
+  return "spherical-coordinate histogram of surface area, compared up to rotation about the up axis (SHsr)";
+}
+
+std::string_view SurfaceSphericalRotationHistogram::citation() const { return shape_histogram_citation; }
+
+Eigen::VectorXd SurfaceSphericalRotationHistogram::compute(const FrameContext& frame) const {
+  return rotation_histogram_vector(surface_points(frame, params_.samples, hash_name(name())), params_.bins,
+                                   params_.search, frame.reference_length(), frame.reference().up_axis);
+}
+
+double SurfaceSphericalRotationHistogram::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  return rotation_histogram_distance(a, b, params_.bins, params_.search, metric());
+}
+
+std::vector<ParameterField> describe(VolumeSphericalRotationParameters& p) {
+  std::vector<ParameterField> fields;
+  describe_spherical_bins(p.bins, fields);
+  describe_volume_sampling(p.volume, fields);
+  describe_search(p.search, fields);
+  return fields;
+}
+
+void validate(const VolumeSphericalRotationParameters& p) {
+  validate_spherical_bins(p.bins, "volume-spherical-rotation");
+  validate_volume_sampling(p.volume, "volume-spherical-rotation");
+  validate_search(p.bins, p.search, "volume-spherical-rotation");
+}
+
+VolumeSphericalRotationHistogram::VolumeSphericalRotationHistogram(VolumeSphericalRotationParameters params)
+    : DescriptorWithParameters(params, Metric::L2) {
+  validate(params_);
+}
+
+std::string_view VolumeSphericalRotationHistogram::summary() const {
+  return "spherical-coordinate histogram of the interior volume, compared up to rotation about the up axis (SHvr)";
+}
+
+std::string_view VolumeSphericalRotationHistogram::citation() const { return shape_histogram_citation; }
+
+Eigen::VectorXd VolumeSphericalRotationHistogram::compute(const FrameContext& frame) const {
+  return rotation_histogram_vector(volume_points(frame, params_.volume), params_.bins, params_.search,
+                                   frame.reference_length(), frame.reference().up_axis);
+}
+
+double VolumeSphericalRotationHistogram::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  return rotation_histogram_distance(a, b, params_.bins, params_.search, metric());
+}
+
+}  // namespace seqsim

@@ -1,0 +1,208 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
+
+#include "descriptor_checks.hpp"
+#include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/registry.hpp"
+#include "seqsim/descriptors/spherical_histogram_pca.hpp"
+#include "seqsim/descriptors/spherical_histogram_rotation.hpp"
+#include "seqsim/descriptors/volume_shell_histogram.hpp"
+#include "seqsim/geometry/primitives.hpp"
+#include "test_support.hpp"
+#include "volume_test_shapes.hpp"
+
+using namespace seqsim;
+using Catch::Matchers::Contains;
+
+namespace {
+
+/// The descriptor of \p mesh in a run whose first frame was \p first (so that L and the voxel
+/// size are those of \p first, as for every later frame of a run).
+Eigen::VectorXd in_run(const Descriptor& descriptor, const TriangleSoup& mesh, const TriangleSoup& first,
+                       int up_axis = 1) {
+  const FrameContext frame(mesh, 0, 7, RunReference::from_first_frame(first, up_axis));
+  return descriptor.compute(frame);
+}
+
+/// A descriptor with parameters set; "samples" is skipped for volume-sampled ones.
+std::unique_ptr<Descriptor> with(const std::string& name, std::initializer_list<std::pair<const char*, const char*>> params) {
+  auto descriptor = make_descriptor(name);
+  for (const auto& [key, value] : params)
+    if (std::string(key) != "samples" || name.rfind("surface", 0) == 0) descriptor->set_parameter(key, value);
+  return descriptor;
+}
+
+/// Plain L2 between the leading coarse histograms, without any search.
+double unsearched(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Eigen::Index histogram_size) {
+  return (a.head(histogram_size) - b.head(histogram_size)).norm();
+}
+
+const std::vector<std::string> spherical_names = {"surface-spherical-pca", "surface-spherical-rotation",
+                                                  "volume-spherical-pca", "volume-spherical-rotation"};
+
+}  // namespace
+
+TEST_CASE("volume shell histogram of a ball matches the closed-form shell volumes") {
+  // Ball of radius R: L = 2R, outer radius 0.6 L = 1.2 R, shells of 0.12 R; the volume fraction
+  // between r1 and r2 is (r2^3 - r1^3) / R^3.
+  const VolumeShellHistogram shell;
+  const Eigen::VectorXd h = test::describe_frame(shell, icosphere(5, 1.0));
+  REQUIRE(h.size() == 10);
+  CHECK(h.sum() == Approx(1.0));
+  for (int k = 0; k < 10; ++k) {
+    const double r1 = std::min(1.0, 0.12 * k), r2 = std::min(1.0, 0.12 * (k + 1));
+    INFO("shell " << k);
+    CHECK(h[k] == Approx(r2 * r2 * r2 - r1 * r1 * r1).margin(4e-3));
+  }
+}
+
+TEST_CASE("spherical histogram of a sphere's surface puts the area of each polar band in closed form") {
+  // Up y: the area fraction between polar angles t1 and t2 is (cos t1 - cos t2) / 2, all of it in
+  // the shell of R (shell 8 of 10 over 1.2 R), spread evenly over the azimuth.
+  const auto descriptor = with("surface-spherical-rotation", {{"samples", "400000"}});
+  const Eigen::VectorXd v = test::describe_frame(*descriptor, icosphere(5, 1.0));
+  const int Nb = 20, M = 40;
+  const Eigen::VectorXd h = v.head(10 * Nb * M);
+  CHECK(h.sum() == Approx(1.0));
+  CHECK(h.segment(8 * Nb * M, Nb * M).sum() > 0.999);
+  for (int p = 0; p < Nb; ++p) {
+    INFO("polar bin " << p);
+    const double band = h.segment(8 * Nb * M + p * M, M).sum();
+    CHECK(band == Approx((std::cos(p * M_PI / Nb) - std::cos((p + 1) * M_PI / Nb)) / 2).margin(2e-3));
+  }
+  // Azimuth quadrants hold a quarter each.
+  for (int q = 0; q < 4; ++q) {
+    double quarter = 0.0;
+    for (int p = 0; p < Nb; ++p) quarter += h.segment(8 * Nb * M + p * M + q * 10, 10).sum();
+    CHECK(quarter == Approx(0.25).margin(3e-3));
+  }
+}
+
+TEST_CASE("rotation search gives ~0 between a frame and the frame rotated about the up axis by any angle") {
+  // Tolerance: the search is in steps of 1 degree, so a rotation by an arbitrary angle is undone up
+  // to a residual of at most 0.5 degree; volume samples are also re-sampled on the voxel grid. The
+  // bound is 1.5 x (the unsearched distance that a rotation by 0.5 degree itself causes + the
+  // distance to a copy moved by a fraction of a voxel), and at most 15% of the unsearched distance
+  // at the test angle.
+  const TriangleSoup shape = test::tripod_in_general_position();
+  for (const std::string name : {"surface-spherical-rotation", "volume-spherical-rotation"}) {
+    for (int up : {1, 2, 0}) {
+      INFO(name << ", up axis " << up);
+      const auto descriptor = with(name, {{"samples", "200000"}});
+      const Eigen::Index size = 10 * 20 * 40;
+      const Eigen::VectorXd base = in_run(*descriptor, shape, shape, up);
+      CHECK(descriptor->distance(base, base) < 1e-7);
+      const double half_step = unsearched(
+          base, in_run(*descriptor, transformed(shape, test::rotation_about(up, 0.5), Eigen::Vector3d::Zero()), shape, up), size);
+      const double resampling = descriptor->distance(
+          base, in_run(*descriptor, test::translated(shape, Eigen::Vector3d(0.0123, -0.0371, 0.0219)), shape, up));
+      for (double angle : {37.3, 123.71, 251.55, -8.6}) {
+        INFO("angle " << angle);
+        const TriangleSoup rotated = transformed(shape, test::rotation_about(up, angle), Eigen::Vector3d(0.3, -0.2, 0.1));
+        const Eigen::VectorXd other = in_run(*descriptor, rotated, shape, up);
+        const double searched = descriptor->distance(base, other);
+        const double plain = unsearched(base, other, size);
+        INFO("searched " << searched << ", unsearched " << plain << ", half-step " << half_step << ", resampling "
+                         << resampling);
+        CHECK(searched <= 1.5 * (half_step + resampling));
+        CHECK(searched <= 0.15 * plain);
+        CHECK(descriptor->distance(other, base) == Approx(searched).margin(1e-12));  // symmetric
+      }
+    }
+  }
+}
+
+TEST_CASE("the optional tilt search also undoes a small tilt of the up axis") {
+  const TriangleSoup shape = test::tripod_in_general_position();
+  const TriangleSoup tilted =
+      transformed(shape, test::rotation_about(1, 40.4) * test::rotation_about(0, 5.0), Eigen::Vector3d::Zero());
+  const auto upright = with("surface-spherical-rotation", {{"samples", "200000"}});
+  const auto tilting = with("surface-spherical-rotation", {{"samples", "200000"}, {"tilt_max", "10"}, {"tilt_step", "5"}});
+  const double without = upright->distance(in_run(*upright, shape, shape), in_run(*upright, tilted, shape));
+  const Eigen::VectorXd a = in_run(*tilting, shape, shape), b = in_run(*tilting, tilted, shape);
+  CHECK(a.size() > in_run(*upright, shape, shape).size());  // 13 tilts' query spectra
+  const double with_tilts = tilting->distance(a, b);
+  INFO("without tilts " << without << ", with " << with_tilts);
+  CHECK(with_tilts < 0.35 * without);
+  // Brute force over the same tilts and shifts agrees.
+  tilting->set_parameter("brute_force", "1");
+  CHECK(tilting->distance(a, b) == Approx(with_tilts).epsilon(1e-9).margin(1e-9));
+}
+
+TEST_CASE("rotation-searched distance is the same by FFT and by trying every shift, for any metric") {
+  const TriangleSoup shape = test::tripod_in_general_position();
+  const auto fft = with("volume-spherical-rotation", {});
+  const auto brute = with("volume-spherical-rotation", {{"brute_force", "1"}});
+  const Eigen::VectorXd a = in_run(*fft, shape, shape);
+  const Eigen::VectorXd b = in_run(*fft, transformed(test::tripod_in_general_position(1.3), test::rotation_about(1, 70.0), Eigen::Vector3d::Zero()), shape);
+  const double d = fft->distance(a, b);
+  CHECK(d > 0.01);
+  CHECK(brute->distance(a, b) == Approx(d).epsilon(1e-9));
+  // L1 is searched by the loop: never more than L1 at no rotation, and ~0 for a pure rotation.
+  fft->set_metric(Metric::L1);
+  CHECK(fft->distance(a, b) <= metric_distance(Metric::L1, a.head(8000), b.head(8000)) + 1e-12);
+  CHECK(fft->distance(a, a) < 1e-12);
+}
+
+TEST_CASE("PCA-aligned spherical histograms are unchanged by arbitrary rotations") {
+  const TriangleSoup shape = test::tripod_in_general_position();
+  const TriangleSoup different = test::tripod_in_general_position(1.2);
+  for (const std::string name : {"surface-spherical-pca", "volume-spherical-pca"}) {
+    INFO(name);
+    const auto descriptor = with(name, {{"samples", "200000"}});
+    const Eigen::VectorXd base = in_run(*descriptor, shape, shape);
+    REQUIRE(base.size() == 8000);
+    CHECK(base.sum() == Approx(1.0));
+    const double apart = descriptor->distance(base, in_run(*descriptor, different, shape));
+    for (double angle : {0.7, 1.9, 2.8}) {
+      const TriangleSoup rotated = transformed(shape, test::some_rotation(angle), Eigen::Vector3d(1, 2, 3));
+      const double d = descriptor->distance(base, in_run(*descriptor, rotated, shape));
+      INFO("angle " << angle << ": rotated " << d << ", different shape " << apart);
+      CHECK(d < (name == "surface-spherical-pca" ? 1e-6 : 0.1 * apart));
+    }
+  }
+}
+
+TEST_CASE("every shape histogram is unchanged by translation") {
+  const TriangleSoup shape = test::tripod_in_general_position();
+  const TriangleSoup different = test::tripod_in_general_position(1.2);
+  for (const std::string name : {"volume-shell", "surface-spherical-pca", "surface-spherical-rotation",
+                                 "volume-spherical-pca", "volume-spherical-rotation"}) {
+    INFO(name);
+    auto descriptor = make_descriptor(name);
+    if (name.rfind("surface", 0) == 0) descriptor->set_parameter("samples", "200000");
+    const Eigen::VectorXd base = in_run(*descriptor, shape, shape);
+    const double apart = descriptor->distance(base, in_run(*descriptor, different, shape));
+    const double moved =
+        descriptor->distance(base, in_run(*descriptor, test::translated(shape, Eigen::Vector3d(0.31, -2.17, 5.013)), shape));
+    INFO("translated " << moved << ", different shape " << apart);
+    // Surface samples move with the surface; voxels are re-sampled on the grid.
+    CHECK(moved < (name.rfind("surface", 0) == 0 ? 1e-6 : 0.1 * apart));
+  }
+}
+
+TEST_CASE("volume descriptors report a frame without interior as a numerical failure") {
+  TriangleSoup open = icosphere(3, 1.0);
+  open.F.conservativeResize(open.F.rows() / 2, 3);  // half the faces: a wide hole
+  for (const std::string name : {"volume-shell", "volume-spherical-pca", "volume-spherical-rotation", "spherical-harmonics"}) {
+    INFO(name);
+    CHECK_THROWS_AS(test::describe_frame(*make_descriptor(name), open), NumericalError);
+    CHECK_THROWS_WITH(test::describe_frame(*make_descriptor(name), open), Contains("no interior"));
+  }
+}
+
+TEST_CASE("spherical histogram parameters are checked") {
+  auto rotation = make_descriptor("volume-spherical-rotation");
+  CHECK_THROWS_AS(rotation->set_parameter("step", "2"), OptionError);  // 9 degrees is not a whole number of 2
+  rotation->set_parameter("step", "3");
+  CHECK_THROWS_AS(rotation->set_parameter("polar_bins", "7"), OptionError);  // 25.7 degrees
+  CHECK_THROWS_AS(rotation->set_parameter("tilt_max", "95"), OptionError);
+  CHECK_THROWS_AS(rotation->set_parameter("brute_force", "2"), OptionError);
+  CHECK_THROWS_AS(rotation->set_parameter("voxels", "2"), OptionError);
+  for (const std::string& name : spherical_names) CHECK_THROWS_AS(make_descriptor(name)->set_parameter("shells", "0"), OptionError);
+  // A vector of another layout is refused, not misread.
+  const auto a = make_descriptor("volume-spherical-rotation");
+  const Eigen::VectorXd v = test::describe_frame(*a, icosphere(3, 1.0));
+  CHECK_THROWS_AS(rotation->distance(v, v), NumericalError);
+}

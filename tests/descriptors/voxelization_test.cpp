@@ -1,0 +1,195 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "descriptor_checks.hpp"
+#include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/frame_volume.hpp"
+#include "seqsim/geometry/primitives.hpp"
+#include "seqsim/geometry/voxelization.hpp"
+#include "test_support.hpp"
+#include "volume_test_shapes.hpp"
+
+using namespace seqsim;
+using Catch::Matchers::Contains;
+
+namespace {
+
+double total_area(const TriangleSoup& mesh) { return face_areas(mesh).sum(); }
+
+VolumeSamples voxelize(const TriangleSoup& mesh, double voxel_size, double hole_closing = 0.0, int subsamples = 1) {
+  VoxelizationOptions options;
+  options.voxel_size = voxel_size;
+  options.hole_closing = hole_closing;
+  options.subsamples = subsamples;
+  return voxelize_interior(mesh, options);
+}
+
+/// Voxelizes at 64 voxels across the largest extent, as the descriptors do by default.
+VolumeSamples voxelize64(const TriangleSoup& mesh, int subsamples) {
+  return voxelize(mesh, bounding_box_extent(mesh).maxCoeff() / 64.0, 0.0, subsamples);
+}
+
+/// Tolerance on a voxelized volume from the voxel size: counting whole voxels can be off by up to
+/// area x voxel x sqrt(3)/2 (every voxel the surface passes through misclassified); the
+/// inside-fraction weights bring the error to second order, and we allow 3% of that bound (the
+/// largest seen, 2.1%, is the thin box with 3 samples per voxel and axis: trilinear interpolation
+/// of the distance rounds its edges).
+double volume_tolerance(const TriangleSoup& mesh, double voxel_size) {
+  return 0.03 * total_area(mesh) * voxel_size * std::sqrt(3.0) / 2.0;
+}
+
+/// A copy without the faces \p drop says to drop.
+template <class Drop>
+TriangleSoup without_faces(const TriangleSoup& mesh, Drop drop) {
+  std::vector<int> kept;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    if (!drop(f)) kept.push_back(static_cast<int>(f));
+  TriangleSoup out{mesh.V, Faces(static_cast<Eigen::Index>(kept.size()), 3)};
+  for (std::size_t k = 0; k < kept.size(); ++k) out.F.row(static_cast<Eigen::Index>(k)) = mesh.F.row(kept[k]);
+  return out;
+}
+
+/// A copy without the faces whose centroid lies within \p degrees of the +z pole of a sphere.
+TriangleSoup without_polar_cap(const TriangleSoup& sphere, double degrees) {
+  const double limit = std::cos(degrees * M_PI / 180.0);
+  return without_faces(sphere, [&](Eigen::Index f) {
+    const Eigen::Vector3d c = (sphere.V.row(sphere.F(f, 0)) + sphere.V.row(sphere.F(f, 1)) + sphere.V.row(sphere.F(f, 2))) / 3.0;
+    return c.normalized().z() >= limit;
+  });
+}
+
+/// Largest distance from a point of the hole left by dropping faces around \p vertex to the hole's
+/// rim, bounded by the largest distance from \p vertex to a vertex of those faces.
+double hole_reach(const TriangleSoup& mesh, int vertex) {
+  double reach = 0.0;
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    if ((mesh.F.row(f).array() == vertex).any())
+      for (int k = 0; k < 3; ++k) reach = std::max(reach, (mesh.V.row(mesh.F(f, k)) - mesh.V.row(vertex)).norm());
+  return reach;
+}
+
+}  // namespace
+
+TEST_CASE("voxelized volumes of a sphere, a cube and a torus match their exact volumes") {
+  struct Case {
+    std::string name;
+    TriangleSoup mesh;
+    double closed_form;  // of the smooth shape; the polyhedron differs by its tessellation
+  };
+  const std::vector<Case> cases = {
+      {"sphere", icosphere(5, 1.0), 4.0 / 3.0 * M_PI},
+      {"cube", box(Eigen::Vector3d(1.0, 1.0, 1.0), 4), 1.0},
+      {"rotated cube", transformed(box(Eigen::Vector3d(1.0, 1.0, 1.0), 4), test::some_rotation(0.7), Eigen::Vector3d(0.013, 0.2, -0.05)), 1.0},
+      {"torus", torus(1.0, 0.3, 192, 96), 2.0 * M_PI * M_PI * 1.0 * 0.3 * 0.3},
+      {"box 2 x 0.6 x 0.3", box(Eigen::Vector3d(2.0, 0.6, 0.3), 4), 2.0 * 0.6 * 0.3}};
+  for (const Case& c : cases)
+   for (int subsamples : {1, 3}) {
+    INFO(c.name << ", " << subsamples << " samples per voxel and axis");
+    const double exact = enclosed_volume(c.mesh);
+    CHECK(exact == Approx(c.closed_form).epsilon(2e-3));  // tessellation error of the test meshes
+    const VolumeSamples v = voxelize64(c.mesh, subsamples);
+    const double tolerance = volume_tolerance(c.mesh, v.voxel_size);
+    INFO("voxel volume " << v.volume() << ", exact " << exact << ", tolerance " << tolerance);
+    CHECK(std::abs(v.volume() - exact) < tolerance);
+    CHECK(v.inside_voxels > 0);
+    CHECK((v.weights.array() > 0.0).all());
+    CHECK((v.weights.array() <= 1.0).all());
+    // The centroid of the solid: the origin for these symmetric shapes (shifted for the rotated cube).
+    const Eigen::Vector3d expected_centroid =
+        c.name == "rotated cube" ? Eigen::Vector3d(0.013, 0.2, -0.05) : Eigen::Vector3d::Zero();
+    CHECK((v.centroid() - expected_centroid).norm() < 0.05 * v.voxel_size);
+  }
+}
+
+TEST_CASE("voxelization gives the interior of inconsistently oriented and overlapping components") {
+  const TriangleSoup sphere = icosphere(5, 1.0);
+  const VolumeSamples reference = voxelize(sphere, 2.0 / 64);
+
+  SECTION("every other face flipped") {
+    TriangleSoup flipped = sphere;
+    for (Eigen::Index f = 0; f < flipped.F.rows(); f += 2) std::swap(flipped.F(f, 1), flipped.F(f, 2));
+    const VolumeSamples v = voxelize(flipped, 2.0 / 64);
+    CHECK(v.volume() == Approx(reference.volume()).epsilon(1e-6));
+  }
+  SECTION("whole mesh inward-facing") {
+    TriangleSoup inward = sphere;
+    inward.F.col(1).swap(inward.F.col(2));
+    CHECK(voxelize(inward, 2.0 / 64).volume() == Approx(reference.volume()).epsilon(1e-6));
+  }
+  SECTION("two overlapping spheres: the union, not the sum") {
+    // Union of two unit balls with centres 1 apart: 2 V - lens, lens = pi (4R + d)(2R - d)^2 / 12.
+    const double d = 1.0;
+    const double lens = M_PI * (4.0 + d) * (2.0 - d) * (2.0 - d) / 12.0;
+    const double ball = 4.0 / 3.0 * M_PI;
+    const double tessellation = enclosed_volume(sphere) / ball;  // the icosphere's volume deficit
+    const TriangleSoup both = test::merged({sphere, test::translated(sphere, Eigen::Vector3d(d, 0.0, 0.0))});
+    const double voxel = 3.0 / 64;
+    const VolumeSamples v = voxelize(both, voxel);
+    const double expected = (2.0 * ball - lens) * tessellation;
+    INFO("voxel volume " << v.volume() << ", union " << expected);
+    CHECK(std::abs(v.volume() - expected) < volume_tolerance(both, voxel) + 1e-3 * expected);
+    CHECK(v.volume() < 2.0 * enclosed_volume(sphere) - 0.9 * lens);
+  }
+}
+
+TEST_CASE("holes up to the hole-closing width are sealed, an open surface is a failed frame") {
+  const TriangleSoup sphere = icosphere(5, 1.0);
+  const double voxel = 2.0 / 64;
+  const double exact = enclosed_volume(sphere);
+
+  // One face removed: every point of the hole is within the face's circumradius (about 0.6 voxel
+  // here) of the rim, less than the 0.87-voxel wall: sealed without any hole closing.
+  const Eigen::Vector3d a = sphere.V.row(sphere.F(0, 0)), b = sphere.V.row(sphere.F(0, 1)), c = sphere.V.row(sphere.F(0, 2));
+  const double circumradius = (a - b).norm() * (b - c).norm() * (c - a).norm() / (2.0 * (b - a).cross(c - a).norm());
+  REQUIRE(circumradius < 0.8 * voxel);
+  const VolumeSamples one_face = voxelize(without_faces(sphere, [](Eigen::Index f) { return f == 0; }), voxel);
+  CHECK(std::abs(one_face.volume() - exact) < volume_tolerance(sphere, voxel));
+
+  // All faces around a vertex removed, at a finer voxel: a hole whose rim is 1.2 to 1.85 voxels
+  // from its centre. The 0.87-voxel wall lets the outside in; a hole closing of 1 voxel (wall
+  // 1.87) seals it.
+  const double fine = 2.0 / 96;
+  const int vertex = sphere.F(0, 0);
+  const double reach = hole_reach(sphere, vertex) / fine;
+  INFO("hole reach " << reach << " voxels");
+  REQUIRE(reach > 1.0);
+  REQUIRE(reach < 1.85);
+  const TriangleSoup holed = without_faces(sphere, [&](Eigen::Index f) { return (sphere.F.row(f).array() == vertex).any(); });
+  CHECK_THROWS_WITH(voxelize(holed, fine), Contains("no interior"));
+  const VolumeSamples sealed = voxelize(holed, fine, 1.0);
+  INFO("sealed volume " << sealed.volume() << ", exact " << exact);
+  CHECK(std::abs(sealed.volume() - exact) < volume_tolerance(sphere, fine));
+  // Hole closing leaves an intact surface's volume as it was.
+  CHECK(std::abs(voxelize(sphere, voxel, 1.0).volume() - exact) < volume_tolerance(sphere, voxel));
+  CHECK(std::abs(voxelize(sphere, voxel, 2.0).volume() - exact) < volume_tolerance(sphere, voxel));
+
+  // A 20 degree cap (a hole 0.68 wide, 22 voxels) floods even with the widest closing tried here.
+  CHECK_THROWS_AS(voxelize(without_polar_cap(sphere, 20.0), voxel, 4.0), NumericalError);
+  CHECK_THROWS_WITH(voxelize(without_polar_cap(sphere, 20.0), voxel), Contains("no interior"));
+  // A single triangle encloses nothing.
+  TriangleSoup triangle;
+  triangle.V = Vertices(3, 3);
+  triangle.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  triangle.F = Faces(1, 3);
+  triangle.F << 0, 1, 2;
+  CHECK_THROWS_AS(voxelize(triangle, 1.0 / 64), NumericalError);
+  // A frame far larger than the voxel size was chosen for is refused, not voxelized at 10^4 across.
+  CHECK_THROWS_WITH(voxelize(sphere, 2.0 / 10000), Contains("much larger"));
+}
+
+TEST_CASE("the frame voxelization is computed once and shared, and its failure is remembered") {
+  const TriangleSoup sphere = icosphere(3, 1.0);
+  const FrameContext frame(sphere, 3, 1, RunReference::from_first_frame(sphere));
+  const VolumeSamplingParameters defaults;
+  const VolumeSamples& a = frame_volume(frame, defaults);
+  CHECK(&a == &frame_volume(frame, defaults));
+  VolumeSamplingParameters coarser;
+  coarser.voxels = 32;
+  CHECK(&a != &frame_volume(frame, coarser));  // another resolution is another voxelization
+  CHECK(a.voxel_size == Approx(2.0 / 64));
+
+  const TriangleSoup open = without_polar_cap(sphere, 30.0);
+  const FrameContext bad(open, 5, 1, RunReference::from_first_frame(sphere));
+  CHECK_THROWS_WITH(frame_volume(bad, defaults), Contains("frame 5") && Contains("no interior"));
+  CHECK_THROWS_AS(frame_volume(bad, defaults), NumericalError);
+}
