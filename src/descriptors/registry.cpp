@@ -15,6 +15,7 @@
 #include "seqsim/descriptors/volume_shell_histogram.hpp"
 // Includes of the pose-oblivious family (issue 5):
 // Includes of the spectral family (issue 7):
+#include "seqsim/descriptors/spectral_descriptors.hpp"
 // Includes of the template family (issue 8):
 
 namespace seqsim {
@@ -37,6 +38,30 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"spherical-harmonics", [] { return std::make_unique<SphericalHarmonicsDescriptor>(); }},
       // Pose-oblivious family: shape diameter, centricity (issue 5):
       // Spectral family: HKS, SIHKS, WKS, IWKS on LBO and KLBO (issue 7):
+      {"lbo-hks-fv", [] { return make_spectral_descriptor("lbo-hks-fv"); }},
+      {"lbo-hks-sv", [] { return make_spectral_descriptor("lbo-hks-sv"); }},
+      {"lbo-hks-mean", [] { return make_spectral_descriptor("lbo-hks-mean"); }},
+      {"lbo-sihks-fv", [] { return make_spectral_descriptor("lbo-sihks-fv"); }},
+      {"lbo-sihks-sv", [] { return make_spectral_descriptor("lbo-sihks-sv"); }},
+      {"lbo-sihks-mean", [] { return make_spectral_descriptor("lbo-sihks-mean"); }},
+      {"lbo-wks-fv", [] { return make_spectral_descriptor("lbo-wks-fv"); }},
+      {"lbo-wks-sv", [] { return make_spectral_descriptor("lbo-wks-sv"); }},
+      {"lbo-wks-mean", [] { return make_spectral_descriptor("lbo-wks-mean"); }},
+      {"lbo-iwks-fv", [] { return make_spectral_descriptor("lbo-iwks-fv"); }},
+      {"lbo-iwks-sv", [] { return make_spectral_descriptor("lbo-iwks-sv"); }},
+      {"lbo-iwks-mean", [] { return make_spectral_descriptor("lbo-iwks-mean"); }},
+      {"klbo-hks-fv", [] { return make_spectral_descriptor("klbo-hks-fv"); }},
+      {"klbo-hks-sv", [] { return make_spectral_descriptor("klbo-hks-sv"); }},
+      {"klbo-hks-mean", [] { return make_spectral_descriptor("klbo-hks-mean"); }},
+      {"klbo-sihks-fv", [] { return make_spectral_descriptor("klbo-sihks-fv"); }},
+      {"klbo-sihks-sv", [] { return make_spectral_descriptor("klbo-sihks-sv"); }},
+      {"klbo-sihks-mean", [] { return make_spectral_descriptor("klbo-sihks-mean"); }},
+      {"klbo-wks-fv", [] { return make_spectral_descriptor("klbo-wks-fv"); }},
+      {"klbo-wks-sv", [] { return make_spectral_descriptor("klbo-wks-sv"); }},
+      {"klbo-wks-mean", [] { return make_spectral_descriptor("klbo-wks-mean"); }},
+      {"klbo-iwks-fv", [] { return make_spectral_descriptor("klbo-iwks-fv"); }},
+      {"klbo-iwks-sv", [] { return make_spectral_descriptor("klbo-iwks-sv"); }},
+      {"klbo-iwks-mean", [] { return make_spectral_descriptor("klbo-iwks-mean"); }},
       // Template family (issue 8):
   };
   return entries;

@@ -1,0 +1,231 @@
+#include "seqsim/descriptors/gaussian_mixture.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+
+namespace seqsim {
+namespace {
+
+constexpr double minus_infinity = -std::numeric_limits<double>::infinity();
+
+/// Sample weights normalised to sum 1 (equal weights when \p weights is empty).
+Eigen::VectorXd normalised_weights(const Eigen::MatrixXd& X, const Eigen::VectorXd& weights) {
+  const Eigen::Index t = X.rows();
+  if (t == 0) throw NumericalError("gmm: no samples");
+  if (weights.size() == 0) return Eigen::VectorXd::Constant(t, 1.0 / static_cast<double>(t));
+  if (weights.size() != t)
+    throw NumericalError("gmm: " + std::to_string(weights.size()) + " weights for " + std::to_string(t) + " samples");
+  if (!weights.allFinite() || weights.minCoeff() < 0.0) throw NumericalError("gmm: weights must be finite and non-negative");
+  const double total = weights.sum();
+  if (!(total > 0.0)) throw NumericalError("gmm: the weights sum to zero");
+  return weights / total;
+}
+
+/// T x K log(w_k N(x_t; mu_k, Sigma_k)).
+Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& X) {
+  const Eigen::Index k = gmm.components(), d = gmm.dimensions();
+  if (X.cols() != d)
+    throw NumericalError("gmm: samples have " + std::to_string(X.cols()) + " dimensions, the mixture " + std::to_string(d));
+  const Eigen::MatrixXd inverse = gmm.variances.cwiseInverse();  // K x D
+  Eigen::RowVectorXd constant(k);
+  for (Eigen::Index c = 0; c < k; ++c) {
+    const double log_det = (2.0 * M_PI * gmm.variances.row(c).array()).log().sum();
+    const double quadratic = (gmm.means.row(c).array().square() * inverse.row(c).array()).sum();
+    constant[c] = (gmm.weights[c] > 0.0 ? std::log(gmm.weights[c]) : minus_infinity) - 0.5 * (log_det + quadratic);
+  }
+  // -1/2 sum_d (x^2 - 2 x mu + mu^2) / sigma^2, the mu^2 part in the constant.
+  Eigen::MatrixXd out = -0.5 * (X.cwiseAbs2() * inverse.transpose()) + X * gmm.means.cwiseProduct(inverse).transpose();
+  out.rowwise() += constant;
+  return out;
+}
+
+/// Turns log joints into posteriors in place; returns each row's log-sum-exp.
+Eigen::VectorXd normalise_rows(Eigen::MatrixXd& log_p) {
+  Eigen::VectorXd lse(log_p.rows());
+  for (Eigen::Index t = 0; t < log_p.rows(); ++t) {
+    const double top = log_p.row(t).maxCoeff();
+    if (!std::isfinite(top)) throw NumericalError("gmm: a sample has zero or non-finite likelihood under every component");
+    double sum = 0.0;
+    for (Eigen::Index c = 0; c < log_p.cols(); ++c) {
+      const double e = std::exp(log_p(t, c) - top);
+      log_p(t, c) = e;
+      sum += e;
+    }
+    log_p.row(t) /= sum;
+    lse[t] = top + std::log(sum);
+  }
+  return lse;
+}
+
+/// Seeded k-means++ (Arthur, Vassilvitskii 2007) on weighted samples, then Lloyd iterations:
+/// the initial means; the hard assignment gives initial weights and variances.
+GaussianMixture kmeans_initialisation(const Eigen::MatrixXd& X, const Eigen::VectorXd& p, Eigen::Index k,
+                                      const Eigen::RowVectorXd& floor, std::uint64_t seed) {
+  const Eigen::Index t = X.rows(), d = X.cols();
+  Rng rng(derive_seed(seed, 0, hash_name("gmm-kmeans++")));
+  const auto draw = [&](const Eigen::VectorXd& mass) {
+    const double total = mass.sum();
+    if (!(total > 0.0)) return static_cast<Eigen::Index>(rng.uniform() * static_cast<double>(t)) % t;
+    double u = rng.uniform() * total;
+    for (Eigen::Index i = 0; i < t; ++i) {
+      u -= mass[i];
+      if (u < 0.0) return i;
+    }
+    for (Eigen::Index i = t - 1; i >= 0; --i)
+      if (mass[i] > 0.0) return i;
+    return t - 1;
+  };
+  Eigen::MatrixXd centres(k, d);
+  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(t, std::numeric_limits<double>::infinity());
+  centres.row(0) = X.row(draw(p));
+  for (Eigen::Index c = 0;; ++c) {
+    nearest = nearest.cwiseMin((X.rowwise() - centres.row(c)).rowwise().squaredNorm());
+    if (c + 1 == k) break;
+    centres.row(c + 1) = X.row(draw(p.cwiseProduct(nearest)));
+  }
+  Eigen::VectorXi label(t);
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    const Eigen::RowVectorXd centre_norms = centres.rowwise().squaredNorm().transpose();
+    const Eigen::MatrixXd distance = (-2.0 * X * centres.transpose()).rowwise() + centre_norms;
+    for (Eigen::Index i = 0; i < t; ++i) distance.row(i).minCoeff(&label[i]);
+    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(k, d);
+    Eigen::VectorXd mass = Eigen::VectorXd::Zero(k);
+    for (Eigen::Index i = 0; i < t; ++i) {
+      sums.row(label[i]) += p[i] * X.row(i);
+      mass[label[i]] += p[i];
+    }
+    for (Eigen::Index c = 0; c < k; ++c)
+      if (mass[c] > 0.0) centres.row(c) = sums.row(c) / mass[c];  // an empty cluster keeps its centre
+  }
+  GaussianMixture gmm;
+  gmm.means = centres;
+  gmm.weights = Eigen::VectorXd::Zero(k);
+  gmm.variances = Eigen::MatrixXd::Zero(k, d);
+  for (Eigen::Index i = 0; i < t; ++i) {
+    gmm.weights[label[i]] += p[i];
+    gmm.variances.row(label[i]) += p[i] * (X.row(i) - centres.row(label[i])).cwiseAbs2();
+  }
+  for (Eigen::Index c = 0; c < k; ++c) {
+    if (gmm.weights[c] > 0.0) gmm.variances.row(c) /= gmm.weights[c];
+    gmm.variances.row(c) = gmm.variances.row(c).cwiseMax(floor);
+  }
+  // Every component starts alive, so that EM can give it samples.
+  gmm.weights = gmm.weights.cwiseMax(1e-3 / static_cast<double>(k));
+  gmm.weights /= gmm.weights.sum();
+  return gmm;
+}
+
+}  // namespace
+
+Eigen::MatrixXd gmm_posteriors(const GaussianMixture& gmm, const Eigen::MatrixXd& X) {
+  Eigen::MatrixXd posterior = log_joint(gmm, X);
+  normalise_rows(posterior);
+  return posterior;
+}
+
+double gmm_mean_log_likelihood(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights) {
+  const Eigen::VectorXd p = normalised_weights(X, weights);
+  Eigen::MatrixXd posterior = log_joint(gmm, X);
+  return normalise_rows(posterior).dot(p);
+}
+
+GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& weights, const GmmOptions& options) {
+  if (options.components < 1) throw NumericalError("gmm: at least one component is needed");
+  if (options.max_iterations < 0) throw NumericalError("gmm: max_iterations must not be negative");
+  if (!(options.variance_floor > 0.0)) throw NumericalError("gmm: variance_floor must be positive");
+  if (!X.allFinite()) throw NumericalError("gmm: the samples contain non-finite values");
+  const Eigen::VectorXd p = normalised_weights(X, weights);
+  const Eigen::Index d = X.cols();
+  const Eigen::Index alive = (p.array() > 0.0).count();
+  const Eigen::Index k = std::min<Eigen::Index>(options.components, alive);
+
+  const Eigen::RowVectorXd mean = p.transpose() * X;
+  const Eigen::RowVectorXd spread = p.transpose() * (X.rowwise() - mean).cwiseAbs2();
+  const double largest = d > 0 ? spread.maxCoeff() : 0.0;
+  // Floors: a fraction of the dimension's own variance, and a fraction of the largest one, so
+  // that a nearly constant dimension (the HKS at large times) cannot get a standard deviation
+  // at the level of numerical noise, which would make encodings hypersensitive to it.
+  const Eigen::RowVectorXd floor =
+      (1e-3 * spread).cwiseMax(std::max(options.variance_floor * largest, 1e-200));
+
+  GmmFit fit;
+  fit.mixture = kmeans_initialisation(X, p, k, floor, options.seed);
+  Eigen::MatrixXd posterior = log_joint(fit.mixture, X);
+  double current = normalise_rows(posterior).dot(p);
+  fit.log_likelihood.push_back(current);
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    // M-step (Sanchez et al. 2013, appendix A), weighted by p.
+    const Eigen::MatrixXd responsibility = posterior.array().colwise() * p.array();  // T x K
+    const Eigen::VectorXd mass = responsibility.colwise().sum().transpose();
+    const Eigen::MatrixXd first = responsibility.transpose() * X;                     // K x D
+    const Eigen::MatrixXd second = responsibility.transpose() * X.cwiseAbs2();        // K x D
+    for (Eigen::Index c = 0; c < k; ++c) {
+      fit.mixture.weights[c] = mass[c];
+      if (!(mass[c] > 1e-300)) continue;  // no samples: the component is dead, its parameters unused
+      fit.mixture.means.row(c) = first.row(c) / mass[c];
+      const Eigen::RowVectorXd variance = second.row(c) / mass[c] - fit.mixture.means.row(c).cwiseAbs2();
+      fit.mixture.variances.row(c) = variance.cwiseMax(floor);
+    }
+    fit.mixture.weights /= fit.mixture.weights.sum();
+    posterior = log_joint(fit.mixture, X);
+    const double next = normalise_rows(posterior).dot(p);
+    fit.log_likelihood.push_back(next);
+    fit.iterations = iteration;
+    if (next - current < options.tolerance) {
+      fit.converged = true;
+      break;
+    }
+    current = next;
+  }
+  return fit;
+}
+
+Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
+                              bool improved) {
+  const Eigen::VectorXd p = normalised_weights(X, weights);
+  const Eigen::MatrixXd posterior = gmm_posteriors(gmm, X);
+  const Eigen::Index k = gmm.components(), d = gmm.dimensions();
+  Eigen::VectorXd fv = Eigen::VectorXd::Zero(2 * d * k);
+  for (Eigen::Index c = 0; c < k; ++c) {
+    if (!(gmm.weights[c] > 0.0)) continue;
+    const Eigen::VectorXd g = posterior.col(c).cwiseProduct(p);
+    const Eigen::RowVectorXd sigma = gmm.variances.row(c).cwiseSqrt();
+    const Eigen::MatrixXd z = (X.rowwise() - gmm.means.row(c)).array().rowwise() / sigma.array();
+    fv.segment(c * d, d) = z.transpose() * g / std::sqrt(gmm.weights[c]);
+    fv.segment((k + c) * d, d) =
+        (z.cwiseAbs2().transpose() * g - Eigen::VectorXd::Constant(d, g.sum())) / std::sqrt(2.0 * gmm.weights[c]);
+  }
+  if (improved) {
+    fv = fv.unaryExpr([](double z) { return std::copysign(std::sqrt(std::abs(z)), z); });
+    const double norm = fv.norm();
+    if (norm > 0.0) fv /= norm;
+  }
+  return fv;
+}
+
+Eigen::VectorXd super_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
+                             double s, bool normalize) {
+  const Eigen::VectorXd p = normalised_weights(X, weights);
+  const Eigen::MatrixXd posterior = gmm_posteriors(gmm, X);
+  const Eigen::Index k = gmm.components(), d = gmm.dimensions();
+  Eigen::VectorXd sv = Eigen::VectorXd::Zero(k * (d + 1));
+  for (Eigen::Index c = 0; c < k; ++c) {
+    const Eigen::VectorXd g = posterior.col(c).cwiseProduct(p);
+    const double mass = g.sum();
+    if (!(mass > 0.0)) continue;
+    sv[c * (d + 1)] = s * std::sqrt(mass);
+    sv.segment(c * (d + 1) + 1, d) = (X.rowwise() - gmm.means.row(c)).transpose() * g / std::sqrt(mass);
+  }
+  if (normalize) {
+    const double norm = sv.norm();
+    if (norm > 0.0) sv /= norm;
+  }
+  return sv;
+}
+
+}  // namespace seqsim

@@ -1,0 +1,577 @@
+#include "seqsim/descriptors/spectral_descriptors.hpp"
+
+#include <tbb/collaborative_call_once.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <utility>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+
+namespace seqsim {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Caches
+
+/// Values made once per key, shared from any thread. Waiting threads help with (TBB-isolated)
+/// parallel work inside the maker instead of blocking, so nested use from TBB tasks cannot
+/// deadlock. A maker's exception is stored and rethrown to every later caller of that key (all
+/// makers here are deterministic: retrying would fail the same way, at the same cost).
+class KeyedCache {
+ public:
+  KeyedCache() : state_(std::make_shared<State>()) {}
+
+  template <class T, class Make>
+  const T& get(const std::string& key, Make&& make) const {
+    std::shared_ptr<Slot> slot;
+    {
+      std::lock_guard<std::mutex> lock(state_->mutex);
+      auto& entry = state_->slots[key];
+      if (!entry) entry = std::make_shared<Slot>();
+      slot = entry;
+    }
+    tbb::collaborative_call_once(slot->once, [&] {
+      try {
+        slot->value = std::make_shared<T>(make());
+      } catch (...) {
+        slot->error = std::current_exception();
+      }
+    });
+    if (slot->error) std::rethrow_exception(slot->error);
+    return *static_cast<const T*>(slot->value.get());
+  }
+
+ private:
+  struct Slot {
+    tbb::collaborative_once_flag once;
+    std::shared_ptr<const void> value;
+    std::exception_ptr error;
+  };
+  struct State {
+    std::mutex mutex;
+    std::map<std::string, std::shared_ptr<Slot>> slots;
+  };
+  std::shared_ptr<State> state_;
+};
+
+/// The per-frame keyed intermediates of the family (eigenbases, signatures).
+struct FrameSpectralCache {
+  KeyedCache cache;
+};
+
+/// Run-level data of a reference made without a first frame: the frame is its own first frame.
+struct OwnRunCache {
+  KeyedCache cache;
+};
+
+/// Run-level data of one run: a context over its first frame, and keyed results on it.
+struct RunState {
+  RunReference reference;  // first_frame cleared: the registry must not keep the mesh alive
+  std::unique_ptr<FrameContext> context;
+  KeyedCache cache;
+};
+
+/// Run states by first frame. An entry lives while its first frame does (plus until the next
+/// lookup purges it); the caller keeps the first frame alive while it uses the state.
+class RunRegistry {
+ public:
+  static std::shared_ptr<RunState> find_or_create(const RunReference& reference) {
+    static std::mutex mutex;
+    static std::vector<std::pair<std::weak_ptr<const TriangleSoup>, std::shared_ptr<RunState>>> entries;
+    std::lock_guard<std::mutex> lock(mutex);
+    std::shared_ptr<RunState> found;
+    std::vector<std::pair<std::weak_ptr<const TriangleSoup>, std::shared_ptr<RunState>>> alive;
+    for (auto& entry : entries) {
+      const auto mesh = entry.first.lock();
+      if (!mesh) continue;
+      if (mesh == reference.first_frame) found = entry.second;
+      alive.push_back(std::move(entry));
+    }
+    entries = std::move(alive);
+    if (found) return found;
+    auto state = std::make_shared<RunState>();
+    state->reference = reference;
+    state->reference.first_frame = nullptr;
+    state->context = std::make_unique<FrameContext>(*reference.first_frame, 0, 0, state->reference);
+    entries.emplace_back(reference.first_frame, state);
+    return state;
+  }
+};
+
+/// The run-level context and cache as seen from one frame.
+struct RunAccess {
+  const FrameContext* context = nullptr;
+  const KeyedCache* cache = nullptr;
+  std::shared_ptr<RunState> state;  // keeps a registry entry alive during use
+};
+
+RunAccess run_access(const FrameContext& frame) {
+  RunAccess access;
+  if (!frame.reference().first_frame) {
+    access.context = &frame;
+    access.cache = &frame.shared<OwnRunCache>([](const FrameContext&) { return OwnRunCache{}; }).cache;
+    return access;
+  }
+  access.state = RunRegistry::find_or_create(frame.reference());
+  access.context = access.state->context.get();
+  access.cache = &access.state->cache;
+  return access;
+}
+
+const KeyedCache& frame_cache(const FrameContext& frame) {
+  return frame.shared<FrameSpectralCache>([](const FrameContext&) { return FrameSpectralCache{}; }).cache;
+}
+
+/// Exact text of a double for cache keys.
+std::string key_number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%a", x);
+  return buffer;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Names
+
+constexpr std::array<SpectralOperator, 2> all_operators = {SpectralOperator::LBO, SpectralOperator::KLBO};
+constexpr std::array<SpectralSignature, 4> all_signatures = {SpectralSignature::HKS, SpectralSignature::SIHKS,
+                                                             SpectralSignature::WKS, SpectralSignature::IWKS};
+constexpr std::array<SpectralEncoding, 3> all_encodings = {SpectralEncoding::FisherVector,
+                                                           SpectralEncoding::SuperVector, SpectralEncoding::Mean};
+
+std::string operator_name(SpectralOperator op) { return op == SpectralOperator::LBO ? "lbo" : "klbo"; }
+
+std::string signature_name(SpectralSignature s) {
+  switch (s) {
+    case SpectralSignature::HKS: return "hks";
+    case SpectralSignature::SIHKS: return "sihks";
+    case SpectralSignature::WKS: return "wks";
+    case SpectralSignature::IWKS: return "iwks";
+  }
+  return "";
+}
+
+std::string encoding_name(SpectralEncoding e) {
+  switch (e) {
+    case SpectralEncoding::FisherVector: return "fv";
+    case SpectralEncoding::SuperVector: return "sv";
+    case SpectralEncoding::Mean: return "mean";
+  }
+  return "";
+}
+
+std::string descriptor_name(SpectralOperator op, SpectralSignature s, SpectralEncoding e) {
+  return operator_name(op) + "-" + signature_name(s) + "-" + encoding_name(e);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Per-frame and run-level computations
+
+std::string eigenbasis_key(SpectralOperator op, int eigenpairs, double epsilon) {
+  return "eigenbasis:" + operator_name(op) + ":" + std::to_string(eigenpairs) +
+         (op == SpectralOperator::KLBO ? ":" + key_number(epsilon) : "");
+}
+
+std::string signature_key(SpectralOperator op, SpectralSignature s, const SpectralSettings& p, const SpectralRange& range) {
+  std::string key = "signature:" + eigenbasis_key(op, p.eigenpairs, p.kinetic_epsilon) + ":" + signature_name(s) + ":" +
+                    std::to_string(p.samples) + ":" + key_number(range.first_nonzero) + ":" + key_number(range.largest);
+  if (s == SpectralSignature::SIHKS) key += ":" + std::to_string(p.frequencies);
+  if (s == SpectralSignature::WKS) key += ":" + key_number(p.wks_variance);
+  if (s == SpectralSignature::IWKS) key += ":" + key_number(p.iwks_variance) + ":" + key_number(p.beta);
+  return key;
+}
+
+/// The spectral range the frame's signatures are sampled over (run grid or own spectrum).
+SpectralRange sampling_range(const FrameContext& frame, SpectralOperator op, const SpectralSettings& p) {
+  if (!p.run_grid) return spectral_range(frame_eigenbasis(frame, op, p.eigenpairs, p.kinetic_epsilon));
+  const RunAccess run = run_access(frame);
+  return spectral_range(frame_eigenbasis(*run.context, op, p.eigenpairs, p.kinetic_epsilon));
+}
+
+/// Per-vertex weights of the encodings: Voronoi areas or 1, 0 on vertices outside the operator.
+Eigen::VectorXd vertex_weights(const FrameContext& frame, const SpectralSettings& p) {
+  const CotanLaplacian& op = frame_laplacian(frame);
+  return p.area_weighted ? op.mass : Eigen::VectorXd(op.active.cast<double>());
+}
+
+GmmOptions dictionary_options(const SpectralSettings& p) {
+  GmmOptions options;
+  options.components = p.components;
+  options.max_iterations = p.em_iterations;
+  // A fixed number of iterations: a stopping threshold would make the dictionary jump with the
+  // iteration at which the gain crosses it; without one the dictionary, and so every encoding,
+  // depends continuously on the signatures (invariances hold to solver precision).
+  options.tolerance = -std::numeric_limits<double>::infinity();
+  options.seed = static_cast<std::uint64_t>(p.dictionary_seed);
+  return options;
+}
+
+/// Up to \p count rows of positive weight, drawn without replacement with a seeded generator,
+/// in the lexicographic order of their signatures: the dictionary then does not depend on the
+/// order of the vertices (k-means++ and EM see the same sequence whatever the labelling).
+std::vector<Eigen::Index> sample_rows(const Eigen::MatrixXd& X, const Eigen::VectorXd& weights, int count,
+                                      std::uint64_t seed) {
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index i = 0; i < weights.size(); ++i)
+    if (weights[i] > 0.0) rows.push_back(i);
+  const auto signature_order = [&](Eigen::Index a, Eigen::Index b) {
+    for (Eigen::Index j = 0; j < X.cols(); ++j)
+      if (X(a, j) != X(b, j)) return X(a, j) < X(b, j);
+    return weights[a] < weights[b];
+  };
+  std::sort(rows.begin(), rows.end(), signature_order);
+  if (static_cast<int>(rows.size()) <= count) return rows;
+  Rng rng(derive_seed(seed, 0, hash_name("spectral-dictionary-sample")));
+  for (int i = 0; i < count; ++i) {
+    const auto remaining = static_cast<std::uint64_t>(rows.size()) - static_cast<std::uint64_t>(i);
+    const auto j = static_cast<std::size_t>(i) + static_cast<std::size_t>(rng.next() % remaining);
+    std::swap(rows[static_cast<std::size_t>(i)], rows[j]);
+  }
+  rows.resize(static_cast<std::size_t>(count));
+  std::sort(rows.begin(), rows.end(), signature_order);
+  return rows;
+}
+
+/// Fits the dictionary on sampled rows of several signature matrices.
+GaussianMixture fit_dictionary(const std::vector<std::pair<const Eigen::MatrixXd*, Eigen::VectorXd>>& sets,
+                               const SpectralSettings& p) {
+  const int per_set = (p.dictionary_samples + static_cast<int>(sets.size()) - 1) / static_cast<int>(sets.size());
+  std::vector<std::vector<Eigen::Index>> chosen;
+  Eigen::Index total = 0;
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    chosen.push_back(sample_rows(*sets[s].first, sets[s].second, per_set,
+                                 derive_seed(static_cast<std::uint64_t>(p.dictionary_seed), s, 0)));
+    total += static_cast<Eigen::Index>(chosen.back().size());
+  }
+  if (total == 0) throw NumericalError("spectral dictionary: no vertex to fit it on");
+  const Eigen::Index d = sets.front().first->cols();
+  Eigen::MatrixXd X(total, d);
+  Eigen::VectorXd w(total);
+  Eigen::Index row = 0;
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    // Each set keeps its weight proportions; sets weigh the same in total.
+    const double set_total = [&] {
+      double sum = 0.0;
+      for (Eigen::Index i : chosen[s]) sum += sets[s].second[i];
+      return sum;
+    }();
+    for (Eigen::Index i : chosen[s]) {
+      X.row(row) = sets[s].first->row(i);
+      w[row++] = sets[s].second[i] / set_total;
+    }
+  }
+  return fit_gaussian_mixture(X, w, dictionary_options(p)).mixture;
+}
+
+/// The run's dictionary: fitted on the first frame's signatures (see the header).
+const GaussianMixture& run_dictionary(const FrameContext& frame, SpectralOperator op, SpectralSignature s,
+                                      const SpectralSettings& p) {
+  const RunAccess run = run_access(frame);
+  const FrameContext& first = *run.context;
+  const SpectralRange range = spectral_range(frame_eigenbasis(first, op, p.eigenpairs, p.kinetic_epsilon));
+  const std::string key = "dictionary:" + signature_key(op, s, p, range) + ":" + std::to_string(p.area_weighted) + ":" +
+                          std::to_string(p.components) + ":" + std::to_string(p.em_iterations) + ":" +
+                          std::to_string(p.dictionary_samples) + ":" + std::to_string(p.dictionary_seed);
+  return run.cache->get<GaussianMixture>(key, [&] {
+    const Eigen::MatrixXd& X = frame_signature(first, op, s, p, range);
+    return fit_dictionary({{&X, vertex_weights(first, p)}}, p);
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// The descriptors
+
+/// What learn_spectral_dictionary needs to know about a descriptor of the family.
+class SpectralDescriptorInfo {
+ public:
+  virtual ~SpectralDescriptorInfo() = default;
+  virtual SpectralOperator spectral_operator() const = 0;
+  virtual SpectralSignature spectral_signature() const = 0;
+  virtual SpectralEncoding spectral_encoding() const = 0;
+  virtual const SpectralSettings& settings() const = 0;
+};
+
+}  // namespace
+
+/// One parameters type per combination, so that each exposes only its own fields.
+template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
+struct SpectralParameters : SpectralSettings {};
+
+template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
+std::vector<ParameterField> describe(SpectralParameters<O, S, E>& p) {
+  std::vector<ParameterField> fields = {
+      {"eigenpairs", &p.eigenpairs,
+       "k smallest eigenpairs (paper: 300; 100 by default from measured cost and accuracy, see docs)"}};
+  if (O == SpectralOperator::KLBO)
+    fields.push_back({"kinetic_epsilon", &p.kinetic_epsilon,
+                      "KLBO density K = max(epsilon, s H), s = sqrt(area / 4 pi) (paper eq. 22: 1e-8)"});
+  if (S == SpectralSignature::HKS || S == SpectralSignature::SIHKS)
+    fields.push_back({"samples", &p.samples, "times, log-spaced over [4 ln10 / lambda_max, 4 ln10 / lambda_f] (paper: 100)"});
+  if (S == SpectralSignature::SIHKS)
+    fields.push_back({"frequencies", &p.frequencies, "Fourier magnitudes kept (paper settings: the first 15)"});
+  if (S == SpectralSignature::WKS) {
+    fields.push_back({"samples", &p.samples, "energies over [log lambda_f, log lambda_max] (paper: 100)"});
+    fields.push_back({"wks_variance", &p.wks_variance, "Gaussian width in energy steps (Aubry et al.; paper: wksvar = 6)"});
+  }
+  if (S == SpectralSignature::IWKS) {
+    fields.push_back({"samples", &p.samples, "energies over [cbrt lambda_f, cbrt lambda_max] (paper eq. 26: 100)"});
+    fields.push_back({"iwks_variance", &p.iwks_variance,
+                      "Gaussian width in cube-root energy steps (paper: iwksvar 2.5 to 5 by benchmark; 5)"});
+    fields.push_back({"beta", &p.beta, "curvature term S = beta c / mean(c), c = max principal curvature (paper eq. 27: 0.5)"});
+  }
+  fields.push_back({"run_grid", &p.run_grid,
+                    "1: times/energies from the run's first frame's spectrum; 0: each frame's own (the paper's per-shape grid)"});
+  if (E != SpectralEncoding::Mean) {
+    fields.push_back({"area_weighted", &p.area_weighted,
+                      "1: vertices weigh their Voronoi area in dictionary and encoding; 0: equal weights (paper's 1/T)"});
+    fields.push_back({"components", &p.components, "GMM components K of the dictionary (paper settings: 38)"});
+    fields.push_back({"em_iterations", &p.em_iterations, "EM iterations at most (stops at a gain below 1e-6 per sample)"});
+    fields.push_back({"dictionary_samples", &p.dictionary_samples,
+                      "per-vertex signatures of the run's first frame (seeded sample) the dictionary is fitted on"});
+    fields.push_back({"dictionary_seed", &p.dictionary_seed, "seed of the dictionary sample and k-means++ initialisation"});
+  }
+  if (E == SpectralEncoding::FisherVector)
+    fields.push_back({"improved", &p.improved,
+                      "1: power and L2 normalisation (Perronnin et al. 2010); 0: raw eqs. 31-33 (default: a "
+                      "first-frame dictionary gives that frame FV ~0, which L2 normalisation turns into noise)"});
+  if (E == SpectralEncoding::SuperVector) {
+    fields.push_back({"sv_mass_weight", &p.sv_mass_weight,
+                      "s of eq. 34 in units of the dictionary's mean standard deviation (1)"});
+    fields.push_back({"sv_normalize", &p.sv_normalize, "1: L2-normalise the super vector"});
+  }
+  return fields;
+}
+
+template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
+void validate(const SpectralParameters<O, S, E>& p) {
+  const std::string name = descriptor_name(O, S, E) + ".";
+  const auto flag = [&](int value, const char* field) {
+    if (value != 0 && value != 1) throw OptionError(name + field + " must be 0 or 1");
+  };
+  if (p.eigenpairs < 3) throw OptionError(name + "eigenpairs must be at least 3");
+  if (!(p.kinetic_epsilon > 0.0) || !std::isfinite(p.kinetic_epsilon))
+    throw OptionError(name + "kinetic_epsilon must be positive");
+  if (p.samples < 2) throw OptionError(name + "samples must be at least 2");
+  if (S == SpectralSignature::SIHKS && (p.frequencies < 1 || p.frequencies > p.samples - 1))
+    throw OptionError(name + "frequencies must be between 1 and samples - 1");
+  if (!(p.wks_variance > 0.0) || !std::isfinite(p.wks_variance)) throw OptionError(name + "wks_variance must be positive");
+  if (!(p.iwks_variance > 0.0) || !std::isfinite(p.iwks_variance))
+    throw OptionError(name + "iwks_variance must be positive");
+  if (!(p.beta >= 0.0) || !std::isfinite(p.beta)) throw OptionError(name + "beta must be zero or positive");
+  flag(p.run_grid, "run_grid");
+  flag(p.area_weighted, "area_weighted");
+  flag(p.improved, "improved");
+  flag(p.sv_normalize, "sv_normalize");
+  if (p.components < 1) throw OptionError(name + "components must be at least 1");
+  if (p.em_iterations < 0) throw OptionError(name + "em_iterations must not be negative");
+  if (E != SpectralEncoding::Mean && p.dictionary_samples < p.components)
+    throw OptionError(name + "dictionary_samples must be at least components");
+  if (p.dictionary_seed < 0) throw OptionError(name + "dictionary_seed must not be negative");
+  if (!(p.sv_mass_weight >= 0.0) || !std::isfinite(p.sv_mass_weight))
+    throw OptionError(name + "sv_mass_weight must be zero or positive");
+}
+
+namespace {
+
+template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
+class SpectralDescriptor final : public DescriptorWithParameters<SpectralParameters<O, S, E>>,
+                                 public SpectralDictionaryUser,
+                                 public SpectralDescriptorInfo {
+  using Base = DescriptorWithParameters<SpectralParameters<O, S, E>>;
+
+ public:
+  SpectralDescriptor() : Base(SpectralParameters<O, S, E>{}, Metric::L2), name_(descriptor_name(O, S, E)) {
+    validate(this->params_);
+  }
+
+  std::string_view name() const override { return name_; }
+  std::string_view summary() const override { return summary_text(); }
+  std::string_view citation() const override { return citation_text(); }
+  Metric default_metric() const override { return Metric::L2; }
+
+  Eigen::VectorXd compute(const FrameContext& frame) const override {
+    const SpectralSettings& p = this->params_;
+    const SpectralRange range = sampling_range(frame, O, p);
+    const Eigen::MatrixXd& X = frame_signature(frame, O, S, p, range);
+    const Eigen::VectorXd w = vertex_weights(frame, p);
+    if (E == SpectralEncoding::Mean) return X.transpose() * w / w.sum();
+    const GaussianMixture& gmm = dictionary_ ? *dictionary_ : run_dictionary(frame, O, S, p);
+    if (gmm.dimensions() != X.cols())
+      throw NumericalError(name_ + ": the dictionary has " + std::to_string(gmm.dimensions()) +
+                           " dimensions, the signature " + std::to_string(X.cols()));
+    if (E == SpectralEncoding::FisherVector) return fisher_vector(gmm, X, w, p.improved != 0);
+    const double s = p.sv_mass_weight * gmm.variances.cwiseSqrt().mean();
+    return super_vector(gmm, X, w, s, p.sv_normalize != 0);
+  }
+
+  void set_dictionary(std::shared_ptr<const GaussianMixture> dictionary) override { dictionary_ = std::move(dictionary); }
+  std::shared_ptr<const GaussianMixture> dictionary() const override { return dictionary_; }
+
+  SpectralOperator spectral_operator() const override { return O; }
+  SpectralSignature spectral_signature() const override { return S; }
+  SpectralEncoding spectral_encoding() const override { return E; }
+  const SpectralSettings& settings() const override { return this->params_; }
+
+ private:
+  static std::string_view summary_text() {
+    static const std::string text = [] {
+      const std::string signature = S == SpectralSignature::HKS     ? "heat kernel signature"
+                                    : S == SpectralSignature::SIHKS ? "scale-invariant heat kernel signature"
+                                    : S == SpectralSignature::WKS   ? "wave kernel signature"
+                                                                    : "improved wave kernel signature with curvature term";
+      const std::string op = O == SpectralOperator::LBO ? "Laplace-Beltrami operator"
+                                                        : "kinetic (mean-curvature weighted) Laplace-Beltrami operator";
+      const std::string encoding = E == SpectralEncoding::FisherVector ? "Fisher vector over a GMM dictionary"
+                                   : E == SpectralEncoding::SuperVector ? "super vector over a GMM dictionary"
+                                                                        : "area-weighted mean over the surface";
+      return signature + " on the " + op + ", per frame as its " + encoding +
+             (E == SpectralEncoding::Mean ? "" : " learned from the run's first frame");
+    }();
+    return text;
+  }
+  static std::string_view citation_text() {
+    static const std::string text = [] {
+      std::string cite = "Curvature-based spectral signatures for non-rigid shape retrieval (KLBO-IWKS paper), sections 3-5";
+      if (S == SpectralSignature::HKS) cite += "; Sun, Ovsjanikov, Guibas, SGP 2009";
+      if (S == SpectralSignature::SIHKS) cite += "; Bronstein, Kokkinos, CVPR 2010";
+      if (S == SpectralSignature::WKS) cite += "; Aubry, Schlickewei, Cremers, ICCV 2011";
+      if (S == SpectralSignature::IWKS) cite += "; Limberger, Wilson 2015";
+      if (E == SpectralEncoding::FisherVector) cite += "; Perronnin, Sanchez, Mensink, ECCV 2010";
+      if (E == SpectralEncoding::SuperVector) cite += "; Zhou, Yu, Zhang, Huang, ECCV 2010";
+      return cite;
+    }();
+    return text;
+  }
+
+  std::string name_;
+  std::shared_ptr<const GaussianMixture> dictionary_;
+};
+
+template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
+std::unique_ptr<Descriptor> make_one() {
+  return std::make_unique<SpectralDescriptor<O, S, E>>();
+}
+
+using Factory = std::unique_ptr<Descriptor> (*)();
+
+template <SpectralOperator O, SpectralSignature S>
+void add_encodings(std::vector<std::pair<std::string, Factory>>& out) {
+  out.emplace_back(descriptor_name(O, S, SpectralEncoding::FisherVector), &make_one<O, S, SpectralEncoding::FisherVector>);
+  out.emplace_back(descriptor_name(O, S, SpectralEncoding::SuperVector), &make_one<O, S, SpectralEncoding::SuperVector>);
+  out.emplace_back(descriptor_name(O, S, SpectralEncoding::Mean), &make_one<O, S, SpectralEncoding::Mean>);
+}
+
+template <SpectralOperator O>
+void add_signatures(std::vector<std::pair<std::string, Factory>>& out) {
+  add_encodings<O, SpectralSignature::HKS>(out);
+  add_encodings<O, SpectralSignature::SIHKS>(out);
+  add_encodings<O, SpectralSignature::WKS>(out);
+  add_encodings<O, SpectralSignature::IWKS>(out);
+}
+
+const std::vector<std::pair<std::string, Factory>>& factories() {
+  static const std::vector<std::pair<std::string, Factory>> list = [] {
+    std::vector<std::pair<std::string, Factory>> out;
+    add_signatures<SpectralOperator::LBO>(out);
+    add_signatures<SpectralOperator::KLBO>(out);
+    return out;
+  }();
+  return list;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public functions
+
+const CotanLaplacian& frame_laplacian(const FrameContext& frame) {
+  return frame.shared<CotanLaplacian>([](const FrameContext& f) { return cotan_laplacian(f.mesh()); });
+}
+
+const PrincipalCurvatures& frame_curvatures(const FrameContext& frame) {
+  return frame.shared<PrincipalCurvatures>([](const FrameContext& f) { return principal_curvatures(f.mesh()); });
+}
+
+const OperatorEigenbasis& frame_eigenbasis(const FrameContext& frame, SpectralOperator op, int eigenpairs,
+                                           double kinetic_epsilon) {
+  return frame_cache(frame).get<OperatorEigenbasis>(eigenbasis_key(op, eigenpairs, kinetic_epsilon), [&] {
+    const CotanLaplacian& laplacian = frame_laplacian(frame);
+    EigenSolveOptions options;
+    options.eigenpairs = eigenpairs;
+    if (op == SpectralOperator::LBO) return operator_eigenbasis(laplacian, Eigen::VectorXd(), options);
+    const Eigen::VectorXd density =
+        kinetic_density(frame_curvatures(frame).mean, laplacian.mass.sum(), kinetic_epsilon);
+    return operator_eigenbasis(laplacian, density, options);
+  });
+}
+
+const Eigen::MatrixXd& frame_signature(const FrameContext& frame, SpectralOperator op, SpectralSignature signature,
+                                       const SpectralSettings& p, const SpectralRange& range) {
+  return frame_cache(frame).get<Eigen::MatrixXd>(signature_key(op, signature, p, range), [&]() -> Eigen::MatrixXd {
+    const OperatorEigenbasis& basis = frame_eigenbasis(frame, op, p.eigenpairs, p.kinetic_epsilon);
+    // Scaling by the total mass makes HKS and WKS values dimensionless (their eigenvectors are
+    // normalised so that sum_i B_i phi_i^2 = 1): a uniform scaling of the run leaves them as they are.
+    const double mass = basis.B.sum();
+    switch (signature) {
+      case SpectralSignature::HKS: return mass * heat_kernel_signature(basis, heat_kernel_times(range, p.samples));
+      case SpectralSignature::SIHKS:
+        return scale_invariant_heat_kernel_signature(basis, heat_kernel_times(range, p.samples), p.frequencies);
+      case SpectralSignature::WKS: {
+        const Eigen::VectorXd e = wave_kernel_log_energies(range, p.samples);
+        return mass * wave_kernel_signature(basis, e, p.wks_variance * (e[1] - e[0]));
+      }
+      case SpectralSignature::IWKS: {
+        const Eigen::VectorXd e = improved_wave_kernel_energies(range, p.samples);
+        const CotanLaplacian& laplacian = frame_laplacian(frame);
+        const Eigen::VectorXd term = iwks_curvature_term(frame_curvatures(frame).k1, laplacian.mass, p.beta);
+        Eigen::MatrixXd out = mass * improved_wave_kernel_signature(basis, e, p.iwks_variance * (e[1] - e[0]),
+                                                                    Eigen::VectorXd::Zero(term.size()));
+        out.colwise() += term;
+        return out;
+      }
+    }
+    throw NumericalError("spectral signature: unknown kind");
+  });
+}
+
+std::shared_ptr<const GaussianMixture> learn_spectral_dictionary(const Descriptor& descriptor,
+                                                                 const std::vector<TriangleSoup>& meshes) {
+  const auto* info = dynamic_cast<const SpectralDescriptorInfo*>(&descriptor);
+  if (!info || info->spectral_encoding() == SpectralEncoding::Mean)
+    throw OptionError(std::string(descriptor.name()) + " does not use a dictionary");
+  if (meshes.empty()) throw OptionError("a dictionary needs at least one mesh");
+  const SpectralSettings& p = info->settings();
+  const SpectralOperator op = info->spectral_operator();
+  const SpectralSignature s = info->spectral_signature();
+  const RunReference reference = RunReference::from_first_frame(meshes.front());
+  std::vector<std::unique_ptr<FrameContext>> contexts;
+  for (std::size_t i = 0; i < meshes.size(); ++i)
+    contexts.push_back(std::make_unique<FrameContext>(meshes[i], i, 0, reference));
+  std::vector<std::pair<const Eigen::MatrixXd*, Eigen::VectorXd>> sets;
+  for (const auto& context : contexts) {
+    const SpectralRange range = sampling_range(*context, op, p);
+    sets.emplace_back(&frame_signature(*context, op, s, p, range), vertex_weights(*context, p));
+  }
+  return std::make_shared<const GaussianMixture>(fit_dictionary(sets, p));
+}
+
+std::vector<std::string> spectral_descriptor_names() {
+  std::vector<std::string> names;
+  for (const auto& entry : factories()) names.push_back(entry.first);
+  return names;
+}
+
+std::unique_ptr<Descriptor> make_spectral_descriptor(const std::string& name) {
+  for (const auto& [entry_name, factory] : factories())
+    if (entry_name == name) return factory();
+  throw OptionError("unknown spectral descriptor '" + name + "'");
+}
+
+}  // namespace seqsim

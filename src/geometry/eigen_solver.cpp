@@ -1,0 +1,307 @@
+#include "seqsim/geometry/eigen_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <Spectra/SymGEigsShiftSolver.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <vector>
+#ifdef SEQSIM_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
+
+#include "seqsim/core/error.hpp"
+
+namespace seqsim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// y = (W - sigma B)^-1 x through a sparse Cholesky factorisation (Spectra's OpType interface).
+template <class Solver>
+class ShiftInvertOperator {
+ public:
+  using Scalar = double;
+  ShiftInvertOperator(const SparseMatrix& W, const Eigen::VectorXd& B, EigenSolveReport& report)
+      : W_(W), B_(B), report_(report) {}
+
+  Eigen::Index rows() const { return W_.rows(); }
+  Eigen::Index cols() const { return W_.cols(); }
+
+  void set_shift(double sigma) {
+    if (factored_ && sigma == sigma_) return;
+    const auto start = Clock::now();
+    SparseMatrix diagonal(W_.rows(), W_.cols());
+    diagonal.setIdentity();
+    diagonal.diagonal() = B_;
+    const SparseMatrix shifted = W_ - sigma * diagonal;
+    solver_.compute(shifted);
+    if (solver_.info() != Eigen::Success)
+      throw NumericalError("eigen solve: the Cholesky factorisation of W - sigma B failed (W not positive "
+                           "semidefinite, or non-finite entries)");
+    sigma_ = sigma;
+    factored_ = true;
+    report_.factor_seconds += seconds_since(start);
+  }
+
+  void perform_op(const double* x_in, double* y_out) const {
+    ++report_.operations;
+    Eigen::Map<const Eigen::VectorXd> x(x_in, W_.rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, W_.rows());
+    y = solver_.solve(x);
+  }
+
+ private:
+  const SparseMatrix& W_;
+  const Eigen::VectorXd& B_;
+  EigenSolveReport& report_;
+  Solver solver_;
+  double sigma_ = 0.0;
+  bool factored_ = false;
+};
+
+/// y = B x for the diagonal B (Spectra's BOpType interface).
+class DiagonalOperator {
+ public:
+  using Scalar = double;
+  explicit DiagonalOperator(const Eigen::VectorXd& B) : B_(B) {}
+  Eigen::Index rows() const { return B_.size(); }
+  Eigen::Index cols() const { return B_.size(); }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, B_.size());
+    Eigen::Map<Eigen::VectorXd> y(y_out, B_.size());
+    y = B_.cwiseProduct(x);
+  }
+
+ private:
+  const Eigen::VectorXd& B_;
+};
+
+void sort_ascending(Eigenpairs& pairs) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(pairs.values.size()));
+  std::iota(order.begin(), order.end(), Eigen::Index{0});
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return pairs.values[a] < pairs.values[b]; });
+  Eigen::VectorXd values(pairs.values.size());
+  Eigen::MatrixXd vectors(pairs.vectors.rows(), pairs.vectors.cols());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    values[static_cast<Eigen::Index>(i)] = pairs.values[order[i]];
+    vectors.col(static_cast<Eigen::Index>(i)) = pairs.vectors.col(order[i]);
+  }
+  pairs.values = std::move(values);
+  pairs.vectors = std::move(vectors);
+}
+
+/// Dense shift-invert: the eigenpairs of B^1/2 (W - sigma B)^-1 B^1/2. Exact like any dense solve,
+/// and, unlike the eigenvalues of B^-1/2 W B^-1/2, accurate at the low end of the spectrum when B
+/// spans many orders of magnitude (the KLBO's epsilon, mass floors).
+Eigenpairs dense_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::Index k, double shift) {
+  Eigen::MatrixXd M = Eigen::MatrixXd(W);
+  M.diagonal() -= shift * B;
+  const Eigen::LLT<Eigen::MatrixXd> factor(M);
+  if (factor.info() != Eigen::Success)
+    throw NumericalError("eigen solve: the Cholesky factorisation of W - sigma B failed (W not positive semidefinite)");
+  const Eigen::VectorXd root = B.cwiseSqrt();
+  Eigen::MatrixXd G = factor.solve(Eigen::MatrixXd(root.asDiagonal()));
+  G = root.asDiagonal() * G;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (G + G.transpose()));
+  if (eig.info() != Eigen::Success) throw NumericalError("eigen solve: the dense symmetric solver failed");
+  // nu = 1 / (lambda - sigma), largest first for the smallest lambda.
+  const Eigen::Index n = W.rows();
+  Eigenpairs pairs;
+  pairs.values.resize(k);
+  pairs.vectors.resize(n, k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    pairs.values[j] = shift + 1.0 / eig.eigenvalues()[n - 1 - j];
+    pairs.vectors.col(j) = eig.eigenvectors().col(n - 1 - j).cwiseQuotient(root);
+  }
+  pairs.report.method = "dense";
+  pairs.report.shift = shift;
+  return pairs;
+}
+
+/// Number of eigenvalues of W phi = lambda B phi below \p tau, by Sylvester's law of inertia on
+/// an LDL^T factorisation of W - tau B; -1 when the factorisation breaks down.
+Eigen::Index eigenvalues_below(const SparseMatrix& W, const Eigen::VectorXd& B, double tau) {
+  SparseMatrix diagonal(W.rows(), W.cols());
+  diagonal.setIdentity();
+  diagonal.diagonal() = B;
+  const Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> factor(W - tau * diagonal);
+  if (factor.info() != Eigen::Success || !factor.vectorD().allFinite()) return -1;
+  return (factor.vectorD().array() < 0.0).count();
+}
+
+/// Spectra on nev eigenpairs (nev > k, see below).
+template <class Solver>
+Eigenpairs spectra_solve(ShiftInvertOperator<Solver>& op, DiagonalOperator& b_op, Eigen::Index n, Eigen::Index nev,
+                         const EigenSolveOptions& options, EigenSolveReport& report) {
+  Eigen::Index subspace = options.subspace > 0 ? options.subspace : std::max<Eigen::Index>(2 * nev + 1, nev + 32);
+  subspace = std::min(std::max(subspace, nev + 1), n);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    Spectra::SymGEigsShiftSolver<ShiftInvertOperator<Solver>, DiagonalOperator, Spectra::GEigsMode::ShiftInvert> eigs(
+        op, b_op, nev, subspace, report.shift);
+    eigs.init();
+    eigs.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance);
+    report.iterations += static_cast<int>(eigs.num_iterations());
+    report.subspace = static_cast<int>(subspace);
+    if (eigs.info() == Spectra::CompInfo::Successful) {
+      Eigenpairs pairs;
+      pairs.values = eigs.eigenvalues();
+      pairs.vectors = eigs.eigenvectors();
+      sort_ascending(pairs);
+      return pairs;
+    }
+    if (subspace == n) break;
+    subspace = std::min(2 * subspace, n);
+  }
+  throw NumericalError("eigen solve: Lanczos did not converge to " + std::to_string(nev) + " eigenpairs in " +
+                       std::to_string(options.max_iterations) + " restarts (subspace " + std::to_string(subspace) +
+                       ", n = " + std::to_string(n) + ")");
+}
+
+/// Single-vector Lanczos can converge to the wanted number of Ritz values while a copy of an
+/// exactly repeated eigenvalue (a symmetric mesh: a sphere's bands) is still missing, and return
+/// a later eigenvalue in its place. So more pairs than asked are computed, and the count below
+/// the k-th is checked by Sylvester's law of inertia; on a miss, the margin grows.
+template <class Solver>
+Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::Index k, const EigenSolveOptions& options,
+                        const char* factorization) {
+  const Eigen::Index n = W.rows();
+  EigenSolveReport report;
+  report.method = "spectra-shift-invert";
+  report.factorization = factorization;
+  report.shift = -options.relative_shift / B.sum();
+  ShiftInvertOperator<Solver> op(W, B, report);
+  DiagonalOperator b_op(B);
+  Eigen::Index margin = std::max<Eigen::Index>(8, k / 10);
+  for (int attempt = 0;; ++attempt) {
+    const Eigen::Index nev = std::min(k + margin, n - 1);
+    Eigenpairs pairs = spectra_solve(op, b_op, n, nev, options, report);
+    // tau just above the k-th eigenvalue; every eigenvalue below it must have been found.
+    const double kth = pairs.values[k - 1];
+    const double tau = kth + 1e-6 * std::abs(kth) + 1e-9 * std::abs(pairs.values[nev - 1]);
+    const Eigen::Index found = (pairs.values.array() < tau).count();
+    const Eigen::Index below = eigenvalues_below(W, B, tau);
+    report.inertia_checked = below >= 0;
+    if (below < 0 || below <= found) {
+      pairs.values.conservativeResize(k);
+      pairs.vectors.conservativeResize(Eigen::NoChange, k);
+      pairs.report = report;
+      return pairs;
+    }
+    if (attempt == 2 || nev == n - 1)
+      throw NumericalError("eigen solve: " + std::to_string(below) + " eigenvalues lie below " + std::to_string(tau) +
+                           " but Lanczos found " + std::to_string(found) + " (repeated eigenvalues); try more eigenpairs");
+    margin *= 4;
+  }
+}
+
+}  // namespace
+
+bool have_cholmod() {
+#ifdef SEQSIM_HAVE_CHOLMOD
+  return true;
+#else
+  return false;
+#endif
+}
+
+Eigenpairs smallest_eigenpairs(const SparseMatrix& W, const Eigen::VectorXd& B, const EigenSolveOptions& options) {
+  const auto start = Clock::now();
+  const Eigen::Index n = W.rows();
+  if (W.cols() != n || B.size() != n)
+    throw NumericalError("eigen solve: W is " + std::to_string(W.rows()) + " x " + std::to_string(W.cols()) +
+                         " but B has " + std::to_string(B.size()) + " entries");
+  if (n == 0) throw NumericalError("eigen solve: empty operator");
+  if (!B.allFinite() || !(B.minCoeff() > 0.0))
+    throw NumericalError("eigen solve: the inner product B must be positive and finite everywhere");
+  if (options.eigenpairs < 1) throw NumericalError("eigen solve: eigenpairs must be at least 1");
+  if (!(options.relative_shift > 0.0)) throw NumericalError("eigen solve: relative_shift must be positive");
+  const Eigen::Index k = std::min<Eigen::Index>(options.eigenpairs, n);
+  const bool dense = options.method == EigenMethod::Dense || k >= n ||
+                     (options.method == EigenMethod::Automatic && (n <= 400 || 2 * k >= n));
+  Eigenpairs pairs;
+  if (dense) {
+    pairs = dense_solve(W, B, k, -options.relative_shift / B.sum());
+  } else {
+    const bool cholmod = options.factorization == Factorization::Cholmod ||
+                         (options.factorization == Factorization::Automatic && have_cholmod());
+    if (cholmod) {
+#ifdef SEQSIM_HAVE_CHOLMOD
+      pairs = sparse_solve<Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower>>(W, B, k, options, "cholmod-llt");
+#else
+      throw NumericalError("eigen solve: this seqsim was built without CHOLMOD (install libsuitesparse-dev and reconfigure)");
+#endif
+    } else {
+      pairs = sparse_solve<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>>(W, B, k, options,
+                                                                                                         "eigen-ldlt");
+    }
+  }
+  // Spectra returns the shift-invert order (descending): sorted above. Normalise in the B inner product.
+  for (Eigen::Index j = 0; j < pairs.vectors.cols(); ++j) {
+    const double norm = std::sqrt(pairs.vectors.col(j).cwiseAbs2().dot(B));
+    if (!(norm > 0.0) || !std::isfinite(norm)) throw NumericalError("eigen solve: an eigenvector has zero or non-finite norm");
+    pairs.vectors.col(j) /= norm;
+  }
+  if (!pairs.values.allFinite()) throw NumericalError("eigen solve: non-finite eigenvalues");
+  pairs.report.solve_seconds = seconds_since(start);
+  return pairs;
+}
+
+OperatorEigenbasis operator_eigenbasis(const CotanLaplacian& op, const Eigen::VectorXd& density,
+                                       const EigenSolveOptions& options) {
+  const Eigen::Index n = op.mass.size();
+  if (density.size() != 0 && density.size() != n)
+    throw NumericalError("eigen solve: the density has " + std::to_string(density.size()) + " entries for " +
+                         std::to_string(n) + " vertices");
+  std::vector<int> reduced(static_cast<std::size_t>(n), -1);
+  std::vector<Eigen::Index> original;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (op.active[v]) {
+      reduced[static_cast<std::size_t>(v)] = static_cast<int>(original.size());
+      original.push_back(v);
+    }
+  const auto r = static_cast<Eigen::Index>(original.size());
+  Eigen::VectorXd B(r);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const Eigen::Index v = original[static_cast<std::size_t>(i)];
+    B[i] = op.mass[v] * (density.size() ? density[v] : 1.0);
+  }
+  SparseMatrix W;
+  if (r == n) {
+    W = op.W;
+  } else {
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(static_cast<std::size_t>(op.W.nonZeros()));
+    for (int col = 0; col < op.W.outerSize(); ++col)
+      for (SparseMatrix::InnerIterator it(op.W, col); it; ++it) {
+        const int a = reduced[static_cast<std::size_t>(it.row())], b = reduced[static_cast<std::size_t>(it.col())];
+        if (a >= 0 && b >= 0) entries.emplace_back(a, b, it.value());
+      }
+    W.resize(r, r);
+    W.setFromTriplets(entries.begin(), entries.end());
+  }
+  Eigenpairs pairs = smallest_eigenpairs(W, B, options);
+  OperatorEigenbasis basis;
+  basis.values = std::move(pairs.values);
+  basis.vectors = Eigen::MatrixXd::Zero(n, basis.values.size());
+  basis.B = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const Eigen::Index v = original[static_cast<std::size_t>(i)];
+    basis.vectors.row(v) = pairs.vectors.row(i);
+    basis.B[v] = B[i];
+  }
+  basis.zero_modes = static_cast<int>(std::min<Eigen::Index>(op.report.components, basis.values.size()));
+  basis.report = pairs.report;
+  return basis;
+}
+
+}  // namespace seqsim

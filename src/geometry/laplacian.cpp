@@ -1,0 +1,170 @@
+#include "seqsim/geometry/laplacian.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "seqsim/core/error.hpp"
+
+namespace seqsim {
+namespace {
+
+/// Union-find with path halving, for the connected components of the used faces.
+class DisjointSets {
+ public:
+  explicit DisjointSets(Eigen::Index n) : parent_(static_cast<std::size_t>(n)) {
+    std::iota(parent_.begin(), parent_.end(), Eigen::Index{0});
+  }
+  Eigen::Index find(Eigen::Index x) {
+    while (parent_[static_cast<std::size_t>(x)] != x) {
+      auto& p = parent_[static_cast<std::size_t>(x)];
+      p = parent_[static_cast<std::size_t>(p)];
+      x = p;
+    }
+    return x;
+  }
+  void unite(Eigen::Index a, Eigen::Index b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+
+ private:
+  std::vector<Eigen::Index> parent_;
+};
+
+}  // namespace
+
+CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions& options) {
+  if (!(options.max_cotangent > 0.0)) throw NumericalError("laplacian: max_cotangent must be positive");
+  const Eigen::Index n = mesh.V.rows(), m = mesh.F.rows();
+  CotanLaplacian op;
+  op.report.vertices = n;
+  op.report.faces = m;
+  op.mass = Eigen::VectorXd::Zero(n);
+  op.active = Eigen::VectorXi::Zero(n);
+  op.component = Eigen::VectorXi::Constant(n, -1);
+
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(12 * m));
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(static_cast<std::size_t>(3 * m));
+  DisjointSets sets(n);
+  double used_area = 0.0;
+
+  for (Eigen::Index f = 0; f < m; ++f) {
+    const int c[3] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
+    for (int k = 0; k < 3; ++k)
+      if (c[k] < 0 || c[k] >= n)
+        throw NumericalError("laplacian: face " + std::to_string(f) + " refers to vertex " + std::to_string(c[k]) +
+                             " of " + std::to_string(n));
+    if (c[0] == c[1] || c[1] == c[2] || c[2] == c[0]) {
+      ++op.report.collapsed_faces;
+      continue;
+    }
+    const Eigen::Vector3d p[3] = {mesh.V.row(c[0]).transpose(), mesh.V.row(c[1]).transpose(),
+                                  mesh.V.row(c[2]).transpose()};
+    for (int k = 0; k < 3; ++k)
+      if (!p[k].allFinite())
+        throw NumericalError("laplacian: vertex " + std::to_string(c[k]) + " has a non-finite coordinate");
+    // e[k] is the edge opposite corner k; e[0] + e[1] + e[2] = 0.
+    const Eigen::Vector3d e[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]};
+    const double longest2 = std::max({e[0].squaredNorm(), e[1].squaredNorm(), e[2].squaredNorm()});
+    if (longest2 == 0.0) {
+      ++op.report.collapsed_faces;
+      continue;
+    }
+    const double area = 0.5 * e[1].cross(e[2]).norm();
+    const double area_floor = longest2 / (2.0 * options.max_cotangent);
+    const double weight_area = std::max(area, area_floor);
+    if (area < area_floor) ++op.report.regularized_faces;
+    // dot[k] = (edge vectors leaving corner k) dotted; cot of the angle at k = dot[k] / (2 area).
+    const double dot[3] = {-e[1].dot(e[2]), -e[2].dot(e[0]), -e[0].dot(e[1])};
+    for (int k = 0; k < 3; ++k) {
+      // Edge opposite k joins corners i and j: the element matrix entry is e_i . e_j / (4 area).
+      const int i = c[(k + 1) % 3], j = c[(k + 2) % 3];
+      const double half_cot = dot[k] / (4.0 * weight_area);
+      entries.emplace_back(i, j, -half_cot);
+      entries.emplace_back(j, i, -half_cot);
+      entries.emplace_back(i, i, half_cot);
+      entries.emplace_back(j, j, half_cot);
+      edges.emplace_back(std::min(i, j), std::max(i, j));
+    }
+    // Mixed Voronoi area (Meyer et al. 2002, figure 4), with the true area.
+    if (area > 0.0) {
+      const int obtuse = dot[0] < 0.0 ? 0 : dot[1] < 0.0 ? 1 : dot[2] < 0.0 ? 2 : -1;
+      if (obtuse >= 0) {
+        ++op.report.obtuse_faces;
+        for (int k = 0; k < 3; ++k) op.mass[c[k]] += (k == obtuse ? 0.5 : 0.25) * area;
+      } else {
+        const double cot[3] = {dot[0] / (2.0 * area), dot[1] / (2.0 * area), dot[2] / (2.0 * area)};
+        for (int k = 0; k < 3; ++k) {
+          const int a = (k + 1) % 3, b = (k + 2) % 3;
+          // Corner k touches the edges opposite a and b; each contributes |edge|^2 cot(opposite angle) / 8.
+          op.mass[c[k]] += (e[a].squaredNorm() * cot[a] + e[b].squaredNorm() * cot[b]) / 8.0;
+        }
+      }
+      used_area += area;
+    }
+    for (int k = 0; k < 3; ++k) op.active[c[k]] = 1;
+    sets.unite(c[0], c[1]);
+    sets.unite(c[1], c[2]);
+  }
+  if (!(used_area > 0.0))
+    throw NumericalError("laplacian: no face has positive area (" + std::to_string(m) + " faces, " +
+                         std::to_string(op.report.collapsed_faces) + " collapsed)");
+
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t a = 0; a < edges.size();) {
+    std::size_t b = a;
+    while (b < edges.size() && edges[b] == edges[a]) ++b;
+    if (b - a == 1) ++op.report.boundary_edges;
+    if (b - a >= 3) ++op.report.nonmanifold_edges;
+    a = b;
+  }
+
+  double positive_mass = 0.0;
+  Eigen::Index positive_count = 0;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (op.active[v] && op.mass[v] > 0.0) {
+      positive_mass += op.mass[v];
+      ++positive_count;
+    }
+  const double mass_floor = 1e-8 * positive_mass / static_cast<double>(positive_count);
+  std::vector<Eigen::Index> label(static_cast<std::size_t>(n), -1);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (!op.active[v]) {
+      ++op.report.unreferenced_vertices;
+      continue;
+    }
+    if (!(op.mass[v] > 0.0)) {
+      op.mass[v] = mass_floor;
+      ++op.report.zero_mass_vertices;
+    }
+    auto& root_label = label[static_cast<std::size_t>(sets.find(v))];
+    if (root_label < 0) root_label = op.report.components++;
+    op.component[v] = static_cast<int>(root_label);
+  }
+
+  op.W.resize(n, n);
+  op.W.setFromTriplets(entries.begin(), entries.end());
+  op.W.makeCompressed();
+  return op;
+}
+
+Eigen::VectorXd kinetic_density(const Eigen::VectorXd& mean_curvature, double area, double epsilon) {
+  if (!(area > 0.0)) throw NumericalError("kinetic density: the surface has zero area");
+  const double scale = std::sqrt(area / (4.0 * M_PI));
+  Eigen::VectorXd density(mean_curvature.size());
+  for (Eigen::Index v = 0; v < density.size(); ++v) {
+    const double h = scale * mean_curvature[v];
+    density[v] = std::isfinite(h) ? std::max(epsilon, h) : epsilon;
+  }
+  return density;
+}
+
+}  // namespace seqsim

@@ -1,0 +1,136 @@
+// The generalised eigen solver: Spectra shift-invert against a dense solve, B-orthonormality,
+// factorisations, the KLBO with K = I against the LBO.
+
+#include <Eigen/Eigenvalues>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/geometry/curvature.hpp"
+#include "seqsim/geometry/eigen_solver.hpp"
+#include "seqsim/geometry/laplacian.hpp"
+#include "seqsim/geometry/primitives.hpp"
+
+using namespace seqsim;
+
+namespace {
+
+/// An ellipsoid with distinct axes: a spectrum without symmetry multiplicities.
+TriangleSoup ellipsoid(int subdivisions) {
+  TriangleSoup mesh = icosphere(subdivisions, 1.0);
+  mesh.V.col(1) *= 0.75;
+  mesh.V.col(2) *= 0.55;
+  return mesh;
+}
+
+/// max_j || W phi_j - lambda_j B phi_j || / (lambda_j + 1), the residual of each eigenpair.
+double residual(const Eigen::SparseMatrix<double>& W, const Eigen::VectorXd& B, const Eigenpairs& pairs) {
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j < pairs.values.size(); ++j) {
+    const Eigen::VectorXd r = W * pairs.vectors.col(j) - pairs.values[j] * B.cwiseProduct(pairs.vectors.col(j));
+    worst = std::max(worst, r.norm() / (pairs.values[j] + 1.0));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("Spectra shift-invert agrees with a dense solve on a small mesh") {
+  const CotanLaplacian op = cotan_laplacian(ellipsoid(2));  // 162 vertices
+  // A positive, non-constant B: the general generalised problem, not only the LBO.
+  Eigen::VectorXd density(op.mass.size());
+  for (Eigen::Index v = 0; v < density.size(); ++v) density[v] = 0.5 + 0.4 * std::sin(3.0 * v);
+  const Eigen::VectorXd B = op.mass.cwiseProduct(density);
+  EigenSolveOptions sparse, dense;
+  sparse.eigenpairs = dense.eigenpairs = 20;
+  sparse.method = EigenMethod::Sparse;
+  sparse.factorization = Factorization::Eigen;
+  dense.method = EigenMethod::Dense;
+  const Eigenpairs a = smallest_eigenpairs(op.W, B, sparse);
+  const Eigenpairs b = smallest_eigenpairs(op.W, B, dense);
+  CHECK(a.report.method == "spectra-shift-invert");
+  CHECK(b.report.method == "dense");
+  REQUIRE(a.values.size() == 20);
+  for (Eigen::Index j = 1; j < 20; ++j) CHECK(a.values[j] >= a.values[j - 1]);  // ascending
+  CHECK(std::abs(a.values[0]) < 1e-9);
+  CHECK((a.values - b.values).cwiseAbs().maxCoeff() < 1e-8 * b.values.maxCoeff());
+  // B-orthonormal, and each eigenvector equal to the dense one up to sign (simple spectrum).
+  const Eigen::MatrixXd gram = a.vectors.transpose() * B.asDiagonal() * a.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(20, 20)).cwiseAbs().maxCoeff() < 1e-9);
+  for (Eigen::Index j = 0; j < 20; ++j) {
+    const double overlap = std::abs(a.vectors.col(j).dot(B.cwiseProduct(b.vectors.col(j))));
+    CHECK(overlap == Approx(1.0).epsilon(1e-7));
+  }
+  CHECK(residual(op.W, B, a) < 1e-8);
+  CHECK(residual(op.W, B, b) < 1e-8);
+}
+
+TEST_CASE("Eigen and CHOLMOD factorisations give the same eigenpairs") {
+  if (!have_cholmod()) {
+    const CotanLaplacian op = cotan_laplacian(ellipsoid(2));
+    EigenSolveOptions options;
+    options.method = EigenMethod::Sparse;
+    options.factorization = Factorization::Cholmod;
+    CHECK_THROWS_WITH(smallest_eigenpairs(op.W, op.mass, options), Catch::Matchers::Contains("without CHOLMOD"));
+    return;
+  }
+  const CotanLaplacian op = cotan_laplacian(ellipsoid(3));  // 642 vertices
+  EigenSolveOptions eigen, cholmod;
+  eigen.eigenpairs = cholmod.eigenpairs = 30;
+  eigen.method = cholmod.method = EigenMethod::Sparse;
+  eigen.factorization = Factorization::Eigen;
+  cholmod.factorization = Factorization::Cholmod;
+  const Eigenpairs a = smallest_eigenpairs(op.W, op.mass, eigen);
+  const Eigenpairs b = smallest_eigenpairs(op.W, op.mass, cholmod);
+  CHECK(a.report.factorization == "eigen-ldlt");
+  CHECK(b.report.factorization == "cholmod-llt");
+  CHECK((a.values - b.values).cwiseAbs().maxCoeff() < 1e-9 * a.values.maxCoeff());
+}
+
+TEST_CASE("the KLBO with K = I is the LBO, and a sphere's kinetic density is 1") {
+  const TriangleSoup mesh = ellipsoid(3);
+  const CotanLaplacian op = cotan_laplacian(mesh);
+  EigenSolveOptions options;
+  options.eigenpairs = 25;
+  const OperatorEigenbasis lbo = operator_eigenbasis(op, Eigen::VectorXd(), options);
+  const OperatorEigenbasis klbo = operator_eigenbasis(op, Eigen::VectorXd::Ones(op.mass.size()), options);
+  CHECK((lbo.values - klbo.values).cwiseAbs().maxCoeff() < 1e-10 * lbo.values.maxCoeff());
+  CHECK((lbo.B - klbo.B).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(lbo.zero_modes == 1);
+  // On a round sphere H = 1/R and s = sqrt(area / 4 pi) = R, so K = s H = 1 up to discretisation.
+  const TriangleSoup sphere = icosphere(4, 3.0);
+  const Eigen::VectorXd density =
+      kinetic_density(principal_curvatures(sphere).mean, face_areas(sphere).sum(), 1e-8);
+  CHECK((density.array() - 1.0).abs().maxCoeff() < 0.01);
+  // Concave vertices get epsilon.
+  Eigen::VectorXd h(3);
+  h << -1.0, 0.0, 2.0;
+  const Eigen::VectorXd k = kinetic_density(h, 4.0 * M_PI, 1e-8);
+  CHECK(k[0] == 1e-8);
+  CHECK(k[1] == 1e-8);
+  CHECK(k[2] == Approx(2.0));
+}
+
+TEST_CASE("the KLBO eigenproblem stays solvable with near-zero density on concave regions") {
+  // A fat torus (R < 2a): near the inner equator H < 0, so K = epsilon there (B nearly singular).
+  const TriangleSoup mesh = torus(1.0, 0.7, 64, 32);
+  const CotanLaplacian op = cotan_laplacian(mesh);
+  const Eigen::VectorXd density = kinetic_density(principal_curvatures(mesh).mean, op.mass.sum(), 1e-8);
+  CHECK((density.array() == 1e-8).count() > 100);
+  EigenSolveOptions options;
+  options.eigenpairs = 30;
+  const OperatorEigenbasis basis = operator_eigenbasis(op, density, options);
+  CHECK(basis.values.allFinite());
+  CHECK(std::abs(basis.values[0]) < 1e-8 * basis.values[29]);
+  CHECK(basis.values[1] > 0.0);
+  const Eigen::MatrixXd gram = basis.vectors.transpose() * basis.B.asDiagonal() * basis.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(30, 30)).cwiseAbs().maxCoeff() < 1e-8);
+}
+
+TEST_CASE("the eigen solver rejects a bad inner product") {
+  const CotanLaplacian op = cotan_laplacian(icosphere(1));
+  Eigen::VectorXd B = op.mass;
+  B[3] = 0.0;
+  CHECK_THROWS_WITH(smallest_eigenpairs(op.W, B), Catch::Matchers::Contains("positive"));
+  CHECK_THROWS_AS(smallest_eigenpairs(op.W, op.mass.head(5)), NumericalError);
+}
