@@ -14,6 +14,9 @@
 #include "seqsim/descriptors/spin_image.hpp"
 #include "seqsim/descriptors/volume_shell_histogram.hpp"
 // Includes of the pose-oblivious family (issue 5):
+#include "seqsim/descriptors/cdf_histogram.hpp"
+#include "seqsim/descriptors/cf_histogram.hpp"
+#include "seqsim/descriptors/df_histogram.hpp"
 // Includes of the spectral family (issue 7):
 #include "seqsim/descriptors/spectral_descriptors.hpp"
 // Includes of the template family (issue 8):
@@ -37,6 +40,9 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"spin-image", [] { return std::make_unique<SpinImage>(); }},
       {"spherical-harmonics", [] { return std::make_unique<SphericalHarmonicsDescriptor>(); }},
       // Pose-oblivious family: shape diameter, centricity (issue 5):
+      {"df", [] { return std::make_unique<DFHistogram>(); }},
+      {"cf", [] { return std::make_unique<CFHistogram>(); }},
+      {"cdf", [] { return std::make_unique<CDFHistogram>(); }},
       // Spectral family: HKS, SIHKS, WKS, IWKS on LBO and KLBO (issue 7):
       {"lbo-hks-fv", [] { return make_spectral_descriptor("lbo-hks-fv"); }},
       {"lbo-hks-sv", [] { return make_spectral_descriptor("lbo-hks-sv"); }},

@@ -109,6 +109,7 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
         throw NumericalError(std::string(config.descriptors[d]->name()) + " gave a non-finite value");
       work.features.push_back(std::move(feature));
     }
+    if (config.frame_hook) config.frame_hook(frame);
   } catch (const std::exception& error) {
     work.record.status = "failed";
     work.record.message = work.record.path + ": " + error.what();

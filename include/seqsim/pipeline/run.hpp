@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <memory>
 #include <string>
@@ -44,6 +45,10 @@ struct RunConfig {
   bool show_progress = false;
   /// Checked between frames: when it becomes true the run stops reading and finishes cleanly.
   const std::atomic<bool>* stop_requested = nullptr;
+  /// Called on the worker thread of each frame whose descriptors all succeeded, while the frame's
+  /// context and its shared intermediates are alive (e.g. --per-vertex writes per-vertex values).
+  /// An exception fails the frame as a descriptor's would.
+  std::function<void(const FrameContext&)> frame_hook;
 };
 
 /// What became of one input frame.

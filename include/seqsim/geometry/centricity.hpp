@@ -1,0 +1,53 @@
+#pragma once
+/// \file
+/// The centricity function: each vertex's average geodesic distance to all vertices, divided by
+/// its maximum over the mesh.
+///
+/// Gal, Shamir, Cohen-Or, "Pose-oblivious shape signature", IEEE TVCG 13(2), 2007, section V
+/// (after Hilaga et al. 2001, whose integral of geodesic distance it is, unnormalised).
+
+#include <cstdint>
+
+#include "seqsim/geometry/geodesic_graph.hpp"
+
+namespace seqsim {
+
+struct CentricityOptions {
+  /// 1: exact, every vertex a Dijkstra source (all pairs, O(V^2 log V); the paper computes it
+  /// exactly). 0: fast, the weighted mean of the distances from `sources` stratified random
+  /// sources (one drawn in each of `sources` compact cells of vertices around farthest-point
+  /// centres, weighted by the cell's share of the vertices): an unbiased estimate of the same
+  /// mean because geodesic distance is symmetric, with far less variance than independent draws.
+  int exact = 0;
+  /// Sampled sources in fast mode; a mesh with no more surface vertices than this is done exactly.
+  /// The default's histogram error against exact mode is measured in
+  /// docs/descriptors-pose-oblivious.md, "Measured".
+  int sources = 256;
+  /// Short-cut edges across adjacent triangles (Hilaga et al. 2001, 4.2; used by the paper).
+  int shortcut_edges = 1;
+};
+
+/// \throw OptionError naming \p prefix (e.g. "cf.") and the bad field.
+void validate(const CentricityOptions& options, const char* prefix);
+
+struct CentricityValues {
+  /// #V mean graph-geodesic distance to the surface's vertices, in mesh units (0 for a vertex in
+  /// no face).
+  Eigen::VectorXd mean_distance;
+  /// #V mean_distance / max(mean_distance), in (0, 1]: the CF of the paper.
+  Eigen::VectorXd normalized;
+  int sources = 0;  ///< Dijkstra runs made
+  bool exact = false;
+  int components = 0;           ///< connected components of the mesh
+  std::size_t linking_edges = 0;  ///< edges added to connect them
+};
+
+/// The CF of \p mesh; sources in fast mode are drawn with derive_seed(seed, 0, 0, 0). Sums run in
+/// a fixed order, so the result does not depend on the thread count.
+/// \throw NumericalError for a mesh with no face.
+CentricityValues centricity(const TriangleSoup& mesh, const CentricityOptions& options, std::uint64_t seed);
+
+/// The same on a graph already built (e.g. to compare modes on one graph).
+CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions& options, std::uint64_t seed);
+
+}  // namespace seqsim

@@ -1,0 +1,136 @@
+#include "seqsim/geometry/centricity.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+
+namespace seqsim {
+namespace {
+
+/// Splits \p subset into \p cells compact cells: farthest-point sampling of cell centres (the
+/// first one a random vertex), each vertex in the cell of its nearest centre (Euclidean).
+/// \return the cell of each entry of \p subset.
+std::vector<int> farthest_point_cells(const Vertices& V, const std::vector<int>& subset, std::size_t cells, Rng& rng) {
+  const std::size_t n = subset.size();
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  std::vector<int> cell(n, 0);
+  std::size_t centre = std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
+  for (std::size_t c = 0; c < cells; ++c) {
+    const Eigen::RowVector3d p = V.row(subset[centre]);
+    std::size_t farthest = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d = (V.row(subset[k]) - p).squaredNorm();
+      if (d < nearest[k]) {
+        nearest[k] = d;
+        cell[k] = static_cast<int>(c);
+      }
+      if (nearest[k] > nearest[farthest]) farthest = k;
+    }
+    centre = farthest;
+  }
+  return cell;
+}
+
+}  // namespace
+
+void validate(const CentricityOptions& o, const char* prefix) {
+  const std::string p = prefix;
+  if (o.exact != 0 && o.exact != 1) throw OptionError(p + "exact must be 0 (sampled sources) or 1 (all pairs)");
+  if (o.sources < 1) throw OptionError(p + "sources must be at least 1");
+  if (o.shortcut_edges != 0 && o.shortcut_edges != 1) throw OptionError(p + "shortcut_edges must be 0 or 1");
+}
+
+CentricityValues centricity(const TriangleSoup& mesh, const CentricityOptions& options, std::uint64_t seed) {
+  validate(options, "");
+  if (mesh.F.rows() == 0) throw NumericalError("centricity: the mesh has no face");
+  const GeodesicGraph graph(mesh, options.shortcut_edges != 0, true);
+  return centricity(graph, options, seed);
+}
+
+CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions& options, std::uint64_t seed) {
+  validate(options, "");
+  const auto n = static_cast<std::size_t>(graph.vertex_count());
+  std::vector<int> surface;
+  for (std::size_t v = 0; v < n; ++v)
+    if (graph.on_surface()[v]) surface.push_back(static_cast<int>(v));
+  if (surface.empty()) throw NumericalError("centricity: the mesh has no face");
+  const double surface_count = static_cast<double>(surface.size());
+
+  CentricityValues result;
+  result.components = graph.components();
+  result.linking_edges = graph.linking_edge_count();
+  result.mean_distance = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  bool unreachable = false;
+
+  if (options.exact == 1 || static_cast<std::size_t>(options.sources) >= surface.size()) {
+    // Exact: each vertex's own Dijkstra gives its mean directly, so no sum crosses threads.
+    result.exact = true;
+    result.sources = static_cast<int>(surface.size());
+    std::vector<char> bad(surface.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surface.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+      GeodesicGraph::Scratch scratch;
+      std::vector<double> distances;
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        graph.distances_from(surface[k], distances, scratch);
+        double sum = 0.0;
+        for (int v : surface) sum += distances[static_cast<std::size_t>(v)];
+        if (!std::isfinite(sum)) bad[k] = 1;
+        result.mean_distance[surface[k]] = sum / surface_count;
+      }
+    });
+    for (char b : bad) unreachable = unreachable || b;
+  } else {
+    // Fast: stratified sources. The surface vertices are split into `sources` compact cells
+    // (farthest-point centres, nearest-centre cells); one source is drawn uniformly from each cell
+    // and weighted by the cell's share of the vertices. Each vertex u then enters with expected
+    // weight 1 / N, so the weighted sum is unbiased for the mean of d(u, v) over all u, which is
+    // v's mean distance by symmetry; as the sources cover the surface evenly, the variance is far
+    // below that of independent draws. Sums run in fixed chunks added in chunk order.
+    Rng rng(derive_seed(seed, 0, 0, 0));
+    const auto count = static_cast<std::size_t>(options.sources);
+    const std::vector<int> cell = farthest_point_cells(graph.positions(), surface, count, rng);
+    std::vector<std::vector<int>> members(count);
+    for (std::size_t k = 0; k < surface.size(); ++k) members[static_cast<std::size_t>(cell[k])].push_back(surface[k]);
+    std::vector<int> sources;
+    std::vector<double> weights;
+    for (const auto& m : members) {
+      if (m.empty()) continue;  // only with coincident vertices
+      sources.push_back(m[std::min(m.size() - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(m.size())))]);
+      weights.push_back(static_cast<double>(m.size()) / surface_count);
+    }
+    result.exact = false;
+    result.sources = static_cast<int>(sources.size());
+    const std::size_t used = sources.size();
+    const std::size_t chunk = std::max<std::size_t>(1, (used + 63) / 64);
+    const std::size_t chunks = (used + chunk - 1) / chunk;
+    std::vector<std::vector<double>> partial(chunks);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+      GeodesicGraph::Scratch scratch;
+      std::vector<double> distances;
+      std::vector<double>& sum = partial[c];
+      sum.assign(n, 0.0);
+      for (std::size_t k = c * chunk; k < std::min(used, (c + 1) * chunk); ++k) {
+        graph.distances_from(sources[k], distances, scratch);
+        for (int v : surface) sum[static_cast<std::size_t>(v)] += weights[k] * distances[static_cast<std::size_t>(v)];
+      }
+    });
+    for (const auto& sum : partial)
+      for (int v : surface) result.mean_distance[v] += sum[static_cast<std::size_t>(v)];
+    for (int v : surface) unreachable = unreachable || !std::isfinite(result.mean_distance[v]);
+  }
+  if (unreachable) throw NumericalError("centricity: some vertices cannot reach others (graph not connected)");
+  const double maximum = result.mean_distance.maxCoeff();
+  if (!(maximum > 0.0)) throw NumericalError("centricity: every geodesic distance is zero");
+  result.normalized = result.mean_distance / maximum;
+  return result;
+}
+
+}  // namespace seqsim
