@@ -27,8 +27,8 @@ cmake --build build -j"$(nproc)"
 case "${1:-demo}" in
   demo)
     frames=build/demo/run-circle
-    if [ ! -f "$frames/frame_0059.obj" ]; then
-      ./build/seqsim generate --motion run-circle --frames 60 --vertices 10000 -o "$frames"
+    if [ ! -f "$frames/frame_0049.obj" ]; then
+      ./build/seqsim generate --motion run-circle --frames 50 --vertices 5000 -o "$frames"
     fi
     ./build/seqsim "$frames" -o build/demo/out
     ./build/seqsim eval build/demo/out
