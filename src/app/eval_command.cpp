@@ -1,6 +1,90 @@
-// TEMPORARY: replaced by the evaluation module's eval command in this same change.
+// `seqsim eval OUTDIR`: options -> EvaluationOptions -> evaluate_run -> outputs and a table.
+
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
+#include "seqsim/evaluation/run_evaluation.hpp"
+
+namespace po = boost::program_options;
+
 namespace seqsim::app {
-int eval_command(const std::vector<std::string>&) { throw OptionError("eval: not built yet"); }
+namespace {
+
+std::string usage_text(const po::options_description& options) {
+  std::ostringstream out;
+  out << "Usage: seqsim eval OUTDIR [options]\n\n"
+         "Evaluates a finished run directory against ground truth. When the frames are one mesh\n"
+         "with per-vertex correspondence, each pair is rigidly registered through it and the\n"
+         "symmetric Hausdorff distance of the vertex sets is the true distance; a pair is truly\n"
+         "similar below a threshold (default 10/170 of the first frame's height along the up axis:\n"
+         "10 cm for a 170 cm person). Every descriptor's distance matrix is scored by its ROC curve\n"
+         "over all frame pairs: AUC, average precision, TPR at FPR 5% and 10%, equal-error rate.\n"
+         "With --classes, retrieval statistics (NN, first/second tier, E-measure, DCG, mAP) too.\n\n"
+      << options
+      << "\nWrites into OUTDIR: groundtruth.npy (N x N float32 Hausdorff distances), roc/<descriptor>.csv\n"
+         "(threshold,tpr,fpr), eval.json. See docs/evaluation.md.\n"
+         "Exit status: 0 success, 1 ground truth impossible (and no --classes), or bad run or\n"
+         "class files, 2 bad options.\n";
+  return out.str();
+}
+
+}  // namespace
+
+int eval_command(const std::vector<std::string>& args) {
+  po::options_description options("Options");
+  std::string up, classes;
+  double threshold = 0.0, threshold_ratio = default_similarity_ratio;
+  std::vector<std::string> directories;
+  // clang-format off
+  options.add_options()
+      ("help,h", "print this help and exit")
+      ("up", po::value(&up), "up axis, x, y or z: the height is measured along it (default: the run's --up, else y)")
+      ("threshold", po::value(&threshold),
+       "truly similar below this Hausdorff distance, in mesh units (overrides the ratio)")
+      ("threshold-ratio", po::value(&threshold_ratio)->default_value(default_similarity_ratio, "10/170"),
+       "truly similar below this fraction of the first frame's height")
+      ("classes", po::value(&classes), "PSB .cla class file (model ids = matrix rows): adds retrieval statistics")
+      ("quiet,q", "print no table");
+  // clang-format on
+  po::options_description hidden;
+  hidden.add_options()("directory", po::value(&directories)->composing());
+  po::positional_options_description positional;
+  positional.add("directory", -1);
+  po::options_description all;
+  all.add(options).add(hidden);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& error) {
+    throw OptionError(std::string("eval: ") + error.what());
+  }
+  if (vm.count("help")) {
+    std::cout << usage_text(options);
+    return 0;
+  }
+  if (directories.size() != 1)
+    throw OptionError("eval: expected one run directory, got " + std::to_string(directories.size()));
+  if (vm.count("threshold") && !vm["threshold-ratio"].defaulted())
+    throw OptionError("eval: give --threshold or --threshold-ratio, not both");
+
+  EvaluationOptions config;
+  if (vm.count("up")) config.up = parse_axis(up);
+  if (vm.count("threshold")) config.threshold = threshold;
+  config.threshold_ratio = threshold_ratio;
+  config.classes_path = classes;
+
+  const RunEvaluation evaluation = evaluate_run(directories.front(), config);
+  write_evaluation_outputs(evaluation);
+  if (!evaluation.groundtruth.available)
+    std::fprintf(stderr, "seqsim eval: no ground truth (%s); retrieval statistics only\n",
+                 evaluation.groundtruth.unavailable_reason.c_str());
+  if (!vm.count("quiet")) std::cout << evaluation_table(evaluation);
+  return 0;
+}
+
 }  // namespace seqsim::app

@@ -1,0 +1,104 @@
+#pragma once
+/// \file
+/// Evaluating a finished run directory (`seqsim eval`): ground truth from the frames' vertex
+/// correspondence, ROC analysis of every descriptor's distance matrix against it, and, given a
+/// class file, retrieval statistics. See docs/evaluation.md.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "seqsim/evaluation/groundtruth.hpp"
+#include "seqsim/evaluation/retrieval.hpp"
+#include "seqsim/evaluation/roc.hpp"
+
+namespace seqsim {
+
+struct EvaluationOptions {
+  /// Axis along which the character's height is measured on the first frame; unset: the run's
+  /// own up axis (run.json "up_axis"), or y when the run does not record one.
+  std::optional<Axis> up;
+  /// Truly similar below this Hausdorff distance, in the meshes' units; overrides the ratio.
+  std::optional<double> threshold;
+  /// Otherwise the threshold is this fraction of the height (paper: 10 cm of 170 cm).
+  double threshold_ratio = default_similarity_ratio;
+  /// A PSB .cla file whose model ids are matrix rows: adds retrieval statistics when set.
+  std::string classes_path;
+};
+
+/// The run's frames that have a matrix row, in row order.
+struct EvaluatedFrames {
+  std::vector<std::string> paths;
+  std::vector<std::string> clips;  ///< per row; empty when frames.csv has no clip column
+};
+
+struct GroundTruthResult {
+  bool available = false;
+  std::string unavailable_reason;  ///< why not, when not available
+  Eigen::MatrixXd hausdorff;       ///< N x N registered Hausdorff distances
+  SimilarityMask truly_similar;    ///< hausdorff < threshold
+  double height = 0.0;             ///< first frame's extent along the up axis
+  double largest_extent = 0.0;     ///< first frame's largest bounding-box side
+  double threshold = 0.0;
+  bool threshold_absolute = false;  ///< given as --threshold rather than as a ratio
+  std::size_t pairs = 0;            ///< i < j
+  std::size_t truly_similar_pairs = 0;
+  /// Fraction of truly similar pairs with the threshold ratio applied to the largest extent
+  /// instead of the height (the protocol of the reference results); equal ratio, other length.
+  double truly_similar_fraction_largest_extent = 0.0;
+};
+
+/// ROC numbers of one set of pairs: all frames, or the pairs within one clip.
+struct GroupRoc {
+  std::optional<std::string> clip;    ///< none for all pairs of the run
+  std::optional<RocSummary> summary;  ///< none when the pairs lack similar or dissimilar ones
+  std::size_t pairs = 0;
+  std::size_t truly_similar_pairs = 0;
+};
+
+struct DescriptorEvaluation {
+  std::string name;
+  std::string matrix_file;        ///< relative to the run directory
+  std::optional<RocCurve> curve;  ///< over all pairs, when defined
+  std::vector<GroupRoc> groups;   ///< all pairs first, then one per clip when there are several
+  std::optional<RetrievalStatistics> retrieval;
+};
+
+struct EvaluationTimings {
+  double read_seconds = 0.0;         ///< run files and meshes
+  double groundtruth_seconds = 0.0;  ///< the registered Hausdorff matrix alone
+  double roc_seconds = 0.0;
+  double retrieval_seconds = 0.0;
+  double total_seconds = 0.0;
+};
+
+struct RunEvaluation {
+  std::string directory;
+  EvaluationOptions options;  ///< as used: up always set
+  EvaluatedFrames frames;
+  GroundTruthResult groundtruth;
+  std::optional<Classification> classification;
+  std::vector<DescriptorEvaluation> descriptors;
+  EvaluationTimings timings;
+};
+
+/// Reads frames.csv of a run directory: the rows with status ok and matrix_row >= 0, which
+/// must number the matrix rows 0..N-1 exactly once. \throw InputError naming the file and line.
+EvaluatedFrames read_evaluated_frames(const std::string& frames_csv_path);
+
+/// Evaluates the run in \p directory. Ground truth that cannot be computed (frames without a
+/// shared mesh, a single frame, unreadable meshes) throws, unless a class file is given: then
+/// the reason is recorded and only retrieval statistics are computed.
+/// \throw InputError for missing or malformed run files and meshes, OptionError for bad
+/// options, NumericalError when the ground truth is degenerate (zero height).
+RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions& options);
+
+/// Writes groundtruth.npy, roc/<descriptor>.csv (threshold,tpr,fpr) and eval.json into the run
+/// directory, each atomically, eval.json last. \throw OutputError.
+void write_evaluation_outputs(const RunEvaluation& evaluation);
+
+/// The human-readable summary `seqsim eval` prints.
+std::string evaluation_table(const RunEvaluation& evaluation);
+
+}  // namespace seqsim

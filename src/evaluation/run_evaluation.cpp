@@ -1,0 +1,443 @@
+#include "seqsim/evaluation/run_evaluation.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/evaluation/csv_table.hpp"
+#include "seqsim/io/atomic_file.hpp"
+#include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/io/npy.hpp"
+#include "seqsim/version.hpp"
+
+namespace seqsim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+std::string in_directory(const std::string& directory, const std::string& name) {
+  return (fs::path(directory) / name).string();
+}
+
+struct DescriptorMatrix {
+  std::string name;
+  std::string file;  ///< relative to the run directory
+};
+
+struct RunFiles {
+  std::vector<DescriptorMatrix> descriptors;
+  std::optional<Axis> up;  ///< the run's --up, when run.json records it
+};
+
+RunFiles read_run_json(const std::string& run_json_path) {
+  std::ifstream in(run_json_path, std::ios::binary);
+  if (!in) throw InputError(run_json_path, 0, "cannot open: not a finished seqsim run directory");
+  nlohmann::json run;
+  try {
+    run = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(run_json_path, 0, std::string("not valid JSON: ") + error.what());
+  }
+  if (!run.is_object() || !run.contains("descriptors") || !run["descriptors"].is_array())
+    throw InputError(run_json_path, 0, "no \"descriptors\" array");
+  RunFiles files;
+  if (run.contains("up_axis") && run["up_axis"].is_string()) {
+    try {
+      files.up = parse_axis(run["up_axis"].get<std::string>());
+    } catch (const OptionError&) {
+      throw InputError(run_json_path, 0, "\"up_axis\" is not x, y or z");
+    }
+  }
+  for (const auto& entry : run["descriptors"]) {
+    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string() || !entry.contains("matrix") ||
+        !entry["matrix"].is_string())
+      throw InputError(run_json_path, 0, "a descriptor entry lacks a \"name\" or \"matrix\" string");
+    DescriptorMatrix descriptor{entry["name"].get<std::string>(), entry["matrix"].get<std::string>()};
+    // The name becomes a file name under roc/.
+    if (descriptor.name.empty() || descriptor.name.find_first_of("/\\") != std::string::npos)
+      throw InputError(run_json_path, 0, "descriptor name '" + descriptor.name + "' is not a plain name");
+    files.descriptors.push_back(std::move(descriptor));
+  }
+  return files;
+}
+
+/// Reads every mesh in parallel; the first failure in frame order is the one reported.
+std::vector<TriangleSoup> read_meshes(const std::vector<std::string>& paths) {
+  std::vector<TriangleSoup> meshes(paths.size());
+  std::vector<std::exception_ptr> failures(paths.size());
+  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t k) {
+    try {
+      meshes[k] = read_mesh(paths[k]).mesh;
+    } catch (...) {
+      failures[k] = std::current_exception();
+    }
+  });
+  for (const auto& failure : failures)
+    if (failure) std::rethrow_exception(failure);
+  return meshes;
+}
+
+std::size_t count_pairs_below(const Eigen::MatrixXd& distances, double threshold) {
+  std::size_t count = 0;
+  for (Eigen::Index j = 1; j < distances.cols(); ++j)
+    for (Eigen::Index i = 0; i < j; ++i) count += distances(i, j) < threshold;
+  return count;
+}
+
+void compute_groundtruth(const std::string& frames_csv_path, const EvaluatedFrames& frames,
+                         const EvaluationOptions& options, RunEvaluation& evaluation) {
+  if (frames.paths.size() < 2)
+    throw InputError(
+        frames_csv_path, 0,
+        "only one frame (" + frames.paths.front() + ") has a matrix row: ground truth needs pairs of frames");
+  const auto read_start = Clock::now();
+  std::vector<TriangleSoup> meshes = read_meshes(frames.paths);
+  evaluation.timings.read_seconds += seconds_since(read_start);
+  require_shared_topology(meshes, frames.paths);
+
+  GroundTruthResult& truth = evaluation.groundtruth;
+  truth.height = height_along(meshes.front().V, *options.up);
+  truth.largest_extent = bounding_box_extent(meshes.front()).maxCoeff();
+  truth.threshold_absolute = options.threshold.has_value();
+  if (truth.threshold_absolute) {
+    truth.threshold = *options.threshold;
+  } else {
+    if (!(truth.height > 0.0))
+      throw NumericalError("the first frame (" + frames.paths.front() + ") has no extent along " +
+                           axis_name(*options.up) + ": choose another --up or give --threshold");
+    truth.threshold = options.threshold_ratio * truth.height;
+  }
+
+  std::vector<Vertices> vertices;
+  vertices.reserve(meshes.size());
+  for (TriangleSoup& mesh : meshes) vertices.push_back(std::move(mesh.V));
+  meshes.clear();
+  const auto start = Clock::now();
+  truth.hausdorff = registered_hausdorff_matrix(vertices);
+  evaluation.timings.groundtruth_seconds = seconds_since(start);
+
+  truth.truly_similar = truly_similar(truth.hausdorff, truth.threshold);
+  const std::size_t n = frames.paths.size();
+  truth.pairs = n * (n - 1) / 2;
+  truth.truly_similar_pairs = count_pairs_below(truth.hausdorff, truth.threshold);
+  truth.truly_similar_fraction_largest_extent =
+      static_cast<double>(count_pairs_below(truth.hausdorff, options.threshold_ratio * truth.largest_extent)) /
+      static_cast<double>(truth.pairs);
+  truth.available = true;
+}
+
+/// Matrix rows of each clip, clips in order of first appearance.
+std::vector<std::pair<std::string, std::vector<Eigen::Index>>> rows_by_clip(const EvaluatedFrames& frames) {
+  std::vector<std::pair<std::string, std::vector<Eigen::Index>>> clips;
+  for (std::size_t row = 0; row < frames.clips.size(); ++row) {
+    auto it = std::find_if(clips.begin(), clips.end(), [&](const auto& c) { return c.first == frames.clips[row]; });
+    if (it == clips.end()) it = clips.insert(clips.end(), {frames.clips[row], {}});
+    it->second.push_back(static_cast<Eigen::Index>(row));
+  }
+  return clips;
+}
+
+GroupRoc group_roc(const Eigen::MatrixXd& distances, const SimilarityMask& truth, const std::vector<Eigen::Index>& rows,
+                   std::optional<std::string> clip, std::optional<RocCurve>* curve_out) {
+  GroupRoc group;
+  group.clip = std::move(clip);
+  const LabelledPairs pairs = upper_triangle_pairs(distances, truth, rows);
+  group.pairs = pairs.distances.size();
+  for (char similar : pairs.truly_similar) group.truly_similar_pairs += similar ? 1 : 0;
+  if (group.truly_similar_pairs > 0 && group.truly_similar_pairs < group.pairs) {
+    RocCurve curve = roc_curve(pairs);
+    group.summary = summarize(curve);
+    if (curve_out) *curve_out = std::move(curve);
+  }
+  return group;
+}
+
+nlohmann::json number_or_null(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+std::string roc_csv(const RocCurve& curve) {
+  std::ostringstream out;
+  out << std::setprecision(10) << "threshold,tpr,fpr\n";
+  for (const RocPoint& point : curve.points) {
+    if (std::isinf(point.threshold))
+      out << (point.threshold < 0 ? "-inf" : "inf");
+    else
+      out << point.threshold;
+    out << "," << point.tpr << "," << point.fpr << "\n";
+  }
+  return out.str();
+}
+
+/// printf into a string of the needed length.
+template <class... Args>
+std::string formatted(const char* format, Args... args) {
+  const int size = std::snprintf(nullptr, 0, format, args...);
+  std::string text(static_cast<std::size_t>(std::max(size, 0)), '\0');
+  std::snprintf(text.data(), text.size() + 1, format, args...);
+  return text;
+}
+
+std::string roc_file(const DescriptorEvaluation& descriptor) { return "roc/" + descriptor.name + ".csv"; }
+
+nlohmann::json eval_json(const RunEvaluation& evaluation) {
+  using nlohmann::json;
+  const EvaluationOptions& options = evaluation.options;
+  const GroundTruthResult& truth = evaluation.groundtruth;
+  json groundtruth = {{"available", truth.available}};
+  if (!truth.available) {
+    groundtruth["reason"] = truth.unavailable_reason;
+  } else {
+    groundtruth.update({
+        {"matrix", "groundtruth.npy"},
+        {"method",
+         "rigid registration through the vertex correspondence (Kabsch, proper rotation), then the "
+         "symmetric Hausdorff distance of the vertex sets"},
+        {"up", axis_name(*options.up)},
+        {"height", truth.height},
+        {"largest_extent", truth.largest_extent},
+        {"threshold", truth.threshold},
+        {"threshold_source", truth.threshold_absolute ? "absolute" : "ratio of height"},
+        {"pairs", truth.pairs},
+        {"truly_similar_pairs", truth.truly_similar_pairs},
+        {"truly_similar_fraction", static_cast<double>(truth.truly_similar_pairs) / static_cast<double>(truth.pairs)},
+        {"truly_similar_fraction_largest_extent", truth.truly_similar_fraction_largest_extent},
+    });
+  }
+  json descriptors = json::array();
+  for (const DescriptorEvaluation& descriptor : evaluation.descriptors) {
+    json groups = json::array();
+    for (const GroupRoc& group : descriptor.groups) {
+      const auto& s = group.summary;
+      groups.push_back({{"clip", group.clip ? json(*group.clip) : json(nullptr)},
+                        {"pairs", group.pairs},
+                        {"truly_similar_pairs", group.truly_similar_pairs},
+                        {"auc", number_or_null(s ? std::optional(s->auc) : std::nullopt)},
+                        {"average_precision", number_or_null(s ? std::optional(s->average_precision) : std::nullopt)},
+                        {"tpr_at_fpr_5", number_or_null(s ? std::optional(s->tpr_at_fpr_5) : std::nullopt)},
+                        {"tpr_at_fpr_10", number_or_null(s ? std::optional(s->tpr_at_fpr_10) : std::nullopt)},
+                        {"equal_error_rate", number_or_null(s ? std::optional(s->equal_error_rate) : std::nullopt)}});
+    }
+    json retrieval = nullptr;
+    if (const auto& r = descriptor.retrieval)
+      retrieval = {{"queries", r->queries},
+                   {"nearest_neighbor", r->nearest_neighbor},
+                   {"first_tier", r->first_tier},
+                   {"second_tier", r->second_tier},
+                   {"e_measure", r->e_measure},
+                   {"dcg", r->dcg},
+                   {"mean_average_precision", r->mean_average_precision}};
+    descriptors.push_back({{"name", descriptor.name},
+                           {"matrix", descriptor.matrix_file},
+                           {"roc_curve", descriptor.curve ? json(roc_file(descriptor)) : json(nullptr)},
+                           {"roc", groups},
+                           {"retrieval", retrieval}});
+  }
+  json classification = nullptr;
+  if (const auto& c = evaluation.classification)
+    classification = {{"path", c->path}, {"classes", c->classes.size()}, {"models", c->model_count}};
+  const EvaluationTimings& t = evaluation.timings;
+  return {{"seqsim_version", version_string},
+          {"run_directory", evaluation.directory},
+          {"frames", evaluation.frames.paths.size()},
+          {"options",
+           {{"up", axis_name(*options.up)},
+            {"threshold", number_or_null(options.threshold)},
+            {"threshold_ratio", options.threshold_ratio},
+            {"classes", options.classes_path.empty() ? json(nullptr) : json(options.classes_path)}}},
+          {"groundtruth", groundtruth},
+          {"classification", classification},
+          {"descriptors", descriptors},
+          {"timings",
+           {{"read_seconds", t.read_seconds},
+            {"groundtruth_seconds", t.groundtruth_seconds},
+            {"roc_seconds", t.roc_seconds},
+            {"retrieval_seconds", t.retrieval_seconds},
+            {"total_seconds", t.total_seconds}}}};
+}
+
+}  // namespace
+
+EvaluatedFrames read_evaluated_frames(const std::string& frames_csv_path) {
+  const CsvTable table = read_csv(frames_csv_path);
+  const std::size_t path_column = table.required_column("path");
+  const std::size_t status_column = table.required_column("status");
+  const std::size_t row_column = table.required_column("matrix_row");
+  const std::optional<std::size_t> clip_column = table.column("clip");
+
+  std::vector<const CsvRecord*> by_row;
+  std::vector<std::pair<long, const CsvRecord*>> used;
+  for (const CsvRecord& record : table.records) {
+    if (record.fields[status_column] != "ok") continue;
+    const std::string& text = record.fields[row_column];
+    long row = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), row);
+    if (error != std::errc() || end != text.data() + text.size())
+      throw InputError(frames_csv_path, record.line, "matrix_row '" + text + "' is not an integer");
+    if (row >= 0) used.emplace_back(row, &record);
+  }
+  by_row.assign(used.size(), nullptr);
+  for (const auto& [row, record] : used) {
+    if (row >= static_cast<long>(used.size()))
+      throw InputError(frames_csv_path, record->line,
+                       "matrix_row " + std::to_string(row) + " is beyond the " + std::to_string(used.size()) +
+                           " frames that have one");
+    if (by_row[static_cast<std::size_t>(row)])
+      throw InputError(frames_csv_path, record->line, "matrix_row " + std::to_string(row) + " appears twice");
+    by_row[static_cast<std::size_t>(row)] = record;
+  }
+  EvaluatedFrames frames;
+  for (const CsvRecord* record : by_row) {
+    frames.paths.push_back(record->fields[path_column]);
+    if (clip_column) frames.clips.push_back(record->fields[*clip_column]);
+  }
+  return frames;
+}
+
+RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions& options) {
+  if (options.threshold && !(std::isfinite(*options.threshold) && *options.threshold > 0.0))
+    throw OptionError("--threshold must be a positive distance");
+  if (!(std::isfinite(options.threshold_ratio) && options.threshold_ratio > 0.0))
+    throw OptionError("--threshold-ratio must be positive");
+  const auto start = Clock::now();
+  RunEvaluation evaluation;
+  evaluation.directory = directory;
+  evaluation.options = options;
+
+  const std::string frames_csv_path = in_directory(directory, "frames.csv");
+  evaluation.frames = read_evaluated_frames(frames_csv_path);
+  const std::size_t n = evaluation.frames.paths.size();
+  if (n == 0) throw InputError(frames_csv_path, 0, "no frame has status ok and a matrix row");
+  const RunFiles run = read_run_json(in_directory(directory, "run.json"));
+  if (!evaluation.options.up) evaluation.options.up = run.up.value_or(Axis::Y);
+  std::vector<Eigen::MatrixXd> matrices;
+  for (const DescriptorMatrix& descriptor : run.descriptors) {
+    const std::string path = in_directory(directory, descriptor.file);
+    const MatrixXfRowMajor matrix = read_npy(path);
+    if (matrix.rows() != static_cast<Eigen::Index>(n) || matrix.cols() != static_cast<Eigen::Index>(n))
+      throw InputError(path, 0,
+                       "is " + std::to_string(matrix.rows()) + " x " + std::to_string(matrix.cols()) + " but " +
+                           frames_csv_path + " has " + std::to_string(n) + " frames with a matrix row");
+    matrices.push_back(matrix.cast<double>());
+    DescriptorEvaluation entry;
+    entry.name = descriptor.name;
+    entry.matrix_file = descriptor.file;
+    evaluation.descriptors.push_back(std::move(entry));
+  }
+  if (!options.classes_path.empty()) evaluation.classification = read_cla(options.classes_path);
+  evaluation.timings.read_seconds = seconds_since(start);
+
+  try {
+    compute_groundtruth(frames_csv_path, evaluation.frames, evaluation.options, evaluation);
+  } catch (const Error& error) {
+    if (!evaluation.classification) throw;
+    evaluation.groundtruth = GroundTruthResult{};
+    evaluation.groundtruth.unavailable_reason = error.what();
+  }
+
+  if (evaluation.groundtruth.available) {
+    const auto roc_start = Clock::now();
+    const auto clips = rows_by_clip(evaluation.frames);
+    const SimilarityMask& truth = evaluation.groundtruth.truly_similar;
+    for (std::size_t d = 0; d < matrices.size(); ++d) {
+      DescriptorEvaluation& entry = evaluation.descriptors[d];
+      entry.groups.push_back(group_roc(matrices[d], truth, {}, std::nullopt, &entry.curve));
+      if (clips.size() > 1)
+        for (const auto& [clip, rows] : clips)
+          entry.groups.push_back(group_roc(matrices[d], truth, rows, clip, nullptr));
+    }
+    evaluation.timings.roc_seconds = seconds_since(roc_start);
+  }
+
+  if (evaluation.classification) {
+    const auto retrieval_start = Clock::now();
+    for (std::size_t d = 0; d < matrices.size(); ++d)
+      evaluation.descriptors[d].retrieval = retrieval_statistics(matrices[d], *evaluation.classification);
+    evaluation.timings.retrieval_seconds = seconds_since(retrieval_start);
+  }
+  evaluation.timings.total_seconds = seconds_since(start);
+  return evaluation;
+}
+
+void write_evaluation_outputs(const RunEvaluation& evaluation) {
+  const std::string& directory = evaluation.directory;
+  if (evaluation.groundtruth.available)
+    write_npy(in_directory(directory, "groundtruth.npy"), evaluation.groundtruth.hausdorff.cast<float>());
+  for (const DescriptorEvaluation& descriptor : evaluation.descriptors) {
+    if (!descriptor.curve) continue;
+    std::error_code ec;
+    fs::create_directories(fs::path(directory) / "roc", ec);
+    if (ec) throw OutputError("cannot create " + in_directory(directory, "roc") + ": " + ec.message());
+    write_file_atomically(in_directory(directory, roc_file(descriptor)), roc_csv(*descriptor.curve));
+  }
+  // eval.json last: its presence says the other evaluation files are complete.
+  write_file_atomically(in_directory(directory, "eval.json"), eval_json(evaluation).dump(2) + "\n");
+}
+
+std::string evaluation_table(const RunEvaluation& evaluation) {
+  std::ostringstream out;
+  const GroundTruthResult& truth = evaluation.groundtruth;
+  int name_width = 10, clip_width = 4;
+  for (const DescriptorEvaluation& descriptor : evaluation.descriptors) {
+    name_width = std::max(name_width, static_cast<int>(descriptor.name.size()));
+    for (const GroupRoc& group : descriptor.groups)
+      if (group.clip) clip_width = std::max(clip_width, static_cast<int>(group.clip->size()));
+  }
+  if (truth.available) {
+    out << formatted("ground truth: %zu frames, %zu pairs, %zu truly similar (%.2f%%): Hausdorff < %.6g",
+                     evaluation.frames.paths.size(), truth.pairs, truth.truly_similar_pairs,
+                     100.0 * static_cast<double>(truth.truly_similar_pairs) / static_cast<double>(truth.pairs),
+                     truth.threshold);
+    if (truth.threshold_absolute)
+      out << " (absolute)";
+    else
+      out << formatted(" = %.4g x height %.6g along %s", evaluation.options.threshold_ratio, truth.height,
+                       axis_name(*evaluation.options.up).c_str());
+    out << formatted("; %.2f s\n", evaluation.timings.groundtruth_seconds);
+    out << formatted("%-*s %-*s %8s %8s %7s %7s %7s %7s %7s\n", name_width, "descriptor", clip_width, "clip", "pairs",
+                     "similar", "AUC", "AP", "TPR@5%", "TPR@10%", "EER");
+    for (const DescriptorEvaluation& descriptor : evaluation.descriptors)
+      for (const GroupRoc& group : descriptor.groups) {
+        const std::string clip = group.clip ? *group.clip : "all";
+        out << formatted("%-*s %-*s %8zu %8zu", name_width, descriptor.name.c_str(), clip_width, clip.c_str(),
+                         group.pairs, group.truly_similar_pairs);
+        if (const auto& s = group.summary)
+          out << formatted(" %7.4f %7.4f %7.4f %7.4f %7.4f\n", s->auc, s->average_precision, s->tpr_at_fpr_5,
+                           s->tpr_at_fpr_10, s->equal_error_rate);
+        else
+          out << "  (no ROC: needs similar and dissimilar pairs)\n";
+      }
+  } else {
+    out << "ground truth: not available: " << truth.unavailable_reason << "\n";
+  }
+  if (const auto& c = evaluation.classification) {
+    std::size_t queries = 0;
+    for (const DescriptorEvaluation& descriptor : evaluation.descriptors)
+      if (descriptor.retrieval) queries = descriptor.retrieval->queries;
+    out << "retrieval: " << c->path << ", " << c->classes.size() << " classes, " << c->model_count << " models, "
+        << queries << " queries\n";
+    out << formatted("%-*s %7s %7s %7s %7s %7s %7s\n", name_width, "descriptor", "NN", "FT", "ST", "E", "DCG", "mAP");
+    for (const DescriptorEvaluation& descriptor : evaluation.descriptors) {
+      const RetrievalStatistics& r = *descriptor.retrieval;
+      out << formatted("%-*s %7.4f %7.4f %7.4f %7.4f %7.4f %7.4f\n", name_width, descriptor.name.c_str(),
+                       r.nearest_neighbor, r.first_tier, r.second_tier, r.e_measure, r.dcg, r.mean_average_precision);
+    }
+  }
+  return out.str();
+}
+
+}  // namespace seqsim
