@@ -185,20 +185,47 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
   return fit;
 }
 
+namespace {
+
+/// Zeroth, first and second moments of the posteriors about the weighted mean m of X:
+/// S0_k = sum_t p_t gamma_tk, S1_k = sum_t p_t gamma_tk (x_t - m), S2_k = ... (x_t - m)^2.
+/// Centring first keeps the expansions of (x - mu)^2 below well-conditioned.
+struct Moments {
+  Eigen::VectorXd s0;
+  Eigen::MatrixXd s1, s2;  // K x D
+  Eigen::MatrixXd centred_means;  // K x D: mu_k - m
+};
+
+Moments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& p) {
+  const Eigen::MatrixXd g = gmm_posteriors(gmm, X).array().colwise() * p.array();  // T x K
+  const Eigen::RowVectorXd m = p.transpose() * X;
+  const Eigen::MatrixXd centred = X.rowwise() - m;
+  Moments out;
+  out.s0 = g.colwise().sum().transpose();
+  out.s1 = g.transpose() * centred;
+  out.s2 = g.transpose() * centred.cwiseAbs2();
+  out.centred_means = gmm.means.rowwise() - m;
+  return out;
+}
+
+}  // namespace
+
 Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
                               bool improved) {
   const Eigen::VectorXd p = normalised_weights(X, weights);
-  const Eigen::MatrixXd posterior = gmm_posteriors(gmm, X);
+  const Moments moments = posterior_moments(gmm, X, p);
   const Eigen::Index k = gmm.components(), d = gmm.dimensions();
   Eigen::VectorXd fv = Eigen::VectorXd::Zero(2 * d * k);
   for (Eigen::Index c = 0; c < k; ++c) {
     if (!(gmm.weights[c] > 0.0)) continue;
-    const Eigen::VectorXd g = posterior.col(c).cwiseProduct(p);
-    const Eigen::RowVectorXd sigma = gmm.variances.row(c).cwiseSqrt();
-    const Eigen::MatrixXd z = (X.rowwise() - gmm.means.row(c)).array().rowwise() / sigma.array();
-    fv.segment(c * d, d) = z.transpose() * g / std::sqrt(gmm.weights[c]);
+    const Eigen::ArrayXd mu = moments.centred_means.row(c).transpose().array();
+    const Eigen::ArrayXd variance = gmm.variances.row(c).transpose().array();
+    const Eigen::ArrayXd first = moments.s1.row(c).transpose().array(), second = moments.s2.row(c).transpose().array();
+    const double s0 = moments.s0[c];
+    // sum_t p gamma (x - mu) / sigma and sum_t p gamma [((x - mu) / sigma)^2 - 1].
+    fv.segment(c * d, d) = ((first - s0 * mu) / variance.sqrt()).matrix() / std::sqrt(gmm.weights[c]);
     fv.segment((k + c) * d, d) =
-        (z.cwiseAbs2().transpose() * g - Eigen::VectorXd::Constant(d, g.sum())) / std::sqrt(2.0 * gmm.weights[c]);
+        ((second - 2.0 * mu * first + s0 * mu.square()) / variance - s0).matrix() / std::sqrt(2.0 * gmm.weights[c]);
   }
   if (improved) {
     fv = fv.unaryExpr([](double z) { return std::copysign(std::sqrt(std::abs(z)), z); });
@@ -211,15 +238,15 @@ Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const Eigen::MatrixXd&
 Eigen::VectorXd super_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
                              double s, bool normalize) {
   const Eigen::VectorXd p = normalised_weights(X, weights);
-  const Eigen::MatrixXd posterior = gmm_posteriors(gmm, X);
+  const Moments moments = posterior_moments(gmm, X, p);
   const Eigen::Index k = gmm.components(), d = gmm.dimensions();
   Eigen::VectorXd sv = Eigen::VectorXd::Zero(k * (d + 1));
   for (Eigen::Index c = 0; c < k; ++c) {
-    const Eigen::VectorXd g = posterior.col(c).cwiseProduct(p);
-    const double mass = g.sum();
+    const double mass = moments.s0[c];
     if (!(mass > 0.0)) continue;
     sv[c * (d + 1)] = s * std::sqrt(mass);
-    sv.segment(c * (d + 1) + 1, d) = (X.rowwise() - gmm.means.row(c)).transpose() * g / std::sqrt(mass);
+    sv.segment(c * (d + 1) + 1, d) =
+        (moments.s1.row(c) - mass * moments.centred_means.row(c)).transpose() / std::sqrt(mass);
   }
   if (normalize) {
     const double norm = sv.norm();

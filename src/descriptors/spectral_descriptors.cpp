@@ -144,7 +144,7 @@ constexpr std::array<SpectralOperator, 2> all_operators = {SpectralOperator::LBO
 constexpr std::array<SpectralSignature, 4> all_signatures = {SpectralSignature::HKS, SpectralSignature::SIHKS,
                                                              SpectralSignature::WKS, SpectralSignature::IWKS};
 constexpr std::array<SpectralEncoding, 3> all_encodings = {SpectralEncoding::FisherVector,
-                                                           SpectralEncoding::SuperVector, SpectralEncoding::Mean};
+                                                           SpectralEncoding::SuperVector, SpectralEncoding::Moments};
 
 std::string operator_name(SpectralOperator op) { return op == SpectralOperator::LBO ? "lbo" : "klbo"; }
 
@@ -162,7 +162,7 @@ std::string encoding_name(SpectralEncoding e) {
   switch (e) {
     case SpectralEncoding::FisherVector: return "fv";
     case SpectralEncoding::SuperVector: return "sv";
-    case SpectralEncoding::Mean: return "mean";
+    case SpectralEncoding::Moments: return "moments";
   }
   return "";
 }
@@ -328,7 +328,7 @@ std::vector<ParameterField> describe(SpectralParameters<O, S, E>& p) {
   }
   fields.push_back({"run_grid", &p.run_grid,
                     "1: times/energies from the run's first frame's spectrum; 0: each frame's own (the paper's per-shape grid)"});
-  if (E != SpectralEncoding::Mean) {
+  if (E != SpectralEncoding::Moments) {
     fields.push_back({"area_weighted", &p.area_weighted,
                       "1: vertices weigh their Voronoi area in dictionary and encoding; 0: equal weights (paper's 1/T)"});
     fields.push_back({"components", &p.components, "GMM components K of the dictionary (paper settings: 38)"});
@@ -371,7 +371,7 @@ void validate(const SpectralParameters<O, S, E>& p) {
   flag(p.sv_normalize, "sv_normalize");
   if (p.components < 1) throw OptionError(name + "components must be at least 1");
   if (p.em_iterations < 0) throw OptionError(name + "em_iterations must not be negative");
-  if (E != SpectralEncoding::Mean && p.dictionary_samples < p.components)
+  if (E != SpectralEncoding::Moments && p.dictionary_samples < p.components)
     throw OptionError(name + "dictionary_samples must be at least components");
   if (p.dictionary_seed < 0) throw OptionError(name + "dictionary_seed must not be negative");
   if (!(p.sv_mass_weight >= 0.0) || !std::isfinite(p.sv_mass_weight))
@@ -401,7 +401,15 @@ class SpectralDescriptor final : public DescriptorWithParameters<SpectralParamet
     const SpectralRange range = sampling_range(frame, O, p);
     const Eigen::MatrixXd& X = frame_signature(frame, O, S, p, range);
     const Eigen::VectorXd w = vertex_weights(frame, p);
-    if (E == SpectralEncoding::Mean) return X.transpose() * w / w.sum();
+    if (E == SpectralEncoding::Moments) {
+      // Area-weighted mean and standard deviation of each signature dimension over the surface.
+      const Eigen::VectorXd p_w = w / w.sum();
+      const Eigen::VectorXd mean = X.transpose() * p_w;
+      const Eigen::VectorXd second = X.cwiseAbs2().transpose() * p_w;
+      Eigen::VectorXd out(2 * X.cols());
+      out << mean, (second - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+      return out;
+    }
     const GaussianMixture& gmm = dictionary_ ? *dictionary_ : run_dictionary(frame, O, S, p);
     if (gmm.dimensions() != X.cols())
       throw NumericalError(name_ + ": the dictionary has " + std::to_string(gmm.dimensions()) +
@@ -430,9 +438,9 @@ class SpectralDescriptor final : public DescriptorWithParameters<SpectralParamet
                                                         : "kinetic (mean-curvature weighted) Laplace-Beltrami operator";
       const std::string encoding = E == SpectralEncoding::FisherVector ? "Fisher vector over a GMM dictionary"
                                    : E == SpectralEncoding::SuperVector ? "super vector over a GMM dictionary"
-                                                                        : "area-weighted mean over the surface";
+                                                                        : "area-weighted mean and standard deviation over the surface";
       return signature + " on the " + op + ", per frame as its " + encoding +
-             (E == SpectralEncoding::Mean ? "" : " learned from the run's first frame");
+             (E == SpectralEncoding::Moments ? "" : " learned from the run's first frame");
     }();
     return text;
   }
@@ -465,7 +473,7 @@ template <SpectralOperator O, SpectralSignature S>
 void add_encodings(std::vector<std::pair<std::string, Factory>>& out) {
   out.emplace_back(descriptor_name(O, S, SpectralEncoding::FisherVector), &make_one<O, S, SpectralEncoding::FisherVector>);
   out.emplace_back(descriptor_name(O, S, SpectralEncoding::SuperVector), &make_one<O, S, SpectralEncoding::SuperVector>);
-  out.emplace_back(descriptor_name(O, S, SpectralEncoding::Mean), &make_one<O, S, SpectralEncoding::Mean>);
+  out.emplace_back(descriptor_name(O, S, SpectralEncoding::Moments), &make_one<O, S, SpectralEncoding::Moments>);
 }
 
 template <SpectralOperator O>
@@ -544,7 +552,7 @@ const Eigen::MatrixXd& frame_signature(const FrameContext& frame, SpectralOperat
 std::shared_ptr<const GaussianMixture> learn_spectral_dictionary(const Descriptor& descriptor,
                                                                  const std::vector<TriangleSoup>& meshes) {
   const auto* info = dynamic_cast<const SpectralDescriptorInfo*>(&descriptor);
-  if (!info || info->spectral_encoding() == SpectralEncoding::Mean)
+  if (!info || info->spectral_encoding() == SpectralEncoding::Moments)
     throw OptionError(std::string(descriptor.name()) + " does not use a dictionary");
   if (meshes.empty()) throw OptionError("a dictionary needs at least one mesh");
   const SpectralSettings& p = info->settings();

@@ -14,9 +14,10 @@ target_sources(seqsim PRIVATE
 find_package(Spectra 1.0 CONFIG REQUIRED)  # Debian libspectra-dev, header-only
 target_link_libraries(seqsim PRIVATE Spectra::Spectra)
 
-# CHOLMOD (Debian libsuitesparse-dev) is optional: when found, the eigen solver factorises with
-# CHOLMOD's supernodal LLT, which measured faster than Eigen's SimplicialLDLT (see
-# docs/descriptors-spectral.md); without it Eigen's factorisation is used.
+# CHOLMOD (Debian libsuitesparse-dev) is optional: when found, the eigen solver can factorise with
+# CHOLMOD's supernodal LLT (Factorization::Cholmod). The default stays Eigen's SimplicialLDLT:
+# the factorisation is under 2% of a solve and CHOLMOD measured no faster (see
+# docs/descriptors-spectral.md).
 option(SEQSIM_WITH_CHOLMOD "Use CHOLMOD for the spectral eigen solves when it is installed" ON)
 if(SEQSIM_WITH_CHOLMOD)
   find_path(SEQSIM_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)

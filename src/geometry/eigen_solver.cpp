@@ -232,8 +232,9 @@ Eigenpairs smallest_eigenpairs(const SparseMatrix& W, const Eigen::VectorXd& B, 
   if (dense) {
     pairs = dense_solve(W, B, k, -options.relative_shift / B.sum());
   } else {
-    const bool cholmod = options.factorization == Factorization::Cholmod ||
-                         (options.factorization == Factorization::Automatic && have_cholmod());
+    // Automatic = Eigen: the factorisation is under 2% of a solve (Lanczos dominates) and
+    // CHOLMOD measured no faster (docs/descriptors-spectral.md, "Measured").
+    const bool cholmod = options.factorization == Factorization::Cholmod;
     if (cholmod) {
 #ifdef SEQSIM_HAVE_CHOLMOD
       pairs = sparse_solve<Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower>>(W, B, k, options, "cholmod-llt");

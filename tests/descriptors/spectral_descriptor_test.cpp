@@ -47,8 +47,8 @@ double relative_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).norm() / std::max(1e-300, a.norm());
 }
 
-const std::vector<std::string> sample_names = {"lbo-hks-fv", "klbo-sihks-sv", "lbo-wks-mean", "klbo-iwks-fv",
-                                               "klbo-wks-sv", "lbo-iwks-mean"};
+const std::vector<std::string> sample_names = {"lbo-hks-fv", "klbo-sihks-sv", "lbo-wks-moments", "klbo-iwks-fv",
+                                               "klbo-wks-sv", "lbo-iwks-moments"};
 
 }  // namespace
 
@@ -74,7 +74,7 @@ TEST_CASE("the family has 24 names, each with its own documented parameters") {
     CHECK(has("kinetic_epsilon") == (name.rfind("klbo", 0) == 0));
     CHECK(has("beta") == (name.find("-iwks-") != std::string::npos));
     CHECK(has("frequencies") == (name.find("-sihks-") != std::string::npos));
-    CHECK(has("components") == (name.find("-mean") == std::string::npos));
+    CHECK(has("components") == (name.find("-moments") == std::string::npos));
     CHECK(has("improved") == (name.find("-fv") != std::string::npos));
   }
   CHECK_THROWS_AS(make_spectral_descriptor("lbo-xks-fv"), OptionError);
@@ -87,13 +87,13 @@ TEST_CASE("the family has 24 names, each with its own documented parameters") {
     for (const std::string& name : names) CHECK(make_descriptor(name)->name() == name);
 }
 
-TEST_CASE("encodings have the documented sizes: FV 2DK, SV K(D+1), mean D") {
+TEST_CASE("encodings have the documented sizes: FV 2DK, SV K(D+1), moments 2D") {
   const TriangleSoup mesh = bumpy();
   CHECK(test::describe_frame(*small("lbo-hks-fv"), mesh).size() == 2 * 30 * 6);
   CHECK(test::describe_frame(*small("lbo-hks-sv"), mesh).size() == 6 * (30 + 1));
-  CHECK(test::describe_frame(*small("lbo-hks-mean"), mesh).size() == 30);
+  CHECK(test::describe_frame(*small("lbo-hks-moments"), mesh).size() == 2 * 30);
   CHECK(test::describe_frame(*small("klbo-sihks-fv"), mesh).size() == 2 * 10 * 6);
-  CHECK(test::describe_frame(*small("klbo-sihks-mean"), mesh).size() == 10);
+  CHECK(test::describe_frame(*small("klbo-sihks-moments"), mesh).size() == 2 * 10);
   // Defaults: k = 100, 100 samples, K = 38.
   CHECK(test::describe_frame(*make_spectral_descriptor("lbo-wks-fv"), mesh).size() == 2 * 100 * 38);
 }
@@ -153,7 +153,7 @@ TEST_CASE("the dictionary comes from the run's first frame and an explicit one r
     dynamic_cast<SpectralDictionaryUser*>(other.get())->set_dictionary(user->dictionary());
     CHECK_THROWS_WITH(other->compute(later), Catch::Matchers::Contains("dimensions"));
   }
-  CHECK_THROWS_AS(learn_spectral_dictionary(*small("lbo-hks-mean"), {first}), OptionError);
+  CHECK_THROWS_AS(learn_spectral_dictionary(*small("lbo-hks-moments"), {first}), OptionError);
 }
 
 TEST_CASE("frames of one run share the eigen solve and the encodings separate different shapes") {
@@ -173,12 +173,12 @@ TEST_CASE("spectral descriptors in the pipeline: same matrices on 1 and 2 thread
   const std::string dir = test::fresh_directory("spectral-frames");
   for (int k = 0; k < 4; ++k) write_obj(dir + "/frame_" + std::to_string(k) + ".obj", bumpy(0.2 * k, 2));
   const std::string params = " -p lbo-hks-fv.components=4,lbo-hks-fv.eigenpairs=30,klbo-iwks-sv.components=4"
-                             " -p klbo-iwks-sv.eigenpairs=30,lbo-wks-mean.eigenpairs=30 -q";
+                             " -p klbo-iwks-sv.eigenpairs=30,lbo-wks-moments.eigenpairs=30 -q";
   const std::string out1 = test::fresh_directory("spectral-out1"), out2 = test::fresh_directory("spectral-out2");
   std::string log;
-  REQUIRE(test::run_cli(dir + " -o " + out1 + " -d lbo-hks-fv,klbo-iwks-sv,lbo-wks-mean -j 1" + params, &log) == 0);
-  REQUIRE(test::run_cli(dir + " -o " + out2 + " -d lbo-hks-fv,klbo-iwks-sv,lbo-wks-mean -j 2" + params, &log) == 0);
-  for (const std::string name : {"lbo-hks-fv", "klbo-iwks-sv", "lbo-wks-mean"}) {
+  REQUIRE(test::run_cli(dir + " -o " + out1 + " -d lbo-hks-fv,klbo-iwks-sv,lbo-wks-moments -j 1" + params, &log) == 0);
+  REQUIRE(test::run_cli(dir + " -o " + out2 + " -d lbo-hks-fv,klbo-iwks-sv,lbo-wks-moments -j 2" + params, &log) == 0);
+  for (const std::string name : {"lbo-hks-fv", "klbo-iwks-sv", "lbo-wks-moments"}) {
     INFO(name << ": " << log);
     const MatrixXfRowMajor m1 = read_npy(out1 + "/" + name + ".npy"), m2 = read_npy(out2 + "/" + name + ".npy");
     REQUIRE(m1.rows() == 4);

@@ -2,8 +2,8 @@
 /// \file
 /// The spectral family: per-vertex HKS, SIHKS, WKS or IWKS on the Laplace-Beltrami operator (LBO)
 /// or the kinetic one (KLBO), turned into one vector per frame by a Fisher Vector or Super Vector
-/// over a GMM dictionary, or by the area-weighted mean. Names: OPERATOR-SIGNATURE-ENCODING, e.g.
-/// `klbo-iwks-fv`, `lbo-wks-sv`, `lbo-hks-mean` (24 in all).
+/// over a GMM dictionary, or by the area-weighted mean and standard deviation (moments). Names:
+/// OPERATOR-SIGNATURE-ENCODING, e.g. `klbo-iwks-fv`, `lbo-wks-sv`, `lbo-hks-moments` (24 in all).
 ///
 /// Source: "Curvature-based spectral signatures for non-rigid shape retrieval" (the KLBO-IWKS
 /// paper, ../shared/papers), sections 3 to 5 and its settings; the
@@ -42,7 +42,9 @@ namespace seqsim {
 
 enum class SpectralOperator { LBO, KLBO };
 enum class SpectralSignature { HKS, SIHKS, WKS, IWKS };
-enum class SpectralEncoding { FisherVector, SuperVector, Mean };
+/// Moments: the area-weighted mean and standard deviation of each dimension (2D values). The mean
+/// alone would be degenerate for the LBO wave kernels: sum_x A_x WKS(x, e) = 1 for every energy.
+enum class SpectralEncoding { FisherVector, SuperVector, Moments };
 
 /// Every setting of the family, with the defaults and their sources. Each descriptor exposes (as
 /// --param) only the fields it uses.

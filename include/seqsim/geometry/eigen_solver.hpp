@@ -3,7 +3,7 @@
 /// The k smallest eigenpairs of the generalised symmetric problem W phi = lambda B phi, B a
 /// positive diagonal: Spectra (Qiu, libspectra) Lanczos in shift-invert mode,
 /// (W - sigma B)^-1 B phi = phi / (lambda - sigma), over a sparse Cholesky factorisation of
-/// W - sigma B (Eigen's SimplicialLDLT, or CHOLMOD's supernodal LLT when built with it).
+/// W - sigma B (Eigen's SimplicialLDLT; CHOLMOD's supernodal LLT on request when built with it).
 ///
 /// This is the one spectral solver of seqsim: the spectral signatures (descriptors/spectral_*)
 /// and the template descriptors (Laplace-Beltrami eigenbasis of a template) both use it, the
@@ -25,7 +25,7 @@ enum class EigenMethod {
 };
 
 enum class Factorization {
-  Automatic,  ///< CHOLMOD when seqsim was built with it (measured faster), else Eigen
+  Automatic,  ///< Eigen: the factorisation is < 2% of a solve, CHOLMOD measured no faster
   Eigen,      ///< Eigen::SimplicialLDLT (AMD ordering)
   Cholmod,    ///< CHOLMOD supernodal LLT; \throw NumericalError when seqsim was built without it
 };
