@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 
 packages=(cmake make g++ pkg-config libeigen3-dev libopenvdb-dev libboost-iostreams-dev libembree-dev
   libopenmesh-dev libtbb-dev libboost-program-options-dev catch2 libspectra-dev libnanoflann-dev
-  libfftw3-dev nlohmann-json3-dev libbenchmark-dev python3-matplotlib python3-numpy)
+  libfftw3-dev nlohmann-json3-dev libbenchmark-dev libsuitesparse-dev python3-matplotlib python3-numpy)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
