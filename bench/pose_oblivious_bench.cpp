@@ -118,22 +118,29 @@ BENCHMARK(pose_oblivious_df_frame)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
-/// The exact CF (all pairs) of the first frame, computed once and shared with the fast benchmark.
+/// The exact CF (all pairs) of the first frame, computed on first use and kept for the error
+/// counters of pose_oblivious_cf_fast (an exact run on a 42k-vertex frame takes minutes).
+bool exact_cached = false;
 const CentricityValues& exact_centricity() {
   static const CentricityValues exact = [] {
     CentricityOptions options;
     options.exact = 1;
     return centricity(bench_mesh(0), options, 1);
   }();
+  exact_cached = true;
   return exact;
 }
 
+/// Times the one computation of exact_centricity() (so it must run before pose_oblivious_cf_fast,
+/// as registered).
 void pose_oblivious_cf_exact(benchmark::State& state) {
   std::unique_ptr<tbb::global_control> control;
   set_threads(state, control);
-  CentricityOptions options;
-  options.exact = 1;
-  for (auto _ : state) benchmark::DoNotOptimize(centricity(bench_mesh(0), options, 1).normalized.data());
+  if (exact_cached) {
+    state.SkipWithError("the exact CF was computed before this benchmark: nothing left to time");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(exact_centricity().normalized.data());
   state.counters["vertices"] = static_cast<double>(bench_mesh(0).V.rows());
 }
 BENCHMARK(pose_oblivious_cf_exact)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->MeasureProcessCPUTime()->UseRealTime();

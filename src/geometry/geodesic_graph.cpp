@@ -237,38 +237,78 @@ GeodesicGraph::GeodesicGraph(const TriangleSoup& mesh, bool shortcut_edges, bool
     ++offsets_[static_cast<std::size_t>(e.b) + 1];
   }
   std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
-  targets_.resize(offsets_.back());
-  weights_.resize(offsets_.back());
+  arcs_.resize(offsets_.back());
   std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
   for (const Edge& e : edges) {
-    const auto a = static_cast<std::size_t>(e.a), b = static_cast<std::size_t>(e.b);
-    targets_[fill[a]] = e.b;
-    weights_[fill[a]++] = e.length;
-    targets_[fill[b]] = e.a;
-    weights_[fill[b]++] = e.length;
+    arcs_[fill[static_cast<std::size_t>(e.a)]++] = {e.b, e.length};
+    arcs_[fill[static_cast<std::size_t>(e.b)]++] = {e.a, e.length};
   }
 }
 
 void GeodesicGraph::distances_from(int source, std::vector<double>& distances, Scratch& scratch) const {
   const auto n = static_cast<std::size_t>(vertex_count());
   distances.assign(n, std::numeric_limits<double>::infinity());
-  auto& heap = scratch.heap;
+  // Dijkstra with an indexed 4-ary heap and decrease-key: each vertex enters the heap once (a
+  // lazy binary heap of (distance, vertex) pairs was 1.3x slower on the crane frame).
+  std::vector<int>& heap = scratch.heap;
+  std::vector<int>& position = scratch.position;
   heap.clear();
-  const auto later = std::greater<std::pair<double, int>>();
-  distances[static_cast<std::size_t>(source)] = 0.0;
-  heap.emplace_back(0.0, source);
+  position.assign(n, -1);
+  double* dist = distances.data();
+  auto sift_up = [&](std::size_t i) {
+    const int v = heap[i];
+    const double key = dist[v];
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / 4;
+      if (!(key < dist[heap[parent]])) break;
+      heap[i] = heap[parent];
+      position[static_cast<std::size_t>(heap[i])] = static_cast<int>(i);
+      i = parent;
+    }
+    heap[i] = v;
+    position[static_cast<std::size_t>(v)] = static_cast<int>(i);
+  };
+  auto sift_down = [&](std::size_t i) {
+    const std::size_t size = heap.size();
+    const int v = heap[i];
+    const double key = dist[v];
+    for (;;) {
+      const std::size_t first = 4 * i + 1;
+      if (first >= size) break;
+      std::size_t best = first;
+      const std::size_t last = std::min(first + 4, size);
+      for (std::size_t c = first + 1; c < last; ++c)
+        if (dist[heap[c]] < dist[heap[best]]) best = c;
+      if (!(dist[heap[best]] < key)) break;
+      heap[i] = heap[best];
+      position[static_cast<std::size_t>(heap[i])] = static_cast<int>(i);
+      i = best;
+    }
+    heap[i] = v;
+    position[static_cast<std::size_t>(v)] = static_cast<int>(i);
+  };
+  dist[source] = 0.0;
+  heap.push_back(source);
+  position[static_cast<std::size_t>(source)] = 0;
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), later);
-    const auto [d, v] = heap.back();
+    const int v = heap.front();
+    position[static_cast<std::size_t>(v)] = -2;  // settled
+    heap.front() = heap.back();
     heap.pop_back();
-    if (d > distances[static_cast<std::size_t>(v)]) continue;  // a stale entry
-    for (std::size_t k = offsets_[static_cast<std::size_t>(v)]; k < offsets_[static_cast<std::size_t>(v) + 1]; ++k) {
-      const double candidate = d + weights_[k];
-      const auto u = static_cast<std::size_t>(targets_[k]);
-      if (candidate < distances[u]) {
-        distances[u] = candidate;
-        heap.emplace_back(candidate, targets_[k]);
-        std::push_heap(heap.begin(), heap.end(), later);
+    if (!heap.empty()) sift_down(0);
+    const double d = dist[v];
+    const Arc* end = arcs_.data() + offsets_[static_cast<std::size_t>(v) + 1];
+    for (const Arc* arc = arcs_.data() + offsets_[static_cast<std::size_t>(v)]; arc != end; ++arc) {
+      const double candidate = d + arc->length;
+      if (candidate < dist[arc->target]) {
+        dist[arc->target] = candidate;
+        const int at = position[static_cast<std::size_t>(arc->target)];
+        if (at == -1) {
+          heap.push_back(arc->target);
+          sift_up(heap.size() - 1);
+        } else if (at >= 0) {
+          sift_up(static_cast<std::size_t>(at));  // settled vertices (-2) never improve
+        }
       }
     }
   }

@@ -23,6 +23,7 @@
 #include "seqsim/io/npy.hpp"
 #include "seqsim/io/obj_writer.hpp"
 #include "seqsim/pipeline/run.hpp"
+#include "seqsim/sequences/synthetic_sequence.hpp"
 #include "test_support.hpp"
 
 using namespace seqsim;
@@ -304,6 +305,30 @@ TEST_CASE("pose-obliviousness: one body in two poses is much closer in CDF than 
                               << "); D2 L2: two poses " << d2_poses << ", two bodies " << d2_bodies << " (ratio "
                               << d2_poses / d2_bodies << ")");
   CHECK(poses < 0.2 * bodies);
+  CHECK(poses / bodies < 0.5 * (d2_poses / d2_bodies));
+}
+
+TEST_CASE("pose-obliviousness on generated humanoids: poses of one body are closer in CDF than two bodies") {
+  SyntheticSequenceParameters p;
+  p.motion = "dance";
+  p.frames = 40;
+  p.target_vertices = 4000;
+  const SyntheticSequence dancer(p);
+  p.body = "stocky";
+  const SyntheticSequence stocky(p);
+  const CDFHistogram cdf;
+  const D2ShapeDistribution d2;
+  // Frames 0 and 5 of the dance (a kick and an arm swing apart: D2 moves more than between the
+  // two bodies); the stocky body in frame 0.
+  const TriangleSoup a = dancer.frame(0), b = dancer.frame(5), c = stocky.frame(0);
+  const FrameContext fa = frame_of(a), fb = frame_of(b), fc = frame_of(c);
+  const double poses = chi2(cdf.compute(fa), cdf.compute(fb)), bodies = chi2(cdf.compute(fa), cdf.compute(fc));
+  const double d2_poses = metric_distance(Metric::L2, d2.compute(fa), d2.compute(fb));
+  const double d2_bodies = metric_distance(Metric::L2, d2.compute(fa), d2.compute(fc));
+  WARN("humanoid (" << a.V.rows() << " vertices), CDF chi2: two poses " << poses << ", two bodies " << bodies
+                    << " (ratio " << poses / bodies << "); D2 L2: two poses " << d2_poses << ", two bodies "
+                    << d2_bodies << " (ratio " << d2_poses / d2_bodies << ")");
+  CHECK(poses < 0.4 * bodies);
   CHECK(poses / bodies < 0.5 * (d2_poses / d2_bodies));
 }
 

@@ -41,7 +41,8 @@ class GeodesicGraph {
 
   /// Reusable buffers for distances_from(), one per thread.
   struct Scratch {
-    std::vector<std::pair<double, int>> heap;
+    std::vector<int> heap;      // vertices, a 4-ary min-heap on their distance
+    std::vector<int> position;  // each vertex's index in heap, -1 when not in it
   };
   /// Shortest-path lengths from \p source to every vertex (infinity where unreachable) into
   /// \p distances (resized to vertex_count()).
@@ -49,9 +50,12 @@ class GeodesicGraph {
 
  private:
   Vertices positions_;
+  struct Arc {
+    int target;
+    double length;
+  };
   std::vector<std::size_t> offsets_;  // #V + 1
-  std::vector<int> targets_;
-  std::vector<double> weights_;
+  std::vector<Arc> arcs_;             // the arcs leaving vertex v: [offsets_[v], offsets_[v + 1])
   std::vector<char> on_surface_;
   int surface_vertices_ = 0;
   int components_ = 0;
