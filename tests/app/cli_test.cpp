@@ -124,7 +124,7 @@ TEST_CASE("seqsim reads frame paths from standard input with -") {
   CHECK(nlohmann::json::parse(test::read_text(out + "/run.json"))["frame_source"] == "stdin");
 }
 
-TEST_CASE("--on-error fail exits 1 keeping the finished frames, skip leaves the frame out") {
+TEST_CASE("on-error fail exits 1 keeping the finished frames, skip leaves the frame out") {
   const std::string frames = test::fresh_directory("cli-bad");
   const auto paths = test::write_breathing_sequence(frames, 5);
   test::write_text(paths[2], "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 nan\n");
