@@ -3,7 +3,7 @@
 // face centres along face normals, and seqsim's vertex DF averaged to faces); their Pearson
 // correlation, the ratio of their means, and the time of each. Built only when CMake finds CGAL.
 //
-// Usage: seqsim_cgal_sdf_compare [--rays N] [MESH...]   (no mesh: sphere, cylinder, torus)
+// Usage: seqsim_cgal_sdf_compare [--rays N] [--cone DEGREES] [MESH...]   (no mesh: sphere, cylinder, torus)
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
@@ -61,7 +61,7 @@ double relative_spread(const std::vector<double>& a) {
   return std::sqrt(s / static_cast<double>(a.size())) / m;
 }
 
-void compare(const std::string& name, const seqsim::TriangleSoup& mesh, int rays) {
+void compare(const std::string& name, const seqsim::TriangleSoup& mesh, int rays, double cone) {
   // CGAL: a Surface_mesh of the same faces (non-manifold faces it refuses are left out of both).
   CgalMesh cgal;
   std::vector<CgalMesh::Vertex_index> vertices;
@@ -71,7 +71,6 @@ void compare(const std::string& name, const seqsim::TriangleSoup& mesh, int rays
     if (cgal.add_face(vertices[mesh.F(f, 0)], vertices[mesh.F(f, 1)], vertices[mesh.F(f, 2)]) != CgalMesh::null_face())
       kept.push_back(f);
   auto sdf = cgal.add_property_map<CgalMesh::Face_index, double>("f:sdf").first;
-  const double cone = 120.0;
   auto start = Clock::now();
   CGAL::sdf_values(cgal, sdf, cone * pi / 180.0, static_cast<std::size_t>(rays), false);
   const double cgal_seconds = seconds_since(start);
@@ -134,19 +133,21 @@ void compare(const std::string& name, const seqsim::TriangleSoup& mesh, int rays
 
 int main(int argc, char** argv) {
   try {
-    int rays = 25;  // CGAL's default, as in docs/reference-results (CGAL 3.7 s on the crane frame)
+    int rays = 25;        // CGAL's default, as in docs/reference-results (CGAL 3.7 s on the crane frame)
+    double cone = 120.0;  // the paper's and CGAL's default
     std::vector<std::string> paths;
     for (int k = 1; k < argc; ++k) {
       const std::string arg = argv[k];
       if (arg == "--rays" && k + 1 < argc) rays = std::atoi(argv[++k]);
+      else if (arg == "--cone" && k + 1 < argc) cone = std::atof(argv[++k]);
       else paths.push_back(arg);
     }
     if (paths.empty()) {
-      compare("sphere (icosphere 4)", seqsim::icosphere(4, 1.0), rays);
-      compare("cylinder r 0.5 h 4", seqsim::cylinder(0.5, 4.0, 64, 64), rays);
-      compare("torus 1 / 0.3", seqsim::torus(1.0, 0.3, 96, 48), rays);
+      compare("sphere (icosphere 4)", seqsim::icosphere(4, 1.0), rays, cone);
+      compare("cylinder r 0.5 h 4", seqsim::cylinder(0.5, 4.0, 64, 64), rays, cone);
+      compare("torus 1 / 0.3", seqsim::torus(1.0, 0.3, 96, 48), rays, cone);
     }
-    for (const std::string& path : paths) compare(path, seqsim::read_mesh(path).mesh, rays);
+    for (const std::string& path : paths) compare(path, seqsim::read_mesh(path).mesh, rays, cone);
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "seqsim_cgal_sdf_compare: %s\n", error.what());

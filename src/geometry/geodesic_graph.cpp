@@ -249,7 +249,7 @@ void GeodesicGraph::distances_from(int source, std::vector<double>& distances, S
   const auto n = static_cast<std::size_t>(vertex_count());
   distances.assign(n, std::numeric_limits<double>::infinity());
   // Dijkstra with an indexed 4-ary heap and decrease-key: each vertex enters the heap once (a
-  // lazy binary heap of (distance, vertex) pairs was 1.3x slower on the crane frame).
+  // lazy binary heap of (distance, vertex) pairs took 1.6x as long on the crane frame).
   std::vector<int>& heap = scratch.heap;
   std::vector<int>& position = scratch.position;
   heap.clear();

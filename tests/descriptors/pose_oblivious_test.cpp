@@ -354,10 +354,9 @@ TEST_CASE("a mesh with a hole and a mesh with two components give finite values 
     CHECK(values.normalized.allFinite());
     CHECK(values.normalized.maxCoeff() == Approx(1.0));
     CHECK(frame_centricity(frame, CentricityOptions{}).normalized.allFinite());
-    for (const Descriptor* d : std::initializer_list<const Descriptor*>{new DFHistogram, new CFHistogram, new CDFHistogram}) {
-      const std::unique_ptr<const Descriptor> owned(d);
-      CHECK(d->compute(frame).allFinite());
-    }
+    CHECK(DFHistogram().compute(frame).allFinite());
+    CHECK(CFHistogram().compute(frame).allFinite());
+    CHECK(CDFHistogram().compute(frame).allFinite());
   }
   SECTION("two components") {
     const TriangleSoup mesh = two_spheres(1.0, 0.5, 1.0);
