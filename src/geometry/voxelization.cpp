@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -135,27 +136,50 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
   }
 
   // Signed distance of wall voxels, S(x) = min over exterior e within reach of |x - e| - d(e)
-  // (positive inside); no exterior voxel within reach means deep inside.
+  // (positive inside); no exterior voxel within reach means deep inside. Only exterior voxels in
+  // the band (d < band) are candidates: farther ones have d clamped at the band, so their terms
+  // are never below the -d(x) that the candidates along the normal reach. Computed by splatting
+  // each candidate over the wall voxels within reach (the candidates are a thin layer, the wall is
+  // 2 r thick) with an atomic minimum, which does not depend on the order.
   std::vector<std::size_t> wall;
-  for (std::size_t v = 0; v < label.size(); ++v)
-    if (label[v] == Wall) wall.push_back(v);
-  std::vector<float> signed_depth(wall.size());
-  tbb::parallel_for(std::size_t{0}, wall.size(), [&](std::size_t w) {
-    const std::size_t v = wall[w];
-    const int i = static_cast<int>(v % static_cast<std::size_t>(n.x()));
-    const int j = static_cast<int>((v / static_cast<std::size_t>(n.x())) % static_cast<std::size_t>(n.y()));
-    const int k = static_cast<int>(v / static_cast<std::size_t>(stride_z));
-    double best = std::numeric_limits<double>::infinity();
-    for (int c = std::max(0, k - reach); c <= std::min(n.z() - 1, k + reach); ++c)
-      for (int b = std::max(0, j - reach); b <= std::min(n.y() - 1, j + reach); ++b)
-        for (int a = std::max(0, i - reach); a <= std::min(n.x() - 1, i + reach); ++a) {
-          const std::size_t e = at(a, b, c);
-          if (label[e] != Exterior) continue;
-          const double gap = std::sqrt(static_cast<double>((a - i) * (a - i) + (b - j) * (b - j) + (c - k) * (c - k)));
-          best = std::min(best, gap - static_cast<double>(distance[e]));
-        }
-    signed_depth[w] = static_cast<float>(best);
+  std::vector<std::int32_t> wall_index(static_cast<std::size_t>(total), -1);
+  std::vector<std::size_t> candidates;
+  for (std::size_t v = 0; v < label.size(); ++v) {
+    if (label[v] == Wall) wall_index[v] = static_cast<std::int32_t>(wall.size()), wall.push_back(v);
+    if (label[v] == Exterior && distance[v] < band) candidates.push_back(v);
+  }
+  struct Offset {
+    int a, b, c;
+    float length;
+  };
+  std::vector<Offset> ball;
+  for (int c = -reach; c <= reach; ++c)
+    for (int b = -reach; b <= reach; ++b)
+      for (int a = -reach; a <= reach; ++a)
+        if (a * a + b * b + c * c <= reach * reach)
+          ball.push_back({a, b, c, static_cast<float>(std::sqrt(static_cast<double>(a * a + b * b + c * c)))});
+  std::vector<std::atomic<float>> nearest(wall.size());
+  for (auto& value : nearest) value.store(std::numeric_limits<float>::infinity(), std::memory_order_relaxed);
+  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t q) {
+    const std::size_t e = candidates[q];
+    const int i = static_cast<int>(e % static_cast<std::size_t>(n.x()));
+    const int j = static_cast<int>((e / static_cast<std::size_t>(n.x())) % static_cast<std::size_t>(n.y()));
+    const int k = static_cast<int>(e / static_cast<std::size_t>(stride_z));
+    const float de = distance[e];
+    for (const Offset& o : ball) {
+      const int a = i + o.a, b = j + o.b, c = k + o.c;
+      if (a < 0 || b < 0 || c < 0 || a >= n.x() || b >= n.y() || c >= n.z()) continue;
+      const std::int32_t w = wall_index[at(a, b, c)];
+      if (w < 0) continue;
+      const float term = o.length - de;
+      std::atomic<float>& slot = nearest[static_cast<std::size_t>(w)];
+      float current = slot.load(std::memory_order_relaxed);
+      while (term < current && !slot.compare_exchange_weak(current, term, std::memory_order_relaxed)) {
+      }
+    }
   });
+  std::vector<float> signed_depth(wall.size());
+  for (std::size_t w = 0; w < wall.size(); ++w) signed_depth[w] = nearest[w].load(std::memory_order_relaxed);
 
   // Signed depth below the surface in voxels (negative outside). Exterior: -d. Interior beyond the
   // wall: +d. Wall outside (S <= 0): -d, exact. Wall inside: d is the distance to the nearest

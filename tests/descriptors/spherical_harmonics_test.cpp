@@ -92,8 +92,11 @@ TEST_CASE("spherical harmonic band energies of a point set are exactly rotation 
 TEST_CASE("spherical harmonic descriptor of a ball has only the constant band, in closed form") {
   // Volume fraction in shell [r1, r2] of a unit ball is r2^3 - r1^3 (shells 0.12 R wide, see the
   // volume-shell test); a uniform function on each shell has energy mass x Y_00 = mass / sqrt(4 pi).
-  const SphericalHarmonicsDescriptor sh;
-  const Eigen::VectorXd d = test::describe_frame(sh, icosphere(5, 1.0));
+  SphericalHarmonicsParameters coarse;  // a ball fills its box: 32 voxels x 2^3 samples suffice here
+  coarse.volume.voxels = 32;
+  coarse.volume.subsamples = 2;
+  const SphericalHarmonicsDescriptor sh(coarse);
+  const Eigen::VectorXd d = test::describe_frame(sh, icosphere(4, 1.0));
   REQUIRE(d.size() == 100);
   for (int s = 0; s < 10; ++s) {
     const double r1 = std::min(1.0, 0.12 * s), r2 = std::min(1.0, 0.12 * (s + 1));

@@ -46,8 +46,11 @@ const std::vector<std::string> spherical_names = {"surface-spherical-pca", "surf
 TEST_CASE("volume shell histogram of a ball matches the closed-form shell volumes") {
   // Ball of radius R: L = 2R, outer radius 0.6 L = 1.2 R, shells of 0.12 R; the volume fraction
   // between r1 and r2 is (r2^3 - r1^3) / R^3.
-  const VolumeShellHistogram shell;
-  const Eigen::VectorXd h = test::describe_frame(shell, icosphere(5, 1.0));
+  VolumeShellParameters coarse;  // a ball fills its box: 32 voxels x 2^3 samples suffice here
+  coarse.volume.voxels = 32;
+  coarse.volume.subsamples = 2;
+  const VolumeShellHistogram shell(coarse);
+  const Eigen::VectorXd h = test::describe_frame(shell, icosphere(4, 1.0));
   REQUIRE(h.size() == 10);
   CHECK(h.sum() == Approx(1.0));
   for (int k = 0; k < 10; ++k) {

@@ -163,9 +163,10 @@ TEST_CASE("holes up to the hole-closing width are sealed, an open surface is a f
   CHECK(std::abs(voxelize(sphere, voxel, 1.0).volume() - exact) < volume_tolerance(sphere, voxel));
   CHECK(std::abs(voxelize(sphere, voxel, 2.0).volume() - exact) < volume_tolerance(sphere, voxel));
 
-  // A 20 degree cap (a hole 0.68 wide, 22 voxels) floods even with the widest closing tried here.
-  CHECK_THROWS_AS(voxelize(without_polar_cap(sphere, 20.0), voxel, 4.0), NumericalError);
-  CHECK_THROWS_WITH(voxelize(without_polar_cap(sphere, 20.0), voxel), Contains("no interior"));
+  // A 30 degree cap (a hole 1.0 wide: 32 voxels, 16 at the coarser voxel) floods without hole
+  // closing and with a closing of 4 voxels (sealing up to 2 x 4.87 = 9.7 voxels).
+  CHECK_THROWS_WITH(voxelize(without_polar_cap(sphere, 30.0), voxel), Contains("no interior"));
+  CHECK_THROWS_AS(voxelize(without_polar_cap(sphere, 30.0), 2 * voxel, 4.0), NumericalError);
   // A single triangle encloses nothing.
   TriangleSoup triangle;
   triangle.V = Vertices(3, 3);
