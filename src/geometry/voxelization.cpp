@@ -193,6 +193,27 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
     depth[wall[w]] = signed_depth[w] > 0.0f ? std::max(d, signed_depth[w] - 0.5f) : -d;
   }
 
+  // How much of the surface encloses something: the fraction of surface voxels (d < 1/2) with a
+  // voxel at least half a voxel deep among their 26 neighbours. About 1 for a closed surface
+  // (less only where the solid is thinner than a voxel); about 0 where the outside has flooded
+  // in, whatever small pockets stay sealed.
+  long surface_voxels = 0, enclosing_voxels = 0;
+  for (std::size_t w = 0; w < wall.size(); ++w) {
+    const std::size_t v = wall[w];
+    if (!(distance[v] < 0.5f)) continue;
+    ++surface_voxels;
+    const int i = static_cast<int>(v % static_cast<std::size_t>(n.x()));
+    const int j = static_cast<int>((v / static_cast<std::size_t>(n.x())) % static_cast<std::size_t>(n.y()));
+    const int k = static_cast<int>(v / static_cast<std::size_t>(stride_z));
+    bool encloses = false;
+    for (int c = std::max(0, k - 1); c <= std::min(n.z() - 1, k + 1) && !encloses; ++c)
+      for (int b = std::max(0, j - 1); b <= std::min(n.y() - 1, j + 1) && !encloses; ++b)
+        for (int a = std::max(0, i - 1); a <= std::min(n.x() - 1, i + 1) && !encloses; ++a)
+          encloses = depth[at(a, b, c)] >= 0.5f;
+    if (encloses) ++enclosing_voxels;
+  }
+  const double enclosing = surface_voxels > 0 ? static_cast<double>(enclosing_voxels) / surface_voxels : 0.0;
+
   // Samples: each voxel is sampled at k^3 points of a k times finer grid (offsets (a + 1/2) / k - 1/2
   // voxel), each weighted by the inside fraction of its sub-voxel, clamp(1/2 + k depth, 0, 1), the
   // depth interpolated trilinearly between voxel centres. In grid order, so deterministic.
@@ -238,10 +259,14 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
           weights.push_back(weight);
         }
   }
-  if (inside == 0) {
+  if (inside == 0 || enclosing < options.min_enclosing_fraction) {
     std::ostringstream message;
-    message << "voxelization found no interior at voxel size " << dx
-            << ": the surface is not closed (an open surface, or a hole wider than about " << 2.0 * r
+    message << "voxelization found no interior at voxel size " << dx << " (";
+    if (inside == 0)
+      message << "no voxel is inside";
+    else
+      message << "only " << std::lround(100.0 * enclosing) << "% of the surface encloses any volume";
+    message << "): the surface is not closed (an open surface, or a hole wider than about " << 2.0 * r
             << " voxels lets the outside flood in); a larger hole_closing radius or fewer voxels across seals larger "
                "holes";
     throw NumericalError(message.str());
@@ -250,6 +275,7 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
   samples.voxel_size = dx;
   samples.subsamples = k;
   samples.inside_voxels = inside;
+  samples.enclosing_fraction = enclosing;
   samples.points.resize(static_cast<Eigen::Index>(points.size()), 3);
   samples.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(weights.size()));
   for (std::size_t s = 0; s < points.size(); ++s) samples.points.row(static_cast<Eigen::Index>(s)) = points[s].transpose();

@@ -167,6 +167,12 @@ TEST_CASE("holes up to the hole-closing width are sealed, an open surface is a f
   // closing and with a closing of 4 voxels (sealing up to 2 x 4.87 = 9.7 voxels).
   CHECK_THROWS_WITH(voxelize(without_polar_cap(sphere, 30.0), voxel), Contains("no interior"));
   CHECK_THROWS_AS(voxelize(without_polar_cap(sphere, 30.0), 2 * voxel, 4.0), NumericalError);
+  // A flooded sphere around a sealed small one: the small sphere is inside, but most of the
+  // surface encloses nothing, so the frame still fails instead of passing as a tiny solid.
+  const TriangleSoup pocket = test::merged({without_polar_cap(sphere, 30.0), icosphere(3, 0.3)});
+  CHECK_THROWS_WITH(voxelize(pocket, voxel), Contains("no interior") && Contains("of the surface encloses"));
+  CHECK(voxelize(icosphere(3, 0.3), voxel).enclosing_fraction > 0.95);
+  CHECK(voxelize(sphere, voxel).enclosing_fraction > 0.95);
   // A single triangle encloses nothing.
   TriangleSoup triangle;
   triangle.V = Vertices(3, 3);

@@ -23,7 +23,8 @@
 /// The cost of hole_closing > 0 is that gaps narrower than about 2 r between surfaces that face
 /// each other (legs that nearly touch) are filled too.
 /// A frame whose exterior still floods the inside (a larger hole, an open surface) has no interior
-/// at all, and voxelize_interior() then throws instead of returning an empty volume.
+/// on most of its surface (VolumeSamples::enclosing_fraction), and voxelize_interior() then
+/// throws instead of returning an empty or nearly empty volume.
 
 #include <Eigen/Core>
 
@@ -47,6 +48,9 @@ struct VolumeSamples {
   int subsamples = 1;
   /// Voxels wholly inside (centre at least half a voxel deep).
   Eigen::Index inside_voxels = 0;
+  /// Fraction of the voxels on the surface that have a wholly inside voxel next to them: about 1
+  /// for a closed surface, about 0 where the outside has flooded in.
+  double enclosing_fraction = 0.0;
 
   /// Enclosed volume: sum of weights x (voxel_size / subsamples)^3.
   double volume() const;
@@ -65,6 +69,11 @@ struct VoxelizationOptions {
   /// voxel (spherical bins near the centre and the polar axis) no longer gain or lose whole voxels
   /// when the shape moves by a fraction of a voxel.
   int subsamples = 1;
+  /// A frame fails unless at least this fraction of its surface voxels have a wholly inside
+  /// voxel next to them. Closed captures measure 0.89 (elephant-gallop, thin trunk and ears) to
+  /// 0.99 (crane); a crane frame with half its faces removed keeps a few sealed pockets inside
+  /// (33 voxels) but measures 0.20.
+  double min_enclosing_fraction = 0.5;
   /// Largest frame accepted, in voxels across its largest side.
   int max_voxels_across = 2048;
   /// Largest dense work grid accepted, in voxels.
@@ -73,8 +82,9 @@ struct VoxelizationOptions {
 
 /// Voxelizes the interior of \p mesh on a grid of cubes aligned with the world axes.
 /// Deterministic: the same mesh gives the same samples in the same order on any thread count.
-/// \throw NumericalError when no voxel is wholly inside (an open surface, a hole wider than the
-///        hole-closing radius allows, a shape thinner than a voxel everywhere, no faces) or when the frame is too large for the voxel size
+/// \throw NumericalError when no voxel is wholly inside or less than min_enclosing_fraction of
+///        the surface encloses any (an open surface, a hole wider than the hole-closing radius
+///        allows, a shape thinner than a voxel, no faces) or when the frame is too large for the voxel size
 ///        (it is much larger than the frame the run's voxel size was chosen for).
 VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOptions& options);
 
