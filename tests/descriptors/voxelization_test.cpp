@@ -1,9 +1,12 @@
+#include <tbb/global_control.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/frame_volume.hpp"
+#include "seqsim/descriptors/registry.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/geometry/voxelization.hpp"
 #include "test_support.hpp"
@@ -199,4 +202,23 @@ TEST_CASE("the frame voxelization is computed once and shared, and its failure i
   const FrameContext bad(open, 5, 1, RunReference::from_first_frame(sphere));
   CHECK_THROWS_WITH(frame_volume(bad, defaults), Contains("frame 5") && Contains("no interior"));
   CHECK_THROWS_AS(frame_volume(bad, defaults), NumericalError);
+}
+
+TEST_CASE("voxelization and the volume descriptors give the same bits on 1 and 2 threads") {
+  const TriangleSoup shape = test::tripod_in_general_position();
+  const auto run = [&](std::size_t threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    VolumeSamples v = voxelize(shape, bounding_box_extent(shape).maxCoeff() / 64.0, 1.0, 3);
+    const FrameContext frame(shape, 0, 9, RunReference::from_first_frame(shape));
+    std::vector<Eigen::VectorXd> vectors;
+    for (const char* name : {"volume-spherical-rotation", "spherical-harmonics", "volume-shell"})
+      vectors.push_back(make_descriptor(name)->compute(frame));
+    return std::make_pair(v, vectors);
+  };
+  const auto [one, one_vectors] = run(1);
+  const auto [two, two_vectors] = run(2);
+  REQUIRE(one.points.rows() == two.points.rows());
+  CHECK(one.points == two.points);
+  CHECK(one.weights == two.weights);
+  for (std::size_t d = 0; d < one_vectors.size(); ++d) CHECK(one_vectors[d] == two_vectors[d]);
 }
