@@ -88,12 +88,18 @@ void pair_distance(benchmark::State& state, const BenchFrame* frame, bool brute_
 const bool registered = [] {
   for (const BenchFrame& frame : frames()) {
     benchmark::RegisterBenchmark(("voxelize/" + frame.label).c_str(), voxelize, &frame)
-        ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+        ->Arg(1)
+        ->Arg(2)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     for (const char* name : {"volume-shell", "volume-spherical-pca", "volume-spherical-rotation", "spherical-harmonics",
                              "surface-spherical-pca", "surface-spherical-rotation", "spin-image"})
       benchmark::RegisterBenchmark((std::string(name) + "/" + frame.label).c_str(), descriptor_only, &frame,
                                    std::string(name))
-          ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+          ->Arg(1)
+          ->Arg(2)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     benchmark::RegisterBenchmark(("pair/fft/" + frame.label).c_str(), pair_distance, &frame, false)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("pair/brute_force/" + frame.label).c_str(), pair_distance, &frame, true)

@@ -3,8 +3,8 @@
 #include <fftw3.h>
 
 #include <algorithm>
-#include <complex>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <map>
 #include <memory>
@@ -54,7 +54,10 @@ Scratch& scratch() {
 }  // namespace
 
 AzimuthRotationSearch::AzimuthRotationSearch(int rings, int coarse_bins, int fine_per_coarse)
-    : rings_(rings), coarse_(coarse_bins), per_(fine_per_coarse), fine_(coarse_bins * fine_per_coarse),
+    : rings_(rings),
+      coarse_(coarse_bins),
+      per_(fine_per_coarse),
+      fine_(coarse_bins * fine_per_coarse),
       half_(coarse_bins * fine_per_coarse / 2 + 1) {
   if (rings < 1 || coarse_bins < 1 || fine_per_coarse < 1)
     throw NumericalError("azimuth rotation search: rings, coarse bins and fine bins per coarse bin must be positive");
@@ -76,13 +79,9 @@ AzimuthRotationSearch::AzimuthRotationSearch(int rings, int coarse_bins, int fin
   c2r_coarse_ = plan(PlanKind::ComplexToReal, coarse_);
 }
 
-Eigen::Index AzimuthRotationSearch::target_size() const {
-  return static_cast<Eigen::Index>(rings_) * 2 * half_ + per_;
-}
+Eigen::Index AzimuthRotationSearch::target_size() const { return static_cast<Eigen::Index>(rings_) * 2 * half_ + per_; }
 
-Eigen::Index AzimuthRotationSearch::query_size() const {
-  return static_cast<Eigen::Index>(rings_) * 2 * coarse_ + 1;
-}
+Eigen::Index AzimuthRotationSearch::query_size() const { return static_cast<Eigen::Index>(rings_) * 2 * coarse_ + 1; }
 
 void AzimuthRotationSearch::make_target(const double* fine, double* target) const {
   Scratch& s = scratch();

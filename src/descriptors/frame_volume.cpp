@@ -52,8 +52,8 @@ const VolumeSamples& frame_volume(const FrameContext& frame, const VolumeSamplin
       options.subsamples = volume.subsamples;
       entry->samples = std::make_shared<const VolumeSamples>(voxelize_interior(frame.mesh(), options));
     } catch (const NumericalError& error) {
-      entry->failure = std::make_exception_ptr(NumericalError(
-          "frame " + std::to_string(frame.frame_index()) + ": " + error.what()));
+      entry->failure =
+          std::make_exception_ptr(NumericalError("frame " + std::to_string(frame.frame_index()) + ": " + error.what()));
     }
   });
   if (entry->failure) std::rethrow_exception(entry->failure);

@@ -40,9 +40,10 @@ void describe_volume_sampling(VolumeSamplingParameters& volume, std::vector<Para
   fields.push_back({"subsamples", &volume.subsamples,
                     "samples per voxel and axis (seqsim choice, 3: 27 per voxel; 1 = voxel centres, whose spherical "
                     "histograms change 4x more when the shape moves by a fraction of a voxel)"});
-  fields.push_back({"hole_closing", &volume.hole_closing,
-                    "extra wall thickness in voxels sealing holes up to 2 (hole_closing + 0.87) voxels wide, and filling "
-                    "gaps as narrow (seqsim choice: 0, as OpenVDB's signed conversion)"});
+  fields.push_back(
+      {"hole_closing", &volume.hole_closing,
+       "extra wall thickness in voxels sealing holes up to 2 (hole_closing + 0.87) voxels wide, and filling "
+       "gaps as narrow (seqsim choice: 0, as OpenVDB's signed conversion)"});
 }
 
 void validate_volume_sampling(const VolumeSamplingParameters& volume, const std::string& descriptor) {
@@ -63,8 +64,8 @@ WeightedPoints volume_points(const FrameContext& frame, const VolumeSamplingPara
 
 WeightedPoints rotated_about_centre(const WeightedPoints& points, const Eigen::Matrix3d& R) {
   WeightedPoints out;
-  out.points = ((points.points.rowwise() - points.centre.transpose()) * R.transpose()).rowwise() +
-               points.centre.transpose();
+  out.points =
+      ((points.points.rowwise() - points.centre.transpose()) * R.transpose()).rowwise() + points.centre.transpose();
   out.weights = points.weights;
   out.centre = points.centre;
   return out;
@@ -114,8 +115,7 @@ Eigen::Index SphericalGrid::bin(const Eigen::Vector3d& d, const SphericalAxes& a
   const int polar = std::min(polar_bins - 1, static_cast<int>(polar_angle * (polar_bins / M_PI)));
   double azimuth_angle = std::atan2(p[1], p[0]);
   if (azimuth_angle < 0.0) azimuth_angle += 2.0 * M_PI;
-  const int azimuth =
-      std::clamp(static_cast<int>(azimuth_angle * (azimuth_bins / (2.0 * M_PI))), 0, azimuth_bins - 1);
+  const int azimuth = std::clamp(static_cast<int>(azimuth_angle * (azimuth_bins / (2.0 * M_PI))), 0, azimuth_bins - 1);
   return index(shell, polar, azimuth);
 }
 
@@ -150,8 +150,8 @@ Eigen::VectorXd shell_histogram(const WeightedPoints& points, double outer, int 
 
 void describe_spherical_bins(SphericalBinParameters& bins, std::vector<ParameterField>& fields) {
   fields.push_back({"shells", &bins.shells, "shells Ns (temporal-sequence paper 5.1.3: Ns = 10)"});
-  fields.push_back({"polar_bins", &bins.polar_bins,
-                    "polar bins Nb; the azimuth gets 2 Nb (paper 5.1.3: Nb = 20, 9 degree bins)"});
+  fields.push_back(
+      {"polar_bins", &bins.polar_bins, "polar bins Nb; the azimuth gets 2 Nb (paper 5.1.3: Nb = 20, 9 degree bins)"});
   fields.push_back({"radius", &bins.radius,
                     "outer radius in units of L = run length unit (first frame's centroid-ball diameter); the "
                     "outermost shell also holds everything beyond"});
@@ -170,6 +170,5 @@ SphericalGrid spherical_grid(const SphericalBinParameters& bins, double length) 
 void validate_samples(int samples, const std::string& descriptor) {
   if (samples < 1) throw OptionError(descriptor + ".samples must be at least 1");
 }
-
 
 }  // namespace seqsim

@@ -332,7 +332,7 @@ std::vector<ParameterField> describe(SpectralParameters<O, S, E>& p) {
     fields.push_back({"area_weighted", &p.area_weighted,
                       "1: vertices weigh their Voronoi area in dictionary and encoding; 0: equal weights (paper's 1/T)"});
     fields.push_back({"components", &p.components, "GMM components K of the dictionary (paper settings: 38)"});
-    fields.push_back({"em_iterations", &p.em_iterations, "EM iterations at most (stops at a gain below 1e-6 per sample)"});
+    fields.push_back({"em_iterations", &p.em_iterations, "EM iterations, a fixed count (keeps the dictionary continuous in the data)"});
     fields.push_back({"dictionary_samples", &p.dictionary_samples,
                       "per-vertex signatures of the run's first frame (seeded sample) the dictionary is fitted on"});
     fields.push_back({"dictionary_seed", &p.dictionary_seed, "seed of the dictionary sample and k-means++ initialisation"});

@@ -21,7 +21,7 @@ void add_harmonics(const Eigen::Vector3d& u, double weight, int bandwidth, doubl
   const double cos_phi = rho > 0.0 ? u.x() / rho : 1.0, sin_phi = rho > 0.0 ? u.y() / rho : 0.0;
   const double sin_theta = std::sqrt(std::max(0.0, 1.0 - x * x));
   double p_mm = std::sqrt(1.0 / (4.0 * M_PI));  // N_00
-  double cos_m = 1.0, sin_m = 0.0;                // cos(m phi), sin(m phi)
+  double cos_m = 1.0, sin_m = 0.0;              // cos(m phi), sin(m phi)
   for (int m = 0; m < bandwidth; ++m) {
     if (m > 0) {
       p_mm *= std::sqrt((2.0 * m + 1.0) / (2.0 * m)) * sin_theta;
@@ -83,13 +83,15 @@ Eigen::VectorXd spherical_harmonic_energies(const WeightedPoints& points, int sh
   });
   std::vector<double> coefficients(per_chunk, 0.0);
   for (Eigen::Index chunk = 0; chunk < chunks; ++chunk)
-    for (std::size_t k = 0; k < per_chunk; ++k) coefficients[k] += partial[static_cast<std::size_t>(chunk) * per_chunk + k];
+    for (std::size_t k = 0; k < per_chunk; ++k)
+      coefficients[k] += partial[static_cast<std::size_t>(chunk) * per_chunk + k];
   Eigen::VectorXd energies(static_cast<Eigen::Index>(shells) * bandwidth);
   for (int s = 0; s < shells; ++s)
     for (int l = 0; l < bandwidth; ++l) {
       double sum = 0.0;
       for (int m = -l; m <= l; ++m) {
-        const double a = coefficients[static_cast<std::size_t>(s) * per_shell + static_cast<std::size_t>(l * l + l + m)];
+        const double a =
+            coefficients[static_cast<std::size_t>(s) * per_shell + static_cast<std::size_t>(l * l + l + m)];
         sum += a * a;
       }
       energies[static_cast<Eigen::Index>(s) * bandwidth + l] = std::sqrt(sum);

@@ -36,13 +36,15 @@ std::vector<std::pair<int, int>> tilt_grid(const RotationSearchParameters& searc
 void validate_search(const SphericalBinParameters& bins, const RotationSearchParameters& search,
                      const std::string& descriptor) {
   if (!(search.step > 0.0) || fine_per_coarse(bins, search.step) == 0)
-    throw OptionError(descriptor + ".step must divide the coarse azimuth bin of 180 / polar_bins degrees into a whole "
-                                   "number (1 to 3600) of steps");
+    throw OptionError(descriptor +
+                      ".step must divide the coarse azimuth bin of 180 / polar_bins degrees into a whole "
+                      "number (1 to 3600) of steps");
   if (!(search.tilt_max >= 0.0 && search.tilt_max <= 90.0))
     throw OptionError(descriptor + ".tilt_max must be in [0, 90] degrees");
   if (!(search.tilt_step > 0.0)) throw OptionError(descriptor + ".tilt_step must be positive");
   if (search.tilt_max / search.tilt_step > 12.0)
-    throw OptionError(descriptor + ".tilt_max / tilt_step must be at most 12 (at most 441 tilts, each an FFT per pair)");
+    throw OptionError(descriptor +
+                      ".tilt_max / tilt_step must be at most 12 (at most 441 tilts, each an FFT per pair)");
   if (search.brute_force != 0 && search.brute_force != 1) throw OptionError(descriptor + ".brute_force must be 0 or 1");
 }
 
@@ -54,9 +56,10 @@ void describe_search(RotationSearchParameters& search, std::vector<ParameterFiel
                     "for people; paper 3.3 also searches the polar angle)"});
   fields.push_back({"tilt_step", &search.tilt_step,
                     "tilt grid spacing, degrees (seqsim choice: each tilt adds one FFT product per pair)"});
-  fields.push_back({"brute_force", &search.brute_force,
-                    "1 = try every shift one by one (the paper's loop, for comparison), 0 = FFT cross-correlation; same "
-                    "minimum"});
+  fields.push_back(
+      {"brute_force", &search.brute_force,
+       "1 = try every shift one by one (the paper's loop, for comparison), 0 = FFT cross-correlation; same "
+       "minimum"});
 }
 
 const AzimuthRotationSearch& search_for(const RotationHistogramLayout& layout) {

@@ -19,7 +19,8 @@ void validate(const VolumeShellParameters& p) {
   validate_volume_sampling(p.volume, "volume-shell");
 }
 
-VolumeShellHistogram::VolumeShellHistogram(VolumeShellParameters params) : DescriptorWithParameters(params, Metric::L2) {
+VolumeShellHistogram::VolumeShellHistogram(VolumeShellParameters params)
+    : DescriptorWithParameters(params, Metric::L2) {
   validate(params_);
 }
 

@@ -44,9 +44,9 @@ openvdb::FloatGrid::Ptr unsigned_distance(const TriangleSoup& mesh, double voxel
                        static_cast<float>(mesh.V(i, 2) / voxel_size));
   std::vector<openvdb::Vec3I> triangles(static_cast<std::size_t>(mesh.F.rows()));
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    triangles[static_cast<std::size_t>(f)] = openvdb::Vec3I(static_cast<openvdb::Index32>(mesh.F(f, 0)),
-                                                            static_cast<openvdb::Index32>(mesh.F(f, 1)),
-                                                            static_cast<openvdb::Index32>(mesh.F(f, 2)));
+    triangles[static_cast<std::size_t>(f)] =
+        openvdb::Vec3I(static_cast<openvdb::Index32>(mesh.F(f, 0)), static_cast<openvdb::Index32>(mesh.F(f, 1)),
+                       static_cast<openvdb::Index32>(mesh.F(f, 2)));
   const openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points, triangles);
   const openvdb::math::Transform::Ptr transform = openvdb::math::Transform::createLinearTransform(voxel_size);
   return openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, band, band,
@@ -100,8 +100,8 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
     openvdb::FloatGrid::ConstAccessor accessor = grid->getConstAccessor();
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
-        const float d = accessor.getValue(openvdb::Coord(first.x() + i, first.y() + j, first.z() + k)) /
-                        static_cast<float>(dx);
+        const float d =
+            accessor.getValue(openvdb::Coord(first.x() + i, first.y() + j, first.z() + k)) / static_cast<float>(dx);
         distance[at(i, j, k)] = d;
         if (d <= r) label[at(i, j, k)] = Wall;
       }
@@ -124,7 +124,8 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
     const long j = static_cast<long>((v / static_cast<std::size_t>(n.x())) % static_cast<std::size_t>(n.y()));
     const long k = static_cast<long>(v / static_cast<std::size_t>(stride_z));
     const auto visit = [&](long w) {
-      if (label[static_cast<std::size_t>(w)] == Unknown) label[static_cast<std::size_t>(w)] = Exterior, queue.push_back(static_cast<std::size_t>(w));
+      if (label[static_cast<std::size_t>(w)] == Unknown)
+        label[static_cast<std::size_t>(w)] = Exterior, queue.push_back(static_cast<std::size_t>(w));
     };
     const long s = static_cast<long>(v);
     if (i > 0) visit(s - 1);
@@ -252,7 +253,8 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
     for (int c = 0; c < k; ++c)
       for (int b = 0; b < k; ++b)
         for (int a = 0; a < k; ++a) {
-          const Eigen::Vector3d p = centre + Eigen::Vector3d((a + 0.5) / k - 0.5, (b + 0.5) / k - 0.5, (c + 0.5) / k - 0.5);
+          const Eigen::Vector3d p =
+              centre + Eigen::Vector3d((a + 0.5) / k - 0.5, (b + 0.5) / k - 0.5, (c + 0.5) / k - 0.5);
           const double weight = depth[v] >= 1.0f ? 1.0 : std::clamp(0.5 + k * interpolated_depth(p), 0.0, 1.0);
           if (!(weight > 0.0)) continue;
           points.push_back((p + first.cast<double>()) * dx);
@@ -278,7 +280,8 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
   samples.enclosing_fraction = enclosing;
   samples.points.resize(static_cast<Eigen::Index>(points.size()), 3);
   samples.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(weights.size()));
-  for (std::size_t s = 0; s < points.size(); ++s) samples.points.row(static_cast<Eigen::Index>(s)) = points[s].transpose();
+  for (std::size_t s = 0; s < points.size(); ++s)
+    samples.points.row(static_cast<Eigen::Index>(s)) = points[s].transpose();
   return samples;
 }
 

@@ -26,7 +26,8 @@ struct Layout {
 TEST_CASE("FFT rotation search finds the same minimum as trying every shift, on random histograms") {
   // The paper's layout (10 shells x 20 polar bins, 40 azimuth bins of 9 degrees, 1 degree shifts:
   // 360 shifts) and small odd ones.
-  for (const Layout layout : {Layout{200, 40, 9}, Layout{3, 8, 5}, Layout{5, 7, 3}, Layout{1, 1, 12}, Layout{4, 6, 1}}) {
+  for (const Layout layout :
+       {Layout{200, 40, 9}, Layout{3, 8, 5}, Layout{5, 7, 3}, Layout{1, 1, 12}, Layout{4, 6, 1}}) {
     INFO(layout.rings << " rings, " << layout.coarse << " coarse bins x " << layout.per);
     const AzimuthRotationSearch search(layout.rings, layout.coarse, layout.per);
     const std::size_t fine_size = static_cast<std::size_t>(layout.rings) * search.fine_bins();
@@ -68,7 +69,8 @@ TEST_CASE("FFT rotation search recovers a known shift exactly") {
     INFO("shift " << shift);
     std::vector<double> coarse(6u * 40u);
     search.shifted_coarse(fine.data(), shift, coarse.data());
-    std::vector<double> target(static_cast<std::size_t>(search.target_size())), query(static_cast<std::size_t>(search.query_size()));
+    std::vector<double> target(static_cast<std::size_t>(search.target_size())),
+        query(static_cast<std::size_t>(search.query_size()));
     search.make_target(fine.data(), target.data());
     search.make_query(coarse.data(), query.data());
     int found = -1;

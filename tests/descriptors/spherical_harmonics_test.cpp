@@ -84,7 +84,8 @@ TEST_CASE("spherical harmonic band energies of a point set are exactly rotation 
   }
   points.centre = Eigen::Vector3d(0.1, 0.0, -0.05);
   const Eigen::VectorXd e = spherical_harmonic_energies(points, 6, 1.5, 10);
-  const Eigen::VectorXd r = spherical_harmonic_energies(rotated_about_centre(points, test::some_rotation(1.1)), 6, 1.5, 10);
+  const Eigen::VectorXd r =
+      spherical_harmonic_energies(rotated_about_centre(points, test::some_rotation(1.1)), 6, 1.5, 10);
   CHECK((e - r).cwiseAbs().maxCoeff() < 1e-13);
   CHECK(e.tail(9).maxCoeff() > 1e-3);
 }
@@ -113,7 +114,8 @@ TEST_CASE("spherical harmonic descriptor is unchanged by arbitrary 3D rotations 
   const double apart = sh.distance(base, in_run(sh, test::tripod_in_general_position(1.2), shape));
   CHECK(apart > 0.005);
   for (double angle : {0.4, 1.3, 2.9}) {
-    const double d = sh.distance(base, in_run(sh, transformed(shape, test::some_rotation(angle), Eigen::Vector3d(0.7, -3, 1)), shape));
+    const double d = sh.distance(
+        base, in_run(sh, transformed(shape, test::some_rotation(angle), Eigen::Vector3d(0.7, -3, 1)), shape));
     INFO("angle " << angle << ": rotated " << d << ", different shape " << apart);
     CHECK(d < 0.1 * apart);
   }

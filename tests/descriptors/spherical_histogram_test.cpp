@@ -26,7 +26,8 @@ Eigen::VectorXd in_run(const Descriptor& descriptor, const TriangleSoup& mesh, c
 }
 
 /// A descriptor with parameters set; "samples" is skipped for volume-sampled ones.
-std::unique_ptr<Descriptor> with(const std::string& name, std::initializer_list<std::pair<const char*, const char*>> params) {
+std::unique_ptr<Descriptor> with(const std::string& name,
+                                 std::initializer_list<std::pair<const char*, const char*>> params) {
   auto descriptor = make_descriptor(name);
   for (const auto& [key, value] : params)
     if (std::string(key) != "samples" || name.rfind("surface", 0) == 0) descriptor->set_parameter(key, value);
@@ -97,12 +98,15 @@ TEST_CASE("rotation search gives ~0 between a frame and the frame rotated about 
       const Eigen::VectorXd base = in_run(*descriptor, shape, shape, up);
       CHECK(descriptor->distance(base, base) < 1e-7);
       const double half_step = unsearched(
-          base, in_run(*descriptor, transformed(shape, test::rotation_about(up, 0.5), Eigen::Vector3d::Zero()), shape, up), size);
+          base,
+          in_run(*descriptor, transformed(shape, test::rotation_about(up, 0.5), Eigen::Vector3d::Zero()), shape, up),
+          size);
       const double resampling = descriptor->distance(
           base, in_run(*descriptor, test::translated(shape, Eigen::Vector3d(0.0123, -0.0371, 0.0219)), shape, up));
       for (double angle : {37.3, 123.71, 251.55, -8.6}) {
         INFO("angle " << angle);
-        const TriangleSoup rotated = transformed(shape, test::rotation_about(up, angle), Eigen::Vector3d(0.3, -0.2, 0.1));
+        const TriangleSoup rotated =
+            transformed(shape, test::rotation_about(up, angle), Eigen::Vector3d(0.3, -0.2, 0.1));
         const Eigen::VectorXd other = in_run(*descriptor, rotated, shape, up);
         const double searched = descriptor->distance(base, other);
         const double plain = unsearched(base, other, size);
@@ -121,7 +125,8 @@ TEST_CASE("the optional tilt search also undoes a small tilt of the up axis") {
   const TriangleSoup tilted =
       transformed(shape, test::rotation_about(1, 40.4) * test::rotation_about(0, 5.0), Eigen::Vector3d::Zero());
   const auto upright = with("surface-spherical-rotation", {{"samples", "200000"}});
-  const auto tilting = with("surface-spherical-rotation", {{"samples", "200000"}, {"tilt_max", "10"}, {"tilt_step", "5"}});
+  const auto tilting =
+      with("surface-spherical-rotation", {{"samples", "200000"}, {"tilt_max", "10"}, {"tilt_step", "5"}});
   const double without = upright->distance(in_run(*upright, shape, shape), in_run(*upright, tilted, shape));
   const Eigen::VectorXd a = in_run(*tilting, shape, shape), b = in_run(*tilting, tilted, shape);
   CHECK(a.size() > in_run(*upright, shape, shape).size());  // 13 tilts' query spectra
@@ -138,7 +143,9 @@ TEST_CASE("rotation-searched distance is the same by FFT and by trying every shi
   const auto fft = with("volume-spherical-rotation", {});
   const auto brute = with("volume-spherical-rotation", {{"brute_force", "1"}});
   const Eigen::VectorXd a = in_run(*fft, shape, shape);
-  const Eigen::VectorXd b = in_run(*fft, transformed(test::tripod_in_general_position(1.3), test::rotation_about(1, 70.0), Eigen::Vector3d::Zero()), shape);
+  const Eigen::VectorXd b = in_run(
+      *fft, transformed(test::tripod_in_general_position(1.3), test::rotation_about(1, 70.0), Eigen::Vector3d::Zero()),
+      shape);
   const double d = fft->distance(a, b);
   CHECK(d > 0.01);
   CHECK(brute->distance(a, b) == Approx(d).epsilon(1e-9));
@@ -177,8 +184,8 @@ TEST_CASE("every shape histogram is unchanged by translation") {
     if (name.rfind("surface", 0) == 0) descriptor->set_parameter("samples", "200000");
     const Eigen::VectorXd base = in_run(*descriptor, shape, shape);
     const double apart = descriptor->distance(base, in_run(*descriptor, different, shape));
-    const double moved =
-        descriptor->distance(base, in_run(*descriptor, test::translated(shape, Eigen::Vector3d(0.31, -2.17, 5.013)), shape));
+    const double moved = descriptor->distance(
+        base, in_run(*descriptor, test::translated(shape, Eigen::Vector3d(0.31, -2.17, 5.013)), shape));
     INFO("translated " << moved << ", different shape " << apart);
     // Surface samples move with the surface; voxels are re-sampled on the grid.
     CHECK(moved < (name.rfind("surface", 0) == 0 ? 1e-6 : 0.1 * apart));
@@ -188,7 +195,8 @@ TEST_CASE("every shape histogram is unchanged by translation") {
 TEST_CASE("volume descriptors report a frame without interior as a numerical failure") {
   TriangleSoup open = icosphere(3, 1.0);
   open.F.conservativeResize(open.F.rows() / 2, 3);  // half the faces: a wide hole
-  for (const std::string name : {"volume-shell", "volume-spherical-pca", "volume-spherical-rotation", "spherical-harmonics"}) {
+  for (const std::string name :
+       {"volume-shell", "volume-spherical-pca", "volume-spherical-rotation", "spherical-harmonics"}) {
     INFO(name);
     CHECK_THROWS_AS(test::describe_frame(*make_descriptor(name), open), NumericalError);
     CHECK_THROWS_WITH(test::describe_frame(*make_descriptor(name), open), Contains("no interior"));
@@ -203,7 +211,8 @@ TEST_CASE("spherical histogram parameters are checked") {
   CHECK_THROWS_AS(rotation->set_parameter("tilt_max", "95"), OptionError);
   CHECK_THROWS_AS(rotation->set_parameter("brute_force", "2"), OptionError);
   CHECK_THROWS_AS(rotation->set_parameter("voxels", "2"), OptionError);
-  for (const std::string& name : spherical_names) CHECK_THROWS_AS(make_descriptor(name)->set_parameter("shells", "0"), OptionError);
+  for (const std::string& name : spherical_names)
+    CHECK_THROWS_AS(make_descriptor(name)->set_parameter("shells", "0"), OptionError);
   // A vector of another layout is refused, not misread.
   const auto a = make_descriptor("volume-spherical-rotation");
   const Eigen::VectorXd v = test::describe_frame(*a, icosphere(3, 1.0));

@@ -56,7 +56,8 @@ TriangleSoup without_faces(const TriangleSoup& mesh, Drop drop) {
 TriangleSoup without_polar_cap(const TriangleSoup& sphere, double degrees) {
   const double limit = std::cos(degrees * M_PI / 180.0);
   return without_faces(sphere, [&](Eigen::Index f) {
-    const Eigen::Vector3d c = (sphere.V.row(sphere.F(f, 0)) + sphere.V.row(sphere.F(f, 1)) + sphere.V.row(sphere.F(f, 2))) / 3.0;
+    const Eigen::Vector3d c =
+        (sphere.V.row(sphere.F(f, 0)) + sphere.V.row(sphere.F(f, 1)) + sphere.V.row(sphere.F(f, 2))) / 3.0;
     return c.normalized().z() >= limit;
   });
 }
@@ -79,29 +80,31 @@ TEST_CASE("voxelized volumes of a sphere, a cube and a torus match their exact v
     TriangleSoup mesh;
     double closed_form;  // of the smooth shape; the polyhedron differs by its tessellation
   };
-  const std::vector<Case> cases = {
-      {"sphere", icosphere(5, 1.0), 4.0 / 3.0 * M_PI},
-      {"cube", box(Eigen::Vector3d(1.0, 1.0, 1.0), 4), 1.0},
-      {"rotated cube", transformed(box(Eigen::Vector3d(1.0, 1.0, 1.0), 4), test::some_rotation(0.7), Eigen::Vector3d(0.013, 0.2, -0.05)), 1.0},
-      {"torus", torus(1.0, 0.3, 192, 96), 2.0 * M_PI * M_PI * 1.0 * 0.3 * 0.3},
-      {"box 2 x 0.6 x 0.3", box(Eigen::Vector3d(2.0, 0.6, 0.3), 4), 2.0 * 0.6 * 0.3}};
+  const std::vector<Case> cases = {{"sphere", icosphere(5, 1.0), 4.0 / 3.0 * M_PI},
+                                   {"cube", box(Eigen::Vector3d(1.0, 1.0, 1.0), 4), 1.0},
+                                   {"rotated cube",
+                                    transformed(box(Eigen::Vector3d(1.0, 1.0, 1.0), 4), test::some_rotation(0.7),
+                                                Eigen::Vector3d(0.013, 0.2, -0.05)),
+                                    1.0},
+                                   {"torus", torus(1.0, 0.3, 192, 96), 2.0 * M_PI * M_PI * 1.0 * 0.3 * 0.3},
+                                   {"box 2 x 0.6 x 0.3", box(Eigen::Vector3d(2.0, 0.6, 0.3), 4), 2.0 * 0.6 * 0.3}};
   for (const Case& c : cases)
-   for (int subsamples : {1, 3}) {
-    INFO(c.name << ", " << subsamples << " samples per voxel and axis");
-    const double exact = enclosed_volume(c.mesh);
-    CHECK(exact == Approx(c.closed_form).epsilon(2e-3));  // tessellation error of the test meshes
-    const VolumeSamples v = voxelize64(c.mesh, subsamples);
-    const double tolerance = volume_tolerance(c.mesh, v.voxel_size);
-    INFO("voxel volume " << v.volume() << ", exact " << exact << ", tolerance " << tolerance);
-    CHECK(std::abs(v.volume() - exact) < tolerance);
-    CHECK(v.inside_voxels > 0);
-    CHECK((v.weights.array() > 0.0).all());
-    CHECK((v.weights.array() <= 1.0).all());
-    // The centroid of the solid: the origin for these symmetric shapes (shifted for the rotated cube).
-    const Eigen::Vector3d expected_centroid =
-        c.name == "rotated cube" ? Eigen::Vector3d(0.013, 0.2, -0.05) : Eigen::Vector3d::Zero();
-    CHECK((v.centroid() - expected_centroid).norm() < 0.05 * v.voxel_size);
-  }
+    for (int subsamples : {1, 3}) {
+      INFO(c.name << ", " << subsamples << " samples per voxel and axis");
+      const double exact = enclosed_volume(c.mesh);
+      CHECK(exact == Approx(c.closed_form).epsilon(2e-3));  // tessellation error of the test meshes
+      const VolumeSamples v = voxelize64(c.mesh, subsamples);
+      const double tolerance = volume_tolerance(c.mesh, v.voxel_size);
+      INFO("voxel volume " << v.volume() << ", exact " << exact << ", tolerance " << tolerance);
+      CHECK(std::abs(v.volume() - exact) < tolerance);
+      CHECK(v.inside_voxels > 0);
+      CHECK((v.weights.array() > 0.0).all());
+      CHECK((v.weights.array() <= 1.0).all());
+      // The centroid of the solid: the origin for these symmetric shapes (shifted for the rotated cube).
+      const Eigen::Vector3d expected_centroid =
+          c.name == "rotated cube" ? Eigen::Vector3d(0.013, 0.2, -0.05) : Eigen::Vector3d::Zero();
+      CHECK((v.centroid() - expected_centroid).norm() < 0.05 * v.voxel_size);
+    }
 }
 
 TEST_CASE("voxelization gives the interior of inconsistently oriented and overlapping components") {
@@ -142,7 +145,8 @@ TEST_CASE("holes up to the hole-closing width are sealed, an open surface is a f
 
   // One face removed: every point of the hole is within the face's circumradius (about 0.6 voxel
   // here) of the rim, less than the 0.87-voxel wall: sealed without any hole closing.
-  const Eigen::Vector3d a = sphere.V.row(sphere.F(0, 0)), b = sphere.V.row(sphere.F(0, 1)), c = sphere.V.row(sphere.F(0, 2));
+  const Eigen::Vector3d a = sphere.V.row(sphere.F(0, 0)), b = sphere.V.row(sphere.F(0, 1)),
+                        c = sphere.V.row(sphere.F(0, 2));
   const double circumradius = (a - b).norm() * (b - c).norm() * (c - a).norm() / (2.0 * (b - a).cross(c - a).norm());
   REQUIRE(circumradius < 0.8 * voxel);
   const VolumeSamples one_face = voxelize(without_faces(sphere, [](Eigen::Index f) { return f == 0; }), voxel);
@@ -157,7 +161,8 @@ TEST_CASE("holes up to the hole-closing width are sealed, an open surface is a f
   INFO("hole reach " << reach << " voxels");
   REQUIRE(reach > 1.0);
   REQUIRE(reach < 1.85);
-  const TriangleSoup holed = without_faces(sphere, [&](Eigen::Index f) { return (sphere.F.row(f).array() == vertex).any(); });
+  const TriangleSoup holed =
+      without_faces(sphere, [&](Eigen::Index f) { return (sphere.F.row(f).array() == vertex).any(); });
   CHECK_THROWS_WITH(voxelize(holed, fine), Contains("no interior"));
   const VolumeSamples sealed = voxelize(holed, fine, 1.0);
   INFO("sealed volume " << sealed.volume() << ", exact " << exact);

@@ -93,8 +93,7 @@ struct SphericalGrid {
 
 /// Normalised spherical-coordinate histogram (sums to 1), layout SphericalGrid::index.
 /// Deterministic: bins are found in parallel, weights summed in point order.
-Eigen::VectorXd spherical_histogram(const WeightedPoints& points, const SphericalAxes& axes,
-                                    const SphericalGrid& grid);
+Eigen::VectorXd spherical_histogram(const WeightedPoints& points, const SphericalAxes& axes, const SphericalGrid& grid);
 
 /// Normalised histogram of distances from the centre over \p shells equal shells of [0, outer],
 /// the last shell also taking everything beyond.

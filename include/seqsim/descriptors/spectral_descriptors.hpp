@@ -74,7 +74,8 @@ struct SpectralSettings {
   int area_weighted = 1;
   /// GMM components K (paper settings: 38).
   int components = 38;
-  /// EM iterations at most (stops earlier when the mean log-likelihood gains < 1e-6).
+  /// EM iterations, a fixed count: a stopping threshold would make the dictionary jump with the
+  /// iteration at which the gain crosses it (see docs/descriptors-spectral.md).
   int em_iterations = 100;
   /// Per-vertex signatures of the first frame the dictionary is fitted on (seeded sample).
   int dictionary_samples = 10000;
