@@ -2,6 +2,7 @@
 target_sources(seqsim PRIVATE
   core/error.cpp
   geometry/triangle_soup.cpp
+  geometry/signed_volume.cpp
   geometry/surface_sampler.cpp
   geometry/primitives.cpp
   io/mesh_reader.cpp

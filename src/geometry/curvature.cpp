@@ -51,16 +51,6 @@ Vec3 any_perpendicular(const Vec3& n) {
 
 }  // namespace
 
-double signed_volume(const TriangleSoup& mesh) {
-  double volume = 0.0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Vec3 a = mesh.V.row(mesh.F(f, 0)).transpose(), b = mesh.V.row(mesh.F(f, 1)).transpose(),
-               c = mesh.V.row(mesh.F(f, 2)).transpose();
-    volume += a.dot(b.cross(c));
-  }
-  return volume / 6.0;
-}
-
 PrincipalCurvatures principal_curvatures(const TriangleSoup& mesh, const CurvatureOptions& options) {
   const Eigen::Index n = mesh.V.rows(), m = mesh.F.rows();
   for (Eigen::Index f = 0; f < m; ++f)

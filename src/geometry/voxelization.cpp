@@ -285,15 +285,4 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
   return samples;
 }
 
-double enclosed_volume(const TriangleSoup& mesh) {
-  double six_volume = 0.0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0));
-    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1));
-    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2));
-    six_volume += a.dot(b.cross(c));
-  }
-  return six_volume / 6.0;
-}
-
 }  // namespace seqsim

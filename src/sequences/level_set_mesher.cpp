@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/geometry/signed_volume.hpp"
 
 namespace seqsim {
 namespace {
@@ -22,18 +23,6 @@ std::once_flag openvdb_initialised;
 constexpr int block_size = 8;
 /// Half-width of the narrow band in voxels: volumeToMesh needs a few voxels either side.
 constexpr double band_voxels = 3.0;
-
-/// Signed volume of a closed triangle mesh (divergence theorem); positive when outward.
-double signed_volume(const TriangleSoup& mesh) {
-  double six_volume = 0.0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0));
-    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1));
-    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2));
-    six_volume += a.dot(b.cross(c));
-  }
-  return six_volume / 6.0;
-}
 
 }  // namespace
 

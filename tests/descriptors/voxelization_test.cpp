@@ -9,6 +9,7 @@
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/geometry/voxelization.hpp"
+#include "seqsim/geometry/signed_volume.hpp"
 #include "test_support.hpp"
 #include "volume_test_shapes.hpp"
 
@@ -91,7 +92,7 @@ TEST_CASE("voxelized volumes of a sphere, a cube and a torus match their exact v
   for (const Case& c : cases)
     for (int subsamples : {1, 3}) {
       INFO(c.name << ", " << subsamples << " samples per voxel and axis");
-      const double exact = enclosed_volume(c.mesh);
+      const double exact = signed_volume(c.mesh);
       CHECK(exact == Approx(c.closed_form).epsilon(2e-3));  // tessellation error of the test meshes
       const VolumeSamples v = voxelize64(c.mesh, subsamples);
       const double tolerance = volume_tolerance(c.mesh, v.voxel_size);
@@ -127,21 +128,21 @@ TEST_CASE("voxelization gives the interior of inconsistently oriented and overla
     const double d = 1.0;
     const double lens = M_PI * (4.0 + d) * (2.0 - d) * (2.0 - d) / 12.0;
     const double ball = 4.0 / 3.0 * M_PI;
-    const double tessellation = enclosed_volume(sphere) / ball;  // the icosphere's volume deficit
+    const double tessellation = signed_volume(sphere) / ball;  // the icosphere's volume deficit
     const TriangleSoup both = test::merged({sphere, test::translated(sphere, Eigen::Vector3d(d, 0.0, 0.0))});
     const double voxel = 3.0 / 64;
     const VolumeSamples v = voxelize(both, voxel);
     const double expected = (2.0 * ball - lens) * tessellation;
     INFO("voxel volume " << v.volume() << ", union " << expected);
     CHECK(std::abs(v.volume() - expected) < volume_tolerance(both, voxel) + 1e-3 * expected);
-    CHECK(v.volume() < 2.0 * enclosed_volume(sphere) - 0.9 * lens);
+    CHECK(v.volume() < 2.0 * signed_volume(sphere) - 0.9 * lens);
   }
 }
 
 TEST_CASE("holes up to the hole-closing width are sealed, an open surface is a failed frame") {
   const TriangleSoup sphere = icosphere(5, 1.0);
   const double voxel = 2.0 / 64;
-  const double exact = enclosed_volume(sphere);
+  const double exact = signed_volume(sphere);
 
   // One face removed: every point of the hole is within the face's circumradius (about 0.6 voxel
   // here) of the rim, less than the 0.87-voxel wall: sealed without any hole closing.

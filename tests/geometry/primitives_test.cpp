@@ -3,6 +3,7 @@
 #include <map>
 
 #include "seqsim/geometry/primitives.hpp"
+#include "seqsim/geometry/signed_volume.hpp"
 #include "test_support.hpp"
 
 using namespace seqsim;
@@ -16,15 +17,6 @@ bool closed_and_oriented(const TriangleSoup& mesh) {
   for (const auto& [edge, count] : directed)
     if (count != 1 || directed.count({edge.second, edge.first}) == 0) return false;
   return true;
-}
-/// Signed volume by the divergence theorem: positive for outward-facing triangles.
-double signed_volume(const TriangleSoup& mesh) {
-  double volume = 0.0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-    volume += a.dot(b.cross(c)) / 6.0;
-  }
-  return volume;
 }
 }  // namespace
 

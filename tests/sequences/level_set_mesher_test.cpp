@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/geometry/signed_volume.hpp"
 #include "seqsim/geometry/triangle_soup.hpp"
 #include "seqsim/sequences/level_set_mesher.hpp"
 #include "seqsim/sequences/mesh_topology.hpp"
@@ -13,14 +14,6 @@ using namespace seqsim;
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-
-double enclosed_volume(const TriangleSoup& mesh) {
-  double six = 0.0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    six += Eigen::Vector3d(mesh.V.row(mesh.F(f, 0))).dot(
-        Eigen::Vector3d(mesh.V.row(mesh.F(f, 1))).cross(Eigen::Vector3d(mesh.V.row(mesh.F(f, 2)))));
-  return six / 6.0;
-}
 
 TriangleSoup sphere_mesh(double radius, double voxel, const Eigen::Vector3d& shift = Eigen::Vector3d::Zero()) {
   LevelSetMeshingParameters parameters;
@@ -38,7 +31,7 @@ TEST_CASE("Level set of a sphere meshes to a closed outward sphere with the righ
   CHECK(report.is_closed_manifold());
   CHECK(report.genus() == 0);
   CHECK(face_areas(mesh).sum() == Approx(4.0 * pi).epsilon(0.01));
-  CHECK(enclosed_volume(mesh) == Approx(4.0 / 3.0 * pi).epsilon(0.01));  // positive: outward
+  CHECK(signed_volume(mesh) == Approx(4.0 / 3.0 * pi).epsilon(0.01));  // positive: outward
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) CHECK(std::abs(mesh.V.row(v).norm() - 1.0) < 0.01);
 }
 

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "seqsim/geometry/signed_volume.hpp"  // the orientation check, for callers too
 #include "seqsim/geometry/triangle_soup.hpp"
 
 namespace seqsim {
@@ -37,8 +38,5 @@ struct PrincipalCurvatures {
 /// Principal curvatures of \p mesh at its vertices.
 /// \throw NumericalError when a face index is out of range.
 PrincipalCurvatures principal_curvatures(const TriangleSoup& mesh, const CurvatureOptions& options = {});
-
-/// Signed volume enclosed by the mesh (positive for a closed mesh wound outwards).
-double signed_volume(const TriangleSoup& mesh);
 
 }  // namespace seqsim

@@ -88,8 +88,4 @@ struct VoxelizationOptions {
 ///        (it is much larger than the frame the run's voxel size was chosen for).
 VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOptions& options);
 
-/// Volume enclosed by a closed, consistently outward-oriented mesh (divergence theorem:
-/// sum over faces of a . (b x c) / 6); the exact reference for voxelization tests.
-double enclosed_volume(const TriangleSoup& mesh);
-
 }  // namespace seqsim
