@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <sstream>
+#include <type_traits>
 
 #include "seqsim/core/error.hpp"
 
@@ -35,10 +36,14 @@ void Descriptor::set_parameter(const std::string& name, const std::string& value
         [&](auto* target) {
           using T = std::remove_pointer_t<decltype(target)>;
           T parsed{};
-          const char* end = value.data() + value.size();
-          const auto [ptr, ec] = std::from_chars(value.data(), end, parsed);
-          if (value.empty() || ec != std::errc() || ptr != end)
-            throw OptionError("parameter " + where + ": cannot read '" + value + "' as a number");
+          if constexpr (std::is_same_v<T, std::string>) {
+            parsed = value;
+          } else {
+            const char* end = value.data() + value.size();
+            const auto [ptr, ec] = std::from_chars(value.data(), end, parsed);
+            if (value.empty() || ec != std::errc() || ptr != end)
+              throw OptionError("parameter " + where + ": cannot read '" + value + "' as a number");
+          }
           const T previous = *target;
           *target = parsed;
           try {

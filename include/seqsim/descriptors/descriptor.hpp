@@ -16,7 +16,7 @@ namespace seqsim {
 /// One field of a descriptor's parameters struct, exposed for --param and --list-descriptors.
 struct ParameterField {
   std::string name;
-  std::variant<int*, double*> field;
+  std::variant<int*, double*, std::string*> field;  ///< a string holds e.g. a file name
   std::string doc;  ///< meaning, and where the default comes from
 };
 
