@@ -20,6 +20,7 @@
 // Includes of the spectral family (issue 7):
 #include "seqsim/descriptors/spectral_descriptors.hpp"
 // Includes of the template family (issue 8):
+#include "seqsim/descriptors/template_descriptors.hpp"
 
 namespace seqsim {
 namespace {
@@ -69,6 +70,15 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"klbo-iwks-sv", [] { return make_spectral_descriptor("klbo-iwks-sv"); }},
       {"klbo-iwks-moments", [] { return make_spectral_descriptor("klbo-iwks-moments"); }},
       // Template family (issue 8):
+      {"template-sphere-projection", [] { return make_template_descriptor("template-sphere-projection"); }},
+      {"template-sphere-shepard", [] { return make_template_descriptor("template-sphere-shepard"); }},
+      {"template-sphere-mvc", [] { return make_template_descriptor("template-sphere-mvc"); }},
+      {"template-frame-projection", [] { return make_template_descriptor("template-frame-projection"); }},
+      {"template-frame-shepard", [] { return make_template_descriptor("template-frame-shepard"); }},
+      {"template-frame-mvc", [] { return make_template_descriptor("template-frame-mvc"); }},
+      {"template-combined-projection", [] { return make_template_descriptor("template-combined-projection"); }},
+      {"template-combined-shepard", [] { return make_template_descriptor("template-combined-shepard"); }},
+      {"template-combined-mvc", [] { return make_template_descriptor("template-combined-mvc"); }},
   };
   return entries;
 }

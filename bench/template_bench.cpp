@@ -1,0 +1,68 @@
+// Template family cost: basis precomputation per template (icosphere 642 vertices; a frame
+// decimated to 500 vertices: normalisation + decimation + Laplacian + 20 eigenpairs) and the
+// per-frame descriptor for each mapping on one frame (normalisation, feature, mapping to the
+// 642 template vertices, expansion). The frame is $SEQSIM_TEMPLATE_MESH (e.g. a crane or
+// elephant-gallop frame), else a 10,242-vertex icosphere so that the benchmark always runs.
+//
+//   SEQSIM_TEMPLATE_MESH=/tmp/data/crane/mesh_0000.obj build-tmpl/bench/seqsim_bench --benchmark_filter=template
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+
+#include "seqsim/descriptors/template_basis.hpp"
+#include "seqsim/descriptors/template_descriptors.hpp"
+#include "seqsim/geometry/decimation.hpp"
+#include "seqsim/geometry/frame_normalization.hpp"
+#include "seqsim/geometry/primitives.hpp"
+#include "seqsim/io/mesh_reader.hpp"
+
+namespace {
+
+using namespace seqsim;
+
+const TriangleSoup& template_bench_mesh() {
+  static const TriangleSoup mesh = [] {
+    const char* path = std::getenv("SEQSIM_TEMPLATE_MESH");
+    return path ? read_mesh(path).mesh : icosphere(5, 1.0);
+  }();
+  return mesh;
+}
+
+void template_basis_sphere(benchmark::State& state) {
+  const TriangleSoup sphere = icosphere(3);
+  for (auto _ : state) benchmark::DoNotOptimize(laplace_beltrami_basis(sphere, 20).vectors.data());
+  state.counters["template_vertices"] = static_cast<double>(sphere.V.rows());
+}
+BENCHMARK(template_basis_sphere)->Unit(benchmark::kMillisecond);
+
+void template_basis_decimated_frame(benchmark::State& state) {
+  const TriangleSoup& mesh = template_bench_mesh();
+  Eigen::Index vertices = 0;
+  for (auto _ : state) {
+    const TriangleSoup t = decimated(normalized(mesh, frame_normalization(mesh)), 500);
+    vertices = t.V.rows();
+    benchmark::DoNotOptimize(laplace_beltrami_basis(t, 20).vectors.data());
+  }
+  state.counters["frame_vertices"] = static_cast<double>(mesh.V.rows());
+  state.counters["template_vertices"] = static_cast<double>(vertices);
+}
+BENCHMARK(template_basis_decimated_frame)->Unit(benchmark::kMillisecond);
+
+/// Arg: mapping (0 projection, 1 Shepard, 2 mean-value). The sphere basis is made before timing.
+void template_descriptor_frame(benchmark::State& state) {
+  const auto mapping = static_cast<TemplateMapping>(state.range(0));
+  const TemplateDescriptor descriptor(TemplateDescriptor::Source::Sphere, mapping);
+  const TriangleSoup& mesh = template_bench_mesh();
+  const RunReference reference = RunReference::from_first_frame(mesh);
+  descriptor.compute(FrameContext(mesh, 0, 1, reference));  // the run-level basis
+  for (auto _ : state) {
+    const FrameContext frame(mesh, 1, 2, reference);  // fresh per-frame intermediates
+    benchmark::DoNotOptimize(descriptor.compute(frame).data());
+  }
+  state.SetLabel(mapping_name(mapping));
+  state.counters["frame_vertices"] = static_cast<double>(mesh.V.rows());
+}
+BENCHMARK(template_descriptor_frame)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

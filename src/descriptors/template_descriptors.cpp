@@ -1,0 +1,379 @@
+#include "seqsim/descriptors/template_descriptors.hpp"
+
+#include <tbb/collaborative_call_once.h>
+
+#include <cmath>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <utility>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/geometry/decimation.hpp"
+#include "seqsim/geometry/primitives.hpp"
+#include "seqsim/io/frame_list.hpp"
+#include "seqsim/io/mesh_reader.hpp"
+
+namespace seqsim {
+namespace {
+
+constexpr const char* sphere_word = "sphere";
+constexpr const char* first_frame_word = "first-frame";
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ',')) items.push_back(item);
+  if (!text.empty() && text.back() == ',') items.emplace_back();
+  return items;
+}
+
+NormalizationOptions normalization_options(const TemplateDescriptorParameters& p) {
+  NormalizationOptions options;
+  options.centre = p.centre;
+  options.scale = p.scale;
+  options.rotate = p.rotate;
+  return options;
+}
+
+TemplateFeature feature_kind(const TemplateDescriptorParameters& p) {
+  return p.feature == 1 ? TemplateFeature::MeanCurvature : TemplateFeature::DistanceToCentre;
+}
+
+TriangleSoup normalized_mesh(const TriangleSoup& mesh, const TemplateDescriptorParameters& p) {
+  return normalized(mesh, frame_normalization(mesh, normalization_options(p)));
+}
+
+/// The normalised frame and its feature function, shared by the family's descriptors of a frame
+/// (keyed by the settings they depend on).
+struct NormalizedFrame {
+  TriangleSoup mesh;
+  FeatureFunction feature;
+};
+
+struct FrameTemplateCache {
+  struct State {
+    std::mutex mutex;
+    std::map<std::string, std::shared_ptr<const NormalizedFrame>> entries;
+  };
+  std::shared_ptr<State> state = std::make_shared<State>();
+};
+
+std::shared_ptr<const NormalizedFrame> normalized_frame(const FrameContext& frame, const TemplateDescriptorParameters& p) {
+  FrameTemplateCache::State& cache =
+      *frame.shared<FrameTemplateCache>([](const FrameContext&) { return FrameTemplateCache{}; }).state;
+  const std::string key = std::to_string(p.centre) + std::to_string(p.scale) + std::to_string(p.rotate) + ":" +
+                          std::to_string(p.feature);
+  {
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    const auto found = cache.entries.find(key);
+    if (found != cache.entries.end()) return found->second;
+  }
+  // Made outside the lock (curvature may run parallel work); a race makes it twice, keeps one.
+  auto made = std::make_shared<NormalizedFrame>();
+  made->mesh = normalized_mesh(frame.mesh(), p);
+  made->feature = feature_function(made->mesh, feature_kind(p));
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  return cache.entries.emplace(key, std::move(made)).first->second;
+}
+
+MappingOptions mapping_options(TemplateMapping mapping, const TemplateDescriptorParameters& p, std::uint64_t seed) {
+  MappingOptions options;
+  options.mapping = mapping;
+  options.shepard_alpha = p.shepard_alpha;
+  options.shepard_samples = p.shepard_samples;
+  options.seed = seed;
+  return options;
+}
+
+/// g = f^ / f_T (or f^) on one template.
+Eigen::VectorXd mapped_function(const NormalizedFrame& model, const PreparedTemplate& t, TemplateMapping mapping,
+                                const TemplateDescriptorParameters& p, std::uint64_t seed) {
+  Eigen::VectorXd g = map_feature(model.mesh, model.feature, t.mesh.V, mapping_options(mapping, p, seed));
+  if (p.divide) g = g.cwiseQuotient(t.own_feature);
+  return g;
+}
+
+std::uint64_t shepard_seed(std::uint64_t frame_seed) {
+  return derive_seed(frame_seed, 0, hash_name("template-shepard-samples"));
+}
+
+/// A template mesh, normalised as frames are, then decimated (collapses keep vertex positions, so
+/// a first-frame template's vertices are vertices of the normalised first frame).
+PreparedTemplate template_shape(const std::string& item, const TemplateDescriptorParameters& p,
+                                const TriangleSoup* first_frame) {
+  PreparedTemplate t;
+  t.label = item;
+  if (item == sphere_word) {
+    // Normalised like a frame (its scale moves by the tessellation's 0.3%; its degenerate
+    // principal axes give some fixed rotation), so that the icosphere as a frame is mapped onto
+    // itself exactly: its own descriptor is (1, 0, ..., 0) for every mapping.
+    t.mesh = normalized_mesh(icosphere(p.sphere_subdivisions, 1.0), p);
+  } else {
+    TriangleSoup mesh;
+    if (item == first_frame_word) {
+      if (!first_frame) throw NumericalError("template first-frame: the run has no first frame");
+      mesh = *first_frame;
+    } else {
+      mesh = read_mesh(item).mesh;
+    }
+    mesh = normalized_mesh(mesh, p);
+    t.mesh = p.template_vertices > 0 ? decimated(mesh, p.template_vertices) : std::move(mesh);
+  }
+  t.own_feature = feature_function(t.mesh, feature_kind(p)).at_vertices;
+  if (p.divide) {
+    const double largest = t.own_feature.cwiseAbs().maxCoeff();
+    if (!(t.own_feature.cwiseAbs().minCoeff() > 1e-6 * largest))
+      throw NumericalError("template " + item +
+                           ": its own feature function vanishes at a vertex, so g = f / f_T is undefined "
+                           "(set divide=0, or use another template or feature)");
+  }
+  return t;
+}
+
+/// The frames a PCA basis is learned from: pca_frames of pca_sample's, evenly spaced.
+std::vector<std::string> pca_sample_paths(const TemplateDescriptorParameters& p) {
+  if (p.pca_sample.empty())
+    throw OptionError("basis=1 (PCA) needs pca_sample: a directory of frames or a comma-separated list of files");
+  const std::vector<std::string> all = collect_frame_paths(split_list(p.pca_sample), false);
+  std::vector<std::string> chosen;
+  const std::size_t count = std::min<std::size_t>(all.size(), static_cast<std::size_t>(p.pca_frames));
+  for (std::size_t k = 0; k < count; ++k) chosen.push_back(all[k * all.size() / count]);
+  return chosen;
+}
+
+std::vector<PreparedTemplate> prepare_templates(const std::vector<std::string>& items, TemplateMapping mapping,
+                                                const TemplateDescriptorParameters& p, const TriangleSoup* first_frame) {
+  std::vector<PreparedTemplate> templates;
+  for (const std::string& item : items) templates.push_back(template_shape(item, p, first_frame));
+  if (p.basis == 0) {
+    for (PreparedTemplate& t : templates) t.basis = laplace_beltrami_basis(t.mesh, p.coefficients);
+    return templates;
+  }
+  std::vector<std::vector<Eigen::VectorXd>> samples(templates.size());
+  const std::vector<std::string> paths = pca_sample_paths(p);
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    NormalizedFrame model;
+    model.mesh = normalized_mesh(read_mesh(paths[k]).mesh, p);
+    model.feature = feature_function(model.mesh, feature_kind(p));
+    for (std::size_t i = 0; i < templates.size(); ++i)
+      samples[i].push_back(mapped_function(model, templates[i], mapping, p, shepard_seed(derive_seed(1, k, 0))));
+  }
+  for (std::size_t i = 0; i < templates.size(); ++i)
+    templates[i].basis = pca_basis(templates[i].mesh, samples[i], p.coefficients);
+  return templates;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Parameters
+
+std::vector<ParameterField> describe(TemplateDescriptorParameters& p) {
+  return {
+      {"template", &p.templates,
+       "comma-separated templates: mesh files, 'sphere', 'first-frame' (empty: the name's own); several are "
+       "concatenated (paper Table 3)"},
+      {"sphere_subdivisions", &p.sphere_subdivisions, "built-in sphere: icosphere subdivisions (3 = 642 vertices, "
+                                                      "near the paper's ~500-vertex templates)"},
+      {"template_vertices", &p.template_vertices,
+       "mesh and first-frame templates are decimated to this many vertices (paper: QSlim, ~500); 0 = as given"},
+      {"coefficients", &p.coefficients, "m, coefficients per template (paper 9.2: 20)"},
+      {"feature", &p.feature, "0 = distance to the centre of mass (paper 9.2), 1 = mean curvature"},
+      {"shepard_alpha", &p.shepard_alpha, "Shepard exponent alpha (paper Table 1: 1, 2, 3)"},
+      {"shepard_samples", &p.shepard_samples, "Shepard: area-uniform samples of the frame"},
+      {"basis", &p.basis, "0 = Laplace-Beltrami eigenbasis (paper 7.1), 1 = PCA basis learned from pca_sample (7.3)"},
+      {"pca_sample", &p.pca_sample, "PCA: a directory of frames or a comma-separated list of mesh files"},
+      {"pca_frames", &p.pca_frames, "PCA: frames of pca_sample used, evenly spaced"},
+      {"heat_time", &p.heat_time, "t of the weighted distance sum e^(-t lambda_i) (c_i - c'_i)^2 (paper 8); 0 = L2"},
+      {"centre", &p.centre, "normalisation: centre of mass to the origin (0/1, paper 9.2)"},
+      {"scale", &p.scale, "normalisation: scale to unit variance (0/1, paper 9.2)"},
+      {"rotate", &p.rotate, "normalisation: area-weighted PCA rotation (0/1, paper 9.2)"},
+      {"divide", &p.divide, "1: g = mapped f / template's own f (paper 9); 0: g = mapped f"},
+  };
+}
+
+void validate(const TemplateDescriptorParameters& p) {
+  auto flag = [](int value, const char* name) {
+    if (value != 0 && value != 1) throw OptionError(std::string("template.") + name + " must be 0 or 1");
+  };
+  flag(p.centre, "centre");
+  flag(p.scale, "scale");
+  flag(p.rotate, "rotate");
+  flag(p.divide, "divide");
+  flag(p.basis, "basis");
+  flag(p.feature, "feature");
+  if (p.sphere_subdivisions < 0 || p.sphere_subdivisions > 6) throw OptionError("template.sphere_subdivisions must be in [0, 6]");
+  if (p.template_vertices != 0 && p.template_vertices < 4) throw OptionError("template.template_vertices must be 0 or >= 4");
+  if (p.coefficients < 1 || p.coefficients > 1000) throw OptionError("template.coefficients must be in [1, 1000]");
+  if (!(p.shepard_alpha > 0.0 && p.shepard_alpha <= 16.0)) throw OptionError("template.shepard_alpha must be in (0, 16]");
+  if (p.shepard_samples < 1 || p.shepard_samples > 10'000'000)
+    throw OptionError("template.shepard_samples must be in [1, 10000000]");
+  if (p.pca_frames < 1 || p.pca_frames > 100'000) throw OptionError("template.pca_frames must be in [1, 100000]");
+  if (!(p.heat_time >= 0.0)) throw OptionError("template.heat_time must be >= 0");
+  if (p.templates.empty()) return;
+  for (const std::string& item : split_list(p.templates)) {
+    if (item.empty()) throw OptionError("template: an empty name in the list '" + p.templates + "'");
+    if (item == sphere_word || item == first_frame_word) continue;
+    if (!is_mesh_file_name(item))
+      throw OptionError("template file " + item + ": not a mesh file name (.obj, .off, .ply), nor 'sphere' or 'first-frame'");
+    const LoadedMesh loaded = read_mesh(item);  // \throw InputError naming the file
+    if (loaded.mesh.F.rows() == 0) throw InputError(item, 0, "the template has no faces");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The descriptor
+
+/// Prepared templates by settings (and first frame), made once with collaborative_call_once: a
+/// thread that waits helps with the maker's parallel work instead of blocking, so a frame task
+/// stolen inside the maker cannot deadlock on the same flag.
+struct TemplateDescriptor::Cache {
+  struct Slot {
+    tbb::collaborative_once_flag once;
+    std::shared_ptr<const std::vector<PreparedTemplate>> value;
+    std::exception_ptr error;
+  };
+  struct Entry {
+    std::string key;
+    std::weak_ptr<const TriangleSoup> first_frame;  // expired: the entry's run is over
+    bool uses_first_frame = false;
+    std::shared_ptr<Slot> slot;
+  };
+  std::mutex mutex;
+  std::vector<Entry> entries;
+};
+
+TemplateDescriptor::TemplateDescriptor(Source source, TemplateMapping mapping, TemplateDescriptorParameters params)
+    : DescriptorWithParameters(std::move(params), Metric::L2),
+      source_(source),
+      mapping_(mapping),
+      cache_(std::make_unique<Cache>()) {
+  const char* source_name = source == Source::Sphere ? "sphere" : source == Source::FirstFrame ? "frame" : "combined";
+  name_ = std::string("template-") + source_name + "-" + mapping_name(mapping);
+  validate(params_);
+}
+
+TemplateDescriptor::~TemplateDescriptor() = default;
+
+std::string_view TemplateDescriptor::summary() const {
+  switch (source_) {
+    case Source::Sphere: return "distance to the centre mapped to a sphere template, first m Laplace-Beltrami coefficients";
+    case Source::FirstFrame:
+      return "distance to the centre mapped to the run's first frame (decimated), first m Laplace-Beltrami coefficients";
+    case Source::Combined:
+      return "distance to the centre mapped to the sphere and the run's first frame (or -p NAME.template=FILE,...), "
+             "coefficients concatenated";
+  }
+  return "";
+}
+
+std::string_view TemplateDescriptor::citation() const {
+  return "Rustamov, A versatile framework for shape description (the template paper), sections 4-9";
+}
+
+std::shared_ptr<const std::vector<PreparedTemplate>> TemplateDescriptor::templates(const FrameContext& frame) const {
+  std::vector<std::string> items;
+  if (!params_.templates.empty()) {
+    items = split_list(params_.templates);
+  } else if (source_ == Source::Sphere) {
+    items = {sphere_word};
+  } else if (source_ == Source::FirstFrame) {
+    items = {first_frame_word};
+  } else {
+    items = {sphere_word, first_frame_word};
+  }
+  bool uses_first_frame = false;
+  for (const std::string& item : items) uses_first_frame = uses_first_frame || item == first_frame_word;
+  const std::shared_ptr<const TriangleSoup>& first = frame.reference().first_frame;
+  if (uses_first_frame && !first)  // a one-off frame is its own first frame; nothing to share
+    return std::make_shared<const std::vector<PreparedTemplate>>(prepare_templates(items, mapping_, params_, &frame.mesh()));
+
+  std::string key;
+  for (const ParameterValue& value : parameters()) key += value.name + "=" + value.value + ";";
+  std::shared_ptr<Cache::Slot> slot;
+  {
+    std::lock_guard<std::mutex> lock(cache_->mutex);
+    std::vector<Cache::Entry> alive;
+    for (Cache::Entry& entry : cache_->entries) {
+      if (entry.uses_first_frame && entry.first_frame.expired()) continue;
+      if (entry.key == key && (!entry.uses_first_frame || entry.first_frame.lock() == first)) slot = entry.slot;
+      alive.push_back(std::move(entry));
+    }
+    cache_->entries = std::move(alive);
+    if (!slot) {
+      slot = std::make_shared<Cache::Slot>();
+      Cache::Entry entry;
+      entry.key = key;
+      entry.uses_first_frame = uses_first_frame;
+      if (uses_first_frame) entry.first_frame = first;
+      entry.slot = slot;
+      cache_->entries.push_back(std::move(entry));
+    }
+  }
+  tbb::collaborative_call_once(slot->once, [&] {
+    try {
+      slot->value =
+          std::make_shared<const std::vector<PreparedTemplate>>(prepare_templates(items, mapping_, params_, first.get()));
+    } catch (...) {
+      slot->error = std::current_exception();
+    }
+  });
+  if (slot->error) std::rethrow_exception(slot->error);
+  return slot->value;
+}
+
+std::vector<Eigen::VectorXd> TemplateDescriptor::mapped_functions(const FrameContext& frame) const {
+  const auto prepared = templates(frame);
+  const auto model = normalized_frame(frame, params_);
+  std::vector<Eigen::VectorXd> out;
+  for (const PreparedTemplate& t : *prepared) out.push_back(mapped_function(*model, t, mapping_, params_, shepard_seed(frame.seed())));
+  return out;
+}
+
+Eigen::VectorXd TemplateDescriptor::compute(const FrameContext& frame) const {
+  const auto prepared = templates(frame);
+  const std::vector<Eigen::VectorXd> g = mapped_functions(frame);
+  std::vector<Eigen::VectorXd> parts;
+  Eigen::Index size = 0;
+  for (std::size_t i = 0; i < prepared->size(); ++i) {
+    const TemplateBasis& basis = (*prepared)[i].basis;
+    Eigen::VectorXd c = expansion_coefficients(basis, g[i]);
+    if (params_.basis == 0 && params_.heat_time > 0.0)
+      c = c.cwiseProduct((-0.5 * params_.heat_time * basis.values.array()).exp().matrix());
+    size += c.size();
+    parts.push_back(std::move(c));
+  }
+  Eigen::VectorXd out(size);
+  Eigen::Index at = 0;
+  for (const Eigen::VectorXd& c : parts) {
+    out.segment(at, c.size()) = c;
+    at += c.size();
+  }
+  if (!out.allFinite()) throw NumericalError(name_ + ": non-finite coefficients");
+  return out;
+}
+
+std::vector<std::string> template_descriptor_names() {
+  std::vector<std::string> names;
+  for (const char* source : {"sphere", "frame", "combined"})
+    for (const char* mapping : {"projection", "shepard", "mvc"})
+      names.push_back(std::string("template-") + source + "-" + mapping);
+  return names;
+}
+
+std::unique_ptr<Descriptor> make_template_descriptor(const std::string& name) {
+  const std::string prefix = "template-";
+  for (auto source : {TemplateDescriptor::Source::Sphere, TemplateDescriptor::Source::FirstFrame,
+                      TemplateDescriptor::Source::Combined})
+    for (auto mapping : {TemplateMapping::Projection, TemplateMapping::Shepard, TemplateMapping::MeanValue}) {
+      auto descriptor = std::make_unique<TemplateDescriptor>(source, mapping);
+      if (descriptor->name() == name) return descriptor;
+    }
+  throw OptionError("unknown template descriptor '" + name + "'");
+}
+
+}  // namespace seqsim

@@ -1,0 +1,136 @@
+#include "seqsim/descriptors/template_mapping.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/geometry/curvature.hpp"
+#include "seqsim/geometry/mean_value_coordinates.hpp"
+#include "seqsim/geometry/ray_scene.hpp"
+#include "seqsim/geometry/shepard_interpolation.hpp"
+
+namespace seqsim {
+namespace {
+
+/// Barycentric coordinates of \p p (projected to the plane of the face) in face \p f.
+Eigen::Vector3d barycentric(const TriangleSoup& mesh, Eigen::Index f, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose();
+  const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1)).transpose();
+  const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2)).transpose();
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, q = p - a;
+  const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
+  const double det = d11 * d22 - d12 * d12;
+  if (!(det > 0.0)) return Eigen::Vector3d(1.0 / 3, 1.0 / 3, 1.0 / 3);
+  const double v = (d22 * q.dot(e1) - d12 * q.dot(e2)) / det;
+  const double w = (d11 * q.dot(e2) - d12 * q.dot(e1)) / det;
+  return Eigen::Vector3d(1.0 - v - w, v, w);
+}
+
+Eigen::VectorXd project_by_rays(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points) {
+  // The farthest hit from the origin along direction d is the first hit of the ray coming back
+  // from outside: origin R d, direction -d, stopped at the origin (t_far = R).
+  const double radius = 1.01 * model.V.rowwise().norm().maxCoeff() + 1e-6;
+  const std::shared_ptr<const RayScene> scene = RayScenePool::frames().acquire(model);
+  std::vector<Ray> rays(static_cast<std::size_t>(points.rows()));
+  std::vector<Eigen::Vector3d> directions(rays.size());
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const double norm = points.row(i).norm();
+    const Eigen::Vector3d d = norm > 0.0 ? Eigen::Vector3d(points.row(i).transpose() / norm) : Eigen::Vector3d::UnitX();
+    directions[static_cast<std::size_t>(i)] = d;
+    Ray& ray = rays[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 3; ++k) {
+      ray.origin[k] = static_cast<float>(radius * d[k]);
+      ray.direction[k] = static_cast<float>(-d[k]);
+    }
+    ray.t_near = 0.0f;
+    ray.t_far = static_cast<float>(radius);
+  }
+  std::vector<RayHit> hits(rays.size());
+  scene->intersect(rays.data(), hits.data(), rays.size());
+  Eigen::VectorXd out(points.rows());
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const RayHit& hit = hits[static_cast<std::size_t>(i)];
+    if (hit.face < 0) {
+      out[i] = 0.0;  // Vranic and Saupe: a direction without intersection has extent 0
+      continue;
+    }
+    const double r = radius - static_cast<double>(hit.distance);
+    out[i] = feature.kind == TemplateFeature::DistanceToCentre
+                 ? std::max(0.0, r)
+                 : feature.at(model, hit.face, r * directions[static_cast<std::size_t>(i)]);
+  }
+  return out;
+}
+
+Eigen::VectorXd shepard(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points,
+                        const MappingOptions& options) {
+  // Area-uniform samples (Osada et al. 2002, 4.1), face chosen by the cumulative area.
+  std::vector<double> cumulative(static_cast<std::size_t>(model.F.rows()));
+  double total = 0.0;
+  for (Eigen::Index f = 0; f < model.F.rows(); ++f) {
+    const Eigen::Vector3d a = model.V.row(model.F(f, 0)).transpose();
+    total += 0.5 * (model.V.row(model.F(f, 1)).transpose() - a).cross(model.V.row(model.F(f, 2)).transpose() - a).norm();
+    cumulative[static_cast<std::size_t>(f)] = total;
+  }
+  if (!(total > 0.0)) throw NumericalError("template mapping: the model has zero area");
+  Rng rng(options.seed);
+  const int n = options.shepard_samples;
+  Vertices samples(n, 3);
+  Eigen::MatrixXd values(n, 1);
+  for (int i = 0; i < n; ++i) {
+    const double pick = rng.uniform() * total;
+    const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), pick);
+    const Eigen::Index f = std::min<Eigen::Index>(it - cumulative.begin(), model.F.rows() - 1);
+    const double r1 = std::sqrt(rng.uniform()), r2 = rng.uniform();
+    const Eigen::Vector3d p = (1.0 - r1) * model.V.row(model.F(f, 0)).transpose() +
+                              r1 * (1.0 - r2) * model.V.row(model.F(f, 1)).transpose() +
+                              r1 * r2 * model.V.row(model.F(f, 2)).transpose();
+    samples.row(i) = p.transpose();
+    values(i, 0) = feature.at(model, f, p);
+  }
+  return shepard_interpolate(samples, values, points, options.shepard_alpha).col(0);
+}
+
+}  // namespace
+
+double FeatureFunction::at(const TriangleSoup& mesh, Eigen::Index face, const Eigen::Vector3d& point) const {
+  if (kind == TemplateFeature::DistanceToCentre) return point.norm();
+  const Eigen::Vector3d w = barycentric(mesh, face, point);
+  return w[0] * at_vertices[mesh.F(face, 0)] + w[1] * at_vertices[mesh.F(face, 1)] + w[2] * at_vertices[mesh.F(face, 2)];
+}
+
+FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind) {
+  FeatureFunction f;
+  f.kind = kind;
+  if (kind == TemplateFeature::DistanceToCentre)
+    f.at_vertices = mesh.V.rowwise().norm();
+  else
+    f.at_vertices = principal_curvatures(mesh).mean;
+  return f;
+}
+
+Eigen::VectorXd map_feature(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points,
+                            const MappingOptions& options) {
+  if (model.F.rows() == 0) throw NumericalError("template mapping: the model has no faces");
+  switch (options.mapping) {
+    case TemplateMapping::Projection: return project_by_rays(model, feature, points);
+    case TemplateMapping::Shepard: return shepard(model, feature, points, options);
+    case TemplateMapping::MeanValue: return mean_value_interpolate(model, feature.at_vertices, points).col(0);
+  }
+  throw NumericalError("template mapping: unknown method");
+}
+
+std::string mapping_name(TemplateMapping mapping) {
+  switch (mapping) {
+    case TemplateMapping::Projection: return "projection";
+    case TemplateMapping::Shepard: return "shepard";
+    case TemplateMapping::MeanValue: return "mvc";
+  }
+  return "";
+}
+
+}  // namespace seqsim

@@ -1,0 +1,254 @@
+// Template family, descriptors: bases, the template's own descriptor, the paper's 9.1
+// reproduction (ray-based descriptor), rigid-motion invariance, run-level sharing, errors.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "descriptor_checks.hpp"
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/descriptors/registry.hpp"
+#include "seqsim/descriptors/template_basis.hpp"
+#include "seqsim/descriptors/template_descriptors.hpp"
+#include "seqsim/geometry/frame_normalization.hpp"
+#include "seqsim/geometry/primitives.hpp"
+#include "template_test_shapes.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+using Catch::Matchers::Contains;
+
+namespace {
+
+TemplateDescriptor sphere_descriptor(TemplateMapping mapping) {
+  return TemplateDescriptor(TemplateDescriptor::Source::Sphere, mapping);
+}
+
+Eigen::VectorXd unit_vector(Eigen::Index size) {
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(size);
+  e[0] = 1.0;
+  return e;
+}
+
+Eigen::VectorXd in_run(const Descriptor& d, const TriangleSoup& mesh, const TriangleSoup& first) {
+  const auto reference = RunReference::from_first_frame(first);
+  return d.compute(FrameContext(mesh, 0, 7, reference));
+}
+
+}  // namespace
+
+TEST_CASE("template Laplace-Beltrami basis is orthonormal in the mass inner product, sphere spectrum l(l+1)") {
+  const TriangleSoup sphere = icosphere(3);
+  const TemplateBasis basis = laplace_beltrami_basis(sphere, 20);
+  REQUIRE(basis.vectors.cols() == 20);
+  const Eigen::MatrixXd gram = basis.vectors.transpose() * basis.B.asDiagonal() * basis.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(20, 20)).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK(std::abs(basis.values[0]) < 1e-8);
+  for (int i = 1; i <= 3; ++i) CHECK(basis.values[i] == Approx(2.0).epsilon(0.02));   // l = 1
+  for (int i = 4; i <= 8; ++i) CHECK(basis.values[i] == Approx(6.0).epsilon(0.03));   // l = 2
+  CHECK(basis.unit == Approx(std::sqrt(basis.B.sum())).epsilon(1e-10));
+  CHECK(basis.B.sum() == Approx(4.0 * M_PI).epsilon(0.01));
+}
+
+TEST_CASE("template PCA basis is orthonormal and its reconstruction error decreases with m") {
+  const TriangleSoup sphere = icosphere(2);
+  Rng rng(3);
+  std::vector<Eigen::VectorXd> functions;
+  for (int k = 0; k < 12; ++k) {
+    Eigen::VectorXd f(sphere.V.rows());
+    const double a = rng.uniform(), b = rng.uniform(), c = rng.uniform();
+    for (Eigen::Index i = 0; i < f.size(); ++i)
+      f[i] = 1.0 + a * sphere.V(i, 0) + b * sphere.V(i, 1) * sphere.V(i, 2) + c * std::sin(4.0 * sphere.V(i, 2)) +
+             0.05 * rng.uniform();
+    functions.push_back(f);
+  }
+  const TemplateBasis basis = pca_basis(sphere, functions, 20);
+  REQUIRE(basis.vectors.cols() == 11);  // 12 centred functions span at most 11 dimensions
+  const Eigen::MatrixXd gram = basis.vectors.transpose() * basis.B.asDiagonal() * basis.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(11, 11)).cwiseAbs().maxCoeff() < 1e-10);
+  for (Eigen::Index i = 1; i < basis.values.size(); ++i) CHECK(basis.values[i] <= basis.values[i - 1]);
+  double previous = std::numeric_limits<double>::infinity();
+  for (int m = 0; m <= 11; ++m) {
+    double error = 0.0;
+    for (const Eigen::VectorXd& f : functions) {
+      const Eigen::VectorXd u = f - basis.mean;
+      Eigen::VectorXd r = u;
+      for (int i = 0; i < m; ++i) r -= basis.vectors.col(i) * basis.vectors.col(i).dot(basis.B.cwiseProduct(u));
+      error += r.dot(basis.B.cwiseProduct(r));
+    }
+    INFO("m " << m << " error " << error);
+    if (m > 0) CHECK(error < previous);
+    if (m == 3) CHECK(error < 0.2 * previous + 1e-300);  // three main directions carry most of it
+    previous = error;
+  }
+  CHECK(previous < 1e-18 * functions.size() + 1e-12);
+}
+
+TEST_CASE("template's own descriptor is (1, 0, ..., 0)") {
+  // Paper section 9, implementation: S = T gives g = 1 and desc_T(T) = (a, 0, ..., 0), a scaled to 1.
+  const TriangleSoup sphere = icosphere(3);
+  for (const TemplateMapping mapping : {TemplateMapping::Projection, TemplateMapping::MeanValue}) {
+    INFO(mapping_name(mapping));
+    const Eigen::VectorXd c = test::describe_frame(sphere_descriptor(mapping), sphere);
+    REQUIRE(c.size() == 20);
+    CHECK((c - unit_vector(20)).cwiseAbs().maxCoeff() < 2e-5);  // float rays for projection
+  }
+  // Shepard interpolates samples inside the faces (radius < 1): close, not exact.
+  const Eigen::VectorXd shepard = test::describe_frame(sphere_descriptor(TemplateMapping::Shepard), sphere);
+  CHECK(shepard[0] == Approx(1.0).epsilon(0.01));
+  CHECK(shepard.tail(19).cwiseAbs().maxCoeff() < 0.01);
+  // The run's first frame as the template: mean-value interpolation at its own (kept) vertices.
+  for (const auto& [name, mesh] : test::asymmetric_template_shapes()) {
+    INFO(name);
+    const TemplateDescriptor frame_mvc(TemplateDescriptor::Source::FirstFrame, TemplateMapping::MeanValue);
+    const Eigen::VectorXd own = test::describe_frame(frame_mvc, mesh);
+    CHECK((own - unit_vector(20)).cwiseAbs().maxCoeff() < 1e-8);
+    // A moved copy of the first frame is the same shape: also (1, 0, ..., 0).
+    const TriangleSoup moved = transformed(mesh, test::some_rotation(2.0), Eigen::Vector3d(1.0, 0.0, -3.0), 0.5);
+    CHECK((in_run(frame_mvc, moved, mesh) - unit_vector(20)).cwiseAbs().maxCoeff() < 1e-6);
+    // Another shape is not.
+    CHECK((in_run(frame_mvc, test::template_blob(), mesh) - unit_vector(20)).norm() > (name == "blob" ? -1.0 : 0.05));
+  }
+}
+
+TEST_CASE("template paper 9.1: distance, sphere, projection equals the ray-based extent function expanded directly") {
+  // Vranic and Saupe's ray-based descriptor: r(u) = the largest distance from the centre of mass
+  // at which the ray in direction u meets the (normalised) surface. For a box of half-sides h in
+  // its principal frame, r(u) = min_i h_i / |u_i|, in closed form.
+  const Eigen::Vector3d sides(2.0, 1.4, 0.8);
+  const TriangleSoup mesh = transformed(box(sides, 6), test::some_rotation(0.9), Eigen::Vector3d(0.4, -1.0, 2.0));
+  const double scale = frame_normalization(mesh).scale;
+  const Eigen::Vector3d h = 0.5 * scale * sides;  // axes in decreasing variance: x, y, z
+  const TemplateDescriptor projection = sphere_descriptor(TemplateMapping::Projection);
+  const FrameContext frame(mesh, 0, 7, RunReference::from_first_frame(mesh));
+  const PreparedTemplate& sphere_template = (*projection.templates(frame))[0];
+  const TriangleSoup& sphere = sphere_template.mesh;  // the normalised icosphere
+  Eigen::VectorXd extent(sphere.V.rows());
+  for (Eigen::Index i = 0; i < sphere.V.rows(); ++i) {
+    const Eigen::Vector3d u = sphere.V.row(i).transpose().normalized();
+    double r = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(u[k]) > 0.0) r = std::min(r, h[k] / std::abs(u[k]));
+    extent[i] = r / sphere.V.row(i).norm();  // g = f^ / f_T, f_T = |t|
+  }
+  const Eigen::VectorXd direct = expansion_coefficients(sphere_template.basis, extent);
+  const Eigen::VectorXd framework = projection.compute(frame);
+  INFO("direct " << direct.transpose() << "\nframework " << framework.transpose());
+  CHECK((framework - direct).cwiseAbs().maxCoeff() < 1e-5);
+  CHECK(direct.tail(19).norm() > 0.1);  // a box is far from a sphere: the check is not vacuous
+  // The mapped function itself: the extent at every direction.
+  const std::vector<Eigen::VectorXd> g = projection.mapped_functions(frame);
+  CHECK((g[0] - extent).cwiseAbs().maxCoeff() < 1e-5);
+}
+
+TEST_CASE("template projection takes the farthest hit and 0 where the ray misses") {
+  // A torus about z: a ray in the equatorial plane meets it at R - r and R + r (the farthest is
+  // kept); the axis misses it.
+  const TriangleSoup t = torus(2.0, 0.5, 192, 96);
+  Vertices points(3, 3);
+  points << 1.0, 0.0, 0.0, 0.0, -3.0, 0.0, 0.0, 0.0, 1.0;
+  MappingOptions options;
+  options.mapping = TemplateMapping::Projection;
+  const Eigen::VectorXd mapped = map_feature(t, feature_function(t, TemplateFeature::DistanceToCentre), points, options);
+  CHECK(mapped[0] == Approx(2.5).epsilon(1e-5));
+  CHECK(mapped[1] == Approx(2.5).epsilon(1e-3));  // between tessellation vertices
+  CHECK(mapped[2] == 0.0);
+}
+
+TEST_CASE("template descriptors are invariant to rigid motion and scale after normalisation") {
+  for (const TemplateMapping mapping : {TemplateMapping::Projection, TemplateMapping::Shepard, TemplateMapping::MeanValue}) {
+    TemplateDescriptorParameters params;
+    params.shepard_samples = 3000;
+    const TemplateDescriptor d(TemplateDescriptor::Source::Sphere, mapping, params);
+    std::vector<Eigen::VectorXd> of_shapes;
+    for (const auto& [name, mesh] : test::asymmetric_template_shapes()) {
+      INFO(mapping_name(mapping) << " " << name);
+      const Eigen::VectorXd a = test::describe_frame(d, mesh);
+      for (const double angle : {0.5, 2.5}) {
+        const TriangleSoup moved = transformed(mesh, test::some_rotation(angle), Eigen::Vector3d(2.0, -1.0, 0.5), 3.0);
+        const Eigen::VectorXd b = test::describe_frame(d, moved);
+        const Eigen::VectorXd c = test::describe_frame(d, test::relabelled(moved));
+        INFO("angle " << angle << ": moved " << (a - b).norm() << ", relabelled " << (a - c).norm());
+        CHECK((a - b).norm() < 1e-4 * a.norm());
+        // Shepard's samples are drawn face by face: another face order draws other samples.
+        CHECK((a - c).norm() < (mapping == TemplateMapping::Shepard ? 2e-2 : 1e-4) * a.norm());
+      }
+      of_shapes.push_back(a);
+    }
+    // ... while different shapes differ.
+    CHECK((of_shapes[0] - of_shapes[1]).norm() > 0.02);
+    CHECK((of_shapes[1] - of_shapes[2]).norm() > 0.02);
+  }
+}
+
+TEST_CASE("template descriptors: several templates concatenate, and the basis is made once per run") {
+  const TriangleSoup first = test::template_blob();
+  const TemplateDescriptor combined(TemplateDescriptor::Source::Combined, TemplateMapping::MeanValue);
+  const auto reference = RunReference::from_first_frame(first);
+  const TriangleSoup second = test::template_bent_torus();  // a FrameContext refers to its mesh
+  const FrameContext frame0(first, 0, 1, reference), frame1(second, 1, 2, reference);
+  const Eigen::VectorXd c = combined.compute(frame1);
+  REQUIRE(c.size() == 40);
+  const TemplateDescriptor sphere(TemplateDescriptor::Source::Sphere, TemplateMapping::MeanValue);
+  const TemplateDescriptor own(TemplateDescriptor::Source::FirstFrame, TemplateMapping::MeanValue);
+  CHECK((c.head(20) - sphere.compute(frame1)).norm() < 1e-12);
+  CHECK((c.tail(20) - own.compute(frame1)).norm() < 1e-12);
+  CHECK(combined.templates(frame0) == combined.templates(frame1));  // the same prepared templates
+  CHECK((*combined.templates(frame0))[1].mesh.V.rows() <= 500);
+}
+
+TEST_CASE("template descriptors: parameters, the weighted distance and errors naming the file") {
+  const auto d = make_descriptor("template-sphere-mvc");
+  CHECK(d->name() == "template-sphere-mvc");
+  d->set_parameter("coefficients", "8");
+  const Eigen::VectorXd plain = test::describe_frame(*d, test::template_blob());
+  CHECK(plain.size() == 8);
+  d->set_parameter("heat_time", "0.5");
+  const Eigen::VectorXd weighted = test::describe_frame(*d, test::template_blob());
+  const TriangleSoup blob = test::template_blob();
+  const auto* concrete = dynamic_cast<const TemplateDescriptor*>(d.get());
+  REQUIRE(concrete);
+  const Eigen::VectorXd lambda = (*concrete->templates(FrameContext(blob, 0, 7, 1.0)))[0].basis.values;
+  CHECK(lambda[1] == Approx(2.0).epsilon(0.03));  // l(l + 1) on the normalised (unit-variance) sphere
+  for (int i = 0; i < 8; ++i) CHECK(weighted[i] == Approx(plain[i] * std::exp(-0.25 * lambda[i])).margin(1e-12));
+  CHECK_THROWS_WITH(d->set_parameter("template", "/nonexistent/bear.obj"), Contains("/nonexistent/bear.obj"));
+  CHECK_THROWS_WITH(d->set_parameter("template", "sphere,notes.txt"), Contains("notes.txt"));
+  CHECK_THROWS_AS(d->set_parameter("feature", "2"), OptionError);
+  d->set_parameter("template", "sphere,sphere");
+  CHECK(test::describe_frame(*d, test::template_blob()).size() == 16);
+  d->set_parameter("basis", "1");
+  CHECK_THROWS_WITH(test::describe_frame(*d, test::template_blob()), Contains("pca_sample"));
+}
+
+TEST_CASE("template descriptors from a mesh file, and a PCA basis learned from sample frames") {
+  const std::string dir = test::fresh_directory("template-files");
+  const auto write_obj = [](const std::string& path, const TriangleSoup& mesh) {
+    std::string text;
+    for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
+      text += "v " + std::to_string(mesh.V(i, 0)) + " " + std::to_string(mesh.V(i, 1)) + " " + std::to_string(mesh.V(i, 2)) + "\n";
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+      text += "f " + std::to_string(mesh.F(f, 0) + 1) + " " + std::to_string(mesh.F(f, 1) + 1) + " " +
+              std::to_string(mesh.F(f, 2) + 1) + "\n";
+    test::write_text(path, text);
+  };
+  write_obj(dir + "/blob.obj", test::template_blob());
+  const auto d = make_descriptor("template-sphere-mvc");
+  d->set_parameter("template", dir + "/blob.obj");
+  const Eigen::VectorXd own = test::describe_frame(*d, test::template_blob());
+  CHECK((own - unit_vector(20)).cwiseAbs().maxCoeff() < 1e-4);  // the file holds 6 decimals
+  // PCA: sample frames are deformed blobs; the first frames' own mapped functions span the basis.
+  const std::string sample = dir + "/sample";
+  for (int k = 0; k < 6; ++k) {
+    TriangleSoup mesh = test::template_blob();
+    for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
+      mesh.V(i, k % 3) *= 1.0 + 0.15 * std::sin((k + 1) * mesh.V(i, (k + 1) % 3));
+    write_obj(sample + "-" + std::to_string(k) + ".obj", mesh);
+  }
+  std::string list;
+  for (int k = 0; k < 6; ++k) list += (k ? "," : "") + sample + "-" + std::to_string(k) + ".obj";
+  const auto pca = make_descriptor("template-sphere-mvc");
+  pca->set_parameter("basis", "1");
+  pca->set_parameter("pca_sample", list);
+  const Eigen::VectorXd c = test::describe_frame(*pca, test::template_blob());
+  CHECK(c.size() == 5);  // 6 centred samples: rank 5
+  CHECK(c.allFinite());
+}
