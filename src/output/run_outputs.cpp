@@ -8,19 +8,10 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/io/atomic_file.hpp"
+#include "seqsim/io/csv_table.hpp"
 #include "seqsim/version.hpp"
 
 namespace seqsim {
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
 
 namespace {
 
@@ -50,7 +41,11 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
   for (std::size_t d = 0; d < config.descriptors.size(); ++d) {
     const Descriptor& descriptor = *config.descriptors[d];
     json parameters = json::object();
-    for (const ParameterValue& p : descriptor.parameters()) parameters[p.name] = json::parse(p.value);
+    for (const ParameterValue& p : descriptor.parameters()) {
+      // Numbers as numbers; a text parameter (a file name, possibly empty) as a string.
+      json value = json::parse(p.value, nullptr, false);
+      parameters[p.name] = value.is_discarded() || !value.is_number() ? json(p.value) : value;
+    }
     double total_ms = 0.0;
     for (const FrameRecord& frame : result.frames)
       if (d < frame.descriptor_milliseconds.size()) total_ms += frame.descriptor_milliseconds[d];
