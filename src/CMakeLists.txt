@@ -10,6 +10,7 @@ target_sources(seqsim PRIVATE
   io/atomic_file.cpp
   io/npy.cpp
   io/obj_writer.cpp
+  io/csv_table.cpp
   similarity/metrics.cpp
   descriptors/frame_context.cpp
   descriptors/descriptor.cpp

@@ -15,6 +15,7 @@
 #include "seqsim/core/error.hpp"
 #include "seqsim/evaluation/rigid_registration.hpp"
 #include "seqsim/io/atomic_file.hpp"
+#include "seqsim/io/csv_table.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/obj_writer.hpp"
 #include "seqsim/output/run_outputs.hpp"

@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "seqsim/core/error.hpp"
-#include "seqsim/evaluation/csv_table.hpp"
+#include "seqsim/io/csv_table.hpp"
 #include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/npy.hpp"

@@ -5,6 +5,5 @@ target_sources(seqsim PRIVATE
   evaluation/groundtruth.cpp
   evaluation/roc.cpp
   evaluation/retrieval.cpp
-  evaluation/csv_table.cpp
   evaluation/run_evaluation.cpp
 )

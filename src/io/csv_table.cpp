@@ -1,4 +1,4 @@
-#include "seqsim/evaluation/csv_table.hpp"
+#include "seqsim/io/csv_table.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -89,6 +89,16 @@ CsvTable read_csv(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_csv(text.str(), path);
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
 }
 
 }  // namespace seqsim

@@ -11,8 +11,8 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/registry.hpp"
-#include "seqsim/evaluation/csv_table.hpp"
 #include "seqsim/io/atomic_file.hpp"
+#include "seqsim/io/csv_table.hpp"
 #include "seqsim/output/run_outputs.hpp"
 
 namespace seqsim {

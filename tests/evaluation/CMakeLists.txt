@@ -4,6 +4,5 @@ seqsim_module_tests(evaluation
   groundtruth_test.cpp
   roc_test.cpp
   retrieval_test.cpp
-  csv_table_test.cpp
   eval_command_test.cpp
 )

@@ -2,4 +2,5 @@ seqsim_module_tests(io
   mesh_reader_test.cpp
   frame_list_test.cpp
   npy_test.cpp
+  csv_table_test.cpp
 )

@@ -1,9 +1,8 @@
-#include "seqsim/evaluation/csv_table.hpp"
+#include "seqsim/io/csv_table.hpp"
 
 #include <catch2/catch.hpp>
 
 #include "seqsim/core/error.hpp"
-#include "seqsim/output/run_outputs.hpp"
 
 using namespace seqsim;
 

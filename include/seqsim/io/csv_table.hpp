@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Reading the CSV files seqsim writes (frames.csv): RFC 4180, a header row, fields optionally
-/// quoted ("" inside quotes is a quote; quoted fields may hold commas and line breaks).
+/// The CSV files seqsim writes and reads back (frames.csv, transitions.csv, playlists): RFC 4180,
+/// a header row, fields optionally quoted ("" inside quotes is a quote; quoted fields may hold
+/// commas and line breaks).
 
 #include <cstddef>
 #include <optional>
@@ -35,5 +36,8 @@ CsvTable parse_csv(std::string_view text, const std::string& path);
 
 /// Reads and parses a CSV file. \throw InputError.
 CsvTable read_csv(const std::string& path);
+
+/// RFC 4180 quoting of one field: quoted only when it holds a comma, quote or line break.
+std::string csv_field(const std::string& text);
 
 }  // namespace seqsim

@@ -30,7 +30,4 @@ void write_run_tables(const std::string& directory, const RunResult& result);
 void write_run_json(const std::string& directory, const RunConfig& config, const RunResult& result,
                     const RunProvenance& provenance);
 
-/// RFC 4180 quoting of one CSV field.
-std::string csv_field(const std::string& text);
-
 }  // namespace seqsim
