@@ -55,9 +55,17 @@ struct NormalizedFrame {
 };
 
 struct FrameTemplateCache {
+  /// A frame's g on one template, shared by the descriptors that map to the same template with
+  /// the same settings (template-combined-X and template-sphere-X of one run).
+  struct MappedSlot {
+    tbb::collaborative_once_flag once;
+    Eigen::VectorXd g;
+    std::exception_ptr error;
+  };
   struct State {
     std::mutex mutex;
     std::map<std::string, std::shared_ptr<const NormalizedFrame>> entries;
+    std::map<std::string, std::shared_ptr<MappedSlot>> mapped;
   };
   std::shared_ptr<State> state = std::make_shared<State>();
 };
@@ -329,8 +337,33 @@ std::shared_ptr<const std::vector<PreparedTemplate>> TemplateDescriptor::templat
 std::vector<Eigen::VectorXd> TemplateDescriptor::mapped_functions(const FrameContext& frame) const {
   const auto prepared = templates(frame);
   const auto model = normalized_frame(frame, params_);
+  FrameTemplateCache::State& cache =
+      *frame.shared<FrameTemplateCache>([](const FrameContext&) { return FrameTemplateCache{}; }).state;
+  // Everything g depends on but the basis: template, mapping, template and mapping settings.
+  std::string settings = mapping_name(mapping_);
+  for (const ParameterValue& value : parameters())
+    if (value.name != "template" && value.name != "coefficients" && value.name != "basis" &&
+        value.name != "pca_sample" && value.name != "pca_frames" && value.name != "heat_time")
+      settings += ";" + value.name + "=" + value.value;
   std::vector<Eigen::VectorXd> out;
-  for (const PreparedTemplate& t : *prepared) out.push_back(mapped_function(*model, t, mapping_, params_, shepard_seed(frame.seed())));
+  for (const PreparedTemplate& t : *prepared) {
+    std::shared_ptr<FrameTemplateCache::MappedSlot> slot;
+    {
+      std::lock_guard<std::mutex> lock(cache.mutex);
+      auto& entry = cache.mapped[t.label + "|" + settings];
+      if (!entry) entry = std::make_shared<FrameTemplateCache::MappedSlot>();
+      slot = entry;
+    }
+    tbb::collaborative_call_once(slot->once, [&] {
+      try {
+        slot->g = mapped_function(*model, t, mapping_, params_, shepard_seed(frame.seed()));
+      } catch (...) {
+        slot->error = std::current_exception();
+      }
+    });
+    if (slot->error) std::rethrow_exception(slot->error);
+    out.push_back(slot->g);
+  }
   return out;
 }
 
