@@ -1,5 +1,7 @@
 // `seqsim [run]`: options -> RunConfig -> run_sequence -> outputs.
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,7 +18,9 @@
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/pose_oblivious_values.hpp"
 #include "seqsim/descriptors/registry.hpp"
+#include "seqsim/descriptors/spectral_descriptors.hpp"
 #include "seqsim/io/frame_list.hpp"
+#include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/output/run_outputs.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "seqsim/version.hpp"
@@ -93,6 +97,43 @@ void apply_parameters(const std::vector<std::string>& specs, std::vector<std::sh
     }
 }
 
+/// --dictionary FILES: fits the GMM dictionary of every selected FV / SV spectral descriptor on
+/// the given meshes (files or directories, comma-separated, repeatable) instead of the run's first
+/// frame. The meshes are read and held until the dictionaries are fitted, before the run starts.
+void apply_dictionary(const std::vector<std::string>& specs, int threads,
+                      std::vector<std::shared_ptr<Descriptor>>& descriptors) {
+  std::vector<std::string> arguments;
+  for (const std::string& spec : specs)
+    for (const std::string& part : split_list(spec)) arguments.push_back(part);
+  if (arguments.empty()) throw OptionError("--dictionary: no mesh files given");
+  std::vector<const Descriptor*> users;
+  std::vector<SpectralDictionaryUser*> targets;
+  for (auto& d : descriptors)
+    if (uses_spectral_dictionary(*d))
+      users.push_back(d.get()), targets.push_back(dynamic_cast<SpectralDictionaryUser*>(d.get()));
+  if (users.empty()) {
+    std::fprintf(stderr,
+                 "seqsim: --dictionary ignored: no selected descriptor uses a dictionary (the spectral "
+                 "-fv and -sv ones do)\n");
+    return;
+  }
+  std::vector<TriangleSoup> meshes;
+  try {
+    for (const std::string& path : collect_frame_paths(arguments, false)) meshes.push_back(read_mesh(path).mesh);
+  } catch (const Error& error) {
+    throw InputError("--dictionary", 0, error.what());
+  }
+  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(threads > 0 ? threads : tbb::info::default_concurrency()));
+  std::vector<std::shared_ptr<const GaussianMixture>> dictionaries;
+  try {
+    dictionaries = learn_spectral_dictionaries(users, meshes);
+  } catch (const NumericalError& error) {
+    throw NumericalError(std::string("--dictionary: ") + error.what());
+  }
+  for (std::size_t i = 0; i < targets.size(); ++i) targets[i]->set_dictionary(dictionaries[i]);
+}
+
 }  // namespace
 
 std::vector<std::string> split_list(const std::string& text, char separator) {
@@ -107,7 +148,7 @@ std::vector<std::string> split_list(const std::string& text, char separator) {
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
   std::string output_directory, descriptor_list, on_error, up, per_vertex;
-  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs;
+  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, dictionary_specs;
   int threads = 0, max_in_flight = 0;
   std::uint64_t seed = 1;
   options.add_options()
@@ -128,6 +169,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("clip", po::value(&clip_specs)->multitoken()->composing(),
        "NAME PATTERN: a named clip of the frames matching the quoted glob PATTERN (or a directory); "
        "repeatable, clips in the order given. Without it each frame's clip is its directory")
+      ("dictionary", po::value(&dictionary_specs)->composing()->value_name("FILES"),
+       "comma-separated mesh files or directories (repeatable): fit the GMM dictionary of every spectral "
+       "-fv and -sv descriptor on them instead of on the run's first frame")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
@@ -189,6 +233,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   }
   apply_metrics(metric_specs, config.descriptors);
   apply_parameters(parameter_specs, config.descriptors);
+  if (!dictionary_specs.empty()) apply_dictionary(dictionary_specs, threads, config.descriptors);
   if (!per_vertex.empty())
     config.frame_hook = per_vertex_writer(output_directory + "/per_vertex", split_list(per_vertex), config.descriptors);
 

@@ -1,6 +1,7 @@
 #include "seqsim/descriptors/spectral_descriptors.hpp"
 
 #include <tbb/collaborative_call_once.h>
+#include <tbb/parallel_for.h>
 
 #include <array>
 #include <cmath>
@@ -549,25 +550,47 @@ const Eigen::MatrixXd& frame_signature(const FrameContext& frame, SpectralOperat
   });
 }
 
+bool uses_spectral_dictionary(const Descriptor& descriptor) {
+  const auto* info = dynamic_cast<const SpectralDescriptorInfo*>(&descriptor);
+  return info && info->spectral_encoding() != SpectralEncoding::Moments;
+}
+
 std::shared_ptr<const GaussianMixture> learn_spectral_dictionary(const Descriptor& descriptor,
                                                                  const std::vector<TriangleSoup>& meshes) {
-  const auto* info = dynamic_cast<const SpectralDescriptorInfo*>(&descriptor);
-  if (!info || info->spectral_encoding() == SpectralEncoding::Moments)
-    throw OptionError(std::string(descriptor.name()) + " does not use a dictionary");
+  return learn_spectral_dictionaries({&descriptor}, meshes).front();
+}
+
+std::vector<std::shared_ptr<const GaussianMixture>> learn_spectral_dictionaries(
+    const std::vector<const Descriptor*>& descriptors, const std::vector<TriangleSoup>& meshes) {
+  std::vector<const SpectralDescriptorInfo*> infos;
+  for (const Descriptor* descriptor : descriptors) {
+    if (!uses_spectral_dictionary(*descriptor))
+      throw OptionError(std::string(descriptor->name()) + " does not use a dictionary");
+    infos.push_back(dynamic_cast<const SpectralDescriptorInfo*>(descriptor));
+  }
   if (meshes.empty()) throw OptionError("a dictionary needs at least one mesh");
-  const SpectralSettings& p = info->settings();
-  const SpectralOperator op = info->spectral_operator();
-  const SpectralSignature s = info->spectral_signature();
   const RunReference reference = RunReference::from_first_frame(meshes.front());
+  // One context per mesh for all descriptors: Laplacian, curvature, eigenbasis per operator and
+  // k, and each signature are computed once and shared (FrameContext::shared is thread-safe).
   std::vector<std::unique_ptr<FrameContext>> contexts;
   for (std::size_t i = 0; i < meshes.size(); ++i)
     contexts.push_back(std::make_unique<FrameContext>(meshes[i], i, 0, reference));
-  std::vector<std::pair<const Eigen::MatrixXd*, Eigen::VectorXd>> sets;
-  for (const auto& context : contexts) {
-    const SpectralRange range = sampling_range(*context, op, p);
-    sets.emplace_back(&frame_signature(*context, op, s, p, range), vertex_weights(*context, p));
+  std::vector<std::shared_ptr<const GaussianMixture>> out;
+  for (const SpectralDescriptorInfo* info : infos) {
+    const SpectralSettings& p = info->settings();
+    const SpectralOperator op = info->spectral_operator();
+    const SpectralSignature s = info->spectral_signature();
+    std::vector<std::pair<const Eigen::MatrixXd*, Eigen::VectorXd>> sets(contexts.size());
+    // The first mesh's grid first (the others may sample on it), then the rest in parallel.
+    const auto signature_of = [&](std::size_t i) {
+      const SpectralRange range = sampling_range(*contexts[i], op, p);
+      sets[i] = {&frame_signature(*contexts[i], op, s, p, range), vertex_weights(*contexts[i], p)};
+    };
+    signature_of(0);
+    tbb::parallel_for(std::size_t{1}, contexts.size(), signature_of);
+    out.push_back(std::make_shared<const GaussianMixture>(fit_dictionary(sets, p)));
   }
-  return std::make_shared<const GaussianMixture>(fit_dictionary(sets, p));
+  return out;
 }
 
 std::vector<std::string> spectral_descriptor_names() {

@@ -156,6 +156,26 @@ TEST_CASE("the dictionary comes from the run's first frame and an explicit one r
   CHECK_THROWS_AS(learn_spectral_dictionary(*small("lbo-hks-moments"), {first}), OptionError);
 }
 
+TEST_CASE("dictionaries learned together equal those learned one by one, and refuse the moments") {
+  const std::vector<TriangleSoup> meshes = {bumpy(0.3, 2), bumpy(0.9, 2), bumpy(1.5, 2)};
+  const auto a = small("klbo-iwks-fv"), b = small("lbo-sihks-sv"), c = small("klbo-wks-sv");
+  const auto together = learn_spectral_dictionaries({a.get(), b.get(), c.get()}, meshes);
+  REQUIRE(together.size() == 3);
+  const Descriptor* each[] = {a.get(), b.get(), c.get()};
+  for (std::size_t i = 0; i < 3; ++i) {
+    INFO(each[i]->name());
+    const auto alone = learn_spectral_dictionary(*each[i], meshes);
+    CHECK(together[i]->means == alone->means);
+    CHECK(together[i]->variances == alone->variances);
+    CHECK(together[i]->weights == alone->weights);
+  }
+  CHECK_THROWS_AS(learn_spectral_dictionaries({a.get(), small("lbo-hks-moments").get()}, meshes), OptionError);
+  CHECK_THROWS_AS(learn_spectral_dictionaries({a.get()}, {}), OptionError);
+  CHECK(uses_spectral_dictionary(*a));
+  CHECK_FALSE(uses_spectral_dictionary(*small("klbo-iwks-moments")));
+  CHECK_FALSE(uses_spectral_dictionary(*make_descriptor("d2")));
+}
+
 TEST_CASE("frames of one run share the eigen solve and the encodings separate different shapes") {
   const TriangleSoup a = bumpy(0.0), b = bumpy(0.05), c = box(Eigen::Vector3d(1.0, 0.7, 0.4), 12);
   const RunReference reference = RunReference::from_first_frame(a);

@@ -11,7 +11,7 @@
 /// gaussian_mixture.hpp. See docs/descriptors-spectral.md.
 ///
 /// Per frame, through FrameContext::shared, every spectral descriptor of a frame shares one
-/// Laplacian, one curvature estimate and one eigen solve per operator, and FV / SV / mean of one
+/// Laplacian, one curvature estimate and one eigen solve per operator, and FV / SV / moments of one
 /// signature share the signature.
 ///
 /// Run-level data come from the run's first frame (RunReference::first_frame), computed once per
@@ -118,12 +118,22 @@ class SpectralDictionaryUser {
   virtual std::shared_ptr<const GaussianMixture> dictionary() const = 0;
 };
 
+/// True for the descriptors of the family that encode over a dictionary (the FV and SV ones).
+bool uses_spectral_dictionary(const Descriptor& descriptor);
+
 /// A GMM dictionary for \p descriptor (an FV or SV spectral descriptor, with its parameters) from
 /// the signatures of \p meshes: a seeded sample of dictionary_samples per-vertex signatures taken
 /// evenly over the meshes, each signature on the grid of the first mesh when run_grid = 1.
 /// \throw OptionError when \p descriptor is not an FV or SV spectral descriptor.
 std::shared_ptr<const GaussianMixture> learn_spectral_dictionary(const Descriptor& descriptor,
                                                                  const std::vector<TriangleSoup>& meshes);
+/// learn_spectral_dictionary for several descriptors at once, result i for descriptors[i]: each
+/// mesh's Laplacian, curvature, eigenbasis (per operator and k) and signatures are computed once
+/// and shared by all of them. Memory: every mesh with its eigenbases (#V x k doubles per operator)
+/// and signatures (#V x D per signature) until the last dictionary is fitted.
+/// \throw OptionError when one of \p descriptors is not an FV or SV spectral descriptor.
+std::vector<std::shared_ptr<const GaussianMixture>> learn_spectral_dictionaries(
+    const std::vector<const Descriptor*>& descriptors, const std::vector<TriangleSoup>& meshes);
 
 /// All names of the family, in registry order.
 std::vector<std::string> spectral_descriptor_names();
