@@ -2,6 +2,7 @@
 // reproduction (ray-based descriptor), rigid-motion invariance, run-level sharing, errors.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
@@ -251,4 +252,20 @@ TEST_CASE("template descriptors from a mesh file, and a PCA basis learned from s
   const Eigen::VectorXd c = test::describe_frame(*pca, test::template_blob());
   CHECK(c.size() == 5);  // 6 centred samples: rank 5
   CHECK(c.allFinite());
+}
+
+TEST_CASE("template descriptors from the command line: a run, and a template file that cannot be read") {
+  const std::string dir = test::fresh_directory("template-cli");
+  std::filesystem::create_directories(dir + "/frames");
+  test::write_breathing_sequence(dir + "/frames", 4);
+  std::string output;
+  CHECK(test::run_cli(dir + "/frames -o " + dir + "/out -d template-sphere-projection,template-combined-shepard",
+                      &output) == 0);
+  INFO(output);
+  CHECK(test::read_text(dir + "/out/run.json").find("\"template\": \"\"") != std::string::npos);
+  CHECK_FALSE(test::read_text(dir + "/out/template-combined-shepard.npy").empty());
+  CHECK(test::run_cli(dir + "/frames -o " + dir + "/bad -d template-sphere-mvc -p template-sphere-mvc.template=" + dir +
+                          "/missing.obj",
+                      &output) != 0);
+  CHECK_THAT(output, Contains(dir + "/missing.obj"));
 }
