@@ -64,7 +64,7 @@ TEST_CASE("template normalisation steps can be switched off") {
   CHECK(std::abs(surface_moments(normalized(moved, n)).covariance(0, 1)) > 1e-3);  // not rotated to the axes
 }
 
-TEST_CASE("mean-value interpolation reproduces linear functions inside and outside closed meshes") {
+TEST_CASE("template mean-value interpolation reproduces linear functions inside and outside closed meshes") {
   // Ju, Schaefer, Warren 2005: linear precision, everywhere off the surface.
   const std::vector<std::pair<std::string, TriangleSoup>> shapes = {
       {"icosphere", icosphere(2)},
@@ -99,7 +99,7 @@ TEST_CASE("mean-value interpolation reproduces linear functions inside and outsi
   }
 }
 
-TEST_CASE("mean-value interpolation: vertex values at vertices, barycentric values on faces, not linear for a curved function") {
+TEST_CASE("template mean-value interpolation: vertex values at vertices, barycentric values on faces, not linear for a curved function") {
   const TriangleSoup mesh = icosphere(2);
   Eigen::MatrixXd values(mesh.V.rows(), 1);
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) values(i, 0) = std::sin(3.0 * mesh.V(i, 0)) + mesh.V(i, 1) * mesh.V(i, 1);
@@ -117,7 +117,7 @@ TEST_CASE("mean-value interpolation: vertex values at vertices, barycentric valu
   CHECK(out(2, 0) < values.maxCoeff());
 }
 
-TEST_CASE("Shepard interpolation reproduces constants and takes sample values at samples") {
+TEST_CASE("template Shepard interpolation reproduces constants and takes sample values at samples") {
   Rng rng(5);
   Vertices samples(300, 3), points(50, 3);
   for (Eigen::Index i = 0; i < samples.rows(); ++i)
