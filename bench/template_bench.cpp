@@ -1,5 +1,6 @@
-// Template family cost: basis precomputation per template (icosphere 642 vertices; a frame
-// decimated to 500 vertices: normalisation + decimation + Laplacian + 20 eigenpairs) and the
+// Template family cost: basis precomputation per template (icosphere 642 vertices: 20
+// eigenpairs, or diffusion wavelets; a frame decimated to 500 vertices: normalisation +
+// decimation + Laplacian + 20 eigenpairs) and the
 // per-frame descriptor for each mapping on one frame (normalisation, feature, mapping to the
 // 642 template vertices, expansion). The frame is $SEQSIM_TEMPLATE_MESH (e.g. a crane or
 // elephant-gallop frame), else a 10,242-vertex icosphere so that the benchmark always runs.
@@ -35,6 +36,13 @@ void template_basis_sphere(benchmark::State& state) {
   state.counters["template_vertices"] = static_cast<double>(sphere.V.rows());
 }
 BENCHMARK(template_basis_sphere)->Unit(benchmark::kMillisecond);
+
+void template_basis_sphere_wavelets(benchmark::State& state) {
+  const TriangleSoup sphere = icosphere(3);
+  for (auto _ : state) benchmark::DoNotOptimize(diffusion_wavelet_basis(sphere, 20).vectors.data());
+  state.counters["template_vertices"] = static_cast<double>(sphere.V.rows());
+}
+BENCHMARK(template_basis_sphere_wavelets)->Unit(benchmark::kMillisecond);
 
 void template_basis_decimated_frame(benchmark::State& state) {
   const TriangleSoup& mesh = template_bench_mesh();

@@ -1,5 +1,7 @@
 #include "seqsim/descriptors/template_basis.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -81,6 +83,59 @@ TemplateBasis pca_basis(const TriangleSoup& mesh, const std::vector<Eigen::Vecto
     basis.vectors.col(i) = v;
     basis.values[i] = sigma[i] * sigma[i] / static_cast<double>(functions.size());
   }
+  basis.unit = std::sqrt(basis.B.sum());
+  return basis;
+}
+
+TemplateBasis diffusion_wavelet_basis(const TriangleSoup& mesh, int m, const DiffusionWaveletOptions& options) {
+  const CotanLaplacian op = cotan_laplacian(mesh);
+  const Eigen::Index n = mesh.V.rows();
+  TemplateBasis basis;
+  basis.B = op.mass;
+  if ((basis.B.array() <= 0.0).any()) throw NumericalError("diffusion wavelets: a template vertex has zero area");
+  // S = B^-1/2 W B^-1/2: symmetric, PSD; its coordinates u = B^1/2 g turn the area inner product
+  // into the dot product, so an orthonormal phi gives a B-orthonormal function B^-1/2 phi.
+  const Eigen::VectorXd inverse_root = basis.B.cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd S = inverse_root.asDiagonal() * Eigen::MatrixXd(op.W) * inverse_root.asDiagonal();
+  const double largest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  if (!(largest > 0.0)) throw NumericalError("diffusion wavelets: the template's operator is zero");
+  Eigen::MatrixXd T = Eigen::MatrixXd::Identity(n, n) - S / largest;  // on V_0 = R^n, delta basis
+  Eigen::MatrixXd scaling = Eigen::MatrixXd::Identity(n, n);           // basis of V_j, original coordinates
+  std::vector<Eigen::MatrixXd> wavelets;                                // W_0, W_1, ...
+  for (int level = 0; level < options.max_levels && scaling.cols() > 1; ++level) {
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(T);
+    const Eigen::VectorXd pivots = qr.matrixR().diagonal().cwiseAbs();
+    Eigen::Index rank = 0;
+    while (rank < pivots.size() && pivots[rank] > options.precision * pivots[0]) ++rank;
+    rank = std::max<Eigen::Index>(rank, 1);
+    const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(T.rows(), T.rows());
+    wavelets.push_back(scaling * Q.rightCols(T.rows() - rank));  // may be empty: keeps level = index
+    const Eigen::MatrixXd kept = Q.leftCols(rank);
+    scaling = scaling * kept;
+    T = kept.transpose() * (T * T) * kept;  // T^(2^(j+1)) compressed to V_(j+1)
+    T = 0.5 * (T + T.transpose());
+  }
+  // Coarse to fine: V_M, W_(M-1), ..., W_0.
+  const Eigen::Index total = std::min<Eigen::Index>(m, n);
+  Eigen::MatrixXd phi(n, total);
+  basis.values.resize(total);
+  Eigen::Index at = 0;
+  const auto take = [&](const Eigen::MatrixXd& block, double level) {
+    for (Eigen::Index k = 0; k < block.cols() && at < total; ++k, ++at) {
+      phi.col(at) = block.col(k);
+      basis.values[at] = level;
+    }
+  };
+  take(scaling, static_cast<double>(wavelets.size()));
+  for (std::size_t j = wavelets.size(); j-- > 0;) take(wavelets[j], static_cast<double>(j));
+  basis.vectors = inverse_root.asDiagonal() * phi.leftCols(at);
+  basis.values.conservativeResize(at);
+  for (Eigen::Index i = 0; i < at; ++i) {  // a fixed sign: the largest entry positive
+    Eigen::Index largest_entry = 0;
+    basis.vectors.col(i).cwiseAbs().maxCoeff(&largest_entry);
+    if (basis.vectors(largest_entry, i) < 0.0) basis.vectors.col(i) *= -1.0;
+  }
+  basis.mean = Eigen::VectorXd::Zero(n);
   basis.unit = std::sqrt(basis.B.sum());
   return basis;
 }

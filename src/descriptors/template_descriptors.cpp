@@ -161,6 +161,10 @@ std::vector<PreparedTemplate> prepare_templates(const std::vector<std::string>& 
     for (PreparedTemplate& t : templates) t.basis = laplace_beltrami_basis(t.mesh, p.coefficients);
     return templates;
   }
+  if (p.basis == 2) {
+    for (PreparedTemplate& t : templates) t.basis = diffusion_wavelet_basis(t.mesh, p.coefficients);
+    return templates;
+  }
   std::vector<std::vector<Eigen::VectorXd>> samples(templates.size());
   const std::vector<std::string> paths = pca_sample_paths(p);
   for (std::size_t k = 0; k < paths.size(); ++k) {
@@ -193,10 +197,15 @@ std::vector<ParameterField> describe(TemplateDescriptorParameters& p) {
       {"feature", &p.feature, "0 = distance to the centre of mass (paper 9.2), 1 = mean curvature"},
       {"shepard_alpha", &p.shepard_alpha, "Shepard exponent alpha (paper Table 1: 1, 2, 3)"},
       {"shepard_samples", &p.shepard_samples, "Shepard: area-uniform samples of the frame"},
-      {"basis", &p.basis, "0 = Laplace-Beltrami eigenbasis (paper 7.1), 1 = PCA basis learned from pca_sample (7.3)"},
+      {"basis", &p.basis,
+       "0 = Laplace-Beltrami eigenbasis (paper 7.1), 1 = PCA basis learned from pca_sample (7.3), 2 = diffusion "
+       "wavelets (7.2)"},
       {"pca_sample", &p.pca_sample, "PCA: a directory of frames or a comma-separated list of mesh files"},
       {"pca_frames", &p.pca_frames, "PCA: frames of pca_sample used, evenly spaced"},
-      {"heat_time", &p.heat_time, "t of the weighted distance sum e^(-t lambda_i) (c_i - c'_i)^2 (paper 8); 0 = L2"},
+      {"heat_time", &p.heat_time,
+       "eigenbasis: t of the weighted distance sum e^(-t lambda_i) (c_i - c'_i)^2 (paper 8); 0 = L2"},
+      {"level_weight", &p.level_weight,
+       "diffusion wavelets: t of the weighted distance sum e^(t l_i) (c_i - c'_i)^2, l_i the level (paper 8); 0 = L2"},
       {"centre", &p.centre, "normalisation: centre of mass to the origin (0/1, paper 9.2)"},
       {"scale", &p.scale, "normalisation: scale to unit variance (0/1, paper 9.2)"},
       {"rotate", &p.rotate, "normalisation: area-weighted PCA rotation (0/1, paper 9.2)"},
@@ -212,7 +221,7 @@ void validate(const TemplateDescriptorParameters& p) {
   flag(p.scale, "scale");
   flag(p.rotate, "rotate");
   flag(p.divide, "divide");
-  flag(p.basis, "basis");
+  if (p.basis < 0 || p.basis > 2) throw OptionError("template.basis must be 0, 1 or 2");
   flag(p.feature, "feature");
   if (p.sphere_subdivisions < 0 || p.sphere_subdivisions > 6) throw OptionError("template.sphere_subdivisions must be in [0, 6]");
   if (p.template_vertices != 0 && p.template_vertices < 4) throw OptionError("template.template_vertices must be 0 or >= 4");
@@ -222,6 +231,8 @@ void validate(const TemplateDescriptorParameters& p) {
     throw OptionError("template.shepard_samples must be in [1, 10000000]");
   if (p.pca_frames < 1 || p.pca_frames > 100'000) throw OptionError("template.pca_frames must be in [1, 100000]");
   if (!(p.heat_time >= 0.0)) throw OptionError("template.heat_time must be >= 0");
+  if (!std::isfinite(p.level_weight) || std::abs(p.level_weight) > 50.0)
+    throw OptionError("template.level_weight must be in [-50, 50]");
   if (p.templates.empty()) return;
   for (const std::string& item : split_list(p.templates)) {
     if (item.empty()) throw OptionError("template: an empty name in the list '" + p.templates + "'");
@@ -343,7 +354,8 @@ std::vector<Eigen::VectorXd> TemplateDescriptor::mapped_functions(const FrameCon
   std::string settings = mapping_name(mapping_);
   for (const ParameterValue& value : parameters())
     if (value.name != "template" && value.name != "coefficients" && value.name != "basis" &&
-        value.name != "pca_sample" && value.name != "pca_frames" && value.name != "heat_time")
+        value.name != "pca_sample" && value.name != "pca_frames" && value.name != "heat_time" &&
+        value.name != "level_weight")
       settings += ";" + value.name + "=" + value.value;
   std::vector<Eigen::VectorXd> out;
   for (const PreparedTemplate& t : *prepared) {
@@ -377,6 +389,8 @@ Eigen::VectorXd TemplateDescriptor::compute(const FrameContext& frame) const {
     Eigen::VectorXd c = expansion_coefficients(basis, g[i]);
     if (params_.basis == 0 && params_.heat_time > 0.0)
       c = c.cwiseProduct((-0.5 * params_.heat_time * basis.values.array()).exp().matrix());
+    if (params_.basis == 2 && params_.level_weight != 0.0)
+      c = c.cwiseProduct((0.5 * params_.level_weight * basis.values.array()).exp().matrix());
     size += c.size();
     parts.push_back(std::move(c));
   }

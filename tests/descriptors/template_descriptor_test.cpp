@@ -269,3 +269,39 @@ TEST_CASE("template descriptors from the command line: a run, and a template fil
                       &output) != 0);
   CHECK_THAT(output, Contains(dir + "/missing.obj"));
 }
+
+TEST_CASE("template diffusion wavelets: orthonormal, coarse to fine, smooth functions in few coefficients") {
+  const TriangleSoup sphere = icosphere(2);  // 162 vertices
+  const TemplateBasis all = diffusion_wavelet_basis(sphere, 1000);
+  const Eigen::Index n = sphere.V.rows();
+  REQUIRE(all.vectors.cols() == n);  // a complete basis of the functions on the vertices
+  const Eigen::MatrixXd gram = all.vectors.transpose() * all.B.asDiagonal() * all.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff() < 1e-8);
+  for (Eigen::Index i = 1; i < n; ++i) CHECK(all.values[i] <= all.values[i - 1]);  // levels decrease
+  CHECK(all.values[0] > 3.0);
+  CHECK(all.values[n - 1] == 0.0);
+  // Energy of a smooth function (x, a first harmonic) and of a rough one (alternating signs)
+  // in the first 20 coefficients: the coarse levels hold the smooth one.
+  Eigen::VectorXd smooth = sphere.V.col(0), rough(n);
+  for (Eigen::Index i = 0; i < n; ++i) rough[i] = (i % 2 ? 1.0 : -1.0);
+  const auto share = [&](const Eigen::VectorXd& f) {
+    const Eigen::VectorXd c = all.vectors.transpose() * all.B.cwiseProduct(f);
+    return c.head(20).squaredNorm() / c.squaredNorm();
+  };
+  INFO("smooth " << share(smooth) << ", rough " << share(rough));
+  CHECK(share(smooth) > 0.95);
+  CHECK(share(rough) < 0.3);
+  // The constant is (almost) the coarsest scaling function.
+  CHECK(share(Eigen::VectorXd::Ones(n)) > 0.99);
+  // As a descriptor basis: m = 20 values, level weighting e^(t l / 2).
+  const auto d = make_descriptor("template-sphere-mvc");
+  d->set_parameter("basis", "2");
+  const Eigen::VectorXd plain = test::describe_frame(*d, test::template_blob());
+  CHECK(plain.size() == 20);
+  d->set_parameter("level_weight", "0.3");
+  const Eigen::VectorXd weighted = test::describe_frame(*d, test::template_blob());
+  const auto* concrete = dynamic_cast<const TemplateDescriptor*>(d.get());
+  const TriangleSoup blob = test::template_blob();
+  const Eigen::VectorXd levels = (*concrete->templates(FrameContext(blob, 0, 7, 1.0)))[0].basis.values;
+  for (int i = 0; i < 20; ++i) CHECK(weighted[i] == Approx(plain[i] * std::exp(0.15 * levels[i])).margin(1e-12));
+}

@@ -14,8 +14,8 @@
 ///   descriptor), `shepard` (alpha = 2), `mvc` (mean-value coordinates).
 /// e.g. `template-sphere-mvc`. The `template` parameter, a comma-separated list of mesh files
 /// and the words `sphere` and `first-frame`, replaces the name's template (so any name can
-/// combine templates). The basis (Laplace-Beltrami eigenbasis, or PCA from the frames given by
-/// `pca_sample`) is a parameter. See docs/descriptors-template.md.
+/// combine templates). The basis (Laplace-Beltrami eigenbasis, PCA from the frames given by
+/// `pca_sample`, or diffusion wavelets) is a parameter. See docs/descriptors-template.md.
 ///
 /// Each template's normalised mesh, own feature and basis are made once per run (per first frame
 /// for `first-frame`) and shared by every frame.
@@ -49,7 +49,8 @@ struct TemplateDescriptorParameters {
   double shepard_alpha = 2.0;
   /// Shepard: area-uniform samples of the frame (paper: not given).
   int shepard_samples = 10000;
-  /// Basis: 0 = Laplace-Beltrami eigenbasis (7.1), 1 = PCA basis (7.3) learned from pca_sample.
+  /// Basis: 0 = Laplace-Beltrami eigenbasis (7.1), 1 = PCA basis (7.3) learned from pca_sample,
+  /// 2 = diffusion wavelets (7.2).
   int basis = 0;
   /// PCA sample: a directory of frames or a comma-separated list of mesh files; pca_frames of them,
   /// evenly spaced, are normalised and mapped to learn the basis (the paper: its whole database).
@@ -59,6 +60,9 @@ struct TemplateDescriptorParameters {
   /// e^(-t lambda_i / 2) on the coefficients so that the L2 distance is the weighted one; 0 = plain
   /// Euclidean (paper 9.2). lambda in units of the normalised template (unit sphere: l (l + 1)).
   double heat_time = 0.0;
+  /// Diffusion wavelets: weight e^(t l_i) by level l_i (paper section 8; t > 0 stresses the
+  /// coarse levels), applied as e^(t l_i / 2) on the coefficients; 0 = plain Euclidean.
+  double level_weight = 0.0;
   /// Normalisation steps (paper 9.2), each 0 or 1; the same is applied to frames and templates.
   int centre = 1;
   int scale = 1;
