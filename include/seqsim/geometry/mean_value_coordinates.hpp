@@ -18,10 +18,10 @@ namespace seqsim {
 struct MeanValueOptions {
   /// A point closer than epsilon x (its largest vertex distance) to a vertex takes the vertex's
   /// value; one whose triangle's half angle sum is within epsilon of pi lies on the triangle and
-  /// takes the triangle's barycentric value (Ju et al.'s epsilon). 1e-7, not smaller: a point
-  /// 1e-9 off a vertex of planar faces (a box) loses all digits to cancellation, while the
-  /// interpolant moves by O(epsilon) at most there (it is continuous on the surface).
-  double epsilon = 1e-7;
+  /// takes the triangle's barycentric value (Ju et al.'s epsilon). Measured on a box with a
+  /// linear function: 1e-10 gives errors of at most the point's distance to the surface (the
+  /// snapping) and 1e-16 elsewhere; 1e-7 snapped points 1e-4 off a face (error 3e-5).
+  double epsilon = 1e-10;
 };
 
 /// Mean-value interpolants of the columns of \p values at \p points.
