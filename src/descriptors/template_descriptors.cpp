@@ -22,12 +22,17 @@ namespace {
 constexpr const char* sphere_word = "sphere";
 constexpr const char* first_frame_word = "first-frame";
 
+/// Items separated by ':' or ',' (on the command line only ':' works: -p splits its value at
+/// commas into several parameters).
 std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::string item;
-  std::istringstream in(text);
-  while (std::getline(in, item, ',')) items.push_back(item);
-  if (!text.empty() && text.back() == ',') items.emplace_back();
+  std::vector<std::string> items(1);
+  for (const char c : text) {
+    if (c == ':' || c == ',')
+      items.emplace_back();
+    else
+      items.back() += c;
+  }
+  if (text.empty()) items.clear();
   return items;
 }
 
@@ -145,7 +150,7 @@ PreparedTemplate template_shape(const std::string& item, const TemplateDescripto
 /// The frames a PCA basis is learned from: pca_frames of pca_sample's, evenly spaced.
 std::vector<std::string> pca_sample_paths(const TemplateDescriptorParameters& p) {
   if (p.pca_sample.empty())
-    throw OptionError("basis=1 (PCA) needs pca_sample: a directory of frames or a comma-separated list of files");
+    throw OptionError("basis=1 (PCA) needs pca_sample: a directory of frames or files separated by ':'");
   const std::vector<std::string> all = collect_frame_paths(split_list(p.pca_sample), false);
   std::vector<std::string> chosen;
   const std::size_t count = std::min<std::size_t>(all.size(), static_cast<std::size_t>(p.pca_frames));
@@ -187,8 +192,8 @@ std::vector<PreparedTemplate> prepare_templates(const std::vector<std::string>& 
 std::vector<ParameterField> describe(TemplateDescriptorParameters& p) {
   return {
       {"template", &p.templates,
-       "comma-separated templates: mesh files, 'sphere', 'first-frame' (empty: the name's own); several are "
-       "concatenated (paper Table 3)"},
+       "templates separated by ':' (or ','): mesh files, 'sphere', 'first-frame' (empty: the name's own); "
+       "several are concatenated (paper Table 3)"},
       {"sphere_subdivisions", &p.sphere_subdivisions, "built-in sphere: icosphere subdivisions (3 = 642 vertices, "
                                                       "near the paper's ~500-vertex templates)"},
       {"template_vertices", &p.template_vertices,
@@ -200,7 +205,7 @@ std::vector<ParameterField> describe(TemplateDescriptorParameters& p) {
       {"basis", &p.basis,
        "0 = Laplace-Beltrami eigenbasis (paper 7.1), 1 = PCA basis learned from pca_sample (7.3), 2 = diffusion "
        "wavelets (7.2)"},
-      {"pca_sample", &p.pca_sample, "PCA: a directory of frames or a comma-separated list of mesh files"},
+      {"pca_sample", &p.pca_sample, "PCA: a directory of frames or mesh files separated by ':' (or ',')"},
       {"pca_frames", &p.pca_frames, "PCA: frames of pca_sample used, evenly spaced"},
       {"heat_time", &p.heat_time,
        "eigenbasis: t of the weighted distance sum e^(-t lambda_i) (c_i - c'_i)^2 (paper 8); 0 = L2"},
@@ -284,7 +289,7 @@ std::string_view TemplateDescriptor::summary() const {
     case Source::FirstFrame:
       return "distance to the centre mapped to the run's first frame (decimated), first m Laplace-Beltrami coefficients";
     case Source::Combined:
-      return "distance to the centre mapped to the sphere and the run's first frame (or -p NAME.template=FILE,...), "
+      return "distance to the centre mapped to the sphere and the run's first frame (or -p NAME.template=FILE:...), "
              "coefficients concatenated";
   }
   return "";

@@ -245,7 +245,7 @@ TEST_CASE("template descriptors from a mesh file, and a PCA basis learned from s
     write_obj(sample + "-" + std::to_string(k) + ".obj", mesh);
   }
   std::string list;
-  for (int k = 0; k < 6; ++k) list += (k ? "," : "") + sample + "-" + std::to_string(k) + ".obj";
+  for (int k = 0; k < 6; ++k) list += (k ? ":" : "") + sample + "-" + std::to_string(k) + ".obj";
   const auto pca = make_descriptor("template-sphere-mvc");
   pca->set_parameter("basis", "1");
   pca->set_parameter("pca_sample", list);
@@ -268,6 +268,11 @@ TEST_CASE("template descriptors from the command line: a run, and a template fil
                           "/missing.obj",
                       &output) != 0);
   CHECK_THAT(output, Contains(dir + "/missing.obj"));
+  // Several templates on the command line: ':' separates them (-p splits its value at commas).
+  CHECK(test::run_cli(dir + "/frames -o " + dir + "/two -d template-sphere-projection -p " +
+                          "template-sphere-projection.template=sphere:first-frame",
+                      &output) == 0);
+  CHECK(test::read_text(dir + "/two/run.json").find("sphere:first-frame") != std::string::npos);
 }
 
 TEST_CASE("template diffusion wavelets: orthonormal, coarse to fine, smooth functions in few coefficients") {

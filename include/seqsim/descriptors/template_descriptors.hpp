@@ -12,8 +12,8 @@
 ///   decimated to template_vertices), `combined` (sphere and first frame, concatenated);
 /// - MAPPING: `projection` (farthest ray hit from the origin, as Vranic and Saupe's ray-based
 ///   descriptor), `shepard` (alpha = 2), `mvc` (mean-value coordinates).
-/// e.g. `template-sphere-mvc`. The `template` parameter, a comma-separated list of mesh files
-/// and the words `sphere` and `first-frame`, replaces the name's template (so any name can
+/// e.g. `template-sphere-mvc`. The `template` parameter, a list of mesh files and the words
+/// `sphere` and `first-frame` separated by ':' (or ','), replaces the name's template (so any name can
 /// combine templates). The basis (Laplace-Beltrami eigenbasis, PCA from the frames given by
 /// `pca_sample`, or diffusion wavelets) is a parameter. See docs/descriptors-template.md.
 ///
@@ -52,7 +52,7 @@ struct TemplateDescriptorParameters {
   /// Basis: 0 = Laplace-Beltrami eigenbasis (7.1), 1 = PCA basis (7.3) learned from pca_sample,
   /// 2 = diffusion wavelets (7.2).
   int basis = 0;
-  /// PCA sample: a directory of frames or a comma-separated list of mesh files; pca_frames of them,
+  /// PCA sample: a directory of frames or mesh files separated by ':' or ','; pca_frames of them,
   /// evenly spaced, are normalised and mapped to learn the basis (the paper: its whole database).
   std::string pca_sample;
   int pca_frames = 40;
