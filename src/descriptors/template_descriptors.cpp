@@ -45,7 +45,7 @@ NormalizationOptions normalization_options(const TemplateDescriptorParameters& p
 }
 
 TemplateFeature feature_kind(const TemplateDescriptorParameters& p) {
-  return p.feature == 1 ? TemplateFeature::MeanCurvature : TemplateFeature::DistanceToCentre;
+  return static_cast<TemplateFeature>(p.feature);  // validate() keeps it in range
 }
 
 TriangleSoup normalized_mesh(const TriangleSoup& mesh, const TemplateDescriptorParameters& p) {
@@ -199,7 +199,9 @@ std::vector<ParameterField> describe(TemplateDescriptorParameters& p) {
       {"template_vertices", &p.template_vertices,
        "mesh and first-frame templates are decimated to this many vertices (paper: QSlim, ~500); 0 = as given"},
       {"coefficients", &p.coefficients, "m, coefficients per template (paper 9.2: 20)"},
-      {"feature", &p.feature, "0 = distance to the centre of mass (paper 9.2), 1 = mean curvature"},
+      {"feature", &p.feature,
+       "0 = distance to the centre of mass (paper 9.2), 1 = mean curvature, 2 = Gaussian curvature, 3/4/5 = "
+       "normal x/y/z (with divide=0)"},
       {"shepard_alpha", &p.shepard_alpha, "Shepard exponent alpha (paper Table 1: 1, 2, 3)"},
       {"shepard_samples", &p.shepard_samples, "Shepard: area-uniform samples of the frame"},
       {"basis", &p.basis,
@@ -227,7 +229,7 @@ void validate(const TemplateDescriptorParameters& p) {
   flag(p.rotate, "rotate");
   flag(p.divide, "divide");
   if (p.basis < 0 || p.basis > 2) throw OptionError("template.basis must be 0, 1 or 2");
-  flag(p.feature, "feature");
+  if (p.feature < 0 || p.feature > 5) throw OptionError("template.feature must be in [0, 5]");
   if (p.sphere_subdivisions < 0 || p.sphere_subdivisions > 6) throw OptionError("template.sphere_subdivisions must be in [0, 6]");
   if (p.template_vertices != 0 && p.template_vertices < 4) throw OptionError("template.template_vertices must be 0 or >= 4");
   if (p.coefficients < 1 || p.coefficients > 1000) throw OptionError("template.coefficients must be in [1, 1000]");

@@ -106,10 +106,19 @@ double FeatureFunction::at(const TriangleSoup& mesh, Eigen::Index face, const Ei
 FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind) {
   FeatureFunction f;
   f.kind = kind;
-  if (kind == TemplateFeature::DistanceToCentre)
+  if (kind == TemplateFeature::DistanceToCentre) {
     f.at_vertices = mesh.V.rowwise().norm();
-  else
-    f.at_vertices = principal_curvatures(mesh).mean;
+    return f;
+  }
+  const PrincipalCurvatures curvatures = principal_curvatures(mesh);
+  switch (kind) {
+    case TemplateFeature::MeanCurvature: f.at_vertices = curvatures.mean; break;
+    case TemplateFeature::GaussianCurvature: f.at_vertices = curvatures.k1.cwiseProduct(curvatures.k2); break;
+    case TemplateFeature::NormalX: f.at_vertices = curvatures.normals.col(0); break;
+    case TemplateFeature::NormalY: f.at_vertices = curvatures.normals.col(1); break;
+    case TemplateFeature::NormalZ: f.at_vertices = curvatures.normals.col(2); break;
+    case TemplateFeature::DistanceToCentre: break;
+  }
   return f;
 }
 

@@ -213,7 +213,7 @@ TEST_CASE("template descriptors: parameters, the weighted distance and errors na
   for (int i = 0; i < 8; ++i) CHECK(weighted[i] == Approx(plain[i] * std::exp(-0.25 * lambda[i])).margin(1e-12));
   CHECK_THROWS_WITH(d->set_parameter("template", "/nonexistent/bear.obj"), Contains("/nonexistent/bear.obj"));
   CHECK_THROWS_WITH(d->set_parameter("template", "sphere,notes.txt"), Contains("notes.txt"));
-  CHECK_THROWS_AS(d->set_parameter("feature", "2"), OptionError);
+  CHECK_THROWS_AS(d->set_parameter("feature", "6"), OptionError);
   d->set_parameter("template", "sphere,sphere");
   CHECK(test::describe_frame(*d, test::template_blob()).size() == 16);
   d->set_parameter("basis", "1");
@@ -309,4 +309,28 @@ TEST_CASE("template diffusion wavelets: orthonormal, coarse to fine, smooth func
   const TriangleSoup blob = test::template_blob();
   const Eigen::VectorXd levels = (*concrete->templates(FrameContext(blob, 0, 7, 1.0)))[0].basis.values;
   for (int i = 0; i < 20; ++i) CHECK(weighted[i] == Approx(plain[i] * std::exp(0.15 * levels[i])).margin(1e-12));
+}
+
+TEST_CASE("template feature functions: curvatures and normal components through the same interface") {
+  // On the (normalised) icosphere as its own template: H and K are constant (1/r, 1/r^2), so the
+  // descriptor is (1, 0, ..., 0); the normal's x component with divide=0 is x / r, a first
+  // harmonic: all its energy in the three l = 1 coefficients.
+  const TriangleSoup sphere = icosphere(3);
+  for (const char* feature : {"1", "2"}) {
+    INFO("feature " << feature);
+    const auto d = make_descriptor("template-sphere-mvc");
+    d->set_parameter("feature", feature);
+    const Eigen::VectorXd c = test::describe_frame(*d, sphere);
+    CHECK((c - unit_vector(20)).cwiseAbs().maxCoeff() < 1e-6);
+    // and differs on another shape
+    CHECK((test::describe_frame(*d, test::template_blob()) - unit_vector(20)).norm() > 0.05);
+  }
+  const auto normal = make_descriptor("template-sphere-projection");
+  normal->set_parameter("feature", "3");
+  CHECK_THROWS_WITH(test::describe_frame(*normal, sphere), Contains("divide=0"));
+  normal->set_parameter("divide", "0");
+  const Eigen::VectorXd c = test::describe_frame(*normal, sphere);
+  INFO(c.transpose());
+  CHECK(std::abs(c[0]) < 1e-3);
+  CHECK(c.segment(1, 3).squaredNorm() > 0.99 * c.squaredNorm());
 }

@@ -43,7 +43,9 @@ struct TemplateDescriptorParameters {
   int template_vertices = 500;
   /// m, coefficients kept per template (paper 9.2: m = 20).
   int coefficients = 20;
-  /// Feature function: 0 = distance to the centre of mass (paper's experiments), 1 = mean curvature.
+  /// Feature function (TemplateFeature): 0 = distance to the centre of mass (paper's experiments),
+  /// 1 = mean curvature, 2 = Gaussian curvature, 3, 4, 5 = normal x, y, z (these vanish on parts
+  /// of any closed template: use divide=0).
   int feature = 0;
   /// Shepard exponent alpha (paper Table 1: 1, 2, 3; 2 matches the mean-value far field).
   double shepard_alpha = 2.0;

@@ -17,6 +17,10 @@ namespace seqsim {
 enum class TemplateFeature {
   DistanceToCentre,  ///< |p|: the paper's experiments (9.2)
   MeanCurvature,     ///< H (Rusinkiewicz 2004, geometry/curvature.hpp), convex positive; in units of the normalised frame
+  GaussianCurvature, ///< K = k1 k2 (same estimate)
+  NormalX,           ///< components of the outward unit vertex normal (paper section 5), in the normalised frame
+  NormalY,
+  NormalZ,
 };
 
 /// The feature function of one (normalised) mesh: values at the vertices, and at any surface
