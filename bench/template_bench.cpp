@@ -57,7 +57,7 @@ void template_basis_decimated_frame(benchmark::State& state) {
 }
 BENCHMARK(template_basis_decimated_frame)->Unit(benchmark::kMillisecond);
 
-/// Arg: mapping (0 projection, 1 Shepard, 2 mean-value). The sphere basis is made before timing.
+/// Arg: mapping (0 projection, 1 Shepard, 2 mean-value, 3 nearest point). The sphere basis is made before timing.
 void template_descriptor_frame(benchmark::State& state) {
   const auto mapping = static_cast<TemplateMapping>(state.range(0));
   const TemplateDescriptor descriptor(TemplateDescriptor::Source::Sphere, mapping);
@@ -71,6 +71,6 @@ void template_descriptor_frame(benchmark::State& state) {
   state.SetLabel(mapping_name(mapping));
   state.counters["frame_vertices"] = static_cast<double>(mesh.V.rows());
 }
-BENCHMARK(template_descriptor_frame)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(template_descriptor_frame)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

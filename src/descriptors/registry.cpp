@@ -73,12 +73,15 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"template-sphere-projection", [] { return make_template_descriptor("template-sphere-projection"); }},
       {"template-sphere-shepard", [] { return make_template_descriptor("template-sphere-shepard"); }},
       {"template-sphere-mvc", [] { return make_template_descriptor("template-sphere-mvc"); }},
+      {"template-sphere-nearest", [] { return make_template_descriptor("template-sphere-nearest"); }},
       {"template-frame-projection", [] { return make_template_descriptor("template-frame-projection"); }},
       {"template-frame-shepard", [] { return make_template_descriptor("template-frame-shepard"); }},
       {"template-frame-mvc", [] { return make_template_descriptor("template-frame-mvc"); }},
+      {"template-frame-nearest", [] { return make_template_descriptor("template-frame-nearest"); }},
       {"template-combined-projection", [] { return make_template_descriptor("template-combined-projection"); }},
       {"template-combined-shepard", [] { return make_template_descriptor("template-combined-shepard"); }},
       {"template-combined-mvc", [] { return make_template_descriptor("template-combined-mvc"); }},
+      {"template-combined-nearest", [] { return make_template_descriptor("template-combined-nearest"); }},
   };
   return entries;
 }

@@ -414,7 +414,7 @@ Eigen::VectorXd TemplateDescriptor::compute(const FrameContext& frame) const {
 std::vector<std::string> template_descriptor_names() {
   std::vector<std::string> names;
   for (const char* source : {"sphere", "frame", "combined"})
-    for (const char* mapping : {"projection", "shepard", "mvc"})
+    for (const char* mapping : {"projection", "shepard", "mvc", "nearest"})
       names.push_back(std::string("template-") + source + "-" + mapping);
   return names;
 }
@@ -423,7 +423,8 @@ std::unique_ptr<Descriptor> make_template_descriptor(const std::string& name) {
   const std::string prefix = "template-";
   for (auto source : {TemplateDescriptor::Source::Sphere, TemplateDescriptor::Source::FirstFrame,
                       TemplateDescriptor::Source::Combined})
-    for (auto mapping : {TemplateMapping::Projection, TemplateMapping::Shepard, TemplateMapping::MeanValue}) {
+    for (auto mapping :
+         {TemplateMapping::Projection, TemplateMapping::Shepard, TemplateMapping::MeanValue, TemplateMapping::Nearest}) {
       auto descriptor = std::make_unique<TemplateDescriptor>(source, mapping);
       if (descriptor->name() == name) return descriptor;
     }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nanoflann.hpp>
 #include <vector>
 
 #include "seqsim/core/error.hpp"
@@ -95,6 +96,81 @@ Eigen::VectorXd shepard(const TriangleSoup& model, const FeatureFunction& featur
   return shepard_interpolate(samples, values, points, options.shepard_alpha).col(0);
 }
 
+/// The closest point to \p p of triangle abc (Ericson, "Real-time collision detection", 5.1.5).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denominator = va + vb + vc;
+  if (!(denominator > 0.0)) return a;  // a degenerate triangle
+  return a + ab * (vb / denominator) + ac * (vc / denominator);
+}
+
+struct VerticesAdaptor {
+  const Vertices* points;
+  std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(points->rows()); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return (*points)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(dim));
+  }
+  template <class BoundingBox>
+  bool kdtree_get_bbox(BoundingBox&) const {
+    return false;
+  }
+};
+
+Eigen::VectorXd nearest_point(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points) {
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, VerticesAdaptor>,
+                                                   VerticesAdaptor, 3, std::size_t>;
+  const VerticesAdaptor adaptor{&model.V};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  // Faces around each vertex (CSR).
+  const Eigen::Index n = model.V.rows();
+  std::vector<int> start(static_cast<std::size_t>(n) + 1, 0), faces(static_cast<std::size_t>(3 * model.F.rows()));
+  for (Eigen::Index f = 0; f < model.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++start[static_cast<std::size_t>(model.F(f, k)) + 1];
+  for (Eigen::Index i = 0; i < n; ++i) start[static_cast<std::size_t>(i) + 1] += start[static_cast<std::size_t>(i)];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (Eigen::Index f = 0; f < model.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) faces[static_cast<std::size_t>(fill[static_cast<std::size_t>(model.F(f, k))]++)] = static_cast<int>(f);
+  Eigen::VectorXd out(points.rows());
+  for (Eigen::Index q = 0; q < points.rows(); ++q) {
+    const Eigen::Vector3d p = points.row(q).transpose();
+    std::size_t nearest = 0;
+    double squared = 0.0;
+    nanoflann::KNNResultSet<double, std::size_t> result(1);
+    result.init(&nearest, &squared);
+    tree.findNeighbors(result, p.data(), nanoflann::SearchParams());
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Index best_face = -1;
+    Eigen::Vector3d best_point = model.V.row(static_cast<Eigen::Index>(nearest)).transpose();
+    for (int k = start[nearest]; k < start[nearest + 1]; ++k) {
+      const Eigen::Index f = faces[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d x = closest_point_on_triangle(p, model.V.row(model.F(f, 0)).transpose(),
+                                                         model.V.row(model.F(f, 1)).transpose(),
+                                                         model.V.row(model.F(f, 2)).transpose());
+      const double d = (x - p).squaredNorm();
+      if (d < best) best = d, best_face = f, best_point = x;
+    }
+    out[q] = best_face >= 0 ? feature.at(model, best_face, best_point)
+                            : (feature.kind == TemplateFeature::DistanceToCentre ? best_point.norm() : 0.0);
+  }
+  return out;
+}
+
 }  // namespace
 
 double FeatureFunction::at(const TriangleSoup& mesh, Eigen::Index face, const Eigen::Vector3d& point) const {
@@ -129,6 +205,7 @@ Eigen::VectorXd map_feature(const TriangleSoup& model, const FeatureFunction& fe
     case TemplateMapping::Projection: return project_by_rays(model, feature, points);
     case TemplateMapping::Shepard: return shepard(model, feature, points, options);
     case TemplateMapping::MeanValue: return mean_value_interpolate(model, feature.at_vertices, points).col(0);
+    case TemplateMapping::Nearest: return nearest_point(model, feature, points);
   }
   throw NumericalError("template mapping: unknown method");
 }
@@ -138,6 +215,7 @@ std::string mapping_name(TemplateMapping mapping) {
     case TemplateMapping::Projection: return "projection";
     case TemplateMapping::Shepard: return "shepard";
     case TemplateMapping::MeanValue: return "mvc";
+    case TemplateMapping::Nearest: return "nearest";
   }
   return "";
 }

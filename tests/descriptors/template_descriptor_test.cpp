@@ -334,3 +334,31 @@ TEST_CASE("template feature functions: curvatures and normal components through 
   CHECK(std::abs(c[0]) < 1e-3);
   CHECK(c.segment(1, 3).squaredNorm() > 0.99 * c.squaredNorm());
 }
+
+TEST_CASE("template nearest-point mapping: the closest point of a box, the template's own descriptor") {
+  // Distance feature at the nearest surface point of an axis-aligned box (half-sides h) to an
+  // outside point p: |clamp(p, -h, h)|.
+  const Eigen::Vector3d h(1.0, 0.7, 0.4);
+  const TriangleSoup b = box(2.0 * h, 5);
+  Vertices points(5, 3);
+  points << 2.0, 0.3, 0.1, -1.5, 1.2, -0.9, 0.2, -0.1, 3.0, 0.35, 0.9, 0.05, 1.3, -0.8, 0.6;
+  MappingOptions options;
+  options.mapping = TemplateMapping::Nearest;
+  const Eigen::VectorXd mapped = map_feature(b, feature_function(b, TemplateFeature::DistanceToCentre), points, options);
+  for (Eigen::Index q = 0; q < points.rows(); ++q) {
+    const Eigen::Vector3d p = points.row(q).transpose();
+    const Eigen::Vector3d closest = p.cwiseMax(-h).cwiseMin(h);
+    INFO("point " << p.transpose());
+    CHECK(mapped[q] == Approx(closest.norm()).epsilon(1e-12));
+  }
+  const Eigen::VectorXd own = test::describe_frame(*make_descriptor("template-sphere-nearest"), icosphere(3));
+  CHECK((own - unit_vector(20)).cwiseAbs().maxCoeff() < 1e-12);
+  // Rigid motion: the same descriptor.
+  const auto d = make_descriptor("template-sphere-nearest");
+  const TriangleSoup blob = test::template_blob();
+  const Eigen::VectorXd a = test::describe_frame(*d, blob);
+  const Eigen::VectorXd moved = test::describe_frame(
+      *d, test::relabelled(transformed(blob, test::some_rotation(1.1), Eigen::Vector3d(0.5, 2.0, -1.0), 0.3)));
+  CHECK((a - moved).norm() < 1e-6 * a.norm());
+  CHECK((a - unit_vector(20)).norm() > 0.05);
+}

@@ -45,6 +45,10 @@ enum class TemplateMapping {
   Shepard,
   /// 6.3: mean-value interpolation of f at the model's vertices (Ju, Schaefer, Warren 2005).
   MeanValue,
+  /// 6.1, the other correspondence the paper names: f at the model's surface point nearest to t,
+  /// searched among the faces around t's nearest model vertex (a k-d tree, nanoflann): exact
+  /// unless the nearest surface point lies on a face that does not touch the nearest vertex.
+  Nearest,
 };
 
 struct MappingOptions {
@@ -64,7 +68,7 @@ struct MappingOptions {
 Eigen::VectorXd map_feature(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points,
                             const MappingOptions& options);
 
-/// Names used in descriptor names: "projection", "shepard", "mvc".
+/// Names used in descriptor names: "projection", "shepard", "mvc", "nearest".
 std::string mapping_name(TemplateMapping mapping);
 
 }  // namespace seqsim
