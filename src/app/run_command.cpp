@@ -97,6 +97,25 @@ void apply_parameters(const std::vector<std::string>& specs, std::vector<std::sh
     }
 }
 
+/// --template FILES: the template list (mesh files, 'sphere', 'first-frame') of every selected
+/// template-* descriptor, whose name then gives only the mapping; applied before --param, so
+/// NAME.template=... still sets one descriptor's own.
+void apply_templates(const std::vector<std::string>& specs, std::vector<std::shared_ptr<Descriptor>>& descriptors) {
+  std::string joined;
+  for (const std::string& spec : specs)
+    for (const std::string& comma_part : split_list(spec))
+      for (const std::string& part : split_list(comma_part, ':')) joined += (joined.empty() ? "" : ":") + part;
+  if (joined.empty()) throw OptionError("--template: no template given");
+  bool applied = false;
+  for (auto& d : descriptors)
+    if (d->name().rfind("template-", 0) == 0) {
+      d->set_parameter("template", joined);  // checks each item is a mesh file name or a built-in
+      applied = true;
+    }
+  if (!applied)
+    std::fprintf(stderr, "seqsim: --template ignored: no template-* descriptor is selected\n");
+}
+
 /// --dictionary FILES: fits the GMM dictionary of every selected FV / SV spectral descriptor on
 /// the given meshes (files or directories, comma-separated, repeatable) instead of the run's first
 /// frame. The meshes are read and held until the dictionaries are fitted, before the run starts.
@@ -148,7 +167,7 @@ std::vector<std::string> split_list(const std::string& text, char separator) {
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
   std::string output_directory, descriptor_list, on_error, up, per_vertex;
-  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, dictionary_specs;
+  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, dictionary_specs, template_specs;
   int threads = 0, max_in_flight = 0;
   std::uint64_t seed = 1;
   options.add_options()
@@ -172,6 +191,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("dictionary", po::value(&dictionary_specs)->composing()->value_name("FILES"),
        "comma-separated mesh files or directories (repeatable): fit the GMM dictionary of every spectral "
        "-fv and -sv descriptor on them instead of on the run's first frame")
+      ("template", po::value(&template_specs)->composing()->value_name("FILES"),
+       "mesh files (',' or ':' separated, repeatable; also 'sphere', 'first-frame'): the templates of every "
+       "template-* descriptor, concatenated in the order given (the name then gives only the mapping)")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
@@ -232,6 +254,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     config.descriptors.push_back(std::move(descriptor));
   }
   apply_metrics(metric_specs, config.descriptors);
+  if (!template_specs.empty()) apply_templates(template_specs, config.descriptors);
   apply_parameters(parameter_specs, config.descriptors);
   if (!dictionary_specs.empty()) apply_dictionary(dictionary_specs, threads, config.descriptors);
   if (!per_vertex.empty())

@@ -3,4 +3,5 @@ seqsim_module_tests(app
   transitions_cli_test.cpp
   plot_test.cpp
   dictionary_cli_test.cpp
+  template_cli_test.cpp
 )
