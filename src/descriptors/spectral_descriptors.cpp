@@ -335,7 +335,7 @@ std::vector<ParameterField> describe(SpectralParameters<O, S, E>& p) {
     fields.push_back({"components", &p.components, "GMM components K of the dictionary (paper settings: 38)"});
     fields.push_back({"em_iterations", &p.em_iterations, "EM iterations, a fixed count (keeps the dictionary continuous in the data)"});
     fields.push_back({"dictionary_samples", &p.dictionary_samples,
-                      "per-vertex signatures of the run's first frame (seeded sample) the dictionary is fitted on"});
+                      "per-vertex signatures (seeded sample) of the run's first frame, or spread over the --dictionary meshes, that the dictionary is fitted on"});
     fields.push_back({"dictionary_seed", &p.dictionary_seed, "seed of the dictionary sample and k-means++ initialisation"});
   }
   if (E == SpectralEncoding::FisherVector)
@@ -441,7 +441,7 @@ class SpectralDescriptor final : public DescriptorWithParameters<SpectralParamet
                                    : E == SpectralEncoding::SuperVector ? "super vector over a GMM dictionary"
                                                                         : "area-weighted mean and standard deviation over the surface";
       return signature + " on the " + op + ", per frame as its " + encoding +
-             (E == SpectralEncoding::Moments ? "" : " learned from the run's first frame");
+             (E == SpectralEncoding::Moments ? "" : " learned from the run's first frame (or the --dictionary meshes)");
     }();
     return text;
   }
