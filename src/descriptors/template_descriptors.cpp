@@ -11,6 +11,7 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
+#include "seqsim/descriptors/pose_oblivious_values.hpp"
 #include "seqsim/geometry/decimation.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/io/frame_list.hpp"
@@ -88,7 +89,22 @@ std::shared_ptr<const NormalizedFrame> normalized_frame(const FrameContext& fram
   // Made outside the lock (curvature may run parallel work); a race makes it twice, keeps one.
   auto made = std::make_shared<NormalizedFrame>();
   made->mesh = normalized_mesh(frame.mesh(), p);
-  made->feature = feature_function(made->mesh, feature_kind(p));
+  const TemplateFeature kind = feature_kind(p);
+  if (kind == TemplateFeature::ShapeDiameter || kind == TemplateFeature::Centricity) {
+    // DF and CF come from the per-frame shared values (pose_oblivious_values.hpp), so a run that
+    // also computes df, cf or cdf with the default options casts its rays and runs its Dijkstra
+    // sources once. They are computed on the original frame, not on the normalised one: the
+    // normalisation is a translation, a rotation and a uniform scale, and the normalised DF
+    // (ray lengths / their maximum) and CF (mean geodesic distance / its maximum) are invariant
+    // to rigid motion and uniform scale; normalised() keeps the vertex order, so the values
+    // are the normalised mesh's vertex values.
+    made->feature.kind = kind;
+    made->feature.at_vertices = kind == TemplateFeature::ShapeDiameter
+                                    ? frame_shape_diameter(frame, ShapeDiameterOptions{}).normalized
+                                    : frame_centricity(frame, CentricityOptions{}).normalized;
+  } else {
+    made->feature = feature_function(made->mesh, kind);
+  }
   std::lock_guard<std::mutex> lock(cache.mutex);
   return cache.entries.emplace(key, std::move(made)).first->second;
 }
@@ -109,6 +125,10 @@ Eigen::VectorXd mapped_function(const NormalizedFrame& model, const PreparedTemp
   if (p.divide) g = g.cwiseQuotient(t.own_feature);
   return g;
 }
+
+/// The seed of a template's own DF and CF values (feature_function): the seed of a frame whose
+/// DF and CF are drawn with the same rays and sources.
+constexpr std::uint64_t template_feature_seed = 0;
 
 std::uint64_t shepard_seed(std::uint64_t frame_seed) {
   return derive_seed(frame_seed, 0, hash_name("template-shepard-samples"));
@@ -136,7 +156,9 @@ PreparedTemplate template_shape(const std::string& item, const TemplateDescripto
     mesh = normalized_mesh(mesh, p);
     t.mesh = p.template_vertices > 0 ? decimated(mesh, p.template_vertices) : std::move(mesh);
   }
-  t.own_feature = feature_function(t.mesh, feature_kind(p)).at_vertices;
+  // DF and CF of the template are computed on the template mesh itself (as normalised and
+  // decimated), with the rays and sources a frame of seed template_feature_seed would get.
+  t.own_feature = feature_function(t.mesh, feature_kind(p), template_feature_seed).at_vertices;
   if (p.divide) {
     const double largest = t.own_feature.cwiseAbs().maxCoeff();
     if (!(t.own_feature.cwiseAbs().minCoeff() > 1e-6 * largest))
@@ -175,7 +197,7 @@ std::vector<PreparedTemplate> prepare_templates(const std::vector<std::string>& 
   for (std::size_t k = 0; k < paths.size(); ++k) {
     NormalizedFrame model;
     model.mesh = normalized_mesh(read_mesh(paths[k]).mesh, p);
-    model.feature = feature_function(model.mesh, feature_kind(p));
+    model.feature = feature_function(model.mesh, feature_kind(p), derive_seed(1, k, 0));
     for (std::size_t i = 0; i < templates.size(); ++i)
       samples[i].push_back(mapped_function(model, templates[i], mapping, p, shepard_seed(derive_seed(1, k, 0))));
   }
@@ -201,7 +223,8 @@ std::vector<ParameterField> describe(TemplateDescriptorParameters& p) {
       {"coefficients", &p.coefficients, "m, coefficients per template (paper 9.2: 20)"},
       {"feature", &p.feature,
        "0 = distance to the centre of mass (paper 9.2), 1 = mean curvature, 2 = Gaussian curvature, 3/4/5 = "
-       "normal x/y/z (with divide=0)"},
+       "normal x/y/z (with divide=0), 6 = shape diameter (DF), 7 = centricity (CF) (normalised, as df/cf with "
+       "their defaults)"},
       {"shepard_alpha", &p.shepard_alpha, "Shepard exponent alpha (paper Table 1: 1, 2, 3)"},
       {"shepard_samples", &p.shepard_samples, "Shepard: area-uniform samples of the frame"},
       {"basis", &p.basis,
@@ -229,7 +252,7 @@ void validate(const TemplateDescriptorParameters& p) {
   flag(p.rotate, "rotate");
   flag(p.divide, "divide");
   if (p.basis < 0 || p.basis > 2) throw OptionError("template.basis must be 0, 1 or 2");
-  if (p.feature < 0 || p.feature > 5) throw OptionError("template.feature must be in [0, 5]");
+  if (p.feature < 0 || p.feature > 7) throw OptionError("template.feature must be in [0, 7]");
   if (p.sphere_subdivisions < 0 || p.sphere_subdivisions > 6) throw OptionError("template.sphere_subdivisions must be in [0, 6]");
   if (p.template_vertices != 0 && p.template_vertices < 4) throw OptionError("template.template_vertices must be 0 or >= 4");
   if (p.coefficients < 1 || p.coefficients > 1000) throw OptionError("template.coefficients must be in [1, 1000]");

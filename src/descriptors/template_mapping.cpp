@@ -9,9 +9,11 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
+#include "seqsim/geometry/centricity.hpp"
 #include "seqsim/geometry/curvature.hpp"
 #include "seqsim/geometry/mean_value_coordinates.hpp"
 #include "seqsim/geometry/ray_scene.hpp"
+#include "seqsim/geometry/shape_diameter.hpp"
 #include "seqsim/geometry/shepard_interpolation.hpp"
 
 namespace seqsim {
@@ -179,11 +181,28 @@ double FeatureFunction::at(const TriangleSoup& mesh, Eigen::Index face, const Ei
   return w[0] * at_vertices[mesh.F(face, 0)] + w[1] * at_vertices[mesh.F(face, 1)] + w[2] * at_vertices[mesh.F(face, 2)];
 }
 
-FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind) {
+std::uint64_t shape_diameter_seed(std::uint64_t frame_seed) {
+  return derive_seed(frame_seed, 0, hash_name("shape-diameter"));  // as frame_shape_diameter
+}
+
+std::uint64_t centricity_seed(std::uint64_t frame_seed) {
+  return derive_seed(frame_seed, 0, hash_name("centricity"));  // as frame_centricity
+}
+
+FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind, std::uint64_t seed) {
   FeatureFunction f;
   f.kind = kind;
   if (kind == TemplateFeature::DistanceToCentre) {
     f.at_vertices = mesh.V.rowwise().norm();
+    return f;
+  }
+  if (kind == TemplateFeature::ShapeDiameter) {
+    const RayScene scene(mesh, false);
+    f.at_vertices = shape_diameter(mesh, scene, ShapeDiameterOptions{}, shape_diameter_seed(seed)).normalized;
+    return f;
+  }
+  if (kind == TemplateFeature::Centricity) {
+    f.at_vertices = centricity(mesh, CentricityOptions{}, centricity_seed(seed)).normalized;
     return f;
   }
   const PrincipalCurvatures curvatures = principal_curvatures(mesh);
@@ -193,7 +212,9 @@ FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind)
     case TemplateFeature::NormalX: f.at_vertices = curvatures.normals.col(0); break;
     case TemplateFeature::NormalY: f.at_vertices = curvatures.normals.col(1); break;
     case TemplateFeature::NormalZ: f.at_vertices = curvatures.normals.col(2); break;
-    case TemplateFeature::DistanceToCentre: break;
+    case TemplateFeature::DistanceToCentre:
+    case TemplateFeature::ShapeDiameter:
+    case TemplateFeature::Centricity: break;
   }
   return f;
 }

@@ -213,7 +213,7 @@ TEST_CASE("template descriptors: parameters, the weighted distance and errors na
   for (int i = 0; i < 8; ++i) CHECK(weighted[i] == Approx(plain[i] * std::exp(-0.25 * lambda[i])).margin(1e-12));
   CHECK_THROWS_WITH(d->set_parameter("template", "/nonexistent/bear.obj"), Contains("/nonexistent/bear.obj"));
   CHECK_THROWS_WITH(d->set_parameter("template", "sphere,notes.txt"), Contains("notes.txt"));
-  CHECK_THROWS_AS(d->set_parameter("feature", "6"), OptionError);
+  CHECK_THROWS_AS(d->set_parameter("feature", "8"), OptionError);
   d->set_parameter("template", "sphere,sphere");
   CHECK(test::describe_frame(*d, test::template_blob()).size() == 16);
   d->set_parameter("basis", "1");

@@ -2,4 +2,5 @@
 list(APPEND descriptor_test_files
   template_geometry_test.cpp
   template_descriptor_test.cpp
+  template_pose_oblivious_feature_test.cpp
 )

@@ -46,7 +46,9 @@ struct TemplateDescriptorParameters {
   int coefficients = 20;
   /// Feature function (TemplateFeature): 0 = distance to the centre of mass (paper's experiments),
   /// 1 = mean curvature, 2 = Gaussian curvature, 3, 4, 5 = normal x, y, z (these vanish on parts
-  /// of any closed template: use divide=0).
+  /// of any closed template: use divide=0), 6 = shape diameter (DF), 7 = centricity (CF): the
+  /// normalised per-vertex values of the pose-oblivious family with its default options, the
+  /// frame's shared with df/cf/cdf, the template's own computed on the template mesh.
   int feature = 0;
   /// Shepard exponent alpha (paper Table 1: 1, 2, 3; 2 matches the mean-value far field).
   double shepard_alpha = 2.0;

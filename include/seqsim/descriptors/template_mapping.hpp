@@ -21,6 +21,12 @@ enum class TemplateFeature {
   NormalX,           ///< components of the outward unit vertex normal (paper section 5), in the normalised frame
   NormalY,
   NormalZ,
+  /// Local diameter (DF, geometry/shape_diameter.hpp; Gal, Shamir, Cohen-Or 2007, section IV):
+  /// the `.normalized` vertex values in (0, 1], with the pose-oblivious family's default options.
+  ShapeDiameter,
+  /// Centricity (CF, geometry/centricity.hpp; same paper, section V): `.normalized`, in (0, 1],
+  /// default options (fast mode, 256 sources).
+  Centricity,
 };
 
 /// The feature function of one (normalised) mesh: values at the vertices, and at any surface
@@ -32,8 +38,16 @@ struct FeatureFunction {
   double at(const TriangleSoup& mesh, Eigen::Index face, const Eigen::Vector3d& point) const;
 };
 
-/// f on \p mesh. \throw NumericalError when a face index is out of range.
-FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind);
+/// f on \p mesh. ShapeDiameter and Centricity are computed on \p mesh itself (a new ray scene,
+/// rays and fast-mode sources drawn as frame_shape_diameter / frame_centricity draw them for a
+/// frame of seed \p seed, so a frame of that seed gets the same values); the pipeline takes a
+/// frame's from the per-frame shared values instead (template_descriptors.cpp).
+/// \throw NumericalError when a face index is out of range, or DF finds no enclosed volume.
+FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind, std::uint64_t seed = 0);
+
+/// The seeds frame_shape_diameter and frame_centricity derive from a frame's seed.
+std::uint64_t shape_diameter_seed(std::uint64_t frame_seed);
+std::uint64_t centricity_seed(std::uint64_t frame_seed);
 
 /// Mapping methods (paper section 6).
 enum class TemplateMapping {
