@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <filesystem>
 
 #include "seqsim/geometry/primitives.hpp"
+#include "seqsim/io/npy.hpp"
 #include "seqsim/io/obj_writer.hpp"
 #include "test_support.hpp"
 
@@ -28,7 +30,17 @@ TEST_CASE("run --template FILES gives every selected template descriptor those t
   for (const char* name : {"template-sphere-projection", "template-frame-shepard"}) {
     INFO(name);
     const std::string features = std::string("/") + name + ".features.npy";
-    CHECK(test::read_text(dir + "/option" + features) == test::read_text(dir + "/param" + features));
+    const MatrixXfRowMajor by_option = read_npy(dir + "/option" + features);
+    const MatrixXfRowMajor by_param = read_npy(dir + "/param" + features);
+    REQUIRE(by_option.rows() == 4);
+    REQUIRE(by_option.cols() == 20);
+    REQUIRE(by_param.rows() == 4);
+    REQUIRE(by_param.cols() == 20);
+    // Not bit for bit: Embree's BVH build may order ties differently from run to run, and rays
+    // through the template's vertices can graze edges of the frame (float32 outputs).
+    const double difference = (by_option - by_param).cwiseAbs().maxCoeff();
+    std::printf("%s max difference %.3g\n", name, difference);
+    CHECK(difference <= 1e-5 * by_param.cwiseAbs().maxCoeff());
   }
   const std::string run_json = test::read_text(dir + "/option/run.json");
   CHECK(run_json.find("\"template\": \"" + template_file + "\"") != std::string::npos);
