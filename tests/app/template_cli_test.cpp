@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-#include <cstdio>
 #include <filesystem>
 
 #include "seqsim/geometry/primitives.hpp"
@@ -39,7 +38,7 @@ TEST_CASE("run --template FILES gives every selected template descriptor those t
     // Not bit for bit: Embree's BVH build may order ties differently from run to run, and rays
     // through the template's vertices can graze edges of the frame (float32 outputs).
     const double difference = (by_option - by_param).cwiseAbs().maxCoeff();
-    std::printf("%s max difference %.3g\n", name, difference);
+    INFO("max difference " << difference);
     CHECK(difference <= 1e-5 * by_param.cwiseAbs().maxCoeff());
   }
   const std::string run_json = test::read_text(dir + "/option/run.json");
