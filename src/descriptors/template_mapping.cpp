@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
 #include <vector>
 
 #include "seqsim/core/error.hpp"
@@ -15,6 +14,7 @@
 #include "seqsim/geometry/ray_scene.hpp"
 #include "seqsim/geometry/shape_diameter.hpp"
 #include "seqsim/geometry/shepard_interpolation.hpp"
+#include "seqsim/geometry/vertex_kdtree.hpp"
 
 namespace seqsim {
 namespace {
@@ -121,23 +121,9 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return a + ab * (vb / denominator) + ac * (vc / denominator);
 }
 
-struct VerticesAdaptor {
-  const Vertices* points;
-  std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(points->rows()); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
-    return (*points)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(dim));
-  }
-  template <class BoundingBox>
-  bool kdtree_get_bbox(BoundingBox&) const {
-    return false;
-  }
-};
-
 Eigen::VectorXd nearest_point(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points) {
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, VerticesAdaptor>,
-                                                   VerticesAdaptor, 3, std::size_t>;
   const VerticesAdaptor adaptor{&model.V};
-  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  VertexTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   // Faces around each vertex (CSR).
   const Eigen::Index n = model.V.rows();

@@ -5,30 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
 #include <numeric>
 #include <string>
 #include <utility>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/geometry/vertex_kdtree.hpp"
 
 namespace seqsim {
 namespace {
 
-struct VerticesAdaptor {
-  const Vertices* points;
-  std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(points->rows()); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
-    return (*points)(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(dim));
-  }
-  template <class BoundingBox>
-  bool kdtree_get_bbox(BoundingBox&) const {
-    return false;
-  }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, VerticesAdaptor>, VerticesAdaptor,
-                                                 3, std::size_t>;
+using Tree = VertexTree;
 
 /// The same arithmetic, in the same order, as nanoflann's L2_Simple_Adaptor::evalMetric, so a
 /// bound computed here compares exactly with the distances the tree reports.
