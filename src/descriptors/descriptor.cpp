@@ -24,7 +24,8 @@ std::vector<ParameterValue> Descriptor::parameters() const {
   const auto defaults = default_values();
   std::vector<ParameterValue> values;
   for (std::size_t k = 0; k < fields.size(); ++k)
-    values.push_back({fields[k].name, field_text(fields[k]), defaults.at(k), fields[k].doc});
+    values.push_back({fields[k].name, field_text(fields[k]), defaults.at(k), fields[k].doc,
+                      std::holds_alternative<std::string*>(fields[k].field)});
   return values;
 }
 

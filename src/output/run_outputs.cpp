@@ -41,11 +41,8 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
   for (std::size_t d = 0; d < config.descriptors.size(); ++d) {
     const Descriptor& descriptor = *config.descriptors[d];
     json parameters = json::object();
-    for (const ParameterValue& p : descriptor.parameters()) {
-      // Numbers as numbers; a text parameter (a file name, possibly empty) as a string.
-      json value = json::parse(p.value, nullptr, false);
-      parameters[p.name] = value.is_discarded() || !value.is_number() ? json(p.value) : value;
-    }
+    for (const ParameterValue& p : descriptor.parameters())
+      parameters[p.name] = p.is_text ? json(p.value) : json::parse(p.value);
     double total_ms = 0.0;
     for (const FrameRecord& frame : result.frames)
       if (d < frame.descriptor_milliseconds.size()) total_ms += frame.descriptor_milliseconds[d];

@@ -26,6 +26,7 @@ struct ParameterValue {
   std::string value;
   std::string default_value;
   std::string doc;
+  bool is_text = false;  ///< a string field (written as a JSON string), else a number
 };
 
 /// A per-frame shape descriptor: a vector computed from a frame, and a distance between two.
