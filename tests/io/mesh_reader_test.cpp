@@ -101,7 +101,8 @@ TEST_CASE("OBJ reader errors name the file, the line and the problem") {
   CHECK_THAT(obj_error("v 0 0 nan\n"), Contains("frame.obj:1:") && Contains("non-finite"));
   CHECK_THAT(obj_error("v 0 inf 0\n"), Contains("frame.obj:1:") && Contains("non-finite"));
   CHECK_THAT(obj_error(v + "f 1 2 3\nbogus 1 2\n"), Contains("frame.obj:6:") && Contains("unknown statement 'bogus'"));
-  CHECK_THAT(obj_error(std::string("v 0 0 0\n\0\x01\x02 binary", 20)), Contains("binary content"));
+  static const char binary[] = "v 0 0 0\n\0\x01\x02 binary";
+  CHECK_THAT(obj_error(std::string(binary, sizeof binary - 1)), Contains("binary content"));
   CHECK_THAT(obj_error("ply\nformat ascii 1.0\n"), Contains("PLY file"));
   CHECK_THAT(obj_error("OFF\n3 1 0\n"), Contains("OFF file"));
   CHECK_THAT(obj_error("solid cube\nfacet normal 0 0 1\n"), Contains("STL"));
