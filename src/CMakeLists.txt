@@ -6,6 +6,7 @@ target_sources(seqsim PRIVATE
   geometry/surface_sampler.cpp
   geometry/primitives.cpp
   io/mesh_reader.cpp
+  io/ply_reader.cpp
   io/frame_list.cpp
   io/atomic_file.cpp
   io/npy.cpp

@@ -1,19 +1,21 @@
 #include "seqsim/io/mesh_reader.hpp"
 
 #include <Eigen/Geometry>
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cstring>
 #include <limits>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "seqsim/core/error.hpp"
+#include "seqsim/io/ply_reader.hpp"
 
 namespace seqsim {
 namespace {
@@ -95,17 +97,27 @@ bool is_ignored_obj_statement(std::string_view k) {
          std::find(more.begin(), more.end(), k) != more.end();
 }
 
+/// The whole file. Opened without blocking and checked to be a regular file first, so a FIFO
+/// or a device given as a frame is refused instead of waited on.
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot open file (missing or unreadable)");
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw InputError(path, 0, "cannot read file");
-  text.resize(static_cast<std::size_t>(size));
-  in.seekg(0, std::ios::beg);
-  in.read(text.data(), size);
-  if (!in) throw InputError(path, 0, "cannot read file");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw InputError(path, 0, "cannot open file (missing or unreadable)");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw InputError(path, 0, "cannot read file");
+  if (S_ISDIR(info.st_mode)) throw InputError(path, 0, "not a regular file (a directory)");
+  if (!S_ISREG(info.st_mode)) throw InputError(path, 0, "not a regular file (a FIFO, socket or device)");
+  std::string text(static_cast<std::size_t>(info.st_size), '\0');
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t got = ::read(fd, text.data() + done, text.size() - done);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) throw InputError(path, 0, "cannot read file (it shrank while being read?)");
+    done += static_cast<std::size_t>(got);
+  }
   return text;
 }
 
@@ -284,45 +296,6 @@ LoadedMesh parse_off(std::string_view text, const std::string& path) {
   return loaded;
 }
 
-namespace {
-LoadedMesh read_ply(const std::string& path) {
-  using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
-  PolyMesh poly;
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw InputError(path, 0, "cannot open file (missing or unreadable)");
-    std::string magic(3, '\0');
-    probe.read(magic.data(), 3);
-    if (magic != "ply") throw InputError(path, 1, "missing 'ply' header: not a PLY file");
-  }
-  OpenMesh::IO::Options options;
-  if (!OpenMesh::IO::read_mesh(poly, path, options))
-    throw InputError(path, 0, "OpenMesh could not read this PLY file");
-  std::vector<double> xyz;
-  std::vector<int> tri;
-  xyz.reserve(poly.n_vertices() * 3);
-  for (const auto vh : poly.vertices()) {
-    const auto p = poly.point(vh);
-    for (int k = 0; k < 3; ++k) {
-      if (!std::isfinite(p[k])) throw InputError(path, 0, "non-finite vertex coordinate");
-      xyz.push_back(p[k]);
-    }
-  }
-  MeshReadStats stats;
-  for (const auto fh : poly.faces()) {
-    std::vector<int> face;
-    for (const auto vh : poly.fv_range(fh)) face.push_back(vh.idx());
-    if (face.size() > 3) ++stats.polygons_triangulated;
-    for (std::size_t k = 1; k + 1 < face.size(); ++k) tri.insert(tri.end(), {face[0], face[k], face[k + 1]});
-  }
-  if (tri.empty()) throw InputError(path, 0, "no faces");
-  LoadedMesh loaded{to_soup(xyz, tri), stats};
-  drop_degenerate_and_duplicate_faces(loaded.mesh, loaded.stats);
-  if (loaded.mesh.F.rows() == 0) throw InputError(path, 0, "every face is degenerate (zero area)");
-  return loaded;
-}
-}  // namespace
-
 bool is_mesh_file_name(const std::string& path) {
   const std::string ext = lower_extension(path);
   return ext == "obj" || ext == "off" || ext == "ply";
@@ -330,7 +303,7 @@ bool is_mesh_file_name(const std::string& path) {
 
 LoadedMesh read_mesh(const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext == "ply") return read_ply(path);
+  if (ext == "ply") return parse_ply(read_file(path), path);
   if (ext == "off") return parse_off(read_file(path), path);
   // OBJ is the default, also for names like run.obj.10 without a known extension.
   return parse_obj(read_file(path), path);

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Reading one frame: OBJ (own fast parser), OFF (own parser) and PLY (OpenMesh).
+/// Reading one frame: OBJ (own fast parser), OFF (own parser) and PLY (own strict reader, ply_reader.hpp).
 
 #include <cstddef>
 #include <string>
@@ -33,7 +33,8 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path);
 LoadedMesh parse_off(std::string_view text, const std::string& path);
 
 /// Reads a mesh file chosen by its extension (.obj, .off, .ply; case-insensitive).
-/// \throw InputError when the file is missing, unreadable, of another format or malformed.
+/// \throw InputError when the file is missing, unreadable, not a regular file (a directory, a
+/// FIFO, a device: refused without waiting on it), of another format or malformed.
 LoadedMesh read_mesh(const std::string& path);
 
 /// True for the extensions read_mesh understands.
