@@ -63,8 +63,10 @@ struct LineScanner {
     const char* first = text.data();
     if (!text.empty() && *first == '+') ++first;
     const auto [ptr, ec] = std::from_chars(first, text.data() + text.size(), value);
+    if (ec == std::errc::result_out_of_range && ptr == text.data() + text.size())
+      fail(std::string(what) + " '" + std::string(text.substr(0, 40)) + "' out of range");
     if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
-      fail(std::string("malformed ") + what + " '" + std::string(text) + "'");
+      fail(std::string("malformed ") + what + " '" + std::string(text.substr(0, 40)) + "'");
     return value;
   }
 };
@@ -83,6 +85,12 @@ void check_is_text(std::string_view text, const std::string& path, const char* f
   if (std::string_view(format) != "OFF" && (starts("OFF") || starts("COFF") || starts("NOFF")))
     throw InputError(path, 1, std::string("this is an OFF file, not ") + format + " (rename it to .off)");
   if (starts("solid")) throw InputError(path, 1, std::string("this looks like an STL file, not ") + format);
+}
+
+/// \p text without a leading UTF-8 byte-order mark (some Windows editors write one).
+std::string_view without_byte_order_mark(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
 }
 
 bool is_ignored_obj_statement(std::string_view k) {
@@ -140,6 +148,7 @@ TriangleSoup to_soup(const std::vector<double>& xyz, const std::vector<int>& tri
 }  // namespace
 
 LoadedMesh parse_obj(std::string_view text, const std::string& path) {
+  text = without_byte_order_mark(text);
   check_is_text(text, path, "OBJ");
   std::vector<double> xyz;
   std::vector<int> tri;
@@ -176,11 +185,15 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path) {
         const std::string_view index_text = corner.substr(0, corner.find('/'));
         long index = scan.integer(index_text, "face index");
         if (index == 0) scan.fail("face index 0 (OBJ indices start at 1)");
+        // Compared without negating: -index overflows for the most negative long.
         if (index < 0) {
-          if (-index > vertex_count)
+          if (index < -vertex_count)
             scan.fail("relative face index " + std::to_string(index) + " reaches before the first vertex (" +
                       std::to_string(vertex_count) + " vertices so far)");
           index = vertex_count + index + 1;
+        } else if (index > std::numeric_limits<int>::max()) {
+          scan.fail("face index " + std::to_string(index) + " out of range (more than " +
+                    std::to_string(std::numeric_limits<int>::max()) + ")");
         } else if (index > max_index) {
           max_index = index;
           max_index_line = line_number;
@@ -206,8 +219,7 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path) {
                      "face index " + std::to_string(max_index) + " out of range (the file has " +
                          std::to_string(vertex_count) + " vertices)");
   if (tri.empty()) throw InputError(path, 0, "no faces (a point cloud or an empty file?)");
-  if (max_index > std::numeric_limits<int>::max())
-    throw InputError(path, max_index_line, "too many vertices");
+  if (vertex_count > std::numeric_limits<int>::max()) throw InputError(path, 0, "too many vertices");
   LoadedMesh loaded{to_soup(xyz, tri), stats};
   drop_degenerate_and_duplicate_faces(loaded.mesh, loaded.stats);
   if (loaded.mesh.F.rows() == 0) throw InputError(path, 0, "every face is degenerate (zero area)");
@@ -215,6 +227,7 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path) {
 }
 
 LoadedMesh parse_off(std::string_view text, const std::string& path) {
+  text = without_byte_order_mark(text);
   check_is_text(text, path, "OFF");
   // Tokens across lines (OFF allows free layout), remembering each token's line for messages.
   const char* cursor = text.data();
@@ -247,36 +260,85 @@ LoadedMesh parse_off(std::string_view text, const std::string& path) {
     if (value < 0) throw InputError(path, line, std::string("negative ") + what);
     return value;
   };
+  // The header keyword is [ST][C][N][4][n]OFF, in this order (Geomview's OFF specification).
   const auto [header, header_line] = take("the OFF header");
-  bool has_colours = false, has_normals = false, has_texture = false;
+  bool has_colours = false, has_normals = false, has_texture = false, homogeneous = false, has_dimension = false;
   std::string_view h = header;
-  if (h.size() >= 2 && h.substr(0, 2) == "ST") has_texture = true, h.remove_prefix(2);
-  if (!h.empty() && h.front() == 'C') has_colours = true, h.remove_prefix(1);
-  if (!h.empty() && h.front() == 'N') has_normals = true, h.remove_prefix(1);
+  auto prefix = [&](std::string_view p) {
+    if (h.substr(0, p.size()) != p) return false;
+    h.remove_prefix(p.size());
+    return true;
+  };
+  has_texture = prefix("ST");
+  has_colours = prefix("C");
+  has_normals = prefix("N");
+  homogeneous = prefix("4");
+  has_dimension = prefix("n");
   if (h != "OFF") throw InputError(path, header_line, "missing OFF header (found '" + std::string(header.substr(0, 16)) + "')");
+  if (has_dimension) {
+    const long dimension = count("vertex dimension");
+    if (dimension != 3)
+      throw InputError(path, tokens[next - 1].second, "nOFF with vertex dimension " + std::to_string(dimension) +
+                                                          ": only 3-dimensional vertices are read");
+  }
   const long nv = count("vertex count");
   const long nf = count("face count");
   count("edge count");
+  const std::size_t counts_line = tokens[next - 1].second;
+  // Check the counts against the values there are before anything is allocated: a vertex takes
+  // at least its coordinates, normal and texture coordinates (colours may be skipped), a face
+  // at least a corner count and three corners.
+  {
+    const std::size_t per_vertex = (homogeneous ? 4 : 3) + (has_normals ? 3 : 0) + (has_texture && !has_colours ? 2 : 0);
+    const std::size_t per_face = 4;
+    std::size_t left = tokens.size() - next;
+    const auto nv_u = static_cast<std::size_t>(nv), nf_u = static_cast<std::size_t>(nf);
+    const bool fits = nv_u <= left / per_vertex && nf_u <= (left - nv_u * per_vertex) / per_face;
+    if (!fits)
+      throw InputError(path, counts_line, "the header promises " + std::to_string(nv) + " vertices and " +
+                                              std::to_string(nf) + " faces, but only " + std::to_string(left) +
+                                              " values follow (truncated file or wrong counts)");
+    if (nv > std::numeric_limits<int>::max()) throw InputError(path, counts_line, "too many vertices");
+  }
   std::vector<double> xyz;
   std::vector<int> tri;
   xyz.reserve(static_cast<std::size_t>(nv) * 3);
   for (long i = 0; i < nv; ++i) {
-    for (const char* axis : {"x coordinate", "y coordinate", "z coordinate"}) xyz.push_back(number(axis));
+    double p[3];
+    p[0] = number("x coordinate");
+    p[1] = number("y coordinate");
+    p[2] = number("z coordinate");
+    if (homogeneous) {
+      const double w = number("homogeneous coordinate w");
+      const std::size_t line = tokens[next - 1].second;
+      if (w == 0.0) throw InputError(path, line, "homogeneous coordinate w = 0 (a point at infinity)");
+      for (double& c : p) {
+        c /= w;
+        if (!std::isfinite(c)) throw InputError(path, line, "vertex coordinate overflows when divided by w");
+      }
+    }
+    xyz.insert(xyz.end(), p, p + 3);
     if (has_normals) for (int k = 0; k < 3; ++k) number("normal component");
     if (has_colours) {
-      // Colours take 3 or 4 values; the next vertex starts on a new line, so skip the rest of it.
+      // Colours take 1, 3 or 4 values and texture coordinates may follow; the next vertex starts
+      // on a new line, so skip the rest of this one.
       const std::size_t line = tokens[next - 1].second;
       while (next < tokens.size() && tokens[next].second == line) ++next;
+    } else if (has_texture) {
+      for (int k = 0; k < 2; ++k) number("texture coordinate");
     }
-    if (has_texture) for (int k = 0; k < 2; ++k) number("texture coordinate");
   }
   MeshReadStats stats;
+  std::vector<int> face;
   for (long f = 0; f < nf; ++f) {
     const long corners = count("face corner count");
     const std::size_t line = tokens[next - 1].second;
     if (corners < 3)
       throw InputError(path, line, "face with " + std::to_string(corners) + " corners, at least 3 needed");
-    std::vector<int> face;
+    if (static_cast<std::size_t>(corners) > tokens.size() - next)
+      throw InputError(path, line, "face with " + std::to_string(corners) + " corners, but only " +
+                                       std::to_string(tokens.size() - next) + " values follow (truncated file?)");
+    face.clear();
     for (long k = 0; k < corners; ++k) {
       const long index = count("face index");
       if (index >= nv)

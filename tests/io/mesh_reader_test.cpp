@@ -125,7 +125,9 @@ TEST_CASE("OFF reader reads vertices and polygons, and reports errors with lines
   CHECK(m.stats.polygons_triangulated == 1);
   CHECK_THROWS_WITH(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "a.off"),
                     Contains("a.off:6:") && Contains("face index 7 out of range"));
-  CHECK_THROWS_WITH(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n", "a.off"), Contains("unexpected end of file"));
+  CHECK_THROWS_WITH(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n", "a.off"),
+                    Contains("a.off:2:") && Contains("promises 3 vertices") && Contains("truncated"));
+  CHECK_THROWS_WITH(parse_off("OFF\n", "a.off"), Contains("unexpected end of file"));
   CHECK_THROWS_WITH(parse_off("v 0 0 0\n", "a.off"), Contains("missing OFF header"));
 }
 

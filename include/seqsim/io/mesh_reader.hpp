@@ -24,11 +24,16 @@ struct LoadedMesh {
 
 /// Parses OBJ text. \p path only names the source in error messages.
 /// Reads `v` and `f` (forms i, i/t, i//n, i/t/n, negative indices, n-gons fan-triangulated);
-/// every other OBJ statement is accepted and ignored.
+/// every other OBJ statement is accepted and ignored. A leading UTF-8 byte-order mark is skipped.
+/// Indices beyond the int range are errors, never wrapped.
 /// \throw InputError naming the path, the line and what is wrong.
 LoadedMesh parse_obj(std::string_view text, const std::string& path);
 
-/// Parses OFF text (optionally with the ST/C/N/4 prefixes for colours and normals ignored).
+/// Parses OFF text. The header keyword may carry Geomview's prefixes [ST][C][N][4][n]OFF:
+/// texture coordinates, colours and normals are read past; 4 means homogeneous x y z w (divided
+/// by w, which must not be 0); n means a vertex dimension follows, which must be 3. A leading
+/// UTF-8 byte-order mark is skipped. The header's counts are checked against the values in the
+/// text before anything is allocated.
 /// \throw InputError naming the path, the line and what is wrong.
 LoadedMesh parse_off(std::string_view text, const std::string& path);
 
