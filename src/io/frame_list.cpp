@@ -38,22 +38,58 @@ bool natural_less(const std::string& a, const std::string& b) {
   return a < b;
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Refuses a path that exists but is not a regular file: reading a FIFO or a device would block
+/// or never end, and a directory named x.obj is not a frame. A missing path passes: it becomes
+/// a failed frame with its own message when read.
+void require_regular_file(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status) || fs::is_regular_file(status)) return;
+  if (fs::is_directory(status))
+    throw InputError(path, 0, is_mesh_file_name(path) ? "not a regular file: a directory named like a mesh file"
+                                                      : "not a regular file: a directory");
+  throw InputError(path, 0, "not a regular file (a FIFO, socket or device), refused as a frame");
+}
+
+/// Hidden files, among them macOS's AppleDouble companions `._name.obj`, are not frames.
+bool is_hidden(const fs::path& path) {
+  const std::string name = path.filename().string();
+  return !name.empty() && name[0] == '.';
+}
+
+/// The mesh files of one directory, in natural order.
+std::vector<std::string> directory_frames(const std::string& directory) {
+  std::vector<std::string> frames;
+  std::error_code ec;
+  fs::directory_iterator it(directory, ec);
+  for (; !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const fs::path& path = it->path();
+    if (is_hidden(path) || !is_mesh_file_name(path.string())) continue;
+    require_regular_file(path.string());
+    frames.push_back(path.string());
+  }
+  if (ec) throw InputError(directory, 0, "cannot list directory: " + ec.message());
+  if (frames.empty()) throw InputError(directory, 0, "directory holds no .obj, .off or .ply files");
+  // Within a directory, listing order is arbitrary: always sort.
+  std::sort(frames.begin(), frames.end(), natural_less);
+  return frames;
+}
+
+}  // namespace
+
 std::vector<std::string> collect_frame_paths(const std::vector<std::string>& arguments, bool keep_order) {
-  namespace fs = std::filesystem;
   std::vector<std::string> paths;
   for (const std::string& argument : arguments) {
     std::error_code ec;
-    if (fs::is_directory(argument, ec)) {
-      std::vector<std::string> in_directory;
-      for (const auto& entry : fs::directory_iterator(argument, ec))
-        if (entry.is_regular_file() && is_mesh_file_name(entry.path().string()))
-          in_directory.push_back(entry.path().string());
-      if (ec) throw InputError(argument, 0, "cannot list directory: " + ec.message());
-      if (in_directory.empty()) throw InputError(argument, 0, "directory holds no .obj, .off or .ply files");
-      // Within a directory, listing order is arbitrary: always sort.
-      std::sort(in_directory.begin(), in_directory.end(), natural_less);
-      paths.insert(paths.end(), in_directory.begin(), in_directory.end());
+    if (fs::is_directory(argument, ec) && !is_mesh_file_name(argument)) {
+      const std::vector<std::string> frames = directory_frames(argument);
+      paths.insert(paths.end(), frames.begin(), frames.end());
     } else {
+      require_regular_file(argument);
       paths.push_back(argument);  // missing files become failed frames with a clear message
     }
   }
@@ -75,6 +111,7 @@ std::vector<std::string> expand_clip_pattern(const std::string& pattern) {
   if (status == 0)
     for (std::size_t k = 0; k < matches.gl_pathc; ++k) paths.emplace_back(matches.gl_pathv[k]);
   ::globfree(&matches);
+  for (const std::string& path : paths) require_regular_file(path);
   if (paths.empty()) throw InputError(pattern, 0, "no frame files match this clip pattern");
   std::sort(paths.begin(), paths.end(), natural_less);
   return paths;

@@ -1,11 +1,30 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <filesystem>
+#include <sys/stat.h>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/io/frame_list.hpp"
+#include "seqsim/io/mesh_reader.hpp"
 #include "test_support.hpp"
 
 using namespace seqsim;
+using Catch::Matchers::Contains;
+
+namespace {
+
+/// The message of the InputError \p call throws, or "" when it throws none.
+template <class Call>
+std::string input_error(Call call) {
+  try {
+    call();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+}  // namespace
 
 TEST_CASE("natural order compares digit runs as numbers") {
   std::vector<std::string> names = {"10.obj", "2.obj", "1.obj", "run.obj.10", "run.obj.9", "a/frame_100.obj",
@@ -31,4 +50,43 @@ TEST_CASE("collect_frame_paths expands directories in natural order and keeps or
   CHECK(sorted == std::vector<std::string>{dir + "/2.obj", dir + "/10.obj"});
   const std::string empty = test::fresh_directory("frame-list-empty");
   CHECK_THROWS_AS(collect_frame_paths({empty}, false), InputError);
+}
+
+TEST_CASE("collect_frame_paths skips hidden files and macOS AppleDouble companions") {
+  const std::string dir = test::fresh_directory("frame-list-hidden");
+  for (const char* name : {"1.obj", "2.obj", "._1.obj", "._2.obj", ".hidden.ply"}) test::write_text(dir + "/" + name, "");
+  CHECK(collect_frame_paths({dir}, false) == std::vector<std::string>{dir + "/1.obj", dir + "/2.obj"});
+  CHECK(expand_clip_pattern(dir) == std::vector<std::string>{dir + "/1.obj", dir + "/2.obj"});
+  CHECK(expand_clip_pattern(dir + "/*.obj") == std::vector<std::string>{dir + "/1.obj", dir + "/2.obj"});
+}
+
+TEST_CASE("a frame that is a directory named like a mesh file is refused by name") {
+  const std::string dir = test::fresh_directory("frame-list-directory");
+  test::write_text(dir + "/1.obj", "");
+  std::filesystem::create_directory(dir + "/2.obj");
+  const std::string named = dir + "/2.obj";
+  CHECK_THAT(input_error([&] { collect_frame_paths({named}, false); }), Contains(named) && Contains("not a regular file"));
+  CHECK_THAT(input_error([&] { collect_frame_paths({dir}, false); }), Contains(named) && Contains("not a regular file"));
+  CHECK_THAT(input_error([&] { expand_clip_pattern(dir + "/*.obj"); }), Contains(named) && Contains("not a regular file"));
+  CHECK_THAT(input_error([&] { expand_clip_pattern(named); }), Contains(named) && Contains("not a regular file"));
+  CHECK_THAT(input_error([&] { read_mesh(named); }), Contains(named) && Contains("not a regular file"));
+}
+
+TEST_CASE("a frame that is a FIFO or a device is refused without waiting on it") {
+  const std::string dir = test::fresh_directory("frame-list-fifo");
+  const std::string fifo = dir + "/frame_0001.obj";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THAT(input_error([&] { collect_frame_paths({fifo}, true); }), Contains(fifo) && Contains("not a regular file"));
+  CHECK_THAT(input_error([&] { collect_frame_paths({dir}, false); }), Contains(fifo) && Contains("not a regular file"));
+  CHECK_THAT(input_error([&] { expand_clip_pattern(dir + "/*.obj"); }), Contains(fifo) && Contains("not a regular file"));
+  // Reading it directly would block forever if the reader opened it blocking.
+  CHECK_THAT(input_error([&] { read_mesh(fifo); }), Contains(fifo) && Contains("not a regular file"));
+  CHECK_THAT(input_error([] { read_mesh("/dev/null"); }), Contains("/dev/null") && Contains("not a regular file"));
+  CHECK_THAT(input_error([] { collect_frame_paths({"/dev/null"}, true); }), Contains("/dev/null") && Contains("not a regular file"));
+}
+
+TEST_CASE("collect_frame_paths keeps a missing frame, which then fails by name when read") {
+  const std::string missing = test::fresh_directory("frame-list-missing") + "/frame_0003.obj";
+  CHECK(collect_frame_paths({missing}, true) == std::vector<std::string>{missing});
+  CHECK_THAT(input_error([&] { read_mesh(missing); }), Contains(missing) && Contains("cannot open"));
 }

@@ -12,8 +12,11 @@ namespace seqsim {
 bool natural_less(const std::string& a, const std::string& b);
 
 /// Expands the given arguments into frame files: a directory contributes all mesh files in it
-/// (.obj, .off, .ply), a file stands for itself. Sorted in natural order unless \p keep_order.
-/// \throw InputError for an argument that does not exist, or a directory with no mesh files.
+/// (.obj, .off, .ply; hidden files such as macOS's `._x.obj` skipped), a file stands for itself.
+/// Sorted in natural order unless \p keep_order. A path that does not exist is kept: reading it
+/// fails as that frame.
+/// \throw InputError for a directory with no mesh files, or a frame path that exists but is not
+/// a regular file (a directory named like a mesh file, a FIFO, a device).
 std::vector<std::string> collect_frame_paths(const std::vector<std::string>& arguments, bool keep_order);
 
 /// The clip a frame belongs to when none is named: its directory as given ("." when none),
@@ -22,7 +25,7 @@ std::string default_clip_name(const std::string& path);
 
 /// The frames of one named clip: \p pattern is a shell glob (quoted so the shell leaves it), a
 /// directory or a file; the matches in natural order.
-/// \throw InputError when nothing matches.
+/// \throw InputError when nothing matches, or a match is not a regular file.
 std::vector<std::string> expand_clip_pattern(const std::string& pattern);
 
 }  // namespace seqsim
