@@ -479,7 +479,13 @@ void read_binary(std::string_view data, const Header& header, const Layout& layo
     const bool all_scalar = std::none_of(element.properties.begin(), element.properties.end(),
                                          [](const Property& p) { return p.is_list; });
     if (!is_vertex && !is_face && all_scalar) {
-      pos += element.count * fixed_size[e];  // within the data: checked above
+      // The check above held every list at its shortest; longer lists before may leave less.
+      const std::uint64_t skip = element.count * fixed_size[e];  // no overflow: checked above
+      if (skip > static_cast<std::uint64_t>(end - pos))
+        throw InputError(path, 0, "element " + quoted(element.name) + ": the data ends " +
+                                      counted(skip - static_cast<std::uint64_t>(end - pos), "byte") +
+                                      " early (truncated file)");
+      pos += skip;
       continue;
     }
     for (std::uint64_t i = 0; i < element.count; ++i) {

@@ -222,6 +222,14 @@ std::vector<Case> ply_cases() {
     cases.push_back(rejected("binary: list longer than the data", "a.ply", ply.bytes(), "face 0, property 'vertex_indices': the data ends 788 bytes early", 0));
   }
   {
+    // A face list longer than the shortest one the size check assumes, then a skipped element
+    // of fixed size that the rest of the data cannot hold.
+    PlyBytes ply(PlyEncoding::little_endian, vertex3 + face1 + "element edge 1\nproperty int a\nproperty int b\n");
+    for (int k = 0; k < 9; ++k) ply.value(float(k == 3 || k == 7));
+    ply.value<std::uint8_t>(4).value(0).value(1).value(2).value(0).value(7);
+    cases.push_back(rejected("binary: skipped element past the end", "a.ply", ply.bytes(), "element 'edge': the data ends 4 bytes early", 0));
+  }
+  {
     // A negative list length from a signed count type.
     PlyBytes ply(PlyEncoding::big_endian, vertex3 + "element face 1\nproperty list int8 int vertex_indices\n");
     for (int k = 0; k < 9; ++k) ply.value(float(k == 3 || k == 7));
