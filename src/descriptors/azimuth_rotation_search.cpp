@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <complex>
 #include <limits>
 #include <map>
@@ -270,10 +271,12 @@ void AzimuthRotationSearch::coarse_from_query(const double* query, double* coars
 }
 
 const AzimuthRotationSearch& azimuth_rotation_search(int rings, int coarse_bins, int fine_per_coarse) {
-  thread_local std::unique_ptr<AzimuthRotationSearch> search;
-  if (!search || search->rings() != rings || search->coarse_bins() != coarse_bins ||
-      search->fine_per_coarse() != fine_per_coarse)
-    search = std::make_unique<AzimuthRotationSearch>(rings, coarse_bins, fine_per_coarse);
+  // One object per layout and thread, never replaced or freed while the thread lives: a caller
+  // may hold the reference across nested parallel work, during which this thread runs other
+  // tasks that ask for other layouts (a run has a handful of layouts, so the map stays small).
+  thread_local std::map<std::array<int, 3>, std::unique_ptr<AzimuthRotationSearch>> searches;
+  std::unique_ptr<AzimuthRotationSearch>& search = searches[{rings, coarse_bins, fine_per_coarse}];
+  if (!search) search = std::make_unique<AzimuthRotationSearch>(rings, coarse_bins, fine_per_coarse);
   return *search;
 }
 

@@ -78,3 +78,22 @@ TEST_CASE("FFT rotation search recovers a known shift exactly") {
     CHECK(found == shift);
   }
 }
+
+TEST_CASE("a thread's search objects for several layouts live side by side") {
+  // A caller holds the reference across nested parallel work, in which this thread may ask for
+  // another layout: the first object must stay valid (it used to be freed and replaced).
+  const AzimuthRotationSearch& first = azimuth_rotation_search(20, 40, 9);
+  const AzimuthRotationSearch& other = azimuth_rotation_search(10, 20, 9);
+  CHECK(&first != &other);
+  CHECK(&azimuth_rotation_search(20, 40, 9) == &first);
+  CHECK(first.rings() == 20);
+  CHECK(first.coarse_bins() == 40);
+  CHECK(other.rings() == 10);
+  Rng rng(3);
+  const auto fine = random_histogram(rng, static_cast<std::size_t>(first.rings() * first.fine_bins()));
+  std::vector<double> target(static_cast<std::size_t>(first.target_size()));
+  first.make_target(fine.data(), target.data());
+  std::vector<double> back(fine.size());
+  first.fine_from_target(target.data(), back.data());
+  for (std::size_t k = 0; k < fine.size(); ++k) CHECK(back[k] == Approx(fine[k]).margin(1e-12));
+}

@@ -73,7 +73,8 @@ class AzimuthRotationSearch {
 };
 
 /// A search object for this layout kept per thread (built on a thread's first request for a
-/// layout), so that per-pair distance calls neither lock nor re-plan.
+/// layout), so that per-pair distance calls neither lock nor re-plan. The reference stays valid
+/// for the thread's lifetime, also across nested parallel work that asks for other layouts.
 const AzimuthRotationSearch& azimuth_rotation_search(int rings, int coarse_bins, int fine_per_coarse);
 
 }  // namespace seqsim
