@@ -1,6 +1,7 @@
 #include "seqsim/descriptors/descriptor.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <sstream>
 #include <type_traits>
 
@@ -44,6 +45,13 @@ void Descriptor::set_parameter(const std::string& name, const std::string& value
             const auto [ptr, ec] = std::from_chars(value.data(), end, parsed);
             if (value.empty() || ec != std::errc() || ptr != end)
               throw OptionError("parameter " + where + ": cannot read '" + value + "' as a number");
+            if constexpr (std::is_floating_point_v<T>) {
+              // inf, nan and subnormal values parse but make no sense as a size, range or weight,
+              // and a subnormal range overflows every bin computation that divides by it.
+              if (!std::isfinite(parsed) || (parsed != 0 && !std::isnormal(parsed)))
+                throw OptionError("parameter " + where + ": '" + value +
+                                  "' is not a finite number of normal magnitude");
+            }
           }
           const T previous = *target;
           *target = parsed;

@@ -6,12 +6,20 @@
 #include <cmath>
 #include <vector>
 
+#include "seqsim/core/error.hpp"
+
 namespace seqsim {
 
 int clamped_bin(double value, double upper, int bins) {
   const double scaled = value / upper * bins;
-  if (!(scaled > 0.0)) return 0;
-  return std::min(bins - 1, static_cast<int>(scaled));
+  // Compared as doubles before the cast: a value far beyond the range (a frame much larger than
+  // the run's first, or a tiny range) would overflow int, and NaN would land silently in bin 0.
+  if (std::isnan(scaled))
+    throw NumericalError("a histogram value is not a number (NaN): the frame has a non-finite coordinate or the "
+                         "range is degenerate");
+  if (scaled <= 0.0) return 0;
+  if (scaled >= static_cast<double>(bins)) return bins - 1;
+  return static_cast<int>(scaled);
 }
 
 Eigen::VectorXd sampled_histogram(int samples, int bins, std::uint64_t seed, std::uint64_t stream,

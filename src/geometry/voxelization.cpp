@@ -74,6 +74,13 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
     throw NumericalError(message.str());
   }
 
+  // OpenVDB addresses voxels with 32-bit coordinates: a frame far from the origin in voxel units
+  // (a stray coordinate of 1e9 against a voxel of a few centimetres) has no valid index.
+  constexpr double max_index = 1 << 28;
+  if (!((lo / dx).cwiseAbs().maxCoeff() < max_index && (hi / dx).cwiseAbs().maxCoeff() < max_index))
+    throw NumericalError("voxelization: the frame lies more than 2^28 voxels from the origin; it is far from the "
+                         "run's first frame, which fixed the voxel size");
+
   // Wall half-thickness r (voxels) and the reach of the signed-distance search.
   const double r = std::sqrt(3.0) / 2.0 + options.hole_closing;
   const int reach = static_cast<int>(std::ceil(2.0 * r + 1.5));

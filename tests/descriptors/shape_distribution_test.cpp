@@ -1,10 +1,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/d1_shape_distribution.hpp"
 #include "seqsim/descriptors/d2_shape_distribution.hpp"
+#include "seqsim/descriptors/sampled_histogram.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "test_support.hpp"
 
@@ -106,4 +108,27 @@ TEST_CASE("D2 rejects bad parameters and a surface without area") {
   flat.F << 0, 1, 2;
   const FrameContext frame(flat, 0, 1, 1.0);
   CHECK_THROWS_AS(d2.compute(frame), NumericalError);
+}
+
+TEST_CASE("histogram bins clamp far values and refuse NaN") {
+  CHECK(clamped_bin(0.5, 1.0, 4) == 2);
+  CHECK(clamped_bin(-3.0, 1.0, 4) == 0);
+  CHECK(clamped_bin(1.0, 1.0, 4) == 3);
+  // Beyond int range once scaled: a frame 1e9 times the run's first, or a tiny range.
+  CHECK(clamped_bin(1e300, 1.0, 4) == 3);
+  CHECK(clamped_bin(1.0, 4.9e-324, 64) == 63);
+  CHECK(clamped_bin(std::numeric_limits<double>::infinity(), 1.0, 4) == 3);
+  CHECK_THROWS_AS(clamped_bin(std::nan(""), 1.0, 4), NumericalError);
+  CHECK_THROWS_AS(clamped_bin(0.0, 0.0, 4), NumericalError);  // 0 / 0
+}
+
+TEST_CASE("a real parameter must be a finite number of normal magnitude") {
+  D2ShapeDistribution d2;
+  for (const char* value : {"inf", "-inf", "nan", "1e-320", "1e400"}) {
+    INFO(value);
+    CHECK_THROWS_AS(d2.set_parameter("range", value), OptionError);
+  }
+  CHECK(d2.params().range == D2Parameters{}.range);  // a refused value leaves it as it was
+  d2.set_parameter("range", "1e-300");
+  CHECK(d2.params().range == 1e-300);
 }

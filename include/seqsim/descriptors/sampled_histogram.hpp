@@ -11,7 +11,8 @@
 namespace seqsim {
 
 /// Bin of \p value in [0, upper) split into \p bins equal bins; values at or beyond \p upper go
-/// to the last bin (so every sample counts and the histogram still sums to one).
+/// to the last bin (so every sample counts and the histogram still sums to one), values at or
+/// below 0 to the first. \throw NumericalError for NaN (a value or a range that is not a number).
 int clamped_bin(double value, double upper, int bins);
 
 /// Draws \p samples values with \p draw_bin (which returns a bin in [0, bins)) and returns the
