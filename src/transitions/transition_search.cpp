@@ -2,18 +2,43 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 #include <tuple>
 
 #include "seqsim/core/error.hpp"
 
 namespace seqsim {
 
+namespace {
+
+void require_range(double value, double low, double high, bool low_open, const char* option, const char* unit) {
+  const bool above_low = low_open ? value > low : value >= low;
+  if (!(std::isfinite(value) && above_low && value <= high)) {
+    std::ostringstream message;
+    message << option << " must be in " << (low_open ? "(" : "[") << low << ", " << high << "] " << unit << ", not "
+            << value;
+    throw OptionError(message.str());
+  }
+}
+
+}  // namespace
+
+void validate(const TransitionParameters& p) {
+  require_range(p.fps, 0.0, TransitionParameters::max_fps, true, "--fps", "frames per second");
+  require_range(p.window_seconds, 0.0, TransitionParameters::max_seconds, false, "--window", "seconds");
+  require_range(p.min_gap_seconds, 0.0, TransitionParameters::max_seconds, false, "--min-gap", "seconds");
+  require_range(p.threshold, 0.0, std::numeric_limits<double>::max(), false, "--transition-threshold", "");
+  require_range(p.threshold_factor, 0.0, 1e6, true, "--transition-factor", "");
+  if (p.neighbourhood_frames < 0) throw OptionError("the transition neighbourhood must be 0 or more frames");
+}
+
 int TransitionParameters::half_window() const {
-  return std::max(0, static_cast<int>(std::lround(window_seconds * fps / 2.0)));
+  return std::max(0, static_cast<int>(std::lround(std::min(window_seconds * fps / 2.0, 1e9))));
 }
 
 int TransitionParameters::min_gap_frames() const {
-  return std::max(1, static_cast<int>(std::lround(min_gap_seconds * fps)));
+  return std::max(1, static_cast<int>(std::lround(std::min(min_gap_seconds * fps, 1e9))));
 }
 
 Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const ClipLayout& layout, int half_window) {
@@ -22,16 +47,18 @@ Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const Cl
     throw OptionError("time filter: the matrix is " + std::to_string(distance.rows()) + " x " +
                       std::to_string(distance.cols()) + " but the layout has " + std::to_string(n) + " rows");
   if (half_window == 0) return distance;
+  // Offsets beyond n rows leave every clip: a window longer than the run only weighs what exists.
+  const int reach = std::min(half_window, n);
   // Offsets of each row within its clip, computed once: -1 where the clip ends.
-  Eigen::MatrixXi offset_rows(n, 2 * half_window + 1);
+  Eigen::MatrixXi offset_rows(n, 2 * reach + 1);
   for (int i = 0; i < n; ++i)
-    for (int k = -half_window; k <= half_window; ++k) offset_rows(i, k + half_window) = layout.row_at_offset(i, k);
+    for (int k = -reach; k <= reach; ++k) offset_rows(i, k + reach) = layout.row_at_offset(i, k);
   Eigen::MatrixXd filtered(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       double sum = 0.0, weight = 0.0;
-      for (int k = -half_window; k <= half_window; ++k) {
-        const int a = offset_rows(i, k + half_window), b = offset_rows(j, k + half_window);
+      for (int k = -reach; k <= reach; ++k) {
+        const int a = offset_rows(i, k + reach), b = offset_rows(j, k + reach);
         if (a < 0 || b < 0) continue;
         const double c = half_window + 1 - std::abs(k);
         sum += c * distance(a, b);
@@ -77,7 +104,7 @@ double median_consecutive_distance(const Eigen::MatrixXd& filtered, const ClipLa
 
 TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const ClipLayout& layout,
                                         const TransitionParameters& params) {
-  if (!(params.fps > 0.0)) throw OptionError("--fps must be positive");
+  validate(params);
   TransitionSearchResult result;
   result.half_window = params.half_window();
   result.min_gap_frames = params.min_gap_frames();
@@ -85,8 +112,10 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
   const Eigen::MatrixXd& filtered = result.filtered;
   result.threshold =
       params.threshold > 0.0 ? params.threshold : params.threshold_factor * median_consecutive_distance(filtered, layout);
-  const int radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2 * result.half_window + 1;
   const int n = layout.rows();
+  const long radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2L * result.half_window + 1;
+  // Offsets (positions in a clip) beyond n rows reach no row: the search loops need go no further.
+  const int search_radius = static_cast<int>(std::min<long>(radius, n));
   auto allowed = [&](int a, int b) {
     if (a == b) return false;
     if (layout.clip_of_row[static_cast<std::size_t>(a)] != layout.clip_of_row[static_cast<std::size_t>(b)]) return true;
@@ -100,10 +129,10 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
       const double cost = filtered(i, j);
       if (!(cost < result.threshold) || !allowed(i, j)) continue;
       bool minimum = true;
-      for (int a = -radius; a <= radius && minimum; ++a) {
+      for (int a = -search_radius; a <= search_radius && minimum; ++a) {
         const int p = layout.row_at_offset(i, a);
         if (p < 0) continue;
-        for (int b = -radius; b <= radius; ++b) {
+        for (int b = -search_radius; b <= search_radius; ++b) {
           const int q = layout.row_at_offset(j, b);
           if (q < 0 || !allowed(p, q)) continue;
           if (filtered(p, q) < cost) {

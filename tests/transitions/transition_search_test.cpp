@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "seqsim/core/error.hpp"
 #include "seqsim/transitions/transition_search.hpp"
 
 using namespace seqsim;
@@ -87,4 +88,56 @@ TEST_CASE("normalised combination weights matrices of different units alike") {
   b = 100.0 * a;
   const Eigen::MatrixXd c = combine_normalised({{a, 0.5}, {b, 0.5}});
   CHECK(c.isApprox(a / 2.0));  // both medians are 2 and 200
+}
+
+TEST_CASE("transition parameters are checked against their ranges") {
+  CHECK_NOTHROW(validate(TransitionParameters{}));
+  const auto refused = [](auto change) {
+    TransitionParameters p;
+    change(p);
+    return [p] { validate(p); };
+  };
+  CHECK_THROWS_AS(refused([](auto& p) { p.fps = 0; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.fps = std::nan(""); })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.fps = 1e9; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.window_seconds = 1e7; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.window_seconds = -1; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.min_gap_seconds = INFINITY; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.threshold = -1; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.threshold_factor = 0; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.neighbourhood_frames = -1; })(), OptionError);
+}
+
+TEST_CASE("a window or neighbourhood longer than the run gives the result of one as long as the run") {
+  std::vector<double> poses;
+  for (int k = 0; k < 30; ++k) poses.push_back(std::sin(0.5 * k));
+  const Eigen::MatrixXd d = pose_distances(poses);
+  const ClipLayout one = ClipLayout::single_clip(30);
+  // Offsets beyond the run reach no frame, so the filter weighs only what exists, with the
+  // triangular weights of the half-window given.
+  const int w = 1'000'000;
+  const Eigen::MatrixXd huge = time_filtered_distance(d, one, w);
+  for (int i : {0, 7, 29})
+    for (int j : {0, 13, 29}) {
+      double sum = 0.0, weight = 0.0;
+      for (int k = -29; k <= 29; ++k)
+        if (i + k >= 0 && i + k < 30 && j + k >= 0 && j + k < 30) {
+          sum += (w + 1.0 - std::abs(k)) * d(i + k, j + k);
+          weight += w + 1.0 - std::abs(k);
+        }
+      CHECK(huge(i, j) == Approx(sum / weight).epsilon(1e-12));
+    }
+  TransitionParameters wide;
+  wide.fps = 1000;
+  wide.window_seconds = 0.002;
+  wide.threshold_factor = 1e5;
+  wide.neighbourhood_frames = 1'000'000'000;
+  TransitionParameters run_long = wide;
+  run_long.neighbourhood_frames = 30;
+  const auto a = find_transitions(d, one, wide), b = find_transitions(d, one, run_long);
+  REQUIRE(a.transitions.size() == b.transitions.size());
+  for (std::size_t k = 0; k < a.transitions.size(); ++k) {
+    CHECK(a.transitions[k].from == b.transitions[k].from);
+    CHECK(a.transitions[k].to == b.transitions[k].to);
+  }
 }

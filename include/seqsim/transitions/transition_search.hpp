@@ -33,10 +33,19 @@ struct TransitionParameters {
   /// 0 = the window length 2w + 1.
   int neighbourhood_frames = 0;
 
+  /// Limits checked by validate(): a capture rate beyond any camera's, a window or gap beyond
+  /// any motion's (they exist so that a typo cannot make the search run for hours).
+  static constexpr double max_fps = 1000.0;
+  static constexpr double max_seconds = 3600.0;
+
   /// 2w + 1 rounded to frames: w = round(window_seconds * fps / 2), at least 0.
   int half_window() const;
   int min_gap_frames() const;
 };
+
+/// Checks every field against its range (fps in (0, max_fps], times in [0, max_seconds],
+/// thresholds finite and not negative). \throw OptionError naming the command-line option.
+void validate(const TransitionParameters& params);
 
 /// A transition: from row `from` jump to row `to`; the frames around them look alike, and
 /// playback continues with the frames after `to`. Cost is D_w(from, to).
