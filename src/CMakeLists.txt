@@ -1,6 +1,7 @@
 # Library sources, one list per module (no globbing: a new file is added here on purpose).
 target_sources(seqsim PRIVATE
   core/error.cpp
+  core/axis.cpp
   geometry/triangle_soup.cpp
   geometry/signed_volume.cpp
   geometry/surface_sampler.cpp
@@ -12,6 +13,7 @@ target_sources(seqsim PRIVATE
   io/npy.cpp
   io/obj_writer.cpp
   io/csv_table.cpp
+  io/run_directory.cpp
   similarity/metrics.cpp
   descriptors/frame_context.cpp
   descriptors/descriptor.cpp

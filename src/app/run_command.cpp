@@ -30,6 +30,11 @@ namespace po = boost::program_options;
 namespace seqsim::app {
 namespace {
 
+/// Option ranges: more threads than any machine has cores, or more frames in flight than any
+/// memory holds, is a typo, and TBB would try to honour it.
+constexpr int max_threads = 1024;
+constexpr int max_frames_in_flight = 100'000;
+
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested.store(true); }
 
@@ -181,7 +186,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
        "distance per descriptor, e.g. d2=chi2,shell=l1, or one metric for all: l1, l2, chi2, correlation")
       ("param,p", po::value(&parameter_specs)->composing(),
        "descriptor parameter, e.g. d2.samples=200000 (repeatable; see --list-descriptors); settings for descriptors not selected are ignored")
-      ("threads,j", po::value(&threads)->default_value(0), "worker threads, 0 = all cores (results do not depend on it)")
+      ("threads,j", po::value(&threads)->default_value(0),
+       "worker threads, 0 = all cores, at most 1024 (results do not depend on it)")
       ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it and the frame index")
       ("on-error", po::value(&on_error)->default_value("fail"),
        "fail: stop at the first bad frame, keep what finished, exit 1; skip: record it and go on")
@@ -197,7 +203,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
-       "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2")
+       "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2, at most 100000")
       ("per-vertex", po::value(&per_vertex),
        "df,cf: also write each frame's per-vertex DF / CF values (normalised, as binned by df, cf, cdf) to "
        "OUTPUT/per_vertex/<frame index>_<df|cf>.npy, #V x 1 float32")
@@ -234,8 +240,11 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   }
   if (inputs.empty() && clip_specs.empty()) throw OptionError("no frames given");
   if (clip_specs.size() % 2 != 0) throw OptionError("--clip takes a name and a pattern: --clip walk 'walk/*.obj'");
-  if (threads < 0) throw OptionError("--threads must be 0 or positive");
-  if (max_in_flight < 0) throw OptionError("--max-in-flight must be 0 or positive");
+  if (threads < 0 || threads > max_threads)
+    throw OptionError("--threads must be in [0, " + std::to_string(max_threads) + "], not " + std::to_string(threads));
+  if (max_in_flight < 0 || max_in_flight > max_frames_in_flight)
+    throw OptionError("--max-in-flight must be in [0, " + std::to_string(max_frames_in_flight) + "], not " +
+                      std::to_string(max_in_flight));
 
   RunConfig config;
   config.threads = threads;
@@ -245,7 +254,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   else if (on_error == "skip") config.on_error = OnError::Skip;
   else throw OptionError("--on-error must be fail or skip, not '" + on_error + "'");
   if (up != "x" && up != "y" && up != "z") throw OptionError("--up must be x, y or z, not '" + up + "'");
-  config.up_axis = up[0] - 'x';
+  config.up_axis = parse_axis(up);
   const std::vector<std::string> names = descriptor_list == "all" ? descriptor_names() : split_list(descriptor_list);
   for (const std::string& name : names) {
     std::shared_ptr<Descriptor> descriptor = make_descriptor(name);
@@ -259,6 +268,10 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   if (!dictionary_specs.empty()) apply_dictionary(dictionary_specs, threads, config.descriptors);
   if (!per_vertex.empty())
     config.frame_hook = per_vertex_writer(output_directory + "/per_vertex", split_list(per_vertex), config.descriptors);
+
+  // Everything that can be checked without a frame is checked before the first one is read.
+  if (!vm.count("no-transitions")) check_transition_options(transition_options, config.descriptors);
+  prepare_output_directory(output_directory);
 
   RunProvenance provenance;
   provenance.keep_order = vm.count("keep-order") > 0;
@@ -301,14 +314,14 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   write_run_json(output_directory, config, result, provenance);
 
   std::size_t ok = 0;
-  for (const auto& frame : result.frames) ok += frame.status == "ok";
+  for (const auto& frame : result.frames) ok += frame.status == FrameStatus::Ok;
   if (!vm.count("quiet"))
     std::fprintf(stderr, "seqsim: %zu frames, %zu failed, %zu descriptors, %.2f s -> %s\n", result.frames.size(),
                  result.failed_frames, result.descriptor_names.size(), result.wall_seconds,
                  output_directory.c_str());
   if (!vm.count("quiet") && !transition_summary.empty()) std::fprintf(stderr, "seqsim: %s\n", transition_summary.c_str());
   for (const auto& frame : result.frames)
-    if (frame.status != "ok") std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
+    if (frame.status != FrameStatus::Ok) std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
   if (result.interrupted) {
     std::fprintf(stderr, "seqsim: interrupted; the %zu finished frames were written\n", ok);
     return 130;

@@ -2,7 +2,11 @@
 // Command-line options for transition search, shared by run, transitions and path.
 
 #include <boost/program_options.hpp>
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "seqsim/descriptors/descriptor.hpp"
 
 #include "seqsim/transitions/run_transitions.hpp"
 
@@ -16,6 +20,17 @@ struct TransitionOptions {
 /// Adds --fps, --window, --min-gap, --transition-threshold, --transition-factor,
 /// --transition-descriptor, bound to \p options.
 boost::program_options::options_description transition_options_description(TransitionOptions& options);
+
+/// The descriptors driving transitions, by the run's full names: the default choice for "auto",
+/// else the list given, aliases resolved. \throw OptionError for a malformed list or a name the
+/// run does not have.
+std::vector<WeightedDescriptor> transition_descriptors(const TransitionOptions& options,
+                                                       const std::vector<std::string>& names);
+
+/// Checks the transition options against their ranges and the descriptors a run will compute,
+/// before the run starts. \throw OptionError.
+void check_transition_options(const TransitionOptions& options,
+                              const std::vector<std::shared_ptr<Descriptor>>& descriptors);
 
 /// Computes the transitions of a run and writes transitions.json/.csv and motion_graph.dot;
 /// returns a one-line summary.

@@ -26,22 +26,52 @@ namespace po = boost::program_options;
 namespace seqsim::app {
 namespace {
 
-/// Settings of the transitions.json a run left, so `path` uses the graph the user saw.
+/// A playlist is held in memory and written as CSV and JSON: ten million frames (over four days
+/// at 25 fps) is more than any use and still fits.
+constexpr int max_walk_frames = 10'000'000;
+
+/// Settings of the transitions.json a run left, so `path` uses the graph the user saw. A file
+/// that is present but malformed is an error naming it, never a silent fallback to defaults.
 void load_saved_parameters(const std::string& directory, TransitionOptions& options) {
-  std::ifstream in((std::filesystem::path(directory) / "transitions.json").string());
+  const std::string path = (std::filesystem::path(directory) / "transitions.json").string();
+  std::ifstream in(path, std::ios::binary);
   if (!in) return;
   const nlohmann::json saved = nlohmann::json::parse(in, nullptr, false);
-  if (saved.is_discarded() || !saved.contains("parameters")) return;
-  const auto& p = saved["parameters"];
-  options.parameters.fps = p.value("fps", options.parameters.fps);
-  options.parameters.window_seconds = p.value("window_seconds", options.parameters.window_seconds);
-  options.parameters.min_gap_seconds = p.value("min_gap_seconds", options.parameters.min_gap_seconds);
-  options.parameters.threshold = p.value("threshold", options.parameters.threshold);
-  options.parameters.threshold_factor = p.value("threshold_factor", options.parameters.threshold_factor);
-  options.parameters.neighbourhood_frames = p.value("neighbourhood_frames", options.parameters.neighbourhood_frames);
+  if (saved.is_discarded() || !saved.is_object()) throw InputError(path, 0, "not valid JSON (an object expected)");
+  if (!saved.contains("parameters")) return;
+  const nlohmann::json& p = saved["parameters"];
+  if (!p.is_object()) throw InputError(path, 0, "\"parameters\" is not an object");
+  const auto number = [&](const char* key, double& field) {
+    if (!p.contains(key)) return;
+    if (!p[key].is_number()) throw InputError(path, 0, std::string("parameters.") + key + " is not a number");
+    field = p[key].get<double>();
+  };
+  TransitionParameters& t = options.parameters;
+  number("fps", t.fps);
+  number("window_seconds", t.window_seconds);
+  number("min_gap_seconds", t.min_gap_seconds);
+  number("threshold", t.threshold);
+  number("threshold_factor", t.threshold_factor);
+  if (p.contains("neighbourhood_frames")) {
+    const nlohmann::json& frames = p["neighbourhood_frames"];
+    if (!frames.is_number_integer() || frames.get<long long>() < 0 || frames.get<long long>() > 1'000'000'000)
+      throw InputError(path, 0, "parameters.neighbourhood_frames is not a frame count in [0, 1e9]");
+    t.neighbourhood_frames = frames.get<int>();
+  }
+  try {
+    validate(t);
+  } catch (const OptionError& error) {
+    throw InputError(path, 0, std::string("saved parameters: ") + error.what());
+  }
+  const nlohmann::json descriptors = saved.value("descriptors", nlohmann::json::array());
+  if (!descriptors.is_array()) throw InputError(path, 0, "\"descriptors\" is not an array");
   std::string spec;
-  for (const auto& d : saved.value("descriptors", nlohmann::json::array()))
-    spec += (spec.empty() ? "" : ",") + d.value("name", std::string()) + ":" + std::to_string(d.value("weight", 1.0));
+  for (const auto& d : descriptors) {
+    if (!d.is_object() || !d.contains("name") || !d["name"].is_string() ||
+        (d.contains("weight") && !d["weight"].is_number()))
+      throw InputError(path, 0, "a \"descriptors\" entry needs a \"name\" string and a numeric \"weight\"");
+    spec += (spec.empty() ? "" : ",") + d["name"].get<std::string>() + ":" + std::to_string(d.value("weight", 1.0));
+  }
   if (!spec.empty()) options.descriptors = spec;
 }
 
@@ -144,7 +174,7 @@ int path_command(const std::vector<std::string>& args) {
       ("help,h", "print this help and exit")
       ("from", po::value(&from), "CLIP:FRAME (or FRAME for a one-clip run) where the cheapest path starts")
       ("to", po::value(&to), "CLIP:FRAME where it ends")
-      ("walk", po::value(&walk), "instead: a random walk of this many frames that avoids repeating itself")
+      ("walk", po::value(&walk), "instead: a random walk of this many frames (1 to 10000000) that avoids repeating itself")
       ("start", po::value(&start), "first frame of the walk (default: the first frame in the graph)")
       ("seed", po::value(&seed)->default_value(1), "seed of the walk")
       ("penalty", po::value(&penalty)->default_value(-1.0, "auto"),
@@ -169,11 +199,12 @@ int path_command(const std::vector<std::string>& args) {
   if ((walk > 0) == (!from.empty() || !to.empty()))
     throw OptionError("give either --from and --to, or --walk");
   if (walk == 0 && (from.empty() || to.empty())) throw OptionError("--from and --to go together");
+  if (walk < 0 || walk > max_walk_frames)
+    throw OptionError("--walk must be in [1, " + std::to_string(max_walk_frames) + "] frames");
   const RunDirectory run = read_run_directory(directory);
   TransitionOptions options;
   load_saved_parameters(directory, options);
-  const auto descriptors = options.descriptors == "auto" ? default_transition_descriptors(run.descriptor_names)
-                                                         : parse_transition_descriptors(options.descriptors);
+  const auto descriptors = transition_descriptors(options, run.descriptor_names);
   const RunTransitions t = compute_run_transitions(run.descriptor_names, run.matrices, run.layout, descriptors, options.parameters);
   std::vector<PlaylistEntry> playlist;
   if (walk > 0) {

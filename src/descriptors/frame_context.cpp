@@ -2,7 +2,7 @@
 
 namespace seqsim {
 
-RunReference RunReference::from_first_frame(const TriangleSoup& mesh, int up_axis) {
+RunReference RunReference::from_first_frame(const TriangleSoup& mesh, Axis up_axis) {
   RunReference reference;
   reference.length = centroid_ball_diameter(mesh);
   reference.first_frame_extent = bounding_box_extent(mesh);
@@ -17,7 +17,7 @@ FrameContext::FrameContext(const TriangleSoup& mesh, std::size_t frame_index, st
 
 FrameContext::FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed,
                            double reference_length)
-    : FrameContext(mesh, frame_index, seed, RunReference{reference_length, bounding_box_extent(mesh), 1, nullptr}) {}
+    : FrameContext(mesh, frame_index, seed, RunReference{reference_length, bounding_box_extent(mesh), Axis::Y, nullptr}) {}
 
 void FrameContext::compute_areas() const {
   std::call_once(areas_once_, [this] {

@@ -71,8 +71,8 @@ WeightedPoints rotated_about_centre(const WeightedPoints& points, const Eigen::M
   return out;
 }
 
-SphericalAxes up_axes(int up_axis) {
-  if (up_axis < 0 || up_axis > 2) throw OptionError("up axis must be 0 (x), 1 (y) or 2 (z)");
+SphericalAxes up_axes(Axis up) {
+  const int up_axis = axis_index(up);
   SphericalAxes axes = SphericalAxes::Zero();
   // Cyclic order (a, b, u) = (u+1, u+2, u) keeps the frame right-handed.
   axes(0, (up_axis + 1) % 3) = 1.0;

@@ -101,7 +101,7 @@ std::vector<Eigen::Matrix3d> tilt_rotations(const RotationSearchParameters& sear
 }
 
 Eigen::VectorXd rotation_histogram_vector(const WeightedPoints& points, const SphericalBinParameters& bins,
-                                          const RotationSearchParameters& search, double length, int up_axis) {
+                                          const RotationSearchParameters& search, double length, Axis up_axis) {
   const RotationHistogramLayout layout = rotation_layout(bins, search);
   const AzimuthRotationSearch& fft = search_for(layout);
   const SphericalAxes axes = up_axes(up_axis);

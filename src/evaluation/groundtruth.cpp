@@ -44,17 +44,6 @@ bool faces_match_up_to_dropped(const Faces& a, const Faces& b) {
 
 }  // namespace
 
-Axis parse_axis(const std::string& name) {
-  std::string lower = name;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (lower == "x") return Axis::X;
-  if (lower == "y") return Axis::Y;
-  if (lower == "z") return Axis::Z;
-  throw OptionError("axis must be x, y or z, not '" + name + "'");
-}
-
-std::string axis_name(Axis axis) { return axis == Axis::X ? "x" : axis == Axis::Y ? "y" : "z"; }
-
 double height_along(const Vertices& V, Axis up) {
   if (V.rows() == 0) return 0.0;
   const auto column = V.col(static_cast<Eigen::Index>(up));

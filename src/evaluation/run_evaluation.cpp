@@ -19,6 +19,7 @@
 #include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/npy.hpp"
+#include "seqsim/io/run_directory.hpp"
 #include "seqsim/version.hpp"
 
 namespace seqsim {
@@ -31,48 +32,6 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 
 std::string in_directory(const std::string& directory, const std::string& name) {
   return (fs::path(directory) / name).string();
-}
-
-struct DescriptorMatrix {
-  std::string name;
-  std::string file;  ///< relative to the run directory
-};
-
-struct RunFiles {
-  std::vector<DescriptorMatrix> descriptors;
-  std::optional<Axis> up;  ///< the run's --up, when run.json records it
-};
-
-RunFiles read_run_json(const std::string& run_json_path) {
-  std::ifstream in(run_json_path, std::ios::binary);
-  if (!in) throw InputError(run_json_path, 0, "cannot open: not a finished seqsim run directory");
-  nlohmann::json run;
-  try {
-    run = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& error) {
-    throw InputError(run_json_path, 0, std::string("not valid JSON: ") + error.what());
-  }
-  if (!run.is_object() || !run.contains("descriptors") || !run["descriptors"].is_array())
-    throw InputError(run_json_path, 0, "no \"descriptors\" array");
-  RunFiles files;
-  if (run.contains("up_axis") && run["up_axis"].is_string()) {
-    try {
-      files.up = parse_axis(run["up_axis"].get<std::string>());
-    } catch (const OptionError&) {
-      throw InputError(run_json_path, 0, "\"up_axis\" is not x, y or z");
-    }
-  }
-  for (const auto& entry : run["descriptors"]) {
-    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string() || !entry.contains("matrix") ||
-        !entry["matrix"].is_string())
-      throw InputError(run_json_path, 0, "a descriptor entry lacks a \"name\" or \"matrix\" string");
-    DescriptorMatrix descriptor{entry["name"].get<std::string>(), entry["matrix"].get<std::string>()};
-    // The name becomes a file name under roc/.
-    if (descriptor.name.empty() || descriptor.name.find_first_of("/\\") != std::string::npos)
-      throw InputError(run_json_path, 0, "descriptor name '" + descriptor.name + "' is not a plain name");
-    files.descriptors.push_back(std::move(descriptor));
-  }
-  return files;
 }
 
 /// Reads every mesh in parallel; the first failure in frame order is the one reported.
@@ -272,38 +231,12 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
 
 }  // namespace
 
-EvaluatedFrames read_evaluated_frames(const std::string& frames_csv_path) {
-  const CsvTable table = read_csv(frames_csv_path);
-  const std::size_t path_column = table.required_column("path");
-  const std::size_t status_column = table.required_column("status");
-  const std::size_t row_column = table.required_column("matrix_row");
-  const std::optional<std::size_t> clip_column = table.column("clip");
-
-  std::vector<const CsvRecord*> by_row;
-  std::vector<std::pair<long, const CsvRecord*>> used;
-  for (const CsvRecord& record : table.records) {
-    if (record.fields[status_column] != "ok") continue;
-    const std::string& text = record.fields[row_column];
-    long row = 0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), row);
-    if (error != std::errc() || end != text.data() + text.size())
-      throw InputError(frames_csv_path, record.line, "matrix_row '" + text + "' is not an integer");
-    if (row >= 0) used.emplace_back(row, &record);
-  }
-  by_row.assign(used.size(), nullptr);
-  for (const auto& [row, record] : used) {
-    if (row >= static_cast<long>(used.size()))
-      throw InputError(frames_csv_path, record->line,
-                       "matrix_row " + std::to_string(row) + " is beyond the " + std::to_string(used.size()) +
-                           " frames that have one");
-    if (by_row[static_cast<std::size_t>(row)])
-      throw InputError(frames_csv_path, record->line, "matrix_row " + std::to_string(row) + " appears twice");
-    by_row[static_cast<std::size_t>(row)] = record;
-  }
+EvaluatedFrames evaluated_frames(const RunIndex& run) {
   EvaluatedFrames frames;
-  for (const CsvRecord* record : by_row) {
-    frames.paths.push_back(record->fields[path_column]);
-    if (clip_column) frames.clips.push_back(record->fields[*clip_column]);
+  for (std::size_t row = 0; row < run.rows(); ++row) {
+    const RunFrame& frame = run.frame_of_row(row);
+    frames.paths.push_back(run.frame_path(frame));
+    frames.clips.push_back(frame.clip);
   }
   return frames;
 }
@@ -318,24 +251,18 @@ RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions
   evaluation.directory = directory;
   evaluation.options = options;
 
-  const std::string frames_csv_path = in_directory(directory, "frames.csv");
-  evaluation.frames = read_evaluated_frames(frames_csv_path);
+  const RunIndex run = read_run_index(directory);
+  const std::string& frames_csv_path = run.frames_csv_path;
+  evaluation.frames = evaluated_frames(run);
   const std::size_t n = evaluation.frames.paths.size();
   if (n == 0) throw InputError(frames_csv_path, 0, "no frame has status ok and a matrix row");
-  const RunFiles run = read_run_json(in_directory(directory, "run.json"));
   if (!evaluation.options.up) evaluation.options.up = run.up.value_or(Axis::Y);
   std::vector<Eigen::MatrixXd> matrices;
-  for (const DescriptorMatrix& descriptor : run.descriptors) {
-    const std::string path = in_directory(directory, descriptor.file);
-    const MatrixXfRowMajor matrix = read_npy(path);
-    if (matrix.rows() != static_cast<Eigen::Index>(n) || matrix.cols() != static_cast<Eigen::Index>(n))
-      throw InputError(path, 0,
-                       "is " + std::to_string(matrix.rows()) + " x " + std::to_string(matrix.cols()) + " but " +
-                           frames_csv_path + " has " + std::to_string(n) + " frames with a matrix row");
-    matrices.push_back(matrix.cast<double>());
+  for (std::size_t d = 0; d < run.descriptors.size(); ++d) {
+    matrices.push_back(read_run_matrix(run, d).cast<double>());
     DescriptorEvaluation entry;
-    entry.name = descriptor.name;
-    entry.matrix_file = descriptor.file;
+    entry.name = run.descriptors[d].name;
+    entry.matrix_file = run.descriptors[d].matrix;
     evaluation.descriptors.push_back(std::move(entry));
   }
   if (!options.classes_path.empty()) evaluation.classification = read_cla(options.classes_path);

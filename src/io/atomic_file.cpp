@@ -2,20 +2,32 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "seqsim/core/error.hpp"
 
 namespace seqsim {
+namespace {
+
+/// ": <reason>" from errno when the failed call set it, else nothing.
+std::string reason(int code) { return code != 0 ? std::string(": ") + std::strerror(code) : std::string(); }
+
+}  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   const std::filesystem::path target(path_);
   temporary_path_ = (target.parent_path() / ("." + target.filename().string() + ".tmp." +
                                              std::to_string(::getpid())))
                         .string();
+  errno = 0;
   stream_.open(temporary_path_, std::ios::binary | std::ios::trunc);
-  if (!stream_) throw OutputError("cannot write " + temporary_path_);
+  if (!stream_) {
+    const int code = errno;
+    throw OutputError("cannot write " + temporary_path_ + reason(code));
+  }
 }
 
 AtomicFile::~AtomicFile() {
@@ -26,12 +38,18 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::commit() {
+  errno = 0;
   stream_.flush();
   const bool ok = static_cast<bool>(stream_);
   stream_.close();
-  if (!ok || stream_.fail()) throw OutputError("error while writing " + temporary_path_);
-  if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0)
-    throw OutputError("cannot rename " + temporary_path_ + " to " + path_);
+  if (!ok || stream_.fail()) {
+    const int code = errno;
+    throw OutputError("error while writing " + temporary_path_ + reason(code));
+  }
+  if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
+    const int code = errno;
+    throw OutputError("cannot rename " + temporary_path_ + " to " + path_ + reason(code));
+  }
   committed_ = true;
 }
 

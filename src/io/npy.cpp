@@ -1,7 +1,9 @@
 #include "seqsim/io/npy.hpp"
 
+#include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 
@@ -31,6 +33,10 @@ void write_npy(const std::string& path, const MatrixXfRowMajor& matrix) {
 }
 
 MatrixXfRowMajor read_npy(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "cannot open NPY file (missing or not a file)");
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(path, 0, "cannot read the size of the NPY file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open NPY file");
   char magic[10];
@@ -39,20 +45,37 @@ MatrixXfRowMajor read_npy(const std::string& path) {
   const std::size_t header_length =
       static_cast<unsigned char>(magic[8]) | (static_cast<std::size_t>(static_cast<unsigned char>(magic[9])) << 8);
   if (magic[6] != 1) throw InputError(path, 0, "only NPY version 1.0 is supported");
+  if (10 + header_length > file_size) throw InputError(path, 0, "NPY header is truncated");
   std::string header(header_length, '\0');
   in.read(header.data(), static_cast<std::streamsize>(header_length));
+  if (!in) throw InputError(path, 0, "NPY header is truncated");
   std::smatch m;
   const bool is_f4 = header.find("'<f4'") != std::string::npos;
   const bool is_f8 = header.find("'<f8'") != std::string::npos;
   if ((!is_f4 && !is_f8) || header.find("'fortran_order': False") == std::string::npos ||
-      !std::regex_search(header, m, std::regex("'shape': \\((\\d+), (\\d+)\\)")))
+      !std::regex_search(header, m, std::regex("'shape': \\((\\d{1,18}), (\\d{1,18})\\)")))
     throw InputError(path, 0, "expected a 2-D little-endian float array in C order");
-  const Eigen::Index rows = std::stol(m[1]), cols = std::stol(m[2]);
-  MatrixXfRowMajor matrix(rows, cols);
+  const auto dimension = [&](const std::string& text) {
+    std::uint64_t value = 0;
+    const auto [ptr, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || ptr != text.data() + text.size()) throw InputError(path, 0, "malformed NPY shape");
+    return value;
+  };
+  const std::uint64_t rows = dimension(m[1]), cols = dimension(m[2]);
+  const std::uint64_t item = is_f4 ? 4 : 8;
+  // The shape must describe exactly the bytes that follow: checked before allocating, so a
+  // header that promises terabytes is an error, not an allocation attempt.
+  const std::uint64_t data_bytes = file_size - 10 - header_length;
+  if ((cols != 0 && rows > data_bytes / item / cols) || rows * cols * item != data_bytes)
+    throw InputError(path, 0,
+                     "NPY shape (" + std::to_string(rows) + ", " + std::to_string(cols) + ") does not match the " +
+                         std::to_string(data_bytes) + " bytes of data in the file");
+  const auto r = static_cast<Eigen::Index>(rows), c = static_cast<Eigen::Index>(cols);
+  MatrixXfRowMajor matrix(r, c);
   if (is_f4) {
     in.read(reinterpret_cast<char*>(matrix.data()), static_cast<std::streamsize>(matrix.size() * 4));
   } else {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> wide(rows, cols);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> wide(r, c);
     in.read(reinterpret_cast<char*>(wide.data()), static_cast<std::streamsize>(wide.size() * 8));
     matrix = wide.cast<float>();
   }

@@ -1,6 +1,11 @@
 #include "seqsim/output/run_outputs.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -25,7 +30,7 @@ std::string frames_csv(const RunResult& result) {
   for (const FrameRecord& frame : result.frames) {
     out << frame.index << "," << csv_field(frame.path) << "," << csv_field(frame.clip) << ","
         << frame.frame_in_clip << "," << frame.vertices << "," << frame.faces << ","
-        << frame.area << "," << frame.status << "," << csv_field(frame.message) << "," << frame.matrix_row << ","
+        << frame.area << "," << frame_status_name(frame.status) << "," << csv_field(frame.message) << "," << frame.matrix_row << ","
         << frame.read_stats.degenerate_faces_dropped << "," << frame.read_stats.duplicate_faces_dropped << ","
         << std::fixed << std::setprecision(3) << frame.read_milliseconds;
     for (std::size_t d = 0; d < result.descriptor_names.size(); ++d)
@@ -33,6 +38,13 @@ std::string frames_csv(const RunResult& result) {
     out << std::defaultfloat << std::setprecision(9) << "\n";
   }
   return out.str();
+}
+
+/// Where relative frame paths in frames.csv start; later commands resolve them against it.
+std::string working_directory() {
+  std::error_code ec;
+  const std::filesystem::path here = std::filesystem::current_path(ec);
+  return ec ? std::string() : here.string();
 }
 
 nlohmann::json run_json(const RunConfig& config, const RunResult& result, const RunProvenance& provenance) {
@@ -60,7 +72,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
   double read_ms = 0.0;
   for (const FrameRecord& frame : result.frames) {
     read_ms += frame.read_milliseconds;
-    if (frame.status == "ok") ++ok;
+    if (frame.status == FrameStatus::Ok) ++ok;
     else failures.push_back({{"index", frame.index}, {"path", frame.path}, {"message", frame.message}});
   }
   // Clips in order of first appearance, with their frame counts.
@@ -75,6 +87,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
   return {{"seqsim_version", version_string},
           {"command_line", provenance.command_line},
           {"frame_source", provenance.frame_source},
+          {"working_directory", working_directory()},
           {"keep_order", provenance.keep_order},
           {"seed", config.seed},
           {"threads", result.threads},
@@ -83,7 +96,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"first_frame_extent",
            {result.reference.first_frame_extent.x(), result.reference.first_frame_extent.y(),
             result.reference.first_frame_extent.z()}},
-          {"up_axis", std::string(1, "xyz"[config.up_axis])},
+          {"up_axis", axis_name(config.up_axis)},
           {"frames_total", result.frames.size()},
           {"frames_ok", ok},
           {"frames_failed", result.failed_frames},
@@ -96,6 +109,30 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
 }
 
 }  // namespace
+
+void prepare_output_directory(const std::string& directory) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
+    throw OutputError("output directory " + directory + " is an existing file, not a directory");
+  fs::create_directories(directory, ec);
+  if (ec) throw OutputError("cannot create output directory " + directory + ": " + ec.message());
+  // The same kind of temporary name AtomicFile uses, so a leftover is recognisable.
+  const fs::path probe = fs::path(directory) / (".seqsim-write-probe.tmp." + std::to_string(::getpid()));
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    out << "probe\n";
+    out.flush();
+    if (!out) {
+      const int code = errno;
+      out.close();
+      fs::remove(probe, ec);
+      throw OutputError("cannot write into output directory " + directory +
+                        (code != 0 ? std::string(": ") + std::strerror(code) : std::string()));
+    }
+  }
+  fs::remove(probe, ec);
+}
 
 void write_run_tables(const std::string& directory, const RunResult& result) {
   std::error_code ec;

@@ -75,10 +75,17 @@ class FrameSource {
       }
       work->reference = reference_;
       work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
-      work->record.status = "ok";
+      work->record.status = FrameStatus::Ok;
     } catch (const Error& error) {
-      work->record.status = "failed";
-      work->record.message = error.what();
+      work->record.status = FrameStatus::Failed;
+      work->record.message = error.what();  // names the file (and line) already
+    } catch (const std::bad_alloc&) {
+      work->record.status = FrameStatus::Failed;
+      work->record.message = path + ": out of memory while reading the frame";
+    } catch (const std::exception& error) {
+      // Anything else (a filesystem error, say) is still this frame's failure, not the run's.
+      work->record.status = FrameStatus::Failed;
+      work->record.message = path + ": " + error.what();
     }
     work->record.read_milliseconds = milliseconds_since(start);
     return work;
@@ -96,7 +103,7 @@ class FrameSource {
 void compute_descriptors(FrameWork& work, const RunConfig& config) {
   const std::size_t count = config.descriptors.size();
   work.record.descriptor_milliseconds.assign(count, 0.0);
-  if (work.record.status != "ok") return;
+  if (work.record.status != FrameStatus::Ok) return;
   try {
     const FrameContext frame(*work.mesh, work.record.index,
                              derive_seed(config.seed, work.record.index, 0), work.reference);
@@ -111,7 +118,7 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
     }
     if (config.frame_hook) config.frame_hook(frame);
   } catch (const std::exception& error) {
-    work.record.status = "failed";
+    work.record.status = FrameStatus::Failed;
     work.record.message = work.record.path + ": " + error.what();
     work.features.clear();
   }
@@ -127,7 +134,7 @@ class SimilarityAccumulator {
 
   void append(FrameWork& work) {
     if (closed_) return;  // after a failure under on_error = fail, later frames are not taken
-    if (work.record.status != "ok") {
+    if (work.record.status != FrameStatus::Ok) {
       ++result_.failed_frames;
       if (config_.on_error == OnError::Fail) {
         closed_ = true;

@@ -10,24 +10,12 @@
 #include <sstream>
 
 #include "seqsim/core/error.hpp"
-#include "seqsim/descriptors/registry.hpp"
 #include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/csv_table.hpp"
+#include "seqsim/io/run_directory.hpp"
 #include "seqsim/output/run_outputs.hpp"
 
 namespace seqsim {
-namespace {
-
-std::string canonical_name(const std::string& name) {
-  try {
-    return std::string(make_descriptor(name)->name());
-  } catch (const OptionError&) {
-    return name;  // not (or no longer) registered: match the run's own names as written
-  }
-}
-
-}  // namespace
-
 std::vector<WeightedDescriptor> parse_transition_descriptors(const std::string& spec) {
   std::vector<WeightedDescriptor> list;
   std::istringstream parts(spec);
@@ -36,7 +24,7 @@ std::vector<WeightedDescriptor> parse_transition_descriptors(const std::string& 
     if (part.empty()) continue;
     WeightedDescriptor entry;
     const auto colon = part.find(':');
-    entry.name = canonical_name(part.substr(0, colon));
+    entry.name = part.substr(0, colon);
     if (colon != std::string::npos) {
       const std::string weight = part.substr(colon + 1);
       const auto [ptr, ec] = std::from_chars(weight.data(), weight.data() + weight.size(), entry.weight);
@@ -132,50 +120,21 @@ void write_transition_outputs(const std::string& directory, const RunTransitions
 }
 
 RunDirectory read_run_directory(const std::string& directory) {
-  const std::filesystem::path dir(directory);
+  const RunIndex index = read_run_index(directory);
   RunDirectory run;
   run.directory = directory;
-  const std::string run_json_path = (dir / "run.json").string();
-  std::ifstream in(run_json_path);
-  if (!in) throw InputError(run_json_path, 0, "cannot open (is this a finished seqsim run directory?)");
-  nlohmann::json document;
-  try {
-    in >> document;
-  } catch (const nlohmann::json::exception& error) {
-    throw InputError(run_json_path, 0, std::string("not valid JSON: ") + error.what());
+  for (std::size_t d = 0; d < index.descriptors.size(); ++d) {
+    run.descriptor_names.push_back(index.descriptors[d].name);
+    run.matrices.push_back(read_run_matrix(index, d));
   }
-  for (const auto& d : document.at("descriptors")) {
-    run.descriptor_names.push_back(d.at("name").get<std::string>());
-    run.matrices.push_back(read_npy((dir / d.at("matrix").get<std::string>()).string()));
-  }
-  const CsvTable frames = read_csv((dir / "frames.csv").string());
-  const std::size_t row_column = frames.required_column("matrix_row");
-  const std::size_t path_column = frames.required_column("path");
-  const auto clip_column = frames.column("clip");
-  const auto frame_column = frames.column("frame_in_clip");
-  std::vector<std::tuple<long, std::string, std::string, int>> rows;  // row, path, clip, frame
-  for (const CsvRecord& record : frames.records) {
-    const long row = std::stol(record.fields[row_column]);
-    if (row < 0) continue;
-    const std::string clip = clip_column ? record.fields[*clip_column] : std::string(".");
-    const int frame = frame_column ? std::stoi(record.fields[*frame_column]) : static_cast<int>(row);
-    rows.emplace_back(row, record.fields[path_column], clip, frame);
-  }
-  std::sort(rows.begin(), rows.end());
   std::vector<std::string> clips;
   std::vector<int> frame_numbers;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (std::get<0>(rows[k]) != static_cast<long>(k))
-      throw InputError(frames.path, 0, "matrix rows are not numbered 0..N-1");
-    run.row_paths.push_back(std::get<1>(rows[k]));
-    clips.push_back(std::get<2>(rows[k]));
-    frame_numbers.push_back(std::get<3>(rows[k]));
+  for (std::size_t row = 0; row < index.rows(); ++row) {
+    const RunFrame& frame = index.frame_of_row(row);
+    run.row_paths.push_back(index.frame_path(frame));
+    clips.push_back(frame.clip);
+    frame_numbers.push_back(frame.frame_in_clip);
   }
-  for (std::size_t d = 0; d < run.matrices.size(); ++d)
-    if (run.matrices[d].rows() != static_cast<Eigen::Index>(rows.size()))
-      throw InputError((dir / (run.descriptor_names[d] + ".npy")).string(), 0,
-                       "has " + std::to_string(run.matrices[d].rows()) + " rows but frames.csv lists " +
-                           std::to_string(rows.size()) + " matrix rows");
   run.layout = ClipLayout::from_rows(clips, frame_numbers);
   return run;
 }

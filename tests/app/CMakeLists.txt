@@ -4,4 +4,5 @@ seqsim_module_tests(app
   plot_test.cpp
   dictionary_cli_test.cpp
   template_cli_test.cpp
+  bad_options_cli_test.cpp
 )

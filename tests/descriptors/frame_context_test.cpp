@@ -42,8 +42,8 @@ TEST_CASE("a failed intermediate is tried again on the next request") {
 
 TEST_CASE("the run reference is rigid-motion invariant in length and records the first frame's extent") {
   const TriangleSoup cube = box(Eigen::Vector3d(1, 2, 3), 2);
-  const RunReference reference = RunReference::from_first_frame(cube, 2);
+  const RunReference reference = RunReference::from_first_frame(cube, Axis::Z);
   CHECK(reference.length == Approx(std::sqrt(14.0)));
   CHECK(reference.first_frame_extent.isApprox(Eigen::Vector3d(1, 2, 3)));
-  CHECK(reference.up_axis == 2);
+  CHECK(reference.up_axis == Axis::Z);
 }

@@ -20,7 +20,7 @@ namespace {
 /// The descriptor of \p mesh in a run whose first frame was \p first (so that L and the voxel
 /// size are those of \p first, as for every later frame of a run).
 Eigen::VectorXd in_run(const Descriptor& descriptor, const TriangleSoup& mesh, const TriangleSoup& first,
-                       int up_axis = 1) {
+                       Axis up_axis = Axis::Y) {
   const FrameContext frame(mesh, 0, 7, RunReference::from_first_frame(first, up_axis));
   return descriptor.compute(frame);
 }
@@ -91,23 +91,24 @@ TEST_CASE("rotation search gives ~0 between a frame and the frame rotated about 
   // at the test angle.
   const TriangleSoup shape = test::tripod_in_general_position();
   for (const std::string name : {"surface-spherical-rotation", "volume-spherical-rotation"}) {
-    for (int up : {1, 2, 0}) {
+    for (Axis up_axis : {Axis::Y, Axis::Z, Axis::X}) {
+      const int up = axis_index(up_axis);
       INFO(name << ", up axis " << up);
       const auto descriptor = with(name, {{"samples", "200000"}});
       const Eigen::Index size = 10 * 20 * 40;
-      const Eigen::VectorXd base = in_run(*descriptor, shape, shape, up);
+      const Eigen::VectorXd base = in_run(*descriptor, shape, shape, up_axis);
       CHECK(descriptor->distance(base, base) < 1e-7);
       const double half_step = unsearched(
           base,
-          in_run(*descriptor, transformed(shape, test::rotation_about(up, 0.5), Eigen::Vector3d::Zero()), shape, up),
+          in_run(*descriptor, transformed(shape, test::rotation_about(up, 0.5), Eigen::Vector3d::Zero()), shape, up_axis),
           size);
       const double resampling = descriptor->distance(
-          base, in_run(*descriptor, test::translated(shape, Eigen::Vector3d(0.0123, -0.0371, 0.0219)), shape, up));
+          base, in_run(*descriptor, test::translated(shape, Eigen::Vector3d(0.0123, -0.0371, 0.0219)), shape, up_axis));
       for (double angle : {37.3, 123.71, 251.55, -8.6}) {
         INFO("angle " << angle);
         const TriangleSoup rotated =
             transformed(shape, test::rotation_about(up, angle), Eigen::Vector3d(0.3, -0.2, 0.1));
-        const Eigen::VectorXd other = in_run(*descriptor, rotated, shape, up);
+        const Eigen::VectorXd other = in_run(*descriptor, rotated, shape, up_axis);
         const double searched = descriptor->distance(base, other);
         const double plain = unsearched(base, other, size);
         INFO("searched " << searched << ", unsearched " << plain << ", half-step " << half_step << ", resampling "

@@ -185,7 +185,7 @@ TEST_CASE("seqsim eval explains why ground truth is impossible") {
   CHECK(output.find("only one frame") != std::string::npos);
 
   CHECK(test::run_cli("eval " + frames, &output) == 1);  // not a run directory
-  CHECK(output.find("frames.csv") != std::string::npos);
+  CHECK(output.find("run.json: cannot open: not a finished seqsim run directory") != std::string::npos);
 }
 
 TEST_CASE("seqsim eval gives per-clip rows and ground truth across clips") {

@@ -72,7 +72,7 @@ TEST_CASE("a failed frame stops the run under on_error fail and is skipped under
   const RunResult stopped = run_sequence(fail);
   CHECK(stopped.stopped_on_error);
   REQUIRE(stopped.frames.size() == 4);
-  CHECK(stopped.frames[3].status == "failed");
+  CHECK(stopped.frames[3].status == FrameStatus::Failed);
   CHECK(stopped.frames[3].message.find(paths[3] + ":4: face with 2 corners") != std::string::npos);
   CHECK(stopped.distances[0].rows() == 3);
 

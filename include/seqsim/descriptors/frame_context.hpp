@@ -9,6 +9,7 @@
 #include <mutex>
 #include <typeindex>
 
+#include "seqsim/core/axis.hpp"
 #include "seqsim/geometry/triangle_soup.hpp"
 
 namespace seqsim {
@@ -22,15 +23,15 @@ struct RunReference {
   double length = 0.0;
   /// Bounding-box side lengths of the first frame (e.g. to choose a voxel size).
   Eigen::Vector3d first_frame_extent = Eigen::Vector3d::Zero();
-  /// The up axis (0 = x, 1 = y, 2 = z); y is the convention of OBJ files and of the captures.
-  int up_axis = 1;
+  /// The up axis; y is the convention of OBJ files and of the captures.
+  Axis up_axis = Axis::Y;
   /// The first frame itself, for run-level data learned from it (the spectral family's GMM
   /// dictionary and signature grid; a template taken from the run). Null when the reference was
   /// made from a length alone. Shared, so copies of the reference cost a pointer.
   std::shared_ptr<const TriangleSoup> first_frame;
 
   /// The reference a run whose first frame is \p mesh gets. \pre positive area.
-  static RunReference from_first_frame(const TriangleSoup& mesh, int up_axis = 1);
+  static RunReference from_first_frame(const TriangleSoup& mesh, Axis up_axis = Axis::Y);
 };
 
 /// One frame as descriptors see it. Intermediates are computed on first use, at most once,

@@ -60,9 +60,8 @@ WeightedPoints rotated_about_centre(const WeightedPoints& points, const Eigen::M
 /// adds t to every azimuth.
 using SphericalAxes = Eigen::Matrix3d;
 
-/// World axes with u = the up axis (0 = x, 1 = y, 2 = z): (z, x, y) for y up, (x, y, z) for z up,
-/// (y, z, x) for x up.
-SphericalAxes up_axes(int up_axis);
+/// World axes with u = the up axis: (z, x, y) for y up, (x, y, z) for z up, (y, z, x) for x up.
+SphericalAxes up_axes(Axis up_axis);
 
 /// Principal axes of the points (weighted covariance about their centre): u = the first
 /// (largest variance), a = the second, b = u x a (a proper rotation: a mirror image is not

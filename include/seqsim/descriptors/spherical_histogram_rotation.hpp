@@ -60,7 +60,7 @@ std::vector<Eigen::Matrix3d> tilt_rotations(const RotationSearchParameters& sear
 
 /// The descriptor vector of \p points (see the file comment). \p up_axis as RunReference::up_axis.
 Eigen::VectorXd rotation_histogram_vector(const WeightedPoints& points, const SphericalBinParameters& bins,
-                                          const RotationSearchParameters& search, double length, int up_axis);
+                                          const RotationSearchParameters& search, double length, Axis up_axis);
 
 /// Distance up to rotation between two such vectors: L2 by FFT (or by trying every shift when
 /// search.brute_force); another \p metric is evaluated by trying every shift.

@@ -9,19 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "seqsim/core/axis.hpp"
 #include "seqsim/geometry/triangle_soup.hpp"
 
 namespace seqsim {
 
 /// N x N truly-similar flags.
 using SimilarityMask = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
-
-enum class Axis { X = 0, Y = 1, Z = 2 };
-
-/// "x", "y" or "z" (case-insensitive). \throw OptionError otherwise.
-Axis parse_axis(const std::string& name);
-/// "x", "y" or "z".
-std::string axis_name(Axis axis);
 
 /// The paper's threshold as a fraction of the character's height: 10 cm / 170 cm.
 constexpr double default_similarity_ratio = 10.0 / 170.0;

@@ -12,6 +12,7 @@
 #include "seqsim/evaluation/groundtruth.hpp"
 #include "seqsim/evaluation/retrieval.hpp"
 #include "seqsim/evaluation/roc.hpp"
+#include "seqsim/io/run_directory.hpp"
 
 namespace seqsim {
 
@@ -83,9 +84,8 @@ struct RunEvaluation {
   EvaluationTimings timings;
 };
 
-/// Reads frames.csv of a run directory: the rows with status ok and matrix_row >= 0, which
-/// must number the matrix rows 0..N-1 exactly once. \throw InputError naming the file and line.
-EvaluatedFrames read_evaluated_frames(const std::string& frames_csv_path);
+/// The frames of a run's matrix rows, in row order, with paths that work from any directory.
+EvaluatedFrames evaluated_frames(const RunIndex& run);
 
 /// Evaluates the run in \p directory. Ground truth that cannot be computed (frames without a
 /// shared mesh, a single frame, unreadable meshes) throws, unless a class file is given: then

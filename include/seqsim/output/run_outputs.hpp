@@ -18,6 +18,11 @@ struct RunProvenance {
   bool keep_order = false;
 };
 
+/// Checks, before any work, that \p directory can hold a run's outputs: creates it if needed and
+/// writes and removes a probe file. \throw OutputError naming the path when it is a file, cannot
+/// be created, or cannot be written (read-only, full).
+void prepare_output_directory(const std::string& directory);
+
 /// Creates \p directory if needed and writes all outputs: write_run_tables, then write_run_json.
 /// \throw OutputError.
 void write_run_outputs(const std::string& directory, const RunConfig& config, const RunResult& result,

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "seqsim/core/axis.hpp"
+#include "seqsim/core/frame_status.hpp"
 #include "seqsim/descriptors/descriptor.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/npy.hpp"
@@ -37,8 +39,8 @@ struct RunConfig {
   /// Run seed: every random choice derives its seed from it and the frame index.
   std::uint64_t seed = 1;
   OnError on_error = OnError::Fail;
-  /// Up axis for descriptors that need one (0 = x, 1 = y, 2 = z).
-  int up_axis = 1;
+  /// Up axis for descriptors that need one.
+  Axis up_axis = Axis::Y;
   /// Frames read but not yet through the last stage; bounds memory. 0 = 2 x threads + 2.
   int max_frames_in_flight = 0;
   /// A progress line on stderr (the CLI enables it only on a terminal).
@@ -57,7 +59,7 @@ struct FrameRecord {
   std::string path;
   std::string clip;                ///< clip name (a directory, or a --clip name)
   std::size_t frame_in_clip = 0;  ///< position among the clip's input frames
-  std::string status;   ///< "ok" or "failed"
+  FrameStatus status = FrameStatus::Failed;
   std::string message;  ///< why it failed, naming the file and line; repairs made otherwise
   long matrix_row = -1;  ///< row in the distance matrices, -1 when left out
   std::size_t vertices = 0;

@@ -1,0 +1,205 @@
+// End-to-end: options and run directories that used to crash, hang or fail late. Each case
+// must end in a clear error before the first frame is read (or be accepted), never a crash.
+
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "seqsim/geometry/primitives.hpp"
+#include "seqsim/io/obj_writer.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string fast = " -q -d d2 --param d2.samples=20000";
+
+/// Four frames of a breathing ellipsoid and a finished run of them (d2 only).
+struct SmallRun {
+  std::string frames;
+  std::string out;
+};
+
+SmallRun small_run(const std::string& name) {
+  SmallRun run{test::fresh_directory(name + "-frames"), test::fresh_directory(name + "-out")};
+  test::write_breathing_sequence(run.frames, 8);
+  std::string log;
+  REQUIRE(test::run_cli(run.frames + " -o " + run.out + fast, &log) == 0);
+  return run;
+}
+
+/// Runs the CLI and returns its exit status and output; the caller checks both.
+int cli(const std::string& arguments, std::string& log) {
+  log.clear();
+  return test::run_cli(arguments, &log);
+}
+
+}  // namespace
+
+TEST_CASE("number options outside their range are refused before any frame is read") {
+  const std::string frames = test::fresh_directory("range-frames");
+  test::write_breathing_sequence(frames, 3);
+  const std::string out = test::fresh_directory("range-out") + "/out";
+  std::string log;
+  // Each of these used to hang, crash or fail only after the whole computation.
+  for (const char* option : {"--threads 1073741824", "--threads -1", "--max-in-flight 1000000000", "--fps 0",
+                             "--fps nan", "--fps 1e9", "--fps -3", "--window 1e7", "--window -1", "--min-gap inf",
+                             "--transition-factor 0", "--transition-threshold -1",
+                             "--transition-descriptor no-such-descriptor", "--transition-descriptor d2:-1",
+                             "--transition-descriptor d2:0", "-p d2.range=inf", "-p d2.range=nan",
+                             "-p d2.range=1e-320", "-p d2.range=-1"}) {
+    INFO(option);
+    CHECK(cli(frames + " -o " + out + fast + " " + option, log) == 2);
+    CHECK_THAT(log, Contains("seqsim: "));
+    CHECK_FALSE(fs::exists(out + "/frames.csv"));
+  }
+  // The message names the option and its range.
+  CHECK(cli(frames + " -o " + out + fast + " --fps 1e9", log) == 2);
+  CHECK_THAT(log, Contains("--fps must be in (0, 1000]"));
+  CHECK(cli(frames + " -o " + out + fast + " --transition-descriptor d1", log) == 2);
+  CHECK_THAT(log, Contains("not among the descriptors of this run"));
+}
+
+TEST_CASE("an output path that is a file, or cannot be created, is refused before the run") {
+  const std::string frames = test::fresh_directory("output-frames");
+  test::write_breathing_sequence(frames, 3);
+  const std::string file = test::fresh_directory("output-file") + "/plain.txt";
+  test::write_text(file, "not a directory\n");
+  std::string log;
+  CHECK(cli(frames + " -o " + file + fast, log) == 1);
+  CHECK_THAT(log, Contains(file));
+  CHECK_THAT(log, Contains("is an existing file, not a directory"));
+  CHECK(test::read_text(file) == "not a directory\n");
+  // Below a file: the directory cannot be created.
+  CHECK(cli(frames + " -o " + file + "/out" + fast, log) == 1);
+  CHECK_THAT(log, Contains("cannot create output directory"));
+}
+
+TEST_CASE("a frame scaled by 1e9 next to a unit frame is described without a crash") {
+  const std::string frames = test::fresh_directory("huge-frames");
+  const TriangleSoup sphere = icosphere(2, 1.0);
+  write_obj(frames + "/0.obj", sphere);
+  TriangleSoup huge = sphere;
+  huge.V *= 1e9;
+  write_obj(frames + "/1.obj", huge);
+  TriangleSoup far = sphere;
+  far.V.col(0).array() += 1e9;
+  write_obj(frames + "/2.obj", far);
+  const std::string out = test::fresh_directory("huge-out");
+  std::string log;
+  // d2 bins it (all pairs beyond the range land in the last bin); the volume family refuses
+  // the frame with a message instead of indexing voxels it cannot address.
+  REQUIRE(cli(frames + " -o " + out + fast, log) == 0);
+  CHECK(cli(frames + " -o " + out + " -q -d volume-shell --on-error skip", log) == 0);
+  CHECK_THAT(log, Contains("frame 1 failed"));
+  CHECK_THAT(log, Contains("frame 2 failed"));
+  CHECK_THAT(log, Contains("more than 2^28 voxels from the origin"));
+}
+
+TEST_CASE("transitions and path refuse malformed run files with the file's name") {
+  const SmallRun run = small_run("malformed-run");
+  std::string log;
+  const std::string frames_csv = run.out + "/frames.csv";
+  const std::string original = test::read_text(frames_csv);
+
+  SECTION("a matrix_row that is not an integer") {
+    std::string text = original;
+    const std::string row = ",ok,,0,";  // status, an empty message, then the first row's matrix_row
+    const auto at = text.find(row);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, row.size(), ",ok,,zero,");
+    test::write_text(frames_csv, text);
+    for (const char* command : {"transitions ", "path ", "eval "}) {
+      INFO(command);
+      const std::string extra = std::string(command) == "path " ? " --walk 10" : "";
+      CHECK(cli(command + run.out + extra + " -q", log) == 1);
+      CHECK_THAT(log, Contains("frames.csv"));
+      CHECK_THAT(log, Contains("frames.csv:2: matrix_row 'zero' is not an integer"));
+    }
+  }
+  SECTION("an unknown status") {
+    std::string text = original;
+    const auto ok = text.find(",ok,");
+    REQUIRE(ok != std::string::npos);
+    text.replace(ok, 4, ",fine,");
+    test::write_text(frames_csv, text);
+    CHECK(cli("transitions " + run.out + " -q", log) == 1);
+    CHECK_THAT(log, Contains("status 'fine' is not ok or failed"));
+  }
+  SECTION("an NPY header promising a huge shape") {
+    std::string npy = test::read_text(run.out + "/d2.npy");
+    const std::string shape = "(8, 8)", huge = "(999999999999, 999999999999)";
+    const auto at = npy.find(shape);
+    REQUIRE(at != std::string::npos);
+    npy.replace(at, shape.size(), huge);
+    npy.erase(npy.find('\n', at) - (huge.size() - shape.size()), huge.size() - shape.size());  // keep the padding
+    test::write_text(run.out + "/d2.npy", npy);
+    CHECK(cli("transitions " + run.out + " -q", log) == 1);
+    CHECK_THAT(log, Contains("d2.npy"));
+  }
+  SECTION("a negative distance") {
+    std::string npy = test::read_text(run.out + "/d2.npy");
+    const float negative = -1.0f;
+    npy.replace(npy.size() - 8, 4, reinterpret_cast<const char*>(&negative), 4);
+    test::write_text(run.out + "/d2.npy", npy);
+    CHECK(cli("transitions " + run.out + " -q", log) == 1);
+    CHECK_THAT(log, Contains("d2.npy"));
+    CHECK_THAT(log, Contains("not a distance"));
+  }
+  SECTION("transitions.json with a huge neighbourhood or a field of the wrong type") {
+    auto saved = nlohmann::json::parse(test::read_text(run.out + "/transitions.json"));
+    saved["parameters"]["neighbourhood_frames"] = 2000000000;
+    test::write_text(run.out + "/transitions.json", saved.dump());
+    CHECK(cli("path " + run.out + " --walk 10 -q", log) == 1);
+    CHECK_THAT(log, Contains("transitions.json"));
+    saved["parameters"]["neighbourhood_frames"] = 1000000;  // in range: accepted, and quick
+    saved["parameters"]["fps"] = "fast";
+    test::write_text(run.out + "/transitions.json", saved.dump());
+    CHECK(cli("path " + run.out + " --walk 10 -q", log) == 1);
+    CHECK_THAT(log, Contains("parameters.fps is not a number"));
+  }
+}
+
+TEST_CASE("a window far longer than the run finishes and equals the longest meaningful one") {
+  const SmallRun run = small_run("long-window");
+  std::string log;
+  const auto start = std::chrono::steady_clock::now();
+  REQUIRE(cli("transitions " + run.out + " -q --fps 1000 --window 3600 --transition-factor 100", log) == 0);
+  const auto wide = nlohmann::json::parse(test::read_text(run.out + "/transitions.json"));
+  // 8 frames: any half-window of 8 or more compares exactly the same frame pairs.
+  REQUIRE(cli("transitions " + run.out + " -q --fps 1000 --window 0.016 --transition-factor 100", log) == 0);
+  const auto narrow = nlohmann::json::parse(test::read_text(run.out + "/transitions.json"));
+  CHECK(wide["half_window_frames"].get<int>() == 1800000);
+  CHECK(narrow["half_window_frames"].get<int>() == 8);
+  REQUIRE(wide["transitions"].size() == narrow["transitions"].size());
+  for (std::size_t k = 0; k < wide["transitions"].size(); ++k) {
+    CHECK(wide["transitions"][k]["from_row"] == narrow["transitions"][k]["from_row"]);
+    CHECK(wide["transitions"][k]["to_row"] == narrow["transitions"][k]["to_row"]);
+  }
+  // Not a timing test: a hang would not return at all; this only bounds a pathological case.
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::minutes(2));
+}
+
+TEST_CASE("eval and path resolve relative frame paths from any directory") {
+  const std::string base = test::fresh_directory("relative");
+  fs::create_directories(base + "/capture");
+  test::write_breathing_sequence(base + "/capture", 4);
+  std::string log;
+  // The run is started in base with relative paths; eval runs from elsewhere.
+  const std::string cli_path = SEQSIM_CLI_PATH;
+  const std::string run = "cd " + base + " && " + cli_path + " capture -o out" + fast + " > /dev/null 2>&1";
+  REQUIRE(std::system(run.c_str()) == 0);
+  const auto frames = test::read_text(base + "/out/frames.csv");
+  CHECK_THAT(frames, Contains("capture/frame_0.obj"));
+  CHECK(nlohmann::json::parse(test::read_text(base + "/out/run.json"))["working_directory"] ==
+        fs::canonical(base).string());
+  CHECK(cli("eval " + base + "/out", log) == 0);
+  CHECK(fs::exists(base + "/out/eval.json"));
+}
