@@ -69,8 +69,15 @@ def metric_label(descriptor):
 def relative_threshold(matrix, rows, factor):
     """The C++ default rule on the raw matrix: factor x median distance between consecutive frames."""
     steps = [matrix[k, k + 1] for k in range(len(rows) - 1)
-             if rows[k][1] == rows[k + 1][1] and rows[k + 1][2] == rows[k][2] + 1]
+             if rows[k][1] == rows[k + 1][1] and rows[k + 1][2] == rows[k][2] + 1 and not np.isnan(matrix[k, k + 1])]
     return factor * float(np.median(steps)) if steps else None
+
+
+def missing_note(matrix):
+    """' (N pairs missing)' when the matrix has NaN pairs (frames a descriptor could not describe)."""
+    upper = matrix[np.triu_indices(matrix.shape[0], 1)]
+    missing = int(np.isnan(upper).sum())
+    return f" ({missing} pairs missing)" if missing else ""
 
 
 def plot_similarity(directory, descriptor, matrix, rows, frame, transitions, out):
@@ -82,6 +89,7 @@ def plot_similarity(directory, descriptor, matrix, rows, frame, transitions, out
     if threshold is not None:
         ax.axhline(threshold, color="tab:red", linestyle="--", linewidth=1,
                    label=f"threshold ({factor:g} x median step)")
+        # NaN compares false: a frame without a distance is never a valley.
         valleys = [j for j in range(1, len(curve) - 1)
                    if j != frame and curve[j] <= curve[j - 1] and curve[j] <= curve[j + 1] and curve[j] < threshold]
         if valleys:
@@ -93,7 +101,8 @@ def plot_similarity(directory, descriptor, matrix, rows, frame, transitions, out
     ax.set_xlabel("frame (matrix row; grey lines separate clips)")
     ax.set_ylabel(metric_label(descriptor))
     clip, in_clip = rows[frame][1], rows[frame][2]
-    ax.set_title(f"Similarity curve: {descriptor['name']}, query {os.path.basename(clip)} frame {in_clip}")
+    ax.set_title(f"Similarity curve: {descriptor['name']}, query {os.path.basename(clip)} frame {in_clip}"
+                 + missing_note(matrix))
     ax.legend(loc="upper right")
     ax.set_xlim(0, len(curve) - 1)
     fig.tight_layout()
@@ -122,7 +131,7 @@ def plot_matrix(descriptor, matrix, rows, transitions, out):
     ax.set_xlabel("frame (matrix row)")
     ax.set_ylabel("frame (matrix row)")
     driver = ", ".join(d["name"] for d in transitions["descriptors"]) if transitions else "none"
-    ax.set_title(f"Distance matrix: {descriptor['name']} (transitions found with {driver})")
+    ax.set_title(f"Distance matrix: {descriptor['name']} (transitions found with {driver})" + missing_note(matrix))
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)

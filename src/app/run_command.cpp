@@ -51,7 +51,8 @@ std::string usage_text(const po::options_description& options) {
       << "\nOutputs in the output directory: frames.csv, <descriptor>.npy (N x N float32\n"
          "distances), <descriptor>.features.npy (N x D), run.json. See docs/output-formats.md.\n"
          "Exit status: 0 success, 1 a frame failed (with --on-error=fail) or no frame could be\n"
-         "used, 2 bad options, 130 interrupted (finished frames are still written).\n";
+         "used, 2 bad options, 130 interrupted (finished frames are still written). A descriptor\n"
+         "that could not describe some frames is reported on stderr, exit status 0.\n";
   return out.str();
 }
 
@@ -190,7 +191,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
        "worker threads, 0 = all cores, at most 1024 (results do not depend on it)")
       ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it and the frame index")
       ("on-error", po::value(&on_error)->default_value("fail"),
-       "fail: stop at the first bad frame, keep what finished, exit 1; skip: record it and go on")
+       "a frame that cannot be read: fail = stop there, keep what finished, exit 1; skip = record it and go "
+       "on. A descriptor that cannot describe a frame never stops the run: NaN in its matrix row")
       ("clip", po::value(&clip_specs)->multitoken()->composing(),
        "NAME PATTERN: a named clip of the frames matching the quoted glob PATTERN (or a directory); "
        "repeatable, clips in the order given. Without it each frame's clip is its directory")
@@ -322,6 +324,19 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   if (!vm.count("quiet") && !transition_summary.empty()) std::fprintf(stderr, "seqsim: %s\n", transition_summary.c_str());
   for (const auto& frame : result.frames)
     if (frame.status != FrameStatus::Ok) std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
+  // Descriptors that could not describe some frames: one line each, with the first reason.
+  for (std::size_t d = 0; d < result.descriptor_names.size(); ++d) {
+    if (result.descriptor_failed_frames[d] == 0) continue;
+    const FrameRecord* first = nullptr;
+    const DescriptorFailure* why = nullptr;
+    for (const FrameRecord& frame : result.frames)
+      for (const DescriptorFailure& failure : frame.descriptor_failures)
+        if (!why && failure.descriptor == d) first = &frame, why = &failure;
+    std::fprintf(stderr,
+                 "seqsim: %s could not describe %zu of %zu frames (NaN in its matrix rows); first, frame %zu (%s): %s\n",
+                 result.descriptor_names[d].c_str(), result.descriptor_failed_frames[d], ok, first->index,
+                 first->path.c_str(), why->message.c_str());
+  }
   if (result.interrupted) {
     std::fprintf(stderr, "seqsim: interrupted; the %zu finished frames were written\n", ok);
     return 130;

@@ -65,7 +65,11 @@ std::string find_and_write_transitions(const std::string& directory, const std::
   std::snprintf(line, sizeof line, "%zu transitions by %s (threshold %.4g); motion graph %zu of %zu frames, %zu edges",
                 transitions.search.transitions.size(), driver.c_str(), transitions.search.threshold,
                 transitions.graph.node_count(), transitions.graph.nodes_before_pruning, transitions.graph.edges.size());
-  return line;
+  std::string summary = line;
+  if (transitions.search.missing_pairs > 0)
+    summary += "; " + std::to_string(transitions.search.missing_pairs) +
+               " pairs left out (NaN: a descriptor could not describe a frame)";
+  return summary;
 }
 
 }  // namespace seqsim::app

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <set>
@@ -162,14 +163,14 @@ RetrievalStatistics retrieval_statistics(const Eigen::MatrixXd& distances, const
     ranked.clear();
     for (std::size_t k = 0; k < m; ++k) {
       if (k == q) continue;
-      if (std::isnan(distances(models[q], models[k])))
-        throw NumericalError("retrieval: distance (" + std::to_string(models[q]) + ", " + std::to_string(models[k]) +
-                             ") is NaN");
       ranked.push_back(k);
     }
     const auto row = distances.row(models[q]);
+    // A NaN distance (a descriptor that could not describe a model) ranks last: never retrieved
+    // ahead of a model whose distance is known.
+    const auto rank_key = [](double d) { return std::isnan(d) ? std::numeric_limits<double>::infinity() : d; };
     std::sort(ranked.begin(), ranked.end(), [&](std::size_t a, std::size_t b) {
-      const double da = row(models[a]), db = row(models[b]);
+      const double da = rank_key(row(models[a])), db = rank_key(row(models[b]));
       return da < db || (da == db && models[a] < models[b]);
     });
     const std::size_t e_depth = std::min(e_measure_depth, ranked.size());

@@ -29,8 +29,10 @@ LabelledPairs upper_triangle_pairs(const Eigen::MatrixXd& distances, const Simil
     for (std::size_t b = a + 1; b < m; ++b) {
       const Eigen::Index i = used[a], j = used[b];
       const double d = distances(i, j);
-      if (std::isnan(d))
-        throw NumericalError("ROC: distance (" + std::to_string(i) + ", " + std::to_string(j) + ") is NaN");
+      if (std::isnan(d)) {
+        ++pairs.missing;
+        continue;
+      }
       pairs.distances.push_back(d);
       pairs.truly_similar.push_back(truly_similar(i, j) ? 1 : 0);
     }

@@ -116,6 +116,7 @@ GroupRoc group_roc(const Eigen::MatrixXd& distances, const SimilarityMask& truth
   group.clip = std::move(clip);
   const LabelledPairs pairs = upper_triangle_pairs(distances, truth, rows);
   group.pairs = pairs.distances.size();
+  group.missing_pairs = pairs.missing;
   for (char similar : pairs.truly_similar) group.truly_similar_pairs += similar ? 1 : 0;
   if (group.truly_similar_pairs > 0 && group.truly_similar_pairs < group.pairs) {
     RocCurve curve = roc_curve(pairs);
@@ -185,6 +186,7 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
       groups.push_back({{"clip", group.clip ? json(*group.clip) : json(nullptr)},
                         {"pairs", group.pairs},
                         {"truly_similar_pairs", group.truly_similar_pairs},
+                        {"missing_pairs", group.missing_pairs},
                         {"auc", number_or_null(s ? std::optional(s->auc) : std::nullopt)},
                         {"average_precision", number_or_null(s ? std::optional(s->average_precision) : std::nullopt)},
                         {"tpr_at_fpr_5", number_or_null(s ? std::optional(s->tpr_at_fpr_5) : std::nullopt)},
@@ -343,10 +345,12 @@ std::string evaluation_table(const RunEvaluation& evaluation) {
         out << formatted("%-*s %-*s %8zu %8zu", name_width, descriptor.name.c_str(), clip_width, clip.c_str(),
                          group.pairs, group.truly_similar_pairs);
         if (const auto& s = group.summary)
-          out << formatted(" %7.4f %7.4f %7.4f %7.4f %7.4f\n", s->auc, s->average_precision, s->tpr_at_fpr_5,
+          out << formatted(" %7.4f %7.4f %7.4f %7.4f %7.4f", s->auc, s->average_precision, s->tpr_at_fpr_5,
                            s->tpr_at_fpr_10, s->equal_error_rate);
         else
-          out << "  (no ROC: needs similar and dissimilar pairs)\n";
+          out << "  (no ROC: needs similar and dissimilar pairs)";
+        if (group.missing_pairs > 0) out << formatted("  (%zu pairs left out: NaN)", group.missing_pairs);
+        out << "\n";
       }
   } else {
     out << "ground truth: not available: " << truth.unavailable_reason << "\n";

@@ -23,14 +23,22 @@ namespace {
 std::string frames_csv(const RunResult& result) {
   std::ostringstream out;
   out << std::setprecision(9);
-  out << "index,path,clip,frame_in_clip,vertices,faces,area,status,message,matrix_row,degenerate_faces_dropped,"
-         "duplicate_faces_dropped,read_ms";
+  out << "index,path,clip,frame_in_clip,vertices,faces,area,status,message,failed_descriptors,matrix_row,"
+         "degenerate_faces_dropped,duplicate_faces_dropped,read_ms";
   for (const auto& name : result.descriptor_names) out << "," << name << "_ms";
   out << "\n";
   for (const FrameRecord& frame : result.frames) {
+    // A frame that read but that some descriptors could not describe: their names, and their
+    // messages after the frame's own.
+    std::string message = frame.message, failed;
+    for (const DescriptorFailure& failure : frame.descriptor_failures) {
+      message += (message.empty() ? "" : "; ") + failure.message;
+      failed += (failed.empty() ? "" : ";") + result.descriptor_names[failure.descriptor];
+    }
     out << frame.index << "," << csv_field(frame.path) << "," << csv_field(frame.clip) << ","
-        << frame.frame_in_clip << "," << frame.vertices << "," << frame.faces << ","
-        << frame.area << "," << frame_status_name(frame.status) << "," << csv_field(frame.message) << "," << frame.matrix_row << ","
+        << frame.frame_in_clip << "," << frame.vertices << "," << frame.faces << "," << frame.area << ","
+        << frame_status_name(frame.status) << "," << csv_field(message) << "," << csv_field(failed) << ","
+        << frame.matrix_row << ","
         << frame.read_stats.degenerate_faces_dropped << "," << frame.read_stats.duplicate_faces_dropped << ","
         << std::fixed << std::setprecision(3) << frame.read_milliseconds;
     for (std::size_t d = 0; d < result.descriptor_names.size(); ++d)
@@ -65,15 +73,23 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
                            {"matrix", std::string(descriptor.name()) + ".npy"},
                            {"features", std::string(descriptor.name()) + ".features.npy"},
                            {"feature_dimension", d < result.features.size() ? result.features[d].cols() : 0},
+                           {"failed_frames",
+                            d < result.descriptor_failed_frames.size() ? result.descriptor_failed_frames[d] : 0},
                            {"total_cpu_ms", total_ms}});
   }
   json failures = json::array();
+  json descriptor_failures = json::array();
   std::size_t ok = 0;
   double read_ms = 0.0;
   for (const FrameRecord& frame : result.frames) {
     read_ms += frame.read_milliseconds;
     if (frame.status == FrameStatus::Ok) ++ok;
     else failures.push_back({{"index", frame.index}, {"path", frame.path}, {"message", frame.message}});
+    for (const DescriptorFailure& failure : frame.descriptor_failures)
+      descriptor_failures.push_back({{"descriptor", result.descriptor_names[failure.descriptor]},
+                                     {"index", frame.index},
+                                     {"path", frame.path},
+                                     {"message", failure.message}});
   }
   // Clips in order of first appearance, with their frame counts.
   std::vector<std::pair<std::string, std::size_t>> clip_counts;
@@ -105,7 +121,8 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"timings", {{"wall_seconds", result.wall_seconds}, {"read_ms_total", read_ms}}},
           {"clips", clips},
           {"descriptors", descriptors},
-          {"failures", failures}};
+          {"failures", failures},
+          {"descriptor_failures", descriptor_failures}};
 }
 
 }  // namespace

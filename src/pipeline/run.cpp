@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "seqsim/core/error.hpp"
@@ -109,17 +110,30 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
                              derive_seed(config.seed, work.record.index, 0), work.reference);
     work.record.area = frame.total_area();
     for (std::size_t d = 0; d < count; ++d) {
+      const Descriptor& descriptor = *config.descriptors[d];
       const auto start = Clock::now();
-      Eigen::VectorXd feature = config.descriptors[d]->compute(frame);
+      // One descriptor that cannot describe a legal frame (a curvature scale that does not
+      // exist, a frame its grid cannot hold) leaves an empty vector; the others go on.
+      Eigen::VectorXd feature;
+      try {
+        feature = descriptor.compute(frame);
+        if (feature.size() == 0) throw NumericalError(std::string(descriptor.name()) + " gave an empty vector");
+        if (!feature.allFinite()) throw NumericalError(std::string(descriptor.name()) + " gave a non-finite value");
+      } catch (const std::exception& error) {
+        const std::string name(descriptor.name());
+        std::string message = error.what();
+        if (message.rfind(name + ":", 0) != 0 && message.rfind(name + " ", 0) != 0) message = name + ": " + message;
+        work.record.descriptor_failures.push_back({d, std::move(message)});
+        feature.resize(0);
+      }
       work.record.descriptor_milliseconds[d] = milliseconds_since(start);
-      if (!feature.allFinite())
-        throw NumericalError(std::string(config.descriptors[d]->name()) + " gave a non-finite value");
       work.features.push_back(std::move(feature));
     }
     if (config.frame_hook) config.frame_hook(frame);
   } catch (const std::exception& error) {
     work.record.status = FrameStatus::Failed;
     work.record.message = work.record.path + ": " + error.what();
+    work.record.descriptor_failures.clear();
     work.features.clear();
   }
   work.mesh.reset();
@@ -130,7 +144,9 @@ class SimilarityAccumulator {
  public:
   SimilarityAccumulator(const RunConfig& config, RunResult& result, ProgressLine& progress)
       : config_(config), result_(result), progress_(progress), features_(config.descriptors.size()),
-        rows_(config.descriptors.size()) {}
+        rows_(config.descriptors.size()) {
+    result_.descriptor_failed_frames.assign(config.descriptors.size(), 0);
+  }
 
   void append(FrameWork& work) {
     if (closed_) return;  // after a failure under on_error = fail, later frames are not taken
@@ -145,12 +161,17 @@ class SimilarityAccumulator {
       work.record.matrix_row = static_cast<long>(k);
       for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
         const Descriptor& descriptor = *config_.descriptors[d];
-        std::vector<float> row(k);
         const auto& previous = features_[d];
         const Eigen::VectorXd& current = work.features[d];
-        tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
-          row[j] = static_cast<float>(descriptor.distance(current, previous[j]));
-        });
+        // An empty vector is a frame this descriptor could not describe: NaN against every frame.
+        std::vector<float> row(k, std::numeric_limits<float>::quiet_NaN());
+        if (current.size() > 0) {
+          tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
+            if (previous[j].size() > 0) row[j] = static_cast<float>(descriptor.distance(current, previous[j]));
+          });
+        } else {
+          ++result_.descriptor_failed_frames[d];
+        }
         rows_[d].push_back(std::move(row));
         features_[d].push_back(std::move(work.features[d]));
       }
@@ -163,15 +184,28 @@ class SimilarityAccumulator {
 
   /// Assembles the symmetric matrices and feature tables.
   void finish() {
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN();
     for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
-      const auto n = static_cast<Eigen::Index>(features_[d].size());
+      const auto& features = features_[d];
+      const auto n = static_cast<Eigen::Index>(features.size());
       MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
-      for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (features[static_cast<std::size_t>(i)].size() == 0) distances(i, i) = nan;
         for (Eigen::Index j = 0; j < i; ++j)
           distances(i, j) = distances(j, i) = rows_[d][static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
-      const Eigen::Index dims = n > 0 ? features_[d].front().size() : 0;
+      }
+      Eigen::Index dims = 0;
+      for (const Eigen::VectorXd& feature : features)
+        if (feature.size() > 0) {
+          dims = feature.size();
+          break;
+        }
       MatrixXfRowMajor table(n, dims);
-      for (Eigen::Index i = 0; i < n; ++i) table.row(i) = features_[d][static_cast<std::size_t>(i)].cast<float>().transpose();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const Eigen::VectorXd& feature = features[static_cast<std::size_t>(i)];
+        if (feature.size() == 0) table.row(i).setConstant(nan);
+        else table.row(i) = feature.cast<float>().transpose();
+      }
       result_.distances.push_back(std::move(distances));
       result_.features.push_back(std::move(table));
     }

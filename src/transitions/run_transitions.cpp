@@ -104,6 +104,7 @@ void write_transition_outputs(const std::string& directory, const RunTransitions
       {"half_window_frames", t.search.half_window},
       {"min_gap_frames", t.search.min_gap_frames},
       {"threshold_used", t.search.threshold},
+      {"missing_pairs", t.search.missing_pairs},
       {"transitions", list},
       {"motion_graph",
        {{"nodes", t.graph.node_count()},

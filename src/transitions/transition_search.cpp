@@ -57,9 +57,13 @@ Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const Cl
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       double sum = 0.0, weight = 0.0;
+      if (std::isnan(distance(i, j))) {
+        filtered(i, j) = distance(i, j);  // the pair itself is unknown (a descriptor failed on a frame)
+        continue;
+      }
       for (int k = -reach; k <= reach; ++k) {
         const int a = offset_rows(i, k + reach), b = offset_rows(j, k + reach);
-        if (a < 0 || b < 0) continue;
+        if (a < 0 || b < 0 || std::isnan(distance(a, b))) continue;  // missing neighbours weigh nothing
         const double c = half_window + 1 - std::abs(k);
         sum += c * distance(a, b);
         weight += c;
@@ -78,7 +82,8 @@ Eigen::MatrixXd combine_normalised(const std::vector<std::pair<Eigen::MatrixXd, 
     std::vector<double> off_diagonal;
     off_diagonal.reserve(static_cast<std::size_t>(n * (n - 1) / 2));
     for (Eigen::Index i = 0; i < n; ++i)
-      for (Eigen::Index j = i + 1; j < n; ++j) off_diagonal.push_back(matrix(i, j));
+      for (Eigen::Index j = i + 1; j < n; ++j)
+        if (!std::isnan(matrix(i, j))) off_diagonal.push_back(matrix(i, j));
     double median = 1.0;
     if (!off_diagonal.empty()) {
       auto middle = off_diagonal.begin() + static_cast<std::ptrdiff_t>(off_diagonal.size() / 2);
@@ -94,7 +99,7 @@ double median_consecutive_distance(const Eigen::MatrixXd& filtered, const ClipLa
   std::vector<double> steps;
   for (int i = 0; i < layout.rows(); ++i) {
     const int next = layout.next_row(i);
-    if (next >= 0) steps.push_back(filtered(i, next));
+    if (next >= 0 && !std::isnan(filtered(i, next))) steps.push_back(filtered(i, next));
   }
   if (steps.empty()) return 0.0;
   auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
@@ -113,6 +118,8 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
   result.threshold =
       params.threshold > 0.0 ? params.threshold : params.threshold_factor * median_consecutive_distance(filtered, layout);
   const int n = layout.rows();
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) result.missing_pairs += std::isnan(filtered(i, j)) ? 1 : 0;
   const long radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2L * result.half_window + 1;
   // Offsets (positions in a clip) beyond n rows reach no row: the search loops need go no further.
   const int search_radius = static_cast<int>(std::min<long>(radius, n));

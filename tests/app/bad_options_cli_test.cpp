@@ -3,11 +3,13 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/io/obj_writer.hpp"
@@ -33,6 +35,29 @@ SmallRun small_run(const std::string& name) {
   std::string log;
   REQUIRE(test::run_cli(run.frames + " -o " + run.out + fast, &log) == 0);
   return run;
+}
+
+/// \p csv with the field of \p column in data row \p row (1 = the first after the header)
+/// replaced; for frames.csv files whose fields hold no commas or quotes.
+std::string with_field(const std::string& csv, std::size_t row, const std::string& column, const std::string& value) {
+  std::vector<std::vector<std::string>> table;
+  std::istringstream lines(csv);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> fields;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    table.push_back(fields);
+  }
+  const auto at = std::find(table.front().begin(), table.front().end(), column);
+  REQUIRE(at != table.front().end());
+  table.at(row).at(static_cast<std::size_t>(at - table.front().begin())) = value;
+  std::string out;
+  for (const auto& fields : table) {
+    for (std::size_t k = 0; k < fields.size(); ++k) out += (k ? "," : "") + fields[k];
+    out += "\n";
+  }
+  return out;
 }
 
 /// Runs the CLI and returns its exit status and output; the caller checks both.
@@ -94,13 +119,23 @@ TEST_CASE("a frame scaled by 1e9 next to a unit frame is described without a cra
   write_obj(frames + "/2.obj", far);
   const std::string out = test::fresh_directory("huge-out");
   std::string log;
-  // d2 bins it (all pairs beyond the range land in the last bin); the volume family refuses
-  // the frame with a message instead of indexing voxels it cannot address.
+  // d2 bins it (all pairs beyond the range land in the last bin); the volume family cannot
+  // describe the far frames (voxels it cannot address) and says so, and the run goes on.
   REQUIRE(cli(frames + " -o " + out + fast, log) == 0);
-  CHECK(cli(frames + " -o " + out + " -q -d volume-shell --on-error skip", log) == 0);
-  CHECK_THAT(log, Contains("frame 1 failed"));
-  CHECK_THAT(log, Contains("frame 2 failed"));
-  CHECK_THAT(log, Contains("more than 2^28 voxels from the origin"));
+  REQUIRE(cli(frames + " -o " + out + " -d d2,volume-shell --param d2.samples=20000", log) == 0);
+  CHECK_THAT(log, Contains("volume-shell could not describe 2 of 3 frames"));
+  CHECK_THAT(log, Contains("0 failed"));
+  const std::string frames_csv = test::read_text(out + "/frames.csv");
+  CHECK_THAT(frames_csv, Contains("failed_descriptors"));
+  CHECK_THAT(frames_csv, Contains("more than 2^28 voxels from the origin"));
+  const auto run_json = nlohmann::json::parse(test::read_text(out + "/run.json"));
+  CHECK(run_json["descriptor_failures"].size() == 2);
+  CHECK(run_json["descriptors"][1]["failed_frames"] == 2);
+  CHECK(run_json["descriptor_failures"][1]["index"] == 2);
+  // Transitions and eval leave the missing pairs out and say how many.
+  CHECK_THAT(log, Contains("transitions by"));
+  REQUIRE(cli("eval " + out, log) == 0);
+  CHECK_THAT(log, Contains("(3 pairs left out: NaN)"));  // frames 1 and 2 each pair with all
 }
 
 TEST_CASE("transitions and path refuse malformed run files with the file's name") {
@@ -110,12 +145,7 @@ TEST_CASE("transitions and path refuse malformed run files with the file's name"
   const std::string original = test::read_text(frames_csv);
 
   SECTION("a matrix_row that is not an integer") {
-    std::string text = original;
-    const std::string row = ",ok,,0,";  // status, an empty message, then the first row's matrix_row
-    const auto at = text.find(row);
-    REQUIRE(at != std::string::npos);
-    text.replace(at, row.size(), ",ok,,zero,");
-    test::write_text(frames_csv, text);
+    test::write_text(frames_csv, with_field(original, 1, "matrix_row", "zero"));
     for (const char* command : {"transitions ", "path ", "eval "}) {
       INFO(command);
       const std::string extra = std::string(command) == "path " ? " --walk 10" : "";
@@ -125,11 +155,7 @@ TEST_CASE("transitions and path refuse malformed run files with the file's name"
     }
   }
   SECTION("an unknown status") {
-    std::string text = original;
-    const auto ok = text.find(",ok,");
-    REQUIRE(ok != std::string::npos);
-    text.replace(ok, 4, ",fine,");
-    test::write_text(frames_csv, text);
+    test::write_text(frames_csv, with_field(original, 1, "status", "fine"));
     CHECK(cli("transitions " + run.out + " -q", log) == 1);
     CHECK_THAT(log, Contains("status 'fine' is not ok or failed"));
   }

@@ -79,8 +79,12 @@ TEST_CASE("upper_triangle_pairs takes i < j of the chosen rows") {
   CHECK(all.truly_similar == std::vector<char>{1, 0, 0});
   const LabelledPairs some = upper_triangle_pairs(D, truth, {1, 2});
   CHECK(some.distances == std::vector<double>{3});
-  D(0, 2) = std::nan("");
-  CHECK_THROWS_AS(upper_triangle_pairs(D, truth), NumericalError);
+  CHECK(all.missing == 0);
+  D(0, 2) = D(2, 0) = std::nan("");  // a descriptor could not describe frame 2 against frame 0
+  const LabelledPairs known = upper_triangle_pairs(D, truth);
+  CHECK(known.distances == std::vector<double>{1, 3});
+  CHECK(known.truly_similar == std::vector<char>{1, 0});
+  CHECK(known.missing == 1);
   CHECK_THROWS_AS(upper_triangle_pairs(Eigen::MatrixXd::Zero(2, 2), truth), NumericalError);
 }
 

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <sstream>
 
+#include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "test_support.hpp"
@@ -110,4 +112,69 @@ TEST_CASE("a stop request ends the run cleanly with what finished") {
   CHECK(result.interrupted);
   CHECK(result.frames.empty());
   CHECK(result.distances[0].rows() == 0);
+}
+
+namespace {
+
+/// Describes every frame by its area, except frames with more than \p limit faces, which it
+/// cannot describe (as IWKS cannot describe a frame whose curvature scale does not exist).
+struct PickyParameters {
+  int limit = 0;
+};
+std::vector<ParameterField> describe(PickyParameters& p) { return {{"limit", &p.limit, "most faces described"}}; }
+void validate(const PickyParameters&) {}
+
+class PickyDescriptor : public DescriptorWithParameters<PickyParameters> {
+ public:
+  explicit PickyDescriptor(int limit) : DescriptorWithParameters(PickyParameters{limit}, Metric::L1) {}
+  std::string_view name() const override { return "picky"; }
+  std::string_view summary() const override { return "area, for small frames only"; }
+  std::string_view citation() const override { return "a test"; }
+  Metric default_metric() const override { return Metric::L1; }
+  Eigen::VectorXd compute(const FrameContext& frame) const override {
+    if (frame.mesh().F.rows() > params_.limit) throw NumericalError("picky: too many faces");
+    return Eigen::VectorXd::Constant(2, frame.total_area());
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a descriptor that cannot describe a frame leaves NaN in that row and column, the others go on") {
+  const std::string dir = test::fresh_directory("run-descriptor-failure");
+  auto paths = test::write_breathing_sequence(dir, 5);
+  test::write_text(paths[2], "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  RunConfig config = small_config(paths);
+  config.descriptors.insert(config.descriptors.begin() + 1, std::make_shared<PickyDescriptor>(4));
+  const RunResult result = run_sequence(config);  // on_error = fail: a descriptor's failure is not the frame's
+  CHECK_FALSE(result.stopped_on_error);
+  CHECK(result.failed_frames == 0);
+  REQUIRE(result.frames.size() == 5);
+  REQUIRE(result.descriptor_names[1] == "picky");
+  CHECK(result.descriptor_failed_frames == std::vector<std::size_t>{0, 4, 0, 0});
+  for (std::size_t k = 0; k < 5; ++k) {
+    INFO("frame " << k);
+    CHECK(result.frames[k].status == FrameStatus::Ok);
+    CHECK(result.frames[k].matrix_row == static_cast<long>(k));
+    CHECK(result.frames[k].descriptor_failures.size() == (k == 2 ? 0u : 1u));
+  }
+  const auto& failure = result.frames[0].descriptor_failures.front();
+  CHECK(failure.descriptor == 1);
+  CHECK(failure.message == "picky: too many faces");
+  // Only the tetrahedron (frame 2) is described: its distance to itself is 0, all else NaN.
+  const MatrixXfRowMajor& picky = result.distances[1];
+  for (Eigen::Index i = 0; i < 5; ++i)
+    for (Eigen::Index j = 0; j < 5; ++j) {
+      INFO(i << ", " << j);
+      if (i == 2 && j == 2) CHECK(picky(i, j) == 0.0f);
+      else CHECK(std::isnan(picky(i, j)));
+    }
+  CHECK(result.features[1].rows() == 5);
+  CHECK(result.features[1].cols() == 2);
+  CHECK(std::isnan(result.features[1](0, 0)));
+  CHECK(result.features[1](2, 0) == Approx(result.frames[2].area));
+  // The other descriptors see every frame.
+  for (std::size_t d : {0u, 2u, 3u}) {
+    CHECK(result.distances[d].allFinite());
+    CHECK(result.distances[d](2, 3) > 0.0f);
+  }
 }

@@ -22,11 +22,13 @@ namespace seqsim {
 struct LabelledPairs {
   std::vector<double> distances;
   std::vector<char> truly_similar;  ///< 1 or 0 per pair
+  std::size_t missing = 0;          ///< pairs left out: their distance is NaN
 };
 
 /// The pairs (rows[a], rows[b]) for a < b of two N x N matrices (the upper triangle of the
 /// submatrix on \p rows; all rows when \p rows is empty).
-/// \throw NumericalError when the shapes differ or a used distance is NaN.
+/// A NaN distance (a descriptor could not describe one of the frames) leaves the pair out,
+/// counted in LabelledPairs::missing. \throw NumericalError when the shapes differ.
 LabelledPairs upper_triangle_pairs(const Eigen::MatrixXd& distances, const SimilarityMask& truly_similar,
                                    const std::vector<Eigen::Index>& rows = {});
 

@@ -54,8 +54,9 @@ struct GroundTruthResult {
 struct GroupRoc {
   std::optional<std::string> clip;    ///< none for all pairs of the run
   std::optional<RocSummary> summary;  ///< none when the pairs lack similar or dissimilar ones
-  std::size_t pairs = 0;
+  std::size_t pairs = 0;  ///< pairs with a distance (missing ones not counted)
   std::size_t truly_similar_pairs = 0;
+  std::size_t missing_pairs = 0;  ///< pairs left out: NaN, a frame the descriptor could not describe
 };
 
 struct DescriptorEvaluation {

@@ -53,6 +53,13 @@ struct RunConfig {
   std::function<void(const FrameContext&)> frame_hook;
 };
 
+/// A descriptor that could not describe a frame that read well: its matrices hold NaN in the
+/// frame's row and column, its feature row is NaN; every other descriptor goes on.
+struct DescriptorFailure {
+  std::size_t descriptor = 0;  ///< position in RunConfig::descriptors
+  std::string message;         ///< why, starting with the descriptor's name
+};
+
 /// What became of one input frame.
 struct FrameRecord {
   std::size_t index = 0;  ///< position in the input
@@ -68,15 +75,19 @@ struct FrameRecord {
   MeshReadStats read_stats;
   double read_milliseconds = 0.0;
   std::vector<double> descriptor_milliseconds;  ///< one per descriptor, in config order
+  std::vector<DescriptorFailure> descriptor_failures;  ///< of a frame with status ok
 };
 
 struct RunResult {
   std::vector<std::string> descriptor_names;
   std::vector<FrameRecord> frames;
-  /// Per descriptor: N x N symmetric distances between the N frames that succeeded.
+  /// Per descriptor: N x N symmetric distances between the N frames that succeeded; NaN in the
+  /// row and column of a frame the descriptor could not describe (FrameRecord::descriptor_failures).
   std::vector<MatrixXfRowMajor> distances;
-  /// Per descriptor: N x D descriptor vectors.
+  /// Per descriptor: N x D descriptor vectors; a NaN row where the descriptor failed.
   std::vector<MatrixXfRowMajor> features;
+  /// Per descriptor: how many frames it could not describe.
+  std::vector<std::size_t> descriptor_failed_frames;
   RunReference reference;  ///< the run's units, from its first good frame
   double wall_seconds = 0.0;
   int threads = 0;

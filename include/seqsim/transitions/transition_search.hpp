@@ -58,11 +58,13 @@ struct Transition {
 
 /// D_w(i, j) = sum_k c_k D(i+k, j+k) / sum_k c_k over k = -w..w with triangular weights
 /// c_k = w + 1 - |k|, using only offsets where both frames exist in their clips (windows are
-/// clipped at clip ends and renormalised, so edges stay comparable).
+/// clipped at clip ends and renormalised, so edges stay comparable). NaN marks a missing
+/// distance: a NaN D(i, j) gives a NaN D_w(i, j), other NaN terms are left out like clip ends.
 Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const ClipLayout& layout, int half_window);
 
-/// Weighted sum of matrices each divided by its median off-diagonal value, so descriptors of
-/// different units combine (`--transition-descriptor shvr:0.7,d2:0.3`).
+/// Weighted sum of matrices each divided by its median off-diagonal value (NaN left out of the
+/// median; a NaN entry stays NaN in the sum), so descriptors of different units combine
+/// (`--transition-descriptor shvr:0.7,d2:0.3`).
 /// \pre equal square sizes.
 Eigen::MatrixXd combine_normalised(const std::vector<std::pair<Eigen::MatrixXd, double>>& weighted);
 
@@ -75,6 +77,7 @@ struct TransitionSearchResult {
   double threshold = 0.0;               ///< the threshold used (absolute)
   int half_window = 0;
   int min_gap_frames = 0;
+  std::size_t missing_pairs = 0;  ///< pairs i < j whose distance is NaN: never transitions
 };
 
 /// Local minima of D_w below the threshold, outside each clip's playback band, with
