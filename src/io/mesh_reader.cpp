@@ -221,8 +221,7 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path) {
   if (tri.empty()) throw InputError(path, 0, "no faces (a point cloud or an empty file?)");
   if (vertex_count > std::numeric_limits<int>::max()) throw InputError(path, 0, "too many vertices");
   LoadedMesh loaded{to_soup(xyz, tri), stats};
-  drop_degenerate_and_duplicate_faces(loaded.mesh, loaded.stats);
-  if (loaded.mesh.F.rows() == 0) throw InputError(path, 0, "every face is degenerate (zero area)");
+  finish_loaded_mesh(loaded, path);
   return loaded;
 }
 
@@ -353,8 +352,7 @@ LoadedMesh parse_off(std::string_view text, const std::string& path) {
   }
   if (tri.empty()) throw InputError(path, 0, "no faces");
   LoadedMesh loaded{to_soup(xyz, tri), stats};
-  drop_degenerate_and_duplicate_faces(loaded.mesh, loaded.stats);
-  if (loaded.mesh.F.rows() == 0) throw InputError(path, 0, "every face is degenerate (zero area)");
+  finish_loaded_mesh(loaded, path);
   return loaded;
 }
 
@@ -369,6 +367,34 @@ LoadedMesh read_mesh(const std::string& path) {
   if (ext == "off") return parse_off(read_file(path), path);
   // OBJ is the default, also for names like run.obj.10 without a known extension.
   return parse_obj(read_file(path), path);
+}
+
+void drop_unreferenced_vertices(TriangleSoup& mesh, MeshReadStats& stats) {
+  std::vector<char> used(static_cast<std::size_t>(mesh.V.rows()), 0);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) used[static_cast<std::size_t>(mesh.F(f, k))] = 1;
+  const auto kept = static_cast<Eigen::Index>(std::count(used.begin(), used.end(), 1));
+  stats.unreferenced_vertices_dropped = static_cast<std::size_t>(mesh.V.rows() - kept);
+  if (kept == mesh.V.rows()) return;
+  std::vector<int> new_index(used.size(), -1);
+  Vertices V(kept, 3);
+  Eigen::Index row = 0;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) {
+      new_index[v] = static_cast<int>(row);
+      V.row(row++) = mesh.V.row(static_cast<Eigen::Index>(v));
+    }
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) mesh.F(f, k) = new_index[static_cast<std::size_t>(mesh.F(f, k))];
+  mesh.V = std::move(V);
+}
+
+void finish_loaded_mesh(LoadedMesh& loaded, const std::string& path) {
+  // Unreferenced vertices go first, judged by the faces as written: a vertex left unused only by a
+  // dropped degenerate face stays, so frames of one capture keep the same vertices.
+  drop_unreferenced_vertices(loaded.mesh, loaded.stats);
+  drop_degenerate_and_duplicate_faces(loaded.mesh, loaded.stats);
+  if (loaded.mesh.F.rows() == 0) throw InputError(path, 0, "every face is degenerate (zero area)");
 }
 
 void drop_degenerate_and_duplicate_faces(TriangleSoup& mesh, MeshReadStats& stats) {

@@ -547,8 +547,7 @@ LoadedMesh parse_ply(std::string_view bytes, const std::string& path) {
     read_binary(data, header, layout, path, loaded.mesh.V, tri, loaded.stats);
   if (tri.empty()) throw InputError(path, 0, "no faces");
   loaded.mesh.F = Eigen::Map<const Faces>(tri.data(), static_cast<Eigen::Index>(tri.size() / 3), 3);
-  drop_degenerate_and_duplicate_faces(loaded.mesh, loaded.stats);
-  if (loaded.mesh.F.rows() == 0) throw InputError(path, 0, "every face is degenerate (zero area)");
+  finish_loaded_mesh(loaded, path);
   return loaded;
 }
 

@@ -24,7 +24,7 @@ std::string frames_csv(const RunResult& result) {
   std::ostringstream out;
   out << std::setprecision(9);
   out << "index,path,clip,frame_in_clip,vertices,faces,area,status,message,failed_descriptors,matrix_row,"
-         "degenerate_faces_dropped,duplicate_faces_dropped,read_ms";
+         "degenerate_faces_dropped,duplicate_faces_dropped,unreferenced_vertices_dropped,read_ms";
   for (const auto& name : result.descriptor_names) out << "," << name << "_ms";
   out << "\n";
   for (const FrameRecord& frame : result.frames) {
@@ -40,6 +40,7 @@ std::string frames_csv(const RunResult& result) {
         << frame_status_name(frame.status) << "," << csv_field(message) << "," << csv_field(failed) << ","
         << frame.matrix_row << ","
         << frame.read_stats.degenerate_faces_dropped << "," << frame.read_stats.duplicate_faces_dropped << ","
+        << frame.read_stats.unreferenced_vertices_dropped << ","
         << std::fixed << std::setprecision(3) << frame.read_milliseconds;
     for (std::size_t d = 0; d < result.descriptor_names.size(); ++d)
       out << "," << (d < frame.descriptor_milliseconds.size() ? frame.descriptor_milliseconds[d] : 0.0);

@@ -31,7 +31,8 @@ TEST_CASE("OBJ reader reads the face corner forms i, i/t, i//n and i/t/n") {
     const LoadedMesh m = parse_obj(std::string(square) + "vt 0 0\nvn 0 0 1\n" + face, "frame.obj");
     REQUIRE(m.mesh.F.rows() == 1);
     CHECK(m.mesh.F.row(0) == Eigen::RowVector3i(0, 1, 2));
-    CHECK(m.mesh.V.rows() == 4);
+    CHECK(m.mesh.V.rows() == 3);  // the square's fourth corner is in no face
+    CHECK(m.stats.unreferenced_vertices_dropped == 1);
     CHECK(m.mesh.V(2, 0) == 1.0);
     CHECK(m.mesh.V(2, 1) == 1.0);
   }
@@ -41,7 +42,21 @@ TEST_CASE("OBJ reader resolves negative indices relative to the vertices read so
   const LoadedMesh m = parse_obj(std::string(square) + "f -4 -3 -2\nv 5 5 5\nf -5 -3 -1\n", "frame.obj");
   REQUIRE(m.mesh.F.rows() == 2);
   CHECK(m.mesh.F.row(0) == Eigen::RowVector3i(0, 1, 2));
-  CHECK(m.mesh.F.row(1) == Eigen::RowVector3i(0, 2, 4));
+  CHECK(m.mesh.F.row(1) == Eigen::RowVector3i(0, 2, 3));  // vertex 4 (1-based) is in no face: renumbered
+}
+
+TEST_CASE("vertices no face references are removed, judged by the faces as written") {
+  // A stray point far away would otherwise set the run's extent and voxel size.
+  const std::string text = std::string(square) + "v 1e6 1e6 1e6\nv 2 0 0\nf 1 2 3\nf 1 3 4\nf 1 2 6\n";
+  const LoadedMesh m = parse_obj(text, "frame.obj");
+  CHECK(m.stats.unreferenced_vertices_dropped == 1);
+  REQUIRE(m.mesh.V.rows() == 5);
+  CHECK(m.mesh.V.cwiseAbs().maxCoeff() == 2.0);
+  // Face 1 2 6 is collinear (dropped as degenerate) but its vertex 6 stays: frames of one
+  // capture keep the same vertices even where one of them has a degenerate face.
+  CHECK(m.stats.degenerate_faces_dropped == 1);
+  CHECK(m.mesh.F.rows() == 2);
+  CHECK(m.mesh.V.row(4) == Eigen::RowVector3d(2, 0, 0));
 }
 
 TEST_CASE("OBJ reader fan-triangulates polygons") {

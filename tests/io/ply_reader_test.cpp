@@ -94,8 +94,11 @@ TEST_CASE("PLY reader keeps every vertex in order and counts the faces it drops"
     face(0, 2, 3);
     face(5, 1, 2);  // same position as face 0, another vertex: kept
     const LoadedMesh m = parse_ply(ply.bytes(), "drops.ply");
-    CHECK(m.mesh.V.rows() == 6);
-    CHECK(m.mesh.V.row(4) == Eigen::RowVector3d(5, 5, 5));
+    // (5, 5, 5) is referenced by no face: removed, the others keep their order.
+    CHECK(m.mesh.V.rows() == 5);
+    CHECK(m.stats.unreferenced_vertices_dropped == 1);
+    CHECK(m.mesh.V.row(4) == Eigen::RowVector3d(0, 0, 0));
+    CHECK(m.mesh.F.row(2) == Eigen::RowVector3i(4, 1, 2));
     CHECK(m.mesh.F.rows() == 3);
     CHECK(m.stats.duplicate_faces_dropped == 1);
     CHECK(m.stats.degenerate_faces_dropped == 1);

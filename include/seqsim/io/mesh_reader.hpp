@@ -15,6 +15,9 @@ struct MeshReadStats {
   std::size_t degenerate_faces_dropped = 0;  ///< zero area or a repeated corner
   std::size_t duplicate_faces_dropped = 0;   ///< same three vertices as an earlier face
   std::size_t polygons_triangulated = 0;     ///< faces with more than three corners, fan-split
+  /// Vertices that no face of the file references: removed (the rest keep their order), so a
+  /// stray point cannot set the run's extent, voxel size or registration point sets.
+  std::size_t unreferenced_vertices_dropped = 0;
 };
 
 struct LoadedMesh {
@@ -44,6 +47,14 @@ LoadedMesh read_mesh(const std::string& path);
 
 /// True for the extensions read_mesh understands.
 bool is_mesh_file_name(const std::string& path);
+
+/// Removes the vertices no face references, renumbering the faces; counted in \p stats.
+/// \pre every face index is in range.
+void drop_unreferenced_vertices(TriangleSoup& mesh, MeshReadStats& stats);
+
+/// What every reader does last: drop_unreferenced_vertices, then
+/// drop_degenerate_and_duplicate_faces. \throw InputError naming \p path when no face is left.
+void finish_loaded_mesh(LoadedMesh& loaded, const std::string& path);
 
 /// Drops zero-area and duplicate faces in place, counting them in \p stats.
 void drop_degenerate_and_duplicate_faces(TriangleSoup& mesh, MeshReadStats& stats);
