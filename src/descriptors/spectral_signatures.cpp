@@ -114,20 +114,28 @@ Eigen::MatrixXd improved_wave_kernel_signature(const OperatorEigenbasis& basis, 
   return signature;
 }
 
-Eigen::VectorXd iwks_curvature_term(const Eigen::VectorXd& max_curvature, const Eigen::VectorXd& weights, double beta) {
+double iwks_curvature_scale(const Eigen::VectorXd& max_curvature, const Eigen::VectorXd& weights) {
   if (max_curvature.size() != weights.size()) throw NumericalError("iwks: curvature and weights differ in size");
-  double sum = 0.0, total = 0.0;
+  double sum = 0.0, absolute = 0.0, total = 0.0;
   for (Eigen::Index v = 0; v < weights.size(); ++v)
     if (weights[v] > 0.0) {
       sum += weights[v] * max_curvature[v];
+      absolute += weights[v] * std::abs(max_curvature[v]);
       total += weights[v];
     }
-  const double mean = total > 0.0 ? sum / total : 0.0;
-  if (!(mean > 0.0) || !std::isfinite(mean))
-    throw NumericalError("iwks: the mean maximum principal curvature is " + std::to_string(mean) +
-                         ", not positive: the curvature term beta c / mean(c) is undefined");
-  Eigen::VectorXd term(weights.size());
-  for (Eigen::Index v = 0; v < weights.size(); ++v) term[v] = weights[v] > 0.0 ? beta * max_curvature[v] / mean : 0.0;
+  if (!(total > 0.0) || !std::isfinite(sum) || !std::isfinite(absolute))
+    throw NumericalError("iwks: the surface has no vertex of positive area or a non-finite curvature");
+  const double mean = sum / total;
+  if (mean > 0.0) return mean;  // the paper's mean(c)
+  return absolute / total;      // 0 only for a flat surface
+}
+
+Eigen::VectorXd iwks_curvature_term(const Eigen::VectorXd& max_curvature, const Eigen::VectorXd& weights, double beta) {
+  const double scale = iwks_curvature_scale(max_curvature, weights);
+  Eigen::VectorXd term = Eigen::VectorXd::Zero(weights.size());
+  if (scale > 0.0)
+    for (Eigen::Index v = 0; v < weights.size(); ++v)
+      if (weights[v] > 0.0) term[v] = beta * max_curvature[v] / scale;
   return term;
 }
 

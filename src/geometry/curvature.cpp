@@ -59,7 +59,10 @@ PrincipalCurvatures principal_curvatures(const TriangleSoup& mesh, const Curvatu
         throw NumericalError("curvature: face " + std::to_string(f) + " refers to vertex " +
                              std::to_string(mesh.F(f, k)) + " of " + std::to_string(n));
   PrincipalCurvatures out;
-  out.flipped = options.orient_outward && signed_volume(mesh) < 0.0;
+  // Only a closed surface has an inside: an open one (a cartoon character with holes) can have a
+  // negative signed volume in some frames and not in others, and flipping those frames alone
+  // would flip the sign of their curvature against the rest of the capture.
+  out.flipped = options.orient_outward && signed_volume(mesh) < 0.0 && count_boundary_edges(mesh.F) == 0;
   // Flipping the winding of every face flips face and vertex normals together.
   const auto corner = [&](Eigen::Index f, int k) { return mesh.F(f, out.flipped ? (3 - k) % 3 : k); };
 

@@ -1,5 +1,9 @@
 #include "seqsim/geometry/triangle_soup.hpp"
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
 #include <Eigen/Geometry>
 
 namespace seqsim {
@@ -43,6 +47,25 @@ TriangleSoup transformed(const TriangleSoup& mesh, const Eigen::Matrix3d& R, con
     out.V.row(i) = (scale * (R * p) + t).transpose();
   }
   return out;
+}
+
+std::size_t count_boundary_edges(const Faces& F) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(static_cast<std::size_t>(F.rows()) * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::size_t boundary = 0;
+  for (std::size_t k = 0; k < edges.size();) {
+    std::size_t end = k + 1;
+    while (end < edges.size() && edges[end] == edges[k]) ++end;
+    boundary += end - k == 1 ? 1 : 0;
+    k = end;
+  }
+  return boundary;
 }
 
 }  // namespace seqsim

@@ -8,6 +8,7 @@
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/spectral_descriptors.hpp"
+#include "seqsim/descriptors/registry.hpp"
 #include "seqsim/descriptors/spectral_signatures.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "test_support.hpp"
@@ -94,8 +95,53 @@ TEST_CASE("the IWKS curvature term has mean beta and adds to every energy") {
   CHECK(s[3] == 0.0);
   CHECK((w.dot(s) / w.sum()) == Approx(0.5));
   CHECK(s[1] == Approx(0.5 * 2.0 / 2.25));
-  Eigen::VectorXd negative = -c;
-  CHECK_THROWS_WITH(iwks_curvature_term(negative, w, 0.5), Catch::Matchers::Contains("not positive"));
+  // Where mean(c) is not positive (an open surface wound so that c is mostly negative) the scale
+  // is the mean of |c|: here 2.25 again, so the term is the negative of the one above.
+  const Eigen::VectorXd negative = -c;
+  CHECK(iwks_curvature_scale(negative, w) == Approx(2.25));
+  CHECK(iwks_curvature_term(negative, w, 0.5).isApprox(-s));
+  Eigen::VectorXd mixed(4);
+  mixed << 1.0, -2.0, -1.0, 100.0;  // weighted mean -0.75, mean |c| 1.25
+  CHECK(iwks_curvature_scale(mixed, w) == Approx(1.25));
+  CHECK(iwks_curvature_scale(c, w) == Approx(2.25));  // the paper's mean(c) where it is positive
+  // A flat surface: no curvature, no term, no error.
+  CHECK(iwks_curvature_term(Eigen::VectorXd::Zero(4), w, 0.5).isZero());
+  CHECK_THROWS_AS(iwks_curvature_scale(c, Eigen::VectorXd::Zero(4)), NumericalError);
+}
+
+TEST_CASE("IWKS describes open and inside-out surfaces; on a closed surface the winding does not matter") {
+  const TriangleSoup closed = bumpy_ellipsoid();
+  TriangleSoup inside_out = closed;
+  inside_out.F.col(1).swap(inside_out.F.col(2));
+  // An open surface: the ellipsoid without its top, and the same wound the other way round (its
+  // maximum principal curvature is then mostly negative: the paper's mean(c) does not exist).
+  TriangleSoup open;
+  open.V = closed.V;
+  std::vector<int> kept;
+  for (Eigen::Index f = 0; f < closed.F.rows(); ++f)
+    if (closed.V(closed.F(f, 0), 2) < 0.3) for (int k = 0; k < 3; ++k) kept.push_back(closed.F(f, k));
+  open.F = Eigen::Map<const Faces>(kept.data(), static_cast<Eigen::Index>(kept.size() / 3), 3);
+  REQUIRE(count_boundary_edges(open.F) > 0);
+  TriangleSoup open_reversed = open;
+  open_reversed.F.col(1).swap(open_reversed.F.col(2));
+  {
+    const FrameContext frame(open_reversed, 0, 1, RunReference::from_first_frame(open_reversed));
+    const PrincipalCurvatures& c = frame_curvatures(frame);
+    REQUIRE(c.k1.dot(frame_laplacian(frame).mass) < 0.0);
+  }
+  for (const std::string name : {"lbo-iwks-moments", "klbo-iwks-moments"}) {
+    INFO(name);
+    const auto descriptor = make_descriptor(name);
+    const Eigen::VectorXd a = test::describe_frame(*descriptor, closed);
+    const Eigen::VectorXd b = test::describe_frame(*descriptor, inside_out);
+    CHECK(relative_difference(a, b) < 1e-9);
+    for (const TriangleSoup* mesh : {&open, &open_reversed}) {
+      Eigen::VectorXd v;
+      CHECK_NOTHROW(v = test::describe_frame(*descriptor, *mesh));
+      CHECK(v.size() == a.size());
+      CHECK(v.allFinite());
+    }
+  }
 }
 
 TEST_CASE("SIHKS is unchanged by a uniform scaling of the mesh") {

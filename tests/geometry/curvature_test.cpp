@@ -34,6 +34,33 @@ TEST_CASE("the sign does not depend on the winding unless asked") {
   CHECK(as_wound.mean.maxCoeff() < -0.95);
 }
 
+TEST_CASE("an open surface keeps the orientation of its winding in every frame") {
+  // The upper cap of a sphere: open, so it has no inside to orient by. Wound inwards, its signed
+  // volume is negative; flipping it would make its curvature positive in this frame and, as the
+  // capture moves, negative in the next.
+  const TriangleSoup sphere = icosphere(4, 1.0);
+  TriangleSoup cap;
+  cap.V = sphere.V;
+  std::vector<int> kept;
+  for (Eigen::Index f = 0; f < sphere.F.rows(); ++f)
+    if ((sphere.V.row(sphere.F(f, 0)) + sphere.V.row(sphere.F(f, 1)) + sphere.V.row(sphere.F(f, 2)))(2) > 0.9)
+      for (int k = 0; k < 3; ++k) kept.push_back(sphere.F(f, k));
+  cap.F = Eigen::Map<const Faces>(kept.data(), static_cast<Eigen::Index>(kept.size() / 3), 3);
+  REQUIRE(count_boundary_edges(cap.F) > 0);
+  REQUIRE(count_boundary_edges(sphere.F) == 0);
+  TriangleSoup inward = cap;
+  inward.F.col(1).swap(inward.F.col(2));
+  REQUIRE(signed_volume(inward) < 0.0);
+  const PrincipalCurvatures outward_c = principal_curvatures(cap), inward_c = principal_curvatures(inward);
+  CHECK_FALSE(inward_c.flipped);
+  // Interior vertices (away from the cut, where the estimate is one-sided) have H = +-1.
+  for (Eigen::Index v = 0; v < cap.V.rows(); ++v)
+    if (cap.V(v, 2) > 0.6) {
+      CHECK(outward_c.mean[v] == Approx(1.0).epsilon(0.02));
+      CHECK(inward_c.mean[v] == Approx(-1.0).epsilon(0.02));
+    }
+}
+
 TEST_CASE("a cylinder has k1 = 1/r and k2 = 0 on its side, with directions around and along") {
   const double r = 0.5, h = 2.0;
   const TriangleSoup mesh = cylinder(r, h, 96, 24);

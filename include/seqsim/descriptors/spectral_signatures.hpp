@@ -64,10 +64,17 @@ Eigen::MatrixXd wave_kernel_signature(const OperatorEigenbasis& basis, const Eig
 Eigen::MatrixXd improved_wave_kernel_signature(const OperatorEigenbasis& basis, const Eigen::VectorXd& cbrt_energies,
                                                double sigma, const Eigen::VectorXd& curvature_term);
 
-/// S(x) = beta c_x / mean(c) (KLBO paper eq. 27), the mean weighted by \p weights (vertex areas:
-/// a surface mean, independent of how densely each part is tessellated; the paper's mean over
-/// vertices is the special case of equal weights). Vertices of zero weight get 0.
-/// \throw NumericalError when the weighted mean of c is not positive.
+/// The scale of the curvature term: the paper's mean(c) of the maximum principal curvature c
+/// (KLBO paper eq. 27) where it is positive, as on every closed surface seen from outside;
+/// otherwise (an open surface whose winding makes c mostly negative, a squashed frame) the mean
+/// of |c|, which exists for every surface the operator exists for and is 0 only for a flat one.
+/// Means are weighted by \p weights (vertex areas: independent of how densely each part is
+/// tessellated; the paper's mean over vertices is the case of equal weights).
+/// \throw NumericalError when no vertex has positive weight or a curvature is not finite.
+double iwks_curvature_scale(const Eigen::VectorXd& max_curvature, const Eigen::VectorXd& weights);
+
+/// S(x) = beta c_x / scale with scale = iwks_curvature_scale(); 0 everywhere on a flat surface
+/// (scale 0) and at vertices of zero weight.
 Eigen::VectorXd iwks_curvature_term(const Eigen::VectorXd& max_curvature, const Eigen::VectorXd& weights, double beta);
 
 }  // namespace seqsim

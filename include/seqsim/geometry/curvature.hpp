@@ -6,8 +6,10 @@
 /// face tensors rotated into each vertex's tangent plane and weighted by Voronoi corner areas).
 ///
 /// Sign: convex is positive for outward normals (a sphere of radius R gives k1 = k2 = H = 1/R).
-/// Normals come from the face winding; when the signed volume of the mesh is negative (a closed
-/// mesh wound inwards) every normal is flipped first, so the sign does not depend on the winding.
+/// Normals come from the face winding; when a closed mesh (no boundary edge) has a negative
+/// signed volume (it is wound inwards) every normal is flipped first, so the sign does not depend
+/// on the winding. An open surface has no inside: its face winding decides, the same in every
+/// frame of a capture that shares its triangles.
 
 #include <Eigen/Core>
 
@@ -17,7 +19,7 @@
 namespace seqsim {
 
 struct CurvatureOptions {
-  /// Flip the normals of a mesh whose signed volume is negative (see the file comment).
+  /// Flip the normals of a closed mesh whose signed volume is negative (see the file comment).
   bool orient_outward = true;
 };
 

@@ -3,6 +3,7 @@
 /// The common currency of seqsim: a triangle mesh as two Eigen matrices.
 
 #include <Eigen/Core>
+#include <cstddef>
 
 namespace seqsim {
 
@@ -30,6 +31,9 @@ Eigen::Vector3d bounding_box_extent(const TriangleSoup& mesh);
 /// bounding box, does not change under rotation. seqsim's run-level length unit (see
 /// descriptors/frame_context.hpp). \pre positive total area.
 double centroid_ball_diameter(const TriangleSoup& mesh);
+
+/// Undirected edges that exactly one face uses: 0 for a closed (watertight) surface.
+std::size_t count_boundary_edges(const Faces& F);
 
 /// A copy with every vertex mapped by p -> scale * R p + t.
 TriangleSoup transformed(const TriangleSoup& mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
