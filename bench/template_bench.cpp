@@ -62,7 +62,7 @@ void template_descriptor_frame(benchmark::State& state) {
   const auto mapping = static_cast<TemplateMapping>(state.range(0));
   const TemplateDescriptor descriptor(TemplateDescriptor::Source::Sphere, mapping);
   const TriangleSoup& mesh = template_bench_mesh();
-  const RunReference reference = RunReference::from_first_frame(mesh);
+  const auto reference = RunContext::from_first_frame(mesh);
   descriptor.compute(FrameContext(mesh, 0, 1, reference));  // the run-level basis
   for (auto _ : state) {
     const FrameContext frame(mesh, 1, 2, reference);  // fresh per-frame intermediates

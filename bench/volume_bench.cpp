@@ -68,7 +68,7 @@ void voxelize(benchmark::State& state, const BenchFrame* frame) {
 void descriptor_only(benchmark::State& state, const BenchFrame* frame, std::string name) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
   const auto descriptor = seqsim::make_descriptor(name);
-  const seqsim::FrameContext context(frame->mesh, 0, 1, seqsim::RunReference::from_first_frame(frame->mesh));
+  const seqsim::FrameContext context(frame->mesh, 0, 1, seqsim::RunContext::from_first_frame(frame->mesh));
   seqsim::frame_volume(context, seqsim::VolumeSamplingParameters{});
   for (auto _ : state) benchmark::DoNotOptimize(descriptor->compute(context).data());
 }
@@ -77,7 +77,7 @@ void descriptor_only(benchmark::State& state, const BenchFrame* frame, std::stri
 void pair_distance(benchmark::State& state, const BenchFrame* frame, bool brute_force) {
   const auto descriptor = seqsim::make_descriptor("volume-spherical-rotation");
   if (brute_force) descriptor->set_parameter("brute_force", "1");
-  const seqsim::RunReference reference = seqsim::RunReference::from_first_frame(frame->mesh);
+  const auto reference = seqsim::RunContext::from_first_frame(frame->mesh);
   const seqsim::TriangleSoup turned = seqsim::transformed(
       frame->mesh, Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitY()).toRotationMatrix(), Eigen::Vector3d::Zero());
   const seqsim::FrameContext a(frame->mesh, 0, 1, reference), b(turned, 1, 1, reference);

@@ -16,43 +16,10 @@
 namespace seqsim {
 namespace {
 
-/// Values computed at most once per key (an option set), from any thread; a make() that throws is
-/// tried again by the next request, as FrameContext::shared does.
-template <class Value>
-class OnceByKey {
- public:
-  template <class Make>
-  const Value& get(const std::string& key, Make&& make) {
-    std::shared_ptr<Slot> slot;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      auto& entry = slots_[key];
-      if (!entry) entry = std::make_shared<Slot>();
-      slot = entry;
-    }
-    std::call_once(slot->once, [&] { slot->value = std::make_unique<Value>(make()); });
-    return *slot->value;
-  }
-
- private:
-  struct Slot {
-    std::once_flag once;
-    std::unique_ptr<Value> value;
-  };
-  std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<Slot>> slots_;
-};
-
 // The per-frame intermediates, each a distinct type for FrameContext::shared<T>.
 template <bool refit>
 struct FrameRayScene {
   std::shared_ptr<const RayScene> scene;
-};
-struct FrameShapeDiameters {
-  std::shared_ptr<OnceByKey<ShapeDiameterValues>> values = std::make_shared<OnceByKey<ShapeDiameterValues>>();
-};
-struct FrameCentricities {
-  std::shared_ptr<OnceByKey<CentricityValues>> values = std::make_shared<OnceByKey<CentricityValues>>();
 };
 struct FrameVertexWeights {
   Eigen::VectorXd weights;
@@ -87,16 +54,14 @@ const RayScene& frame_ray_scene(const FrameContext& frame, bool refit) {
 }
 
 const ShapeDiameterValues& frame_shape_diameter(const FrameContext& frame, const ShapeDiameterOptions& options) {
-  auto& cache = *frame.shared<FrameShapeDiameters>([](const FrameContext&) { return FrameShapeDiameters{}; }).values;
-  return cache.get(key_of(options), [&] {
+  return frame.product<ShapeDiameterValues>(key_of(options), [&] {
     return shape_diameter(frame.mesh(), frame_ray_scene(frame, options.refit != 0), options,
                           derive_seed(frame.seed(), 0, hash_name("shape-diameter")));
   });
 }
 
 const CentricityValues& frame_centricity(const FrameContext& frame, const CentricityOptions& options) {
-  auto& cache = *frame.shared<FrameCentricities>([](const FrameContext&) { return FrameCentricities{}; }).values;
-  return cache.get(key_of(options), [&] {
+  return frame.product<CentricityValues>(key_of(options), [&] {
     return centricity(frame.mesh(), options, derive_seed(frame.seed(), 0, hash_name("centricity")));
   });
 }

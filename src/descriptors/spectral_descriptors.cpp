@@ -19,118 +19,6 @@
 namespace seqsim {
 namespace {
 
-// ---------------------------------------------------------------------------------------------
-// Caches
-
-/// Values made once per key, shared from any thread. Waiting threads help with (TBB-isolated)
-/// parallel work inside the maker instead of blocking, so nested use from TBB tasks cannot
-/// deadlock. A maker's exception is stored and rethrown to every later caller of that key (all
-/// makers here are deterministic: retrying would fail the same way, at the same cost).
-class KeyedCache {
- public:
-  KeyedCache() : state_(std::make_shared<State>()) {}
-
-  template <class T, class Make>
-  const T& get(const std::string& key, Make&& make) const {
-    std::shared_ptr<Slot> slot;
-    {
-      std::lock_guard<std::mutex> lock(state_->mutex);
-      auto& entry = state_->slots[key];
-      if (!entry) entry = std::make_shared<Slot>();
-      slot = entry;
-    }
-    tbb::collaborative_call_once(slot->once, [&] {
-      try {
-        slot->value = std::make_shared<T>(make());
-      } catch (...) {
-        slot->error = std::current_exception();
-      }
-    });
-    if (slot->error) std::rethrow_exception(slot->error);
-    return *static_cast<const T*>(slot->value.get());
-  }
-
- private:
-  struct Slot {
-    tbb::collaborative_once_flag once;
-    std::shared_ptr<const void> value;
-    std::exception_ptr error;
-  };
-  struct State {
-    std::mutex mutex;
-    std::map<std::string, std::shared_ptr<Slot>> slots;
-  };
-  std::shared_ptr<State> state_;
-};
-
-/// The per-frame keyed intermediates of the family (eigenbases, signatures).
-struct FrameSpectralCache {
-  KeyedCache cache;
-};
-
-/// Run-level data of a reference made without a first frame: the frame is its own first frame.
-struct OwnRunCache {
-  KeyedCache cache;
-};
-
-/// Run-level data of one run: a context over its first frame, and keyed results on it.
-struct RunState {
-  RunReference reference;  // first_frame cleared: the registry must not keep the mesh alive
-  std::unique_ptr<FrameContext> context;
-  KeyedCache cache;
-};
-
-/// Run states by first frame. An entry lives while its first frame does (plus until the next
-/// lookup purges it); the caller keeps the first frame alive while it uses the state.
-class RunRegistry {
- public:
-  static std::shared_ptr<RunState> find_or_create(const RunReference& reference) {
-    static std::mutex mutex;
-    static std::vector<std::pair<std::weak_ptr<const TriangleSoup>, std::shared_ptr<RunState>>> entries;
-    std::lock_guard<std::mutex> lock(mutex);
-    std::shared_ptr<RunState> found;
-    std::vector<std::pair<std::weak_ptr<const TriangleSoup>, std::shared_ptr<RunState>>> alive;
-    for (auto& entry : entries) {
-      const auto mesh = entry.first.lock();
-      if (!mesh) continue;
-      if (mesh == reference.first_frame) found = entry.second;
-      alive.push_back(std::move(entry));
-    }
-    entries = std::move(alive);
-    if (found) return found;
-    auto state = std::make_shared<RunState>();
-    state->reference = reference;
-    state->reference.first_frame = nullptr;
-    state->context = std::make_unique<FrameContext>(*reference.first_frame, 0, 0, state->reference);
-    entries.emplace_back(reference.first_frame, state);
-    return state;
-  }
-};
-
-/// The run-level context and cache as seen from one frame.
-struct RunAccess {
-  const FrameContext* context = nullptr;
-  const KeyedCache* cache = nullptr;
-  std::shared_ptr<RunState> state;  // keeps a registry entry alive during use
-};
-
-RunAccess run_access(const FrameContext& frame) {
-  RunAccess access;
-  if (!frame.reference().first_frame) {
-    access.context = &frame;
-    access.cache = &frame.shared<OwnRunCache>([](const FrameContext&) { return OwnRunCache{}; }).cache;
-    return access;
-  }
-  access.state = RunRegistry::find_or_create(frame.reference());
-  access.context = access.state->context.get();
-  access.cache = &access.state->cache;
-  return access;
-}
-
-const KeyedCache& frame_cache(const FrameContext& frame) {
-  return frame.shared<FrameSpectralCache>([](const FrameContext&) { return FrameSpectralCache{}; }).cache;
-}
-
 /// Exact text of a double for cache keys.
 std::string key_number(double x) {
   char buffer[32];
@@ -192,8 +80,7 @@ std::string signature_key(SpectralOperator op, SpectralSignature s, const Spectr
 /// The spectral range the frame's signatures are sampled over (run grid or own spectrum).
 SpectralRange sampling_range(const FrameContext& frame, SpectralOperator op, const SpectralSettings& p) {
   if (!p.run_grid) return spectral_range(frame_eigenbasis(frame, op, p.eigenpairs, p.kinetic_epsilon));
-  const RunAccess run = run_access(frame);
-  return spectral_range(frame_eigenbasis(*run.context, op, p.eigenpairs, p.kinetic_epsilon));
+  return spectral_range(frame_eigenbasis(frame.run().first_frame(), op, p.eigenpairs, p.kinetic_epsilon));
 }
 
 /// Per-vertex weights of the encodings: Voronoi areas or 1, 0 on vertices outside the operator.
@@ -274,13 +161,12 @@ GaussianMixture fit_dictionary(const std::vector<std::pair<const Eigen::MatrixXd
 /// The run's dictionary: fitted on the first frame's signatures (see the header).
 const GaussianMixture& run_dictionary(const FrameContext& frame, SpectralOperator op, SpectralSignature s,
                                       const SpectralSettings& p) {
-  const RunAccess run = run_access(frame);
-  const FrameContext& first = *run.context;
+  const FrameContext& first = frame.run().first_frame();
   const SpectralRange range = spectral_range(frame_eigenbasis(first, op, p.eigenpairs, p.kinetic_epsilon));
   const std::string key = "dictionary:" + signature_key(op, s, p, range) + ":" + std::to_string(p.area_weighted) + ":" +
                           std::to_string(p.components) + ":" + std::to_string(p.em_iterations) + ":" +
                           std::to_string(p.dictionary_samples) + ":" + std::to_string(p.dictionary_seed);
-  return run.cache->get<GaussianMixture>(key, [&] {
+  return frame.run().product<GaussianMixture>(key, [&] {
     const Eigen::MatrixXd& X = frame_signature(first, op, s, p, range);
     return fit_dictionary({{&X, vertex_weights(first, p)}}, p);
   });
@@ -510,7 +396,7 @@ const PrincipalCurvatures& frame_curvatures(const FrameContext& frame) {
 
 const OperatorEigenbasis& frame_eigenbasis(const FrameContext& frame, SpectralOperator op, int eigenpairs,
                                            double kinetic_epsilon) {
-  return frame_cache(frame).get<OperatorEigenbasis>(eigenbasis_key(op, eigenpairs, kinetic_epsilon), [&] {
+  return frame.product<OperatorEigenbasis>(eigenbasis_key(op, eigenpairs, kinetic_epsilon), [&] {
     const CotanLaplacian& laplacian = frame_laplacian(frame);
     EigenSolveOptions options;
     options.eigenpairs = eigenpairs;
@@ -523,7 +409,7 @@ const OperatorEigenbasis& frame_eigenbasis(const FrameContext& frame, SpectralOp
 
 const Eigen::MatrixXd& frame_signature(const FrameContext& frame, SpectralOperator op, SpectralSignature signature,
                                        const SpectralSettings& p, const SpectralRange& range) {
-  return frame_cache(frame).get<Eigen::MatrixXd>(signature_key(op, signature, p, range), [&]() -> Eigen::MatrixXd {
+  return frame.product<Eigen::MatrixXd>(signature_key(op, signature, p, range), [&]() -> Eigen::MatrixXd {
     const OperatorEigenbasis& basis = frame_eigenbasis(frame, op, p.eigenpairs, p.kinetic_epsilon);
     // Scaling by the total mass makes HKS and WKS values dimensionless (their eigenvectors are
     // normalised so that sum_i B_i phi_i^2 = 1): a uniform scaling of the run leaves them as they are.
@@ -569,12 +455,12 @@ std::vector<std::shared_ptr<const GaussianMixture>> learn_spectral_dictionaries(
     infos.push_back(dynamic_cast<const SpectralDescriptorInfo*>(descriptor));
   }
   if (meshes.empty()) throw OptionError("a dictionary needs at least one mesh");
-  const RunReference reference = RunReference::from_first_frame(meshes.front());
+  const auto run = RunContext::from_first_frame(meshes.front());
   // One context per mesh for all descriptors: Laplacian, curvature, eigenbasis per operator and
-  // k, and each signature are computed once and shared (FrameContext::shared is thread-safe).
+  // k, and each signature are computed once and shared (FrameContext::product is thread-safe).
   std::vector<std::unique_ptr<FrameContext>> contexts;
   for (std::size_t i = 0; i < meshes.size(); ++i)
-    contexts.push_back(std::make_unique<FrameContext>(meshes[i], i, 0, reference));
+    contexts.push_back(std::make_unique<FrameContext>(meshes[i], i, 0, run));
   std::vector<std::shared_ptr<const GaussianMixture>> out;
   for (const SpectralDescriptorInfo* info : infos) {
     const SpectralSettings& p = info->settings();

@@ -60,54 +60,39 @@ struct NormalizedFrame {
   FeatureFunction feature;
 };
 
-struct FrameTemplateCache {
-  /// A frame's g on one template, shared by the descriptors that map to the same template with
-  /// the same settings (template-combined-X and template-sphere-X of one run).
-  struct MappedSlot {
-    tbb::collaborative_once_flag once;
-    Eigen::VectorXd g;
-    std::exception_ptr error;
-  };
-  struct State {
-    std::mutex mutex;
-    std::map<std::string, std::shared_ptr<const NormalizedFrame>> entries;
-    std::map<std::string, std::shared_ptr<MappedSlot>> mapped;
-  };
-  std::shared_ptr<State> state = std::make_shared<State>();
-};
-
-std::shared_ptr<const NormalizedFrame> normalized_frame(const FrameContext& frame, const TemplateDescriptorParameters& p) {
-  FrameTemplateCache::State& cache =
-      *frame.shared<FrameTemplateCache>([](const FrameContext&) { return FrameTemplateCache{}; }).state;
+/// The frame normalised for the template family, with its feature function: a per-frame
+/// product keyed by the settings it depends on, shared by the family's descriptors.
+const NormalizedFrame& normalized_frame(const FrameContext& frame, const TemplateDescriptorParameters& p) {
   const std::string key = std::to_string(p.centre) + std::to_string(p.scale) + std::to_string(p.rotate) + ":" +
                           std::to_string(p.feature);
-  {
-    std::lock_guard<std::mutex> lock(cache.mutex);
-    const auto found = cache.entries.find(key);
-    if (found != cache.entries.end()) return found->second;
-  }
-  // Made outside the lock (curvature may run parallel work); a race makes it twice, keeps one.
-  auto made = std::make_shared<NormalizedFrame>();
-  made->mesh = normalized_mesh(frame.mesh(), p);
-  const TemplateFeature kind = feature_kind(p);
-  if (kind == TemplateFeature::ShapeDiameter || kind == TemplateFeature::Centricity) {
-    // DF and CF come from the per-frame shared values (pose_oblivious_values.hpp), so a run that
-    // also computes df, cf or cdf with the default options casts its rays and runs its Dijkstra
-    // sources once. They are computed on the original frame, not on the normalised one: the
-    // normalisation is a translation, a rotation and a uniform scale, and the normalised DF
-    // (ray lengths / their maximum) and CF (mean geodesic distance / its maximum) are invariant
-    // to rigid motion and uniform scale; normalised() keeps the vertex order, so the values
-    // are the normalised mesh's vertex values.
-    made->feature.kind = kind;
-    made->feature.at_vertices = kind == TemplateFeature::ShapeDiameter
-                                    ? frame_shape_diameter(frame, ShapeDiameterOptions{}).normalized
-                                    : frame_centricity(frame, CentricityOptions{}).normalized;
-  } else {
-    made->feature = feature_function(made->mesh, kind);
-  }
-  std::lock_guard<std::mutex> lock(cache.mutex);
-  return cache.entries.emplace(key, std::move(made)).first->second;
+  return frame.product<NormalizedFrame>(key, [&] {
+    NormalizedFrame made;
+    made.mesh = normalized_mesh(frame.mesh(), p);
+    const TemplateFeature kind = feature_kind(p);
+    if (kind == TemplateFeature::ShapeDiameter || kind == TemplateFeature::Centricity) {
+      // DF and CF come from the per-frame shared values (pose_oblivious_values.hpp), so a run that
+      // also computes df, cf or cdf with the default options casts its rays and runs its Dijkstra
+      // sources once. They are computed on the original frame, not on the normalised one: the
+      // normalisation is a translation, a rotation and a uniform scale, and the normalised DF
+      // (ray lengths / their maximum) and CF (mean geodesic distance / its maximum) are invariant
+      // to rigid motion and uniform scale; normalised() keeps the vertex order, so the values
+      // are the normalised mesh's vertex values.
+      made.feature.kind = kind;
+      made.feature.at_vertices = kind == TemplateFeature::ShapeDiameter
+                                     ? frame_shape_diameter(frame, ShapeDiameterOptions{}).normalized
+                                     : frame_centricity(frame, CentricityOptions{}).normalized;
+    } else {
+      made.feature = feature_function(made.mesh, kind);
+    }
+    return made;
+  });
 }
+
+/// A frame's g on one template: a per-frame product, shared by the descriptors that map to the
+/// same template with the same settings (template-combined-X and template-sphere-X of one run).
+struct MappedFunction {
+  Eigen::VectorXd g;
+};
 
 MappingOptions mapping_options(TemplateMapping mapping, const TemplateDescriptorParameters& p, std::uint64_t seed) {
   MappingOptions options;
@@ -277,30 +262,10 @@ void validate(const TemplateDescriptorParameters& p) {
 // ---------------------------------------------------------------------------------------------
 // The descriptor
 
-/// Prepared templates by settings (and first frame), made once with collaborative_call_once: a
-/// thread that waits helps with the maker's parallel work instead of blocking, so a frame task
-/// stolen inside the maker cannot deadlock on the same flag.
-struct TemplateDescriptor::Cache {
-  struct Slot {
-    tbb::collaborative_once_flag once;
-    std::shared_ptr<const std::vector<PreparedTemplate>> value;
-    std::exception_ptr error;
-  };
-  struct Entry {
-    std::string key;
-    std::weak_ptr<const TriangleSoup> first_frame;  // expired: the entry's run is over
-    bool uses_first_frame = false;
-    std::shared_ptr<Slot> slot;
-  };
-  std::mutex mutex;
-  std::vector<Entry> entries;
-};
-
 TemplateDescriptor::TemplateDescriptor(Source source, TemplateMapping mapping, TemplateDescriptorParameters params)
     : DescriptorWithParameters(std::move(params), Metric::L2),
       source_(source),
-      mapping_(mapping),
-      cache_(std::make_unique<Cache>()) {
+      mapping_(mapping) {
   const char* source_name = source == Source::Sphere ? "sphere" : source == Source::FirstFrame ? "frame" : "combined";
   name_ = std::string("template-") + source_name + "-" + mapping_name(mapping);
   validate(params_);
@@ -335,51 +300,19 @@ std::shared_ptr<const std::vector<PreparedTemplate>> TemplateDescriptor::templat
   } else {
     items = {sphere_word, first_frame_word};
   }
-  bool uses_first_frame = false;
-  for (const std::string& item : items) uses_first_frame = uses_first_frame || item == first_frame_word;
-  const std::shared_ptr<const TriangleSoup>& first = frame.reference().first_frame;
-  if (uses_first_frame && !first)  // a one-off frame is its own first frame; nothing to share
-    return std::make_shared<const std::vector<PreparedTemplate>>(prepare_templates(items, mapping_, params_, &frame.mesh()));
-
-  std::string key;
-  for (const ParameterValue& value : parameters()) key += value.name + "=" + value.value + ";";
-  std::shared_ptr<Cache::Slot> slot;
-  {
-    std::lock_guard<std::mutex> lock(cache_->mutex);
-    std::vector<Cache::Entry> alive;
-    for (Cache::Entry& entry : cache_->entries) {
-      if (entry.uses_first_frame && entry.first_frame.expired()) continue;
-      if (entry.key == key && (!entry.uses_first_frame || entry.first_frame.lock() == first)) slot = entry.slot;
-      alive.push_back(std::move(entry));
-    }
-    cache_->entries = std::move(alive);
-    if (!slot) {
-      slot = std::make_shared<Cache::Slot>();
-      Cache::Entry entry;
-      entry.key = key;
-      entry.uses_first_frame = uses_first_frame;
-      if (uses_first_frame) entry.first_frame = first;
-      entry.slot = slot;
-      cache_->entries.push_back(std::move(entry));
-    }
-  }
-  tbb::collaborative_call_once(slot->once, [&] {
-    try {
-      slot->value =
-          std::make_shared<const std::vector<PreparedTemplate>>(prepare_templates(items, mapping_, params_, first.get()));
-    } catch (...) {
-      slot->error = std::current_exception();
-    }
+  // Everything the prepared templates depend on: this descriptor (its mapping) and its settings.
+  std::string key = "templates:" + name_;
+  for (const ParameterValue& value : parameters()) key += ";" + value.name + "=" + value.value;
+  using Prepared = std::shared_ptr<const std::vector<PreparedTemplate>>;
+  return frame.run().product<Prepared>(key, [&] {
+    return std::make_shared<const std::vector<PreparedTemplate>>(
+        prepare_templates(items, mapping_, params_, &frame.run().first_frame().mesh()));
   });
-  if (slot->error) std::rethrow_exception(slot->error);
-  return slot->value;
 }
 
 std::vector<Eigen::VectorXd> TemplateDescriptor::mapped_functions(const FrameContext& frame) const {
   const auto prepared = templates(frame);
-  const auto model = normalized_frame(frame, params_);
-  FrameTemplateCache::State& cache =
-      *frame.shared<FrameTemplateCache>([](const FrameContext&) { return FrameTemplateCache{}; }).state;
+  const NormalizedFrame& model = normalized_frame(frame, params_);
   // Everything g depends on but the basis: template, mapping, template and mapping settings.
   std::string settings = mapping_name(mapping_);
   for (const ParameterValue& value : parameters())
@@ -388,24 +321,14 @@ std::vector<Eigen::VectorXd> TemplateDescriptor::mapped_functions(const FrameCon
         value.name != "level_weight")
       settings += ";" + value.name + "=" + value.value;
   std::vector<Eigen::VectorXd> out;
-  for (const PreparedTemplate& t : *prepared) {
-    std::shared_ptr<FrameTemplateCache::MappedSlot> slot;
-    {
-      std::lock_guard<std::mutex> lock(cache.mutex);
-      auto& entry = cache.mapped[t.label + "|" + settings];
-      if (!entry) entry = std::make_shared<FrameTemplateCache::MappedSlot>();
-      slot = entry;
-    }
-    tbb::collaborative_call_once(slot->once, [&] {
-      try {
-        slot->g = mapped_function(*model, t, mapping_, params_, shepard_seed(frame.seed()));
-      } catch (...) {
-        slot->error = std::current_exception();
-      }
-    });
-    if (slot->error) std::rethrow_exception(slot->error);
-    out.push_back(slot->g);
-  }
+  for (const PreparedTemplate& t : *prepared)
+    out.push_back(frame
+                      .product<MappedFunction>(t.label + "|" + settings,
+                                               [&] {
+                                                 return MappedFunction{mapped_function(model, t, mapping_, params_,
+                                                                                       shepard_seed(frame.seed()))};
+                                               })
+                      .g);
   return out;
 }
 

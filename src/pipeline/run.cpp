@@ -28,7 +28,7 @@ double milliseconds_since(Clock::time_point start) {
 struct FrameWork {
   FrameRecord record;
   std::unique_ptr<TriangleSoup> mesh;
-  RunReference reference;
+  std::shared_ptr<const RunContext> run;
   std::vector<Eigen::VectorXd> features;
 };
 using FramePtr = std::shared_ptr<FrameWork>;
@@ -68,13 +68,14 @@ class FrameSource {
       work->record.read_stats = loaded.stats;
       work->record.vertices = static_cast<std::size_t>(loaded.mesh.V.rows());
       work->record.faces = static_cast<std::size_t>(loaded.mesh.F.rows());
-      if (reference_.length == 0.0) {
-        // The first frame that reads fixes the run's units (see RunReference).
+      if (!run_) {
+        // The first frame that reads fixes the run's units and is what run-level products
+        // learn from (see RunContext).
         if (!(face_areas(loaded.mesh).sum() > 0.0))
           throw InputError(path, 0, "the surface has zero area: no length unit for the run");
-        reference_ = RunReference::from_first_frame(loaded.mesh, config_.up_axis);
+        run_ = RunContext::from_first_frame(loaded.mesh, config_.up_axis);
       }
-      work->reference = reference_;
+      work->run = run_;
       work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
       work->record.status = FrameStatus::Ok;
     } catch (const Error& error) {
@@ -92,13 +93,13 @@ class FrameSource {
     return work;
   }
 
-  const RunReference& reference() const { return reference_; }
+  RunReference reference() const { return run_ ? run_->reference() : RunReference{}; }
 
  private:
   const RunConfig& config_;
   std::size_t next_ = 0;
   std::map<std::string, std::size_t> frames_in_clip_;
-  RunReference reference_;
+  std::shared_ptr<const RunContext> run_;
 };
 
 void compute_descriptors(FrameWork& work, const RunConfig& config) {
@@ -107,7 +108,7 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
   if (work.record.status != FrameStatus::Ok) return;
   try {
     const FrameContext frame(*work.mesh, work.record.index,
-                             derive_seed(config.seed, work.record.index, 0), work.reference);
+                             derive_seed(config.seed, work.record.index, 0), work.run);
     work.record.area = frame.total_area();
     for (std::size_t d = 0; d < count; ++d) {
       const Descriptor& descriptor = *config.descriptors[d];

@@ -115,7 +115,7 @@ TriangleSoup two_spheres(double r1, double r2, double gap) {
 }
 
 FrameContext frame_of(const TriangleSoup& mesh, std::uint64_t seed = 7) {
-  return FrameContext(mesh, 0, seed, RunReference::from_first_frame(mesh));
+  return FrameContext(mesh, 0, seed, RunContext::from_first_frame(mesh));
 }
 
 double chi2(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return metric_distance(Metric::ChiSquare, a, b); }
@@ -452,7 +452,7 @@ TEST_CASE("per-vertex DF and CF are written as N x 1 arrays, and --per-vertex do
   const std::string dir = test::fresh_directory("per-vertex");
   const std::vector<std::shared_ptr<Descriptor>> none;
   const auto write = per_vertex_writer(dir + "/per_vertex", {"df", "cf"}, none);
-  const FrameContext frame(mesh, 4, 9, RunReference::from_first_frame(mesh));
+  const FrameContext frame(mesh, 4, 9, RunContext::from_first_frame(mesh));
   write(frame);
   const MatrixXfRowMajor df = read_npy(dir + "/per_vertex/4_df.npy"), cf = read_npy(dir + "/per_vertex/4_cf.npy");
   REQUIRE(df.rows() == mesh.V.rows());

@@ -108,7 +108,7 @@ TEST_CASE("spectral descriptors are invariant to rigid motion, vertex relabellin
   };
   const auto relabel = [](const TriangleSoup& m) { return test::relabelled(m); };
   const auto in_run = [](const Descriptor& d, const TriangleSoup& a, const TriangleSoup& b) {
-    return d.compute(FrameContext(b, 1, 3, RunReference::from_first_frame(a)));
+    return d.compute(FrameContext(b, 1, 3, RunContext::from_first_frame(a)));
   };
   for (const std::string& name : sample_names) {
     INFO(name);
@@ -125,13 +125,13 @@ TEST_CASE("spectral descriptors are invariant to rigid motion, vertex relabellin
 TEST_CASE("a Fisher vector of the dictionary's own frame vanishes (the likelihood gradient at its maximum)") {
   const TriangleSoup mesh = bumpy();
   const Eigen::VectorXd fv = test::describe_frame(*small("lbo-wks-fv"), mesh);
-  const Eigen::VectorXd other = small("lbo-wks-fv")->compute(FrameContext(bumpy(0.4), 1, 3, RunReference::from_first_frame(mesh)));
+  const Eigen::VectorXd other = small("lbo-wks-fv")->compute(FrameContext(bumpy(0.4), 1, 3, RunContext::from_first_frame(mesh)));
   CHECK(fv.norm() < 1e-6 * other.norm());
 }
 
 TEST_CASE("the dictionary comes from the run's first frame and an explicit one replaces it") {
   const TriangleSoup first = bumpy(0.0), second = bumpy(0.7);
-  const RunReference reference = RunReference::from_first_frame(first);
+  const auto reference = RunContext::from_first_frame(first);
   for (const std::string name : {"klbo-iwks-fv", "lbo-sihks-sv"}) {
     INFO(name);
     const auto d = small(name);
@@ -178,7 +178,7 @@ TEST_CASE("dictionaries learned together equal those learned one by one, and ref
 
 TEST_CASE("frames of one run share the eigen solve and the encodings separate different shapes") {
   const TriangleSoup a = bumpy(0.0), b = bumpy(0.05), c = box(Eigen::Vector3d(1.0, 0.7, 0.4), 12);
-  const RunReference reference = RunReference::from_first_frame(a);
+  const auto reference = RunContext::from_first_frame(a);
   const auto d = small("klbo-wks-fv");
   const FrameContext fa(a, 0, 1, reference), fb(b, 1, 1, reference), fc(c, 2, 1, reference);
   const Eigen::VectorXd va = d->compute(fa), vb = d->compute(fb), vc = d->compute(fc);

@@ -29,7 +29,7 @@ TriangleSoup bumpy_ellipsoid(int subdivisions = 3) {
 }
 
 OperatorEigenbasis basis_of(const TriangleSoup& mesh, SpectralOperator op, int k = 40) {
-  const FrameContext frame(mesh, 0, 1, RunReference::from_first_frame(mesh));
+  const FrameContext frame(mesh, 0, 1, RunContext::from_first_frame(mesh));
   return frame_eigenbasis(frame, op, k);
 }
 
@@ -39,7 +39,7 @@ std::vector<Eigen::MatrixXd> all_signatures(const TriangleSoup& mesh, const Oper
   const Eigen::VectorXd times = heat_kernel_times(range, 50);
   const Eigen::VectorXd log_e = wave_kernel_log_energies(range, 50);
   const Eigen::VectorXd cbrt_e = improved_wave_kernel_energies(range, 50);
-  const FrameContext frame(mesh, 0, 1, RunReference::from_first_frame(mesh));
+  const FrameContext frame(mesh, 0, 1, RunContext::from_first_frame(mesh));
   const Eigen::VectorXd term = iwks_curvature_term(frame_curvatures(frame).k1, frame_laplacian(frame).mass, 0.5);
   return {heat_kernel_signature(basis, times), scale_invariant_heat_kernel_signature(basis, times, 15),
           wave_kernel_signature(basis, log_e, 6.0 * (log_e[1] - log_e[0])),
@@ -109,7 +109,7 @@ TEST_CASE("the IWKS curvature term has mean beta and adds to every energy") {
   CHECK_THROWS_AS(iwks_curvature_scale(c, Eigen::VectorXd::Zero(4)), NumericalError);
 }
 
-TEST_CASE("IWKS describes open and inside-out surfaces; on a closed surface the winding does not matter") {
+TEST_CASE("IWKS describes open and inside-out surfaces and ignores the winding of a closed one") {
   const TriangleSoup closed = bumpy_ellipsoid();
   TriangleSoup inside_out = closed;
   inside_out.F.col(1).swap(inside_out.F.col(2));
@@ -125,7 +125,7 @@ TEST_CASE("IWKS describes open and inside-out surfaces; on a closed surface the 
   TriangleSoup open_reversed = open;
   open_reversed.F.col(1).swap(open_reversed.F.col(2));
   {
-    const FrameContext frame(open_reversed, 0, 1, RunReference::from_first_frame(open_reversed));
+    const FrameContext frame(open_reversed, 0, 1, RunContext::from_first_frame(open_reversed));
     const PrincipalCurvatures& c = frame_curvatures(frame);
     REQUIRE(c.k1.dot(frame_laplacian(frame).mass) < 0.0);
   }

@@ -13,7 +13,7 @@ using namespace seqsim;
 namespace {
 
 Eigen::VectorXd in_run(const Descriptor& descriptor, const TriangleSoup& mesh, const TriangleSoup& first) {
-  const FrameContext frame(mesh, 0, 7, RunReference::from_first_frame(first));
+  const FrameContext frame(mesh, 0, 7, RunContext::from_first_frame(first));
   return descriptor.compute(frame);
 }
 

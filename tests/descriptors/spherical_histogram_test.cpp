@@ -21,7 +21,7 @@ namespace {
 /// size are those of \p first, as for every later frame of a run).
 Eigen::VectorXd in_run(const Descriptor& descriptor, const TriangleSoup& mesh, const TriangleSoup& first,
                        Axis up_axis = Axis::Y) {
-  const FrameContext frame(mesh, 0, 7, RunReference::from_first_frame(first, up_axis));
+  const FrameContext frame(mesh, 0, 7, RunContext::from_first_frame(first, up_axis));
   return descriptor.compute(frame);
 }
 

@@ -31,7 +31,7 @@ Eigen::VectorXd unit_vector(Eigen::Index size) {
 }
 
 Eigen::VectorXd in_run(const Descriptor& d, const TriangleSoup& mesh, const TriangleSoup& first) {
-  const auto reference = RunReference::from_first_frame(first);
+  const auto reference = RunContext::from_first_frame(first);
   return d.compute(FrameContext(mesh, 0, 7, reference));
 }
 
@@ -120,7 +120,7 @@ TEST_CASE("template paper 9.1: distance, sphere, projection equals the ray-based
   const double scale = frame_normalization(mesh).scale;
   const Eigen::Vector3d h = 0.5 * scale * sides;  // axes in decreasing variance: x, y, z
   const TemplateDescriptor projection = sphere_descriptor(TemplateMapping::Projection);
-  const FrameContext frame(mesh, 0, 7, RunReference::from_first_frame(mesh));
+  const FrameContext frame(mesh, 0, 7, RunContext::from_first_frame(mesh));
   const PreparedTemplate& sphere_template = (*projection.templates(frame))[0];
   const TriangleSoup& sphere = sphere_template.mesh;  // the normalised icosphere
   Eigen::VectorXd extent(sphere.V.rows());
@@ -184,7 +184,7 @@ TEST_CASE("template descriptors are invariant to rigid motion and scale after no
 TEST_CASE("template descriptors: several templates concatenate, and the basis is made once per run") {
   const TriangleSoup first = test::template_blob();
   const TemplateDescriptor combined(TemplateDescriptor::Source::Combined, TemplateMapping::MeanValue);
-  const auto reference = RunReference::from_first_frame(first);
+  const auto reference = RunContext::from_first_frame(first);
   const TriangleSoup second = test::template_bent_torus();  // a FrameContext refers to its mesh
   const FrameContext frame0(first, 0, 1, reference), frame1(second, 1, 2, reference);
   const Eigen::VectorXd c = combined.compute(frame1);

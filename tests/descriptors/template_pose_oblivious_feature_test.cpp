@@ -106,7 +106,7 @@ TEST_CASE("template shape diameter and centricity features use the frame's share
   // With the whole first frame as the template, mean-value interpolation at its own vertices and
   // divide=0, g is the frame's vertex values: exactly the per-frame shared DF / CF.
   const TriangleSoup mesh = test::template_blob();
-  const FrameContext frame(mesh, 0, 11, RunReference::from_first_frame(mesh));
+  const FrameContext frame(mesh, 0, 11, RunContext::from_first_frame(mesh));
   for (const char* feature : {"6", "7"}) {
     INFO("feature " << feature);
     auto d = with_feature("template-frame-mvc", feature);

@@ -195,7 +195,7 @@ TEST_CASE("holes up to the hole-closing width are sealed, an open surface is a f
 
 TEST_CASE("the frame voxelization is computed once and shared, and its failure is remembered") {
   const TriangleSoup sphere = icosphere(3, 1.0);
-  const FrameContext frame(sphere, 3, 1, RunReference::from_first_frame(sphere));
+  const FrameContext frame(sphere, 3, 1, RunContext::from_first_frame(sphere));
   const VolumeSamplingParameters defaults;
   const VolumeSamples& a = frame_volume(frame, defaults);
   CHECK(&a == &frame_volume(frame, defaults));
@@ -205,7 +205,7 @@ TEST_CASE("the frame voxelization is computed once and shared, and its failure i
   CHECK(a.voxel_size == Approx(2.0 / 64));
 
   const TriangleSoup open = without_polar_cap(sphere, 30.0);
-  const FrameContext bad(open, 5, 1, RunReference::from_first_frame(sphere));
+  const FrameContext bad(open, 5, 1, RunContext::from_first_frame(sphere));
   CHECK_THROWS_WITH(frame_volume(bad, defaults), Contains("frame 5") && Contains("no interior"));
   CHECK_THROWS_AS(frame_volume(bad, defaults), NumericalError);
 }
@@ -215,7 +215,7 @@ TEST_CASE("voxelization and the volume descriptors give the same bits on 1 and 2
   const auto run = [&](std::size_t threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     VolumeSamples v = voxelize(shape, bounding_box_extent(shape).maxCoeff() / 64.0, 1.0, 3);
-    const FrameContext frame(shape, 0, 9, RunReference::from_first_frame(shape));
+    const FrameContext frame(shape, 0, 9, RunContext::from_first_frame(shape));
     std::vector<Eigen::VectorXd> vectors;
     for (const char* name : {"volume-spherical-rotation", "spherical-harmonics", "volume-shell"})
       vectors.push_back(make_descriptor(name)->compute(frame));

@@ -11,7 +11,7 @@ namespace seqsim::test {
 /// The descriptor of \p mesh as the pipeline would compute it for a one-frame run.
 inline Eigen::VectorXd describe_frame(const Descriptor& descriptor, const TriangleSoup& mesh,
                                       std::uint64_t seed = 7) {
-  const FrameContext frame(mesh, 0, seed, RunReference::from_first_frame(mesh));
+  const FrameContext frame(mesh, 0, seed, RunContext::from_first_frame(mesh));
   return descriptor.compute(frame);
 }
 

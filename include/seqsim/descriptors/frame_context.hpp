@@ -1,15 +1,15 @@
 #pragma once
 /// \file
-/// Everything a descriptor may read about one frame, with shared intermediates computed once.
+/// Everything a descriptor may read about one frame and its run, with shared products computed once.
 
-#include <any>
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <mutex>
-#include <typeindex>
+#include <string>
+#include <utility>
 
 #include "seqsim/core/axis.hpp"
+#include "seqsim/core/product_cache.hpp"
 #include "seqsim/geometry/triangle_soup.hpp"
 
 namespace seqsim {
@@ -25,29 +25,61 @@ struct RunReference {
   Eigen::Vector3d first_frame_extent = Eigen::Vector3d::Zero();
   /// The up axis; y is the convention of OBJ files and of the captures.
   Axis up_axis = Axis::Y;
-  /// The first frame itself, for run-level data learned from it (the spectral family's GMM
-  /// dictionary and signature grid; a template taken from the run). Null when the reference was
-  /// made from a length alone. Shared, so copies of the reference cost a pointer.
-  std::shared_ptr<const TriangleSoup> first_frame;
 
   /// The reference a run whose first frame is \p mesh gets. \pre positive area.
   static RunReference from_first_frame(const TriangleSoup& mesh, Axis up_axis = Axis::Y);
 };
 
-/// One frame as descriptors see it. Intermediates are computed on first use, at most once,
-/// so that many descriptors share one computation (thread-safe).
+class FrameContext;
+
+/// Run-level state, owned by the run (run_sequence makes one when its first frame reads) and
+/// handed to every frame's context: the reference, the first frame, and the products families
+/// prepare once per run from them (the spectral signature grid and GMM dictionaries, prepared
+/// templates), under the one rule of ProductCache. Nothing run-level is process-global.
+class RunContext {
+ public:
+  /// The run whose first frame that reads is \p first_frame. \pre positive area.
+  static std::shared_ptr<const RunContext> from_first_frame(const TriangleSoup& first_frame, Axis up_axis = Axis::Y);
+  /// A run with the given units whose first frame is \p first_frame.
+  RunContext(RunReference reference, TriangleSoup first_frame);
+  ~RunContext();
+  RunContext(const RunContext&) = delete;
+  RunContext& operator=(const RunContext&) = delete;
+
+  const RunReference& reference() const { return reference_; }
+  /// The first frame as a frame of the run (index 0, seed 0): what run-level products learn from.
+  const FrameContext& first_frame() const { return *first_frame_; }
+
+  /// A run-level product of type T for \p key (see ProductCache), made by \p make().
+  template <class T, class Make>
+  const T& product(const std::string& key, Make&& make) const {
+    return products_.get<T>(key, std::forward<Make>(make));
+  }
+
+ private:
+  RunReference reference_;
+  TriangleSoup first_mesh_;
+  std::unique_ptr<FrameContext> first_frame_;
+  ProductCache products_;
+};
+
+/// One frame as descriptors see it, with the run it belongs to. Intermediates are computed on
+/// first use, at most once, so that many descriptors share one computation (thread-safe).
 class FrameContext {
  public:
   /// \param seed this frame's seed, derived from the run seed and the frame index.
-  FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed, RunReference reference);
-  /// For one-off use: a reference with length \p reference_length, this mesh's extent, up = y.
+  FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed,
+               std::shared_ptr<const RunContext> run);
+  /// For one-off use: a run of its own, with length \p reference_length, up = y, whose first
+  /// frame is this mesh.
   FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed, double reference_length);
 
   const TriangleSoup& mesh() const { return mesh_; }
   std::size_t frame_index() const { return frame_index_; }
   std::uint64_t seed() const { return seed_; }
-  const RunReference& reference() const { return reference_; }
-  double reference_length() const { return reference_.length; }
+  const RunContext& run() const { return *run_; }
+  const RunReference& reference() const { return run_->reference(); }
+  double reference_length() const { return run_->reference().length; }
 
   /// #F triangle areas.
   const Eigen::VectorXd& face_areas() const;
@@ -55,41 +87,37 @@ class FrameContext {
   /// Centre of mass of the surface.
   const Eigen::Vector3d& surface_centroid() const;
 
-  /// A per-frame intermediate of type T (a voxelization, a ray scene, a Laplacian, ...), made by
-  /// \p make(*this) on first request and shared by every later request for T, from any thread.
-  /// Modules add intermediates this way without touching this class. If make throws, the next
-  /// request tries again.
+  /// A per-frame product of type T for options key \p key (a voxelization at one resolution,
+  /// the DF values of one set of options, an eigenbasis, ...), made by \p make() once however
+  /// many descriptors ask (see ProductCache: an exception is stored and every asker gets it).
+  /// Modules add products this way without touching this class.
+  template <class T, class Make>
+  const T& product(const std::string& key, Make&& make) const {
+    return products_.get<T>(key, std::forward<Make>(make));
+  }
+  /// The product of type T that has no options: product<T>("", [&] { return make(*this); }).
   template <class T, class Make>
   const T& shared(Make&& make) const {
-    std::shared_ptr<SharedSlot> slot;
-    {
-      std::lock_guard<std::mutex> lock(slots_mutex_);
-      auto& entry = slots_[std::type_index(typeid(T))];
-      if (!entry) entry = std::make_shared<SharedSlot>();
-      slot = entry;
-    }
-    std::call_once(slot->once, [&] { slot->value = std::make_shared<T>(make(*this)); });
-    return *std::static_pointer_cast<const T>(slot->value);
+    return product<T>(std::string(), [&] { return make(*this); });
   }
 
  private:
-  struct SharedSlot {
-    std::once_flag once;
-    std::shared_ptr<const void> value;
-  };
+  friend class RunContext;
+  /// The first frame of \p run, held by the run itself.
+  FrameContext(const TriangleSoup& mesh, const RunContext* run);
   void compute_areas() const;
 
   const TriangleSoup& mesh_;
   std::size_t frame_index_;
   std::uint64_t seed_;
-  RunReference reference_;
+  std::shared_ptr<const RunContext> owned_run_;  // null for a run's own first frame
+  const RunContext* run_;
 
   mutable std::once_flag areas_once_;
   mutable Eigen::VectorXd face_areas_;
   mutable double total_area_ = 0.0;
   mutable Eigen::Vector3d centroid_ = Eigen::Vector3d::Zero();
-  mutable std::mutex slots_mutex_;
-  mutable std::map<std::type_index, std::shared_ptr<SharedSlot>> slots_;
+  ProductCache products_;
 };
 
 }  // namespace seqsim

@@ -10,12 +10,12 @@
 /// signatures' own papers are cited in spectral_signatures.hpp, the encodings' in
 /// gaussian_mixture.hpp. See docs/descriptors-spectral.md.
 ///
-/// Per frame, through FrameContext::shared, every spectral descriptor of a frame shares one
+/// Per frame, through FrameContext::product, every spectral descriptor of a frame shares one
 /// Laplacian, one curvature estimate and one eigen solve per operator, and FV / SV / moments of one
 /// signature share the signature.
 ///
-/// Run-level data come from the run's first frame (RunReference::first_frame), computed once per
-/// run and shared by all frames and descriptors, so that each frame's vector is computable alone
+/// Run-level data come from the run's first frame (RunContext::first_frame), computed once per
+/// run (RunContext::product) and shared by all frames and descriptors, so that each frame's vector is computable alone
 /// in the streaming pipeline:
 /// - the sample grid (times or energies) from the first frame's spectrum when run_grid = 1, so
 ///   that all frames are sampled at the same scales (0: each frame's own spectrum, the paper's

@@ -104,17 +104,15 @@ class TemplateDescriptor final : public DescriptorWithParameters<TemplateDescrip
   /// basis without pca_sample).
   Eigen::VectorXd compute(const FrameContext& frame) const override;
 
-  /// The templates as this frame's run uses them (made on first use, then shared).
+  /// The templates as this frame's run uses them (made once per run, a RunContext product).
   std::shared_ptr<const std::vector<PreparedTemplate>> templates(const FrameContext& frame) const;
   /// The mapped g = f^ / f_T of \p frame on each template (before the expansion).
   std::vector<Eigen::VectorXd> mapped_functions(const FrameContext& frame) const;
 
  private:
-  struct Cache;
   Source source_;
   TemplateMapping mapping_;
   std::string name_;
-  std::unique_ptr<Cache> cache_;
 };
 
 /// All names of the family, in registry order.

@@ -10,7 +10,7 @@ int main() {
   const seqsim::TriangleSoup sphere = seqsim::icosphere(3, 1.0);
   const auto d2 = seqsim::make_descriptor("d2");
   d2->set_parameter("samples", "10000");
-  const seqsim::FrameContext frame(sphere, 0, 1, seqsim::RunReference::from_first_frame(sphere));
+  const seqsim::FrameContext frame(sphere, 0, 1, seqsim::RunContext::from_first_frame(sphere));
   const double sum = d2->compute(frame).sum();
   std::printf("seqsim %s: d2 of a sphere sums to %.6f\n", seqsim::version_string, sum);
   return std::abs(sum - 1.0) < 1e-9 ? 0 : 1;
