@@ -21,6 +21,8 @@ target_sources(seqsim PRIVATE
   descriptors/d2_shape_distribution.cpp
   descriptors/d1_shape_distribution.cpp
   descriptors/surface_shell_histogram.cpp
+  descriptors/family.cpp
+  descriptors/families.cpp
   descriptors/registry.cpp
   pipeline/progress.cpp
   pipeline/run.cpp

@@ -1,7 +1,5 @@
 // `seqsim [run]`: options -> RunConfig -> run_sequence -> outputs.
 
-#include <tbb/global_control.h>
-#include <tbb/info.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,7 +16,6 @@
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/pose_oblivious_values.hpp"
 #include "seqsim/descriptors/registry.hpp"
-#include "seqsim/descriptors/spectral_descriptors.hpp"
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/output/run_outputs.hpp"
@@ -103,60 +100,32 @@ void apply_parameters(const std::vector<std::string>& specs, std::vector<std::sh
     }
 }
 
-/// --template FILES: the template list (mesh files, 'sphere', 'first-frame') of every selected
-/// template-* descriptor, whose name then gives only the mapping; applied before --param, so
-/// NAME.template=... still sets one descriptor's own.
-void apply_templates(const std::vector<std::string>& specs, std::vector<std::shared_ptr<Descriptor>>& descriptors) {
-  std::string joined;
-  for (const std::string& spec : specs)
-    for (const std::string& comma_part : split_list(spec))
-      for (const std::string& part : split_list(comma_part, ':')) joined += (joined.empty() ? "" : ":") + part;
-  if (joined.empty()) throw OptionError("--template: no template given");
-  bool applied = false;
-  for (auto& d : descriptors)
-    if (d->name().rfind("template-", 0) == 0) {
-      d->set_parameter("template", joined);  // checks each item is a mesh file name or a built-in
-      applied = true;
-    }
-  if (!applied)
-    std::fprintf(stderr, "seqsim: --template ignored: no template-* descriptor is selected\n");
+/// Every family's own options (--template, --dictionary, ...), declared by the families.
+struct FamilyOptionValues {
+  const DescriptorFamily* family;
+  FamilyOption option;
+  std::vector<std::string> values;
+};
+
+std::vector<FamilyOptionValues> family_options() {
+  std::vector<FamilyOptionValues> all;
+  for (const DescriptorFamily* family : descriptor_families())
+    for (const FamilyOption& option : family->options()) all.push_back({family, option, {}});
+  return all;
 }
 
-/// --dictionary FILES: fits the GMM dictionary of every selected FV / SV spectral descriptor on
-/// the given meshes (files or directories, comma-separated, repeatable) instead of the run's first
-/// frame. The meshes are read and held until the dictionaries are fitted, before the run starts.
-void apply_dictionary(const std::vector<std::string>& specs, int threads,
-                      std::vector<std::shared_ptr<Descriptor>>& descriptors) {
-  std::vector<std::string> arguments;
-  for (const std::string& spec : specs)
-    for (const std::string& part : split_list(spec)) arguments.push_back(part);
-  if (arguments.empty()) throw OptionError("--dictionary: no mesh files given");
-  std::vector<const Descriptor*> users;
-  std::vector<SpectralDictionaryUser*> targets;
-  for (auto& d : descriptors)
-    if (uses_spectral_dictionary(*d))
-      users.push_back(d.get()), targets.push_back(dynamic_cast<SpectralDictionaryUser*>(d.get()));
-  if (users.empty()) {
-    std::fprintf(stderr,
-                 "seqsim: --dictionary ignored: no selected descriptor uses a dictionary (the spectral "
-                 "-fv and -sv ones do)\n");
-    return;
+/// Applies the given family options to the selected descriptors of each family, in family order.
+void apply_family_options(std::vector<FamilyOptionValues>& options, const std::vector<std::shared_ptr<Descriptor>>& descriptors,
+                          const FamilySetup& setup) {
+  for (const FamilyOptionValues& entry : options) {
+    if (entry.values.empty()) continue;
+    std::vector<std::shared_ptr<Descriptor>> selected;
+    for (const auto& d : descriptors)
+      if (&family_of(std::string(d->name())) == entry.family) selected.push_back(d);
+    if (!entry.family->configure(entry.option, entry.values, selected, setup))
+      std::fprintf(stderr, "seqsim: --%s ignored: no selected descriptor of the %s family uses it\n",
+                   entry.option.name.c_str(), std::string(entry.family->name()).c_str());
   }
-  std::vector<TriangleSoup> meshes;
-  try {
-    for (const std::string& path : collect_frame_paths(arguments, false)) meshes.push_back(read_mesh(path).mesh);
-  } catch (const Error& error) {
-    throw InputError("--dictionary", 0, error.what());
-  }
-  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
-                                  static_cast<std::size_t>(threads > 0 ? threads : tbb::info::default_concurrency()));
-  std::vector<std::shared_ptr<const GaussianMixture>> dictionaries;
-  try {
-    dictionaries = learn_spectral_dictionaries(users, meshes);
-  } catch (const NumericalError& error) {
-    throw NumericalError(std::string("--dictionary: ") + error.what());
-  }
-  for (std::size_t i = 0; i < targets.size(); ++i) targets[i]->set_dictionary(dictionaries[i]);
 }
 
 }  // namespace
@@ -173,7 +142,8 @@ std::vector<std::string> split_list(const std::string& text, char separator) {
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
   std::string output_directory, descriptor_list, on_error, up, per_vertex;
-  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, dictionary_specs, template_specs;
+  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs;
+  std::vector<FamilyOptionValues> family_values = family_options();
   int threads = 0, max_in_flight = 0;
   std::uint64_t seed = 1;
   options.add_options()
@@ -196,12 +166,6 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("clip", po::value(&clip_specs)->multitoken()->composing(),
        "NAME PATTERN: a named clip of the frames matching the quoted glob PATTERN (or a directory); "
        "repeatable, clips in the order given. Without it each frame's clip is its directory")
-      ("dictionary", po::value(&dictionary_specs)->composing()->value_name("FILES"),
-       "comma-separated mesh files or directories (repeatable): fit the GMM dictionary of every spectral "
-       "-fv and -sv descriptor on them instead of on the run's first frame")
-      ("template", po::value(&template_specs)->composing()->value_name("FILES"),
-       "mesh files (',' or ':' separated, repeatable; also 'sphere', 'first-frame'): the templates of every "
-       "template-* descriptor, concatenated in the order given (the name then gives only the mapping)")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
@@ -210,6 +174,10 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
        "df,cf: also write each frame's per-vertex DF / CF values (normalised, as binned by df, cf, cdf) to "
        "OUTPUT/per_vertex/<frame index>_<df|cf>.npy, #V x 1 float32")
       ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)");
+  for (FamilyOptionValues& entry : family_values)
+    options.add_options()(entry.option.name.c_str(),
+                          po::value(&entry.values)->composing()->value_name(entry.option.value_name),
+                          entry.option.help.c_str());
   TransitionOptions transition_options;
   options.add_options()("no-transitions", "do not search for motion-graph transitions");
   const po::options_description transition_group = transition_options_description(transition_options);
@@ -265,9 +233,16 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     config.descriptors.push_back(std::move(descriptor));
   }
   apply_metrics(metric_specs, config.descriptors);
-  if (!template_specs.empty()) apply_templates(template_specs, config.descriptors);
+  // Family options that set parameters go before --param (NAME.x=... still sets one
+  // descriptor's own), the others after it, on the final parameters (see FamilyOption).
+  std::vector<FamilyOptionValues> before_parameters, after_parameters;
+  for (const FamilyOptionValues& entry : family_values)
+    (entry.option.sets_parameters ? before_parameters : after_parameters).push_back(entry);
+  FamilySetup setup;
+  setup.threads = threads;
+  apply_family_options(before_parameters, config.descriptors, setup);
   apply_parameters(parameter_specs, config.descriptors);
-  if (!dictionary_specs.empty()) apply_dictionary(dictionary_specs, threads, config.descriptors);
+  apply_family_options(after_parameters, config.descriptors, setup);
   if (!per_vertex.empty())
     config.frame_hook = per_vertex_writer(output_directory + "/per_vertex", split_list(per_vertex), config.descriptors);
 

@@ -13,6 +13,11 @@
 #include <mutex>
 #include <utility>
 
+#include <sstream>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include "seqsim/io/frame_list.hpp"
+#include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
 
@@ -489,6 +494,63 @@ std::unique_ptr<Descriptor> make_spectral_descriptor(const std::string& name) {
   for (const auto& [entry_name, factory] : factories())
     if (entry_name == name) return factory();
   throw OptionError("unknown spectral descriptor '" + name + "'");
+}
+
+namespace {
+
+/// The spectral family: 24 descriptors, and --dictionary FILES, which fits the GMM dictionary of
+/// every selected FV / SV descriptor on the given meshes (files or directories, comma-separated,
+/// repeatable) instead of on the run's first frame, before the run starts.
+class SpectralFamily : public DescriptorFamily {
+ public:
+  std::string_view name() const override { return "spectral"; }
+  std::vector<std::string> descriptor_names() const override { return spectral_descriptor_names(); }
+  std::unique_ptr<Descriptor> make(const std::string& name) const override { return make_spectral_descriptor(name); }
+  std::vector<FamilyOption> options() const override {
+    return {{"dictionary", "FILES",
+             "comma-separated mesh files or directories (repeatable): fit the GMM dictionary of every spectral "
+             "-fv and -sv descriptor on them instead of on the run's first frame"}};
+  }
+  bool configure(const FamilyOption&, const std::vector<std::string>& values,
+                 const std::vector<std::shared_ptr<Descriptor>>& selected, const FamilySetup& setup) const override {
+    std::vector<std::string> arguments;
+    for (const std::string& value : values) {
+      std::istringstream parts(value);
+      for (std::string part; std::getline(parts, part, ',');)
+        if (!part.empty()) arguments.push_back(part);
+    }
+    if (arguments.empty()) throw OptionError("--dictionary: no mesh files given");
+    std::vector<const Descriptor*> users;
+    std::vector<SpectralDictionaryUser*> targets;
+    for (const auto& d : selected)
+      if (uses_spectral_dictionary(*d))
+        users.push_back(d.get()), targets.push_back(dynamic_cast<SpectralDictionaryUser*>(d.get()));
+    if (users.empty()) return false;  // the meshes are not even read
+    std::vector<TriangleSoup> meshes;
+    try {
+      for (const std::string& path : collect_frame_paths(arguments, false)) meshes.push_back(read_mesh(path).mesh);
+    } catch (const Error& error) {
+      throw InputError("--dictionary", 0, error.what());
+    }
+    tbb::global_control parallelism(
+        tbb::global_control::max_allowed_parallelism,
+        static_cast<std::size_t>(setup.threads > 0 ? setup.threads : tbb::info::default_concurrency()));
+    std::vector<std::shared_ptr<const GaussianMixture>> dictionaries;
+    try {
+      dictionaries = learn_spectral_dictionaries(users, meshes);
+    } catch (const NumericalError& error) {
+      throw NumericalError(std::string("--dictionary: ") + error.what());
+    }
+    for (std::size_t i = 0; i < targets.size(); ++i) targets[i]->set_dictionary(dictionaries[i]);
+    return true;
+  }
+};
+
+}  // namespace
+
+const DescriptorFamily& spectral_family() {
+  static const SpectralFamily family;
+  return family;
 }
 
 }  // namespace seqsim

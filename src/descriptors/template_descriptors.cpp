@@ -377,4 +377,41 @@ std::unique_ptr<Descriptor> make_template_descriptor(const std::string& name) {
   throw OptionError("unknown template descriptor '" + name + "'");
 }
 
+namespace {
+
+/// The template family: 12 descriptors, and --template FILES, the template list (mesh files,
+/// 'sphere', 'first-frame'; ',' or ':' separated, repeatable, concatenated in order) of every
+/// selected template-* descriptor, whose name then gives only the mapping. Applied before
+/// --param, so NAME.template=... still sets one descriptor's own.
+class TemplateFamily : public DescriptorFamily {
+ public:
+  std::string_view name() const override { return "template"; }
+  std::vector<std::string> descriptor_names() const override { return template_descriptor_names(); }
+  std::unique_ptr<Descriptor> make(const std::string& name) const override { return make_template_descriptor(name); }
+  std::vector<FamilyOption> options() const override {
+    return {{"template", "FILES",
+             "mesh files (',' or ':' separated, repeatable; also 'sphere', 'first-frame'): the templates of every "
+             "template-* descriptor, concatenated in the order given (the name then gives only the mapping)",
+             true}};
+  }
+  bool configure(const FamilyOption&, const std::vector<std::string>& values,
+                 const std::vector<std::shared_ptr<Descriptor>>& selected, const FamilySetup&) const override {
+    std::string joined;
+    for (const std::string& value : values)
+      for (const std::string& part : split_list(value))
+        if (!part.empty()) joined += (joined.empty() ? "" : ":") + part;
+    if (joined.empty()) throw OptionError("--template: no template given");
+    // Checks each item is a mesh file name or a built-in.
+    for (const auto& d : selected) d->set_parameter("template", joined);
+    return !selected.empty();
+  }
+};
+
+}  // namespace
+
+const DescriptorFamily& template_family() {
+  static const TemplateFamily family;
+  return family;
+}
+
 }  // namespace seqsim

@@ -28,6 +28,8 @@
 /// one learned with learn_spectral_dictionary() from a chosen list of frames.
 
 #include <memory>
+
+#include "seqsim/descriptors/family.hpp"
 #include <string>
 #include <vector>
 
@@ -139,5 +141,8 @@ std::vector<std::shared_ptr<const GaussianMixture>> learn_spectral_dictionaries(
 std::vector<std::string> spectral_descriptor_names();
 /// A descriptor of the family by name. \throw OptionError for another name.
 std::unique_ptr<Descriptor> make_spectral_descriptor(const std::string& name);
+
+/// The family, with its --dictionary option (see family.hpp).
+const DescriptorFamily& spectral_family();
 
 }  // namespace seqsim

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "seqsim/descriptors/descriptor.hpp"
+#include "seqsim/descriptors/family.hpp"
 #include "seqsim/descriptors/template_basis.hpp"
 #include "seqsim/descriptors/template_mapping.hpp"
 #include "seqsim/geometry/frame_normalization.hpp"
@@ -119,5 +120,8 @@ class TemplateDescriptor final : public DescriptorWithParameters<TemplateDescrip
 std::vector<std::string> template_descriptor_names();
 /// A descriptor of the family by name. \throw OptionError for another name.
 std::unique_ptr<Descriptor> make_template_descriptor(const std::string& name);
+
+/// The family, with its --template option (see family.hpp).
+const DescriptorFamily& template_family();
 
 }  // namespace seqsim
