@@ -3,6 +3,7 @@ set(descriptor_test_files
   shape_distribution_test.cpp
   surface_shell_histogram_test.cpp
   registry_test.cpp
+  conformance_test.cpp
 )
 # Descriptor families append their test files to descriptor_test_files here.
 include(volume_histogram_tests.cmake OPTIONAL)
