@@ -42,6 +42,25 @@ int ClipLayout::row_at_offset(int row, int offset) const {
   return rows[static_cast<std::size_t>(position)];
 }
 
+int ClipLayout::row_at_frame_offset(int row, int offset) const {
+  const auto& rows = rows_of_clip[static_cast<std::size_t>(clip_of_row[static_cast<std::size_t>(row)])];
+  const long wanted = static_cast<long>(frame_of_row[static_cast<std::size_t>(row)]) + offset;
+  const auto it = std::lower_bound(rows.begin(), rows.end(), wanted, [&](int r, long frame) {
+    return frame_of_row[static_cast<std::size_t>(r)] < frame;
+  });
+  if (it == rows.end() || frame_of_row[static_cast<std::size_t>(*it)] != wanted) return -1;
+  return *it;
+}
+
+int ClipLayout::longest_clip_span() const {
+  int span = 0;
+  for (const auto& rows : rows_of_clip)
+    if (!rows.empty())
+      span = std::max(span, frame_of_row[static_cast<std::size_t>(rows.back())] -
+                                frame_of_row[static_cast<std::size_t>(rows.front())]);
+  return span;
+}
+
 int ClipLayout::next_row(int row) const { return row_at_offset(row, 1); }
 
 ClipLayout ClipLayout::from_rows(const std::vector<std::string>& clip_names_of_rows,

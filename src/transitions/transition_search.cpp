@@ -47,12 +47,14 @@ Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const Cl
     throw OptionError("time filter: the matrix is " + std::to_string(distance.rows()) + " x " +
                       std::to_string(distance.cols()) + " but the layout has " + std::to_string(n) + " rows");
   if (half_window == 0) return distance;
-  // Offsets beyond n rows leave every clip: a window longer than the run only weighs what exists.
-  const int reach = std::min(half_window, n);
-  // Offsets of each row within its clip, computed once: -1 where the clip ends.
+  // Time offsets beyond the longest clip leave every clip: a window longer than the run only
+  // weighs what exists.
+  const int reach = std::min(half_window, layout.longest_clip_span());
+  // The frame k frames (in time) from each row, computed once: -1 where the clip ends or the
+  // frame failed, so the window compares frames the same time apart and leaves out missing ones.
   Eigen::MatrixXi offset_rows(n, 2 * reach + 1);
   for (int i = 0; i < n; ++i)
-    for (int k = -reach; k <= reach; ++k) offset_rows(i, k + reach) = layout.row_at_offset(i, k);
+    for (int k = -reach; k <= reach; ++k) offset_rows(i, k + reach) = layout.row_at_frame_offset(i, k);
   Eigen::MatrixXd filtered(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {

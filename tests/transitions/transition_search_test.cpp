@@ -141,3 +141,23 @@ TEST_CASE("a window or neighbourhood longer than the run gives the result of one
     CHECK(a.transitions[k].to == b.transitions[k].to);
   }
 }
+
+TEST_CASE("the time filter compares frames the same time apart and leaves failed frames out") {
+  // One clip whose frame 2 failed: rows 0..3 are frames 0, 1, 3, 4.
+  const ClipLayout gap = ClipLayout::from_rows({"c", "c", "c", "c"}, {0, 1, 3, 4});
+  CHECK(gap.row_at_frame_offset(1, 1) == -1);  // frame 2 is missing
+  CHECK(gap.row_at_frame_offset(1, 2) == 2);   // frame 3
+  CHECK(gap.row_at_offset(1, 1) == 2);         // playback steps over the gap
+  CHECK(gap.longest_clip_span() == 4);
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(4, 4);
+  d(2, 3) = d(3, 2) = 4.0;  // frames 3 and 4
+  // D_1(row 1, row 2) = frames (1, 3): offsets -1 -> (0, 2) missing, +1 -> (2, 4) missing; only
+  // k = 0 remains: D(1, 2) = 0. Stepping by rows would have used (row 2, row 3) = 4 at k = +1.
+  const Eigen::MatrixXd f = time_filtered_distance(d, gap, 1);
+  CHECK(f(1, 2) == 0.0);
+  // D_1(row 2, row 3) = frames (3, 4): k = -1 -> (2, 3) missing, k = +1 -> (4, 5) outside.
+  CHECK(f(2, 3) == 4.0);
+  // Without the gap the same rows step by one frame everywhere.
+  const ClipLayout dense = ClipLayout::single_clip(4);
+  CHECK(time_filtered_distance(d, dense, 1)(1, 2) == Approx(4.0 / 4.0));
+}

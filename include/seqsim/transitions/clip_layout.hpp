@@ -18,8 +18,15 @@ struct ClipLayout {
   int rows() const { return static_cast<int>(clip_of_row.size()); }
   /// The row played right after \p row in its clip, -1 at the clip's end.
   int next_row(int row) const;
-  /// The row \p offset frames after (or before, when negative) \p row in its clip, -1 outside it.
+  /// The row \p offset rows after (or before, when negative) \p row in its clip's playback
+  /// order, -1 outside it. Frames that failed are not rows: playback steps over them.
   int row_at_offset(int row, int offset) const;
+  /// The row of the frame \p offset frames after (or before) \p row's frame in its clip
+  /// (frame_in_clip + offset), -1 when that frame is missing (it failed) or outside the clip:
+  /// the time offset, for filters that compare frames the same time apart.
+  int row_at_frame_offset(int row, int offset) const;
+  /// The largest frame_in_clip difference within a clip (0 for clips of one frame).
+  int longest_clip_span() const;
 
   /// From parallel lists: the clip name and frame-in-clip of each matrix row.
   static ClipLayout from_rows(const std::vector<std::string>& clip_names_of_rows,

@@ -58,7 +58,9 @@ struct Transition {
 
 /// D_w(i, j) = sum_k c_k D(i+k, j+k) / sum_k c_k over k = -w..w with triangular weights
 /// c_k = w + 1 - |k|, using only offsets where both frames exist in their clips (windows are
-/// clipped at clip ends and renormalised, so edges stay comparable). NaN marks a missing
+/// clipped at clip ends and renormalised, so edges stay comparable). Offsets are in frames of
+/// the clip (frame_in_clip), so a frame that failed is a missing term, like a clip end, and
+/// never replaced by the frame after it. NaN marks a missing
 /// distance: a NaN D(i, j) gives a NaN D_w(i, j), other NaN terms are left out like clip ends.
 Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const ClipLayout& layout, int half_window);
 
