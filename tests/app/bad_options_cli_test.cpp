@@ -229,3 +229,49 @@ TEST_CASE("eval and path resolve relative frame paths from any directory") {
   CHECK(cli("eval " + base + "/out", log) == 0);
   CHECK(fs::exists(base + "/out/eval.json"));
 }
+
+namespace {
+
+/// A small tmpfs mounted for one test (root only; the test skips where mounting is refused).
+struct SmallFileSystem {
+  std::string path;
+  bool mounted = false;
+  explicit SmallFileSystem(const std::string& where, const char* size) : path(where) {
+    const std::string command = "mount -t tmpfs -o size=" + std::string(size) + " tmpfs " + path + " 2>/dev/null";
+    mounted = std::system(command.c_str()) == 0;
+  }
+  ~SmallFileSystem() {
+    if (mounted) std::system(("umount " + path + " 2>/dev/null").c_str());
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a full disk gives a clear error and leaves no torn file under a final name") {
+  const std::string frames = test::fresh_directory("full-disk-frames");
+  test::write_breathing_sequence(frames, 30);
+  const std::string mount_point = test::fresh_directory("full-disk");
+  const SmallFileSystem disk(mount_point, "24k");
+  if (!disk.mounted) {
+    WARN("cannot mount a tmpfs here (not root?): full-disk case not run");
+    return;
+  }
+  std::string log;
+  // 30 frames of d2 and d1: two 3.7 kB matrices and two 7.8 kB feature tables, more than 24 kB.
+  const int status = cli(frames + " -o " + mount_point + "/out -q -d d2,d1 --param d2.samples=20000,d1.samples=20000", log);
+  CHECK(status == 1);
+  CHECK_THAT(log, Contains("No space left on device"));
+  CHECK_THAT(log, Contains(mount_point + "/out"));
+  // What is there under a final name is complete (it loads with its full shape); no temporary
+  // file is left behind.
+  for (const auto& entry : fs::directory_iterator(mount_point + "/out")) {
+    const std::string name = entry.path().filename().string();
+    INFO(name);
+    CHECK(name.find(".tmp.") == std::string::npos);
+    if (entry.path().extension() == ".npy") {
+      std::string text = test::read_text(entry.path().string());
+      CHECK(text.size() > 128);
+      CHECK((text.find("(30, 30)") != std::string::npos || text.find("(30, 64)") != std::string::npos));
+    }
+  }
+}

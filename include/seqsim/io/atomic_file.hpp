@@ -3,28 +3,32 @@
 /// Output files that appear complete or not at all: written to a temporary name beside the
 /// target, flushed, then renamed over it (rename is atomic within a file system).
 
-#include <fstream>
+#include <memory>
+#include <ostream>
 #include <string>
 
 namespace seqsim {
 
 class AtomicFile {
  public:
-  /// Opens "<dir>/.<name>.tmp.<pid>" for writing. \throw OutputError when it cannot.
+  /// Opens "<dir>/.<name>.tmp.<pid>" for writing. \throw OutputError when it cannot, saying why.
   explicit AtomicFile(std::string path);
   /// Removes the temporary file unless commit() succeeded.
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  std::ofstream& stream() { return stream_; }
-  /// Flushes, closes and renames onto the final path. \throw OutputError on any failure.
+  std::ostream& stream() { return stream_; }
+  /// Flushes, closes and renames onto the final path. \throw OutputError on any failure, with
+  /// the system's reason (a full disk: "No space left on device").
   void commit();
 
  private:
+  class Buffer;
   std::string path_;
   std::string temporary_path_;
-  std::ofstream stream_;
+  std::unique_ptr<Buffer> buffer_;
+  std::ostream stream_;
   bool committed_ = false;
 };
 
