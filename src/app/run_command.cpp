@@ -248,7 +248,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
 
   // Everything that can be checked without a frame is checked before the first one is read.
   if (!vm.count("no-transitions")) check_transition_options(transition_options, config.descriptors);
-  prepare_output_directory(output_directory);
+  if (const std::size_t removed = prepare_output_directory(output_directory); removed > 0)
+    std::fprintf(stderr, "seqsim: removed the outputs of an earlier run in %s (%zu files)\n", output_directory.c_str(),
+                 removed);
 
   RunProvenance provenance;
   provenance.keep_order = vm.count("keep-order") > 0;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <vector>
 #include <sstream>
 
 #include "seqsim/core/error.hpp"
@@ -128,7 +129,39 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
 
 }  // namespace
 
-void prepare_output_directory(const std::string& directory) {
+namespace {
+
+/// Removes what an earlier run (and eval, transitions, plot) wrote into \p directory: its
+/// run.json first, so the directory never looks like a finished run while it mixes two, then
+/// frames.csv, the matrices and feature tables run.json names, and the known derived outputs.
+/// Other files are left alone. \return the number of files and folders removed.
+std::size_t remove_earlier_run(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(dir / "run.json", ec) && !fs::exists(dir / "frames.csv", ec)) return 0;
+  std::vector<std::string> names = {"run.json", "frames.csv", "transitions.json", "transitions.csv",
+                                    "motion_graph.dot", "eval.json", "groundtruth.npy"};
+  std::ifstream in(dir / "run.json", std::ios::binary);
+  const nlohmann::json earlier = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+  if (earlier.is_object() && earlier.contains("descriptors") && earlier["descriptors"].is_array())
+    for (const auto& d : earlier["descriptors"])
+      for (const char* key : {"matrix", "features"})
+        if (d.is_object() && d.contains(key) && d[key].is_string()) {
+          const std::string name = d[key].get<std::string>();
+          if (name.find('/') == std::string::npos && !name.empty() && name[0] != '.') names.push_back(name);
+        }
+  std::size_t removed = 0;
+  for (const std::string& name : names) removed += fs::remove(dir / name, ec) ? 1 : 0;
+  for (const char* folder : {"roc", "plots", "per_vertex"}) {
+    const auto count = fs::remove_all(dir / folder, ec);
+    if (!ec && count != static_cast<std::uintmax_t>(-1)) removed += static_cast<std::size_t>(count);
+  }
+  return removed;
+}
+
+}  // namespace
+
+std::size_t prepare_output_directory(const std::string& directory) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
@@ -150,6 +183,7 @@ void prepare_output_directory(const std::string& directory) {
     }
   }
   fs::remove(probe, ec);
+  return remove_earlier_run(directory);
 }
 
 void write_run_tables(const std::string& directory, const RunResult& result) {

@@ -275,3 +275,32 @@ TEST_CASE("a full disk gives a clear error and leaves no torn file under a final
     }
   }
 }
+
+TEST_CASE("a run into another run's directory never leaves the two mixed") {
+  const std::string long_frames = test::fresh_directory("mixed-long");
+  test::write_breathing_sequence(long_frames, 12);
+  const std::string short_frames = test::fresh_directory("mixed-short");
+  test::write_breathing_sequence(short_frames, 4);
+  const std::string out = test::fresh_directory("mixed-out");
+  std::string log;
+  REQUIRE(cli(long_frames + " -o " + out + " -q -d d2,d1 --param d2.samples=20000,d1.samples=20000", log) == 0);
+  REQUIRE(cli("eval " + out, log) == 0);
+  test::write_text(out + "/notes.txt", "mine\n");
+  // The new run has other descriptors: the old run's d1 files must not survive beside it.
+  REQUIRE(cli(short_frames + " -o " + out + " -q -d d2 --param d2.samples=20000", log) == 0);
+  CHECK_THAT(log, Contains("removed the outputs of an earlier run in " + out));
+  CHECK_FALSE(fs::exists(out + "/d1.npy"));
+  CHECK_FALSE(fs::exists(out + "/d1.features.npy"));
+  CHECK_FALSE(fs::exists(out + "/eval.json"));
+  CHECK_FALSE(fs::exists(out + "/roc"));
+  CHECK(test::read_text(out + "/notes.txt") == "mine\n");  // not an output: left alone
+  CHECK(nlohmann::json::parse(test::read_text(out + "/run.json"))["frames_total"] == 4);
+  // A new run that fails before writing (no frame can be read) leaves no half of the old one.
+  const std::string bad = test::fresh_directory("mixed-bad");
+  test::write_text(bad + "/0.obj", "v 0 0 0\nf 1 2\n");
+  CHECK(cli(bad + " -o " + out + " -q -d d2", log) == 1);
+  // What is there is the failed run, whole: its frames.csv, its empty matrix, its run.json.
+  REQUIRE(fs::exists(out + "/run.json"));
+  CHECK(nlohmann::json::parse(test::read_text(out + "/run.json"))["frames_total"] == 1);
+  CHECK_THAT(test::read_text(out + "/d2.npy"), Contains("(0, 0)"));
+}
