@@ -27,6 +27,7 @@ target_sources(seqsim PRIVATE
   pipeline/progress.cpp
   pipeline/run.cpp
   output/run_outputs.cpp
+  output/eval_outputs.cpp
 )
 # Descriptor families that bring geometry of their own (voxels, rays) list their files here.
 include(descriptors/volume_histogram_sources.cmake OPTIONAL)

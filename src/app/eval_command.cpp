@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/evaluation/run_evaluation.hpp"
+#include "seqsim/output/eval_outputs.hpp"
 
 namespace po = boost::program_options;
 

@@ -95,11 +95,6 @@ EvaluatedFrames evaluated_frames(const RunIndex& run);
 /// options, NumericalError when the ground truth is degenerate (zero height).
 RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions& options);
 
-/// Writes groundtruth.npy, roc/<descriptor>.csv (threshold,tpr,fpr) and eval.json into the run
-/// directory, each atomically, eval.json last. \throw OutputError.
-void write_evaluation_outputs(const RunEvaluation& evaluation);
-
-/// The human-readable summary `seqsim eval` prints.
-std::string evaluation_table(const RunEvaluation& evaluation);
+/// (Its files and table are written by output/eval_outputs.hpp.)
 
 }  // namespace seqsim
