@@ -9,6 +9,7 @@ target_compile_definitions(seqsim_test_support PUBLIC
   SEQSIM_CLI_PATH="$<TARGET_FILE:seqsim_cli>"
   SEQSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SEQSIM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+seqsim_target_defaults(seqsim_test_support)
 
 # One test executable per module folder: tests/<module>/*_test.cpp listed in its CMakeLists.txt,
 # which calls seqsim_module_tests(<module> files...).
