@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -18,6 +19,30 @@ using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
 namespace {
+
+/// Waits (up to a minute) until process \p pid runs \p executable and has a handler installed for
+/// \p signal_number, as Linux shows in /proc/PID (exe, and SigCgt in status: a hexadecimal mask
+/// with bit signal_number - 1). Until the exec, a forked child shows the handlers it inherited
+/// (Catch2 catches SIGINT). False when the process ends first or never installs one.
+bool wait_until_catches(pid_t pid, const std::string& executable, int signal_number) {
+  const std::string proc = "/proc/" + std::to_string(pid);
+  const fs::path expected = fs::canonical(executable);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::error_code ec;
+    if (fs::read_symlink(proc + "/exe", ec) == expected) {
+      std::ifstream status(proc + "/status");
+      std::string line;
+      while (std::getline(status, line)) {
+        if (line.rfind("State:", 0) == 0 && line.find('Z') != std::string::npos) return false;  // exited
+        if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) >> (signal_number - 1)) & 1u)
+          return true;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
 
 const std::string fast = " -q --param d2.samples=20000,d1.samples=20000,surface-shell.samples=20000";
 const std::string first_three = " -d d2,d1,surface-shell";
@@ -183,10 +208,15 @@ TEST_CASE("a killed run leaves no partial file under a final name, an interrupte
               "d2,d1,surface-shell", static_cast<char*>(nullptr));
       ::_exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    ::kill(child, signal_number);
+    // Signalled mid-run: once the run has installed its SIGINT handler (just before the first
+    // frame is read), and a moment later. A fixed delay from fork raced with start-up, which
+    // under a sanitizer or on a loaded machine takes longer than the delay.
+    const bool started = wait_until_catches(child, SEQSIM_CLI_PATH, SIGINT);
+    if (started) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ::kill(child, started ? signal_number : SIGKILL);
     int status = 0;
     ::waitpid(child, &status, 0);
+    REQUIRE(started);
     if (signal_number == SIGKILL) {
       CHECK(WIFSIGNALED(status));
     } else {
