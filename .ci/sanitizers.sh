@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The sanitizer and fuzz jobs of CI, run by .ci/run after the Release build and tests:
+#   asan  build everything with -DSEQSIM_SANITIZE=address,undefined, run the whole test suite
+#   fuzz  build the libFuzzer harnesses in fuzz/ and run each for FUZZ_SECONDS (default 60)
+#   tsan  build with -DSEQSIM_SANITIZE=thread, run the pipeline and descriptors tests. Not run
+#         by default: Debian's oneTBB is not built with TSan, so TSan cannot see the fork and
+#         join of a parallel_for and reports every value passed into or out of one as a race
+#         (docs/reliability.md). Run it by name.
+#     bash .ci/sanitizers.sh [asan] [fuzz] [tsan]     (no argument: asan, then fuzz)
+# Each job builds in its own directory (build-asan, build-tsan, build-fuzz) and prints its wall
+# time. Installs what it needs on Debian 12 (as root or with sudo). Costs and reasons:
+# docs/reliability.md, "Sanitizers and fuzzing in CI".
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=("$@")
+[ ${#jobs[@]} -gt 0 ] || jobs=(asan fuzz)
+cores=$(nproc)
+
+# The project's own dependencies come from quickstart.sh (which .ci/run has already run); the
+# GCC sanitizer runtimes come with g++. libFuzzer needs clang and its runtime libraries.
+packages=(clang-14 libclang-rt-14-dev)
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  echo "sanitizers: installing ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+supp=$PWD/tests/sanitizers
+# halt_on_error: the first report fails the test that caused it. ubsan.supp and tsan.supp name
+# third-party code only, each entry with its reason. Leaks are checked: no third-party leak was
+# reported at exit, so there is no LSan suppression file; a CLI run that leaks exits 23.
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
+export ASAN_OPTIONS="detect_leaks=1"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$supp/tsan.supp"
+
+# -O2 with line tables (-g1) and NDEBUG: close to the Release code paths; line tables are enough
+# for stack traces with file and line.
+configure() {
+  local dir=$1 sanitize=$2
+  [ -f "$dir/CMakeCache.txt" ] || cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DSEQSIM_SANITIZE="$sanitize" \
+    -DSEQSIM_BUILD_BENCH=OFF > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; return 1; }
+}
+
+timed() {
+  local name=$1 start=$SECONDS
+  shift
+  echo "sanitizers: $name"
+  "$@"
+  echo "sanitizers: $name took $((SECONDS - start)) s"
+}
+
+asan() {
+  configure build-asan address,undefined
+  cmake --build build-asan -j"$cores"
+  ctest --test-dir build-asan --output-on-failure -j"$cores"
+}
+
+tsan() {
+  configure build-tsan thread
+  cmake --build build-tsan -j"$cores" --target pipeline_tests descriptors_tests
+  ctest --test-dir build-tsan --output-on-failure -j"$cores" -R '^(pipeline|descriptors):'
+}
+
+fuzz() {
+  bash fuzz/run.sh "${FUZZ_SECONDS:-60}" build-fuzz
+}
+
+for job in "${jobs[@]}"; do
+  case $job in
+    asan | tsan | fuzz) timed "$job" "$job" ;;
+    *) echo "usage: bash .ci/sanitizers.sh [asan] [fuzz] [tsan]" >&2; exit 2 ;;
+  esac
+done
