@@ -32,11 +32,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 supp=$PWD/tests/sanitizers
-# halt_on_error: the first report fails the test that caused it. ubsan.supp and tsan.supp name
-# third-party code only, each entry with its reason. Leaks are checked: no third-party leak was
-# reported at exit, so there is no LSan suppression file; a CLI run that leaks exits 23.
+# halt_on_error: the first report fails the test that caused it. The suppression files name
+# third-party code only, each entry with its reason. Leaks are checked (a leak fails the test; a
+# CLI run that leaks exits 23); lsan.supp holds FFTW's process-lifetime plans.
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
 export ASAN_OPTIONS="detect_leaks=1"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$supp/tsan.supp"
 
 # -O2 with line tables (-g1) and NDEBUG: close to the Release code paths; line tables are enough
