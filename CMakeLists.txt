@@ -11,11 +11,15 @@ endif()
 option(BUILD_SHARED_LIBS "Build libseqsim as a shared library" ON)
 option(SEQSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SEQSIM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(SEQSIM_WITH_CHOLMOD "Use CHOLMOD for the spectral eigen solves when it is installed" ON)
 set(SEQSIM_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address,undefined")
 
 include(GNUInstallDirs)
 include(cmake/SeqsimDependencies.cmake)
 
+# The library: every module's sources (src/<module>/CMakeLists.txt). Eigen and TBB appear in
+# public headers; every other dependency is private and stays out of the installed headers and
+# config.
 add_library(seqsim)
 add_library(seqsim::seqsim ALIAS seqsim)
 target_include_directories(seqsim PUBLIC
@@ -24,7 +28,12 @@ target_include_directories(seqsim PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(seqsim
   PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE OpenVDB::openvdb embree OpenMeshCore nlohmann_json::nlohmann_json nanoflann::nanoflann)
+  PRIVATE OpenVDB::openvdb embree OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json nanoflann::nanoflann
+          Spectra::Spectra PkgConfig::FFTW3)
+if(TARGET seqsim::cholmod)
+  target_link_libraries(seqsim PRIVATE seqsim::cholmod)
+  target_compile_definitions(seqsim PRIVATE SEQSIM_HAVE_CHOLMOD)
+endif()
 set_target_properties(seqsim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   INSTALL_RPATH "$ORIGIN")
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/seqsim/version.hpp @ONLY)

@@ -1,5 +1,4 @@
-find_package(Catch2 2 CONFIG REQUIRED)
-include(Catch)
+include(Catch)  # Catch2 itself is found in cmake/SeqsimDependencies.cmake
 
 # Shared helpers for tests: shapes, temporary directories, running the CLI.
 add_library(seqsim_test_support STATIC support/test_support.cpp)

@@ -1,0 +1,16 @@
+# app: the seqsim executable, a thin main over the library (command_line.hpp, commands.hpp and
+# transition_options.hpp are its own).
+add_executable(seqsim_cli
+  eval_command.cpp
+  generate_command.cpp
+  main.cpp
+  plot_command.cpp
+  run_command.cpp
+  transition_options.cpp
+  transitions_command.cpp
+)
+target_compile_definitions(seqsim_cli PRIVATE SEQSIM_SOURCE_VIZ_DIR="${PROJECT_SOURCE_DIR}/viz")
+set_target_properties(seqsim_cli PROPERTIES OUTPUT_NAME seqsim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(seqsim_cli PRIVATE seqsim Boost::program_options)
+seqsim_target_defaults(seqsim_cli)

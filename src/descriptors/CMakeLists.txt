@@ -1,0 +1,31 @@
+# descriptors: the Descriptor interface, RunContext and FrameContext, one source per descriptor
+# (or per family's shared part), the families and the registry.
+target_sources(seqsim PRIVATE
+  azimuth_rotation_search.cpp
+  cdf_histogram.cpp
+  cf_histogram.cpp
+  d1_shape_distribution.cpp
+  d2_shape_distribution.cpp
+  descriptor.cpp
+  df_histogram.cpp
+  families.cpp
+  family.cpp
+  frame_context.cpp
+  frame_volume.cpp
+  gaussian_mixture.cpp
+  pose_oblivious_values.cpp
+  registry.cpp
+  sampled_histogram.cpp
+  shape_histogram.cpp
+  spectral_descriptors.cpp
+  spectral_signatures.cpp
+  spherical_harmonics.cpp
+  spherical_histogram_pca.cpp
+  spherical_histogram_rotation.cpp
+  spin_image.cpp
+  surface_shell_histogram.cpp
+  template_basis.cpp
+  template_descriptors.cpp
+  template_mapping.cpp
+  volume_shell_histogram.cpp
+)

@@ -1,0 +1,21 @@
+# geometry: the triangle soup and what is computed on it (sampling, primitives, voxelization,
+# the ray scene, shape diameter, geodesic graph and centricity, Laplacian, curvature, the eigen
+# solver, normalisation, interpolation, decimation).
+target_sources(seqsim PRIVATE
+  centricity.cpp
+  curvature.cpp
+  decimation.cpp
+  eigen_solver.cpp
+  frame_normalization.cpp
+  geodesic_graph.cpp
+  laplacian.cpp
+  mean_value_coordinates.cpp
+  primitives.cpp
+  ray_scene.cpp
+  shape_diameter.cpp
+  shepard_interpolation.cpp
+  signed_volume.cpp
+  surface_sampler.cpp
+  triangle_soup.cpp
+  voxelization.cpp
+)
