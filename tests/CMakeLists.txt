@@ -1,6 +1,11 @@
-include(Catch)  # Catch2 itself is found in cmake/SeqsimDependencies.cmake
+# Tests mirror the modules: tests/<module>/CMakeLists.txt lists that module's *_test.cpp files
+# (no globbing) and calls seqsim_module_tests(<module> files...), which makes one executable,
+# <module>_tests, whose Catch2 test cases are CTest tests named "<module>: <test case>", so that
+# `ctest -R '^<module>:'` runs exactly that module's tests. Catch2 is found in
+# cmake/SeqsimDependencies.cmake.
+include(Catch)
 
-# Shared helpers for tests: shapes, temporary directories, running the CLI.
+# Shared helpers for tests: shapes, temporary directories, running the CLI, descriptor checks.
 add_library(seqsim_test_support STATIC support/test_support.cpp)
 target_include_directories(seqsim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(seqsim_test_support PUBLIC seqsim Catch2::Catch2 nlohmann_json::nlohmann_json)
@@ -10,8 +15,6 @@ target_compile_definitions(seqsim_test_support PUBLIC
   SEQSIM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 seqsim_target_defaults(seqsim_test_support)
 
-# One test executable per module folder: tests/<module>/*_test.cpp listed in its CMakeLists.txt,
-# which calls seqsim_module_tests(<module> files...).
 function(seqsim_module_tests module)
   add_executable(${module}_tests ${ARGN})
   target_link_libraries(${module}_tests PRIVATE seqsim_test_support Catch2::Catch2WithMain)
@@ -22,11 +25,17 @@ function(seqsim_module_tests module)
     PROPERTIES ENVIRONMENT "SEQSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-foreach(module core io geometry similarity descriptors pipeline output sequences evaluation transitions app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
+# core and output have no test folder: other modules' tests exercise them (the error types and
+# ProductCache throughout, run outputs in pipeline: and app:, eval outputs in evaluation:).
+add_subdirectory(io)
+add_subdirectory(geometry)
+add_subdirectory(similarity)
+add_subdirectory(descriptors)
+add_subdirectory(pipeline)
+add_subdirectory(sequences)
+add_subdirectory(evaluation)
+add_subdirectory(transitions)
+add_subdirectory(app)
 
 # The library installs and another CMake project finds it.
 add_test(NAME "install: find_package(seqsim) from another project"

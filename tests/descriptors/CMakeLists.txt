@@ -1,13 +1,18 @@
-set(descriptor_test_files
-  frame_context_test.cpp
-  shape_distribution_test.cpp
-  surface_shell_histogram_test.cpp
-  registry_test.cpp
+seqsim_module_tests(descriptors
+  azimuth_rotation_search_test.cpp
   conformance_test.cpp
+  frame_context_test.cpp
+  gaussian_mixture_test.cpp
+  pose_oblivious_test.cpp
+  registry_test.cpp
+  rotation_layouts_test.cpp
+  shape_distribution_test.cpp
+  spectral_descriptor_test.cpp
+  spectral_signature_test.cpp
+  spherical_harmonics_test.cpp
+  spherical_histogram_test.cpp
+  spin_image_test.cpp
+  surface_shell_histogram_test.cpp
+  template_descriptor_test.cpp
+  template_pose_oblivious_feature_test.cpp
 )
-# Descriptor families append their test files to descriptor_test_files here.
-include(volume_histogram_tests.cmake OPTIONAL)
-include(pose_oblivious_tests.cmake OPTIONAL)
-include(spectral_tests.cmake OPTIONAL)
-include(template_tests.cmake OPTIONAL)
-seqsim_module_tests(descriptors ${descriptor_test_files})

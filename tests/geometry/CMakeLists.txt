@@ -1,4 +1,9 @@
 seqsim_module_tests(geometry
+  curvature_test.cpp
+  eigen_solver_test.cpp
+  laplacian_test.cpp
   primitives_test.cpp
   surface_sampler_test.cpp
+  template_geometry_test.cpp
+  voxelization_test.cpp
 )

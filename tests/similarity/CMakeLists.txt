@@ -1,0 +1,3 @@
+seqsim_module_tests(similarity
+  manifold_ranking_test.cpp
+)
