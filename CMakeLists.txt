@@ -17,15 +17,19 @@ set(SEQSIM_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address,un
 include(GNUInstallDirs)
 include(cmake/SeqsimDependencies.cmake)
 
-# The library: every module's sources (src/<module>/CMakeLists.txt). Eigen and TBB appear in
-# public headers; every other dependency is private and stays out of the installed headers and
-# config.
+# The library: every module's sources (src/<module>/CMakeLists.txt). Public headers are in
+# include/ and installed; private ones are next to their sources in src/<module>/, included as
+# "<module>/x.hpp". Eigen and TBB appear in public headers; every other dependency is private and
+# stays out of the installed headers and config.
 add_library(seqsim)
 add_library(seqsim::seqsim ALIAS seqsim)
-target_include_directories(seqsim PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(seqsim
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(seqsim
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE OpenVDB::openvdb embree OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json nanoflann::nanoflann

@@ -4,7 +4,8 @@ install(TARGETS seqsim seqsim_cli EXPORT seqsimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/seqsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The public API only: include/seqsim/. Private headers live in src/<module>/ and are not installed.
+install(DIRECTORY include/seqsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(PROGRAMS viz/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsim/viz)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/seqsim/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/seqsim)

@@ -37,7 +37,7 @@ add_subdirectory(evaluation)
 add_subdirectory(transitions)
 add_subdirectory(app)
 
-# The library installs and another CMake project finds it.
+# The library installs, with only its public headers, and another CMake project finds it.
 add_test(NAME "install: find_package(seqsim) from another project"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/install-test)

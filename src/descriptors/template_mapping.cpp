@@ -14,7 +14,8 @@
 #include "seqsim/geometry/ray_scene.hpp"
 #include "seqsim/geometry/shape_diameter.hpp"
 #include "seqsim/geometry/shepard_interpolation.hpp"
-#include "seqsim/geometry/vertex_kdtree.hpp"
+
+#include "geometry/vertex_kdtree.hpp"
 
 namespace seqsim {
 namespace {

@@ -10,7 +10,8 @@
 #include <utility>
 
 #include "seqsim/core/error.hpp"
-#include "seqsim/geometry/vertex_kdtree.hpp"
+
+#include "geometry/vertex_kdtree.hpp"
 
 namespace seqsim {
 namespace {

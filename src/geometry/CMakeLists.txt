@@ -1,6 +1,7 @@
 # geometry: the triangle soup and what is computed on it (sampling, primitives, voxelization,
 # the ray scene, shape diameter, geodesic graph and centricity, Laplacian, curvature, the eigen
-# solver, normalisation, interpolation, decimation).
+# solver, normalisation, interpolation, decimation). vertex_kdtree.hpp is private: it includes
+# nanoflann, a private dependency.
 target_sources(seqsim PRIVATE
   centricity.cpp
   curvature.cpp
@@ -17,5 +18,6 @@ target_sources(seqsim PRIVATE
   signed_volume.cpp
   surface_sampler.cpp
   triangle_soup.cpp
+  vertex_kdtree.hpp
   voxelization.cpp
 )

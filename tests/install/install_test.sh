@@ -1,13 +1,25 @@
 #!/usr/bin/env bash
 # Installs the built seqsim into a temporary prefix and builds and runs a consumer project
-# that finds it with find_package(seqsim).
+# that finds it with find_package(seqsim). The consumer also compiles every installed header:
+# installed headers may include only each other and the public dependencies (Eigen, TBB).
 #   install_test.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 build=$1 source=$2 work=$3
 rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" > "$work.install.log" 2>&1 || { cat "$work.install.log"; exit 1; }
+include=$work/prefix/include
+# The private dependencies are not in seqsimConfig.cmake, so no installed header may need them.
+private='#include *[<"](nanoflann|fftw3|Spectra/|embree3/|openvdb/|OpenMesh/|cholmod|suitesparse/|nlohmann/|boost/|CGAL/)'
+if grep -rnE "$private" "$include"; then
+  echo "install_test: an installed header includes a private dependency (above): make the header" \
+    "private (src/<module>/, next to its .cpp) or declare the dependency in seqsimConfig.cmake.in" >&2
+  exit 1
+fi
+mkdir -p "$work/consumer"
+(cd "$include" && find seqsim -name '*.hpp' | sort | sed 's/.*/#include "&"/') > "$work/consumer/all_headers.cpp"
 cmake -S "$source/tests/install/consumer" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$work/prefix" > "$work.configure.log" 2>&1 || { cat "$work.configure.log"; exit 1; }
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DSEQSIM_ALL_HEADERS="$work/consumer/all_headers.cpp" \
+  > "$work.configure.log" 2>&1 || { cat "$work.configure.log"; exit 1; }
 cmake --build "$work/consumer" > "$work.build.log" 2>&1 || { cat "$work.build.log"; exit 1; }
 "$work/consumer/consumer"
 test -x "$work/prefix/bin/seqsim"
