@@ -2,8 +2,8 @@
 # The sanitizer and fuzz jobs of CI, run by .ci/run after the Release build and tests:
 #   asan  build everything with -DSEQSIM_SANITIZE=address,undefined, run the whole test suite
 #   fuzz  build the libFuzzer harnesses in fuzz/ and run each for FUZZ_SECONDS (default 60)
-#   tsan  build with -DSEQSIM_SANITIZE=thread, run the pipeline and descriptors tests. Not run
-#         by default: Debian's oneTBB is not built with TSan, so TSan cannot see the fork and
+#   tsan  build with -DSEQSIM_SANITIZE=thread, run the pipeline, descriptors and geometry tests.
+#         Not run by default: Debian's oneTBB is not built with TSan, so TSan cannot see the fork and
 #         join of a parallel_for and reports every value passed into or out of one as a race
 #         (docs/reliability.md). Run it by name.
 #     bash .ci/sanitizers.sh [asan] [fuzz] [tsan]     (no argument: asan, then fuzz)
@@ -65,8 +65,8 @@ asan() {
 
 tsan() {
   configure build-tsan thread
-  cmake --build build-tsan -j"$cores" --target pipeline_tests descriptors_tests
-  ctest --test-dir build-tsan --output-on-failure -j"$cores" -R '^(pipeline|descriptors):'
+  cmake --build build-tsan -j"$cores" --target pipeline_tests descriptors_tests geometry_tests
+  ctest --test-dir build-tsan --output-on-failure -j"$cores" -R '^(pipeline|descriptors|geometry):'
 }
 
 fuzz() {
