@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the built seqsim into a temporary prefix and builds and runs a consumer project
-# that finds it with find_package(seqsim). The consumer also compiles every installed header:
-# installed headers may include only each other and the public dependencies (Eigen, TBB).
+# that finds it with find_package(seqsim). The consumer also compiles every installed header,
+# one source per module: installed headers may include only each other and the public
+# dependencies (Eigen, TBB).
 #   install_test.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 build=$1 source=$2 work=$3
@@ -15,10 +16,17 @@ if grep -rnE "$private" "$include"; then
     "private (src/<module>/, next to its .cpp) or declare the dependency in seqsimConfig.cmake.in" >&2
   exit 1
 fi
-mkdir -p "$work/consumer"
-(cd "$include" && find seqsim -name '*.hpp' | sort | sed 's/.*/#include "&"/') > "$work/consumer/all_headers.cpp"
+mkdir -p "$work/headers"
+headers=()
+for module in "$include"/seqsim/*/; do
+  module=$(basename "$module")
+  (cd "$include" && find "seqsim/$module" -name '*.hpp' | sort | sed 's/.*/#include "&"/') > "$work/headers/$module.cpp"
+  headers+=("$work/headers/$module.cpp")
+done
+(cd "$include" && find seqsim -maxdepth 1 -name '*.hpp' | sort | sed 's/.*/#include "&"/') > "$work/headers/seqsim.cpp"
+headers+=("$work/headers/seqsim.cpp")
 cmake -S "$source/tests/install/consumer" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$work/prefix" -DSEQSIM_ALL_HEADERS="$work/consumer/all_headers.cpp" \
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DSEQSIM_HEADER_SOURCES="$(IFS=';'; echo "${headers[*]}")" \
   > "$work.configure.log" 2>&1 || { cat "$work.configure.log"; exit 1; }
 cmake --build "$work/consumer" > "$work.build.log" 2>&1 || { cat "$work.build.log"; exit 1; }
 "$work/consumer/consumer"
