@@ -7,6 +7,9 @@ install(TARGETS seqsim seqsim_cli EXPORT seqsimTargets
 # The public API only: include/seqsim/. Private headers live in src/<module>/ and are not installed.
 install(DIRECTORY include/seqsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(PROGRAMS viz/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsim/viz)
+# The definitions a user edits (motions, bodies, clip manifests) and their README, to copy from;
+# the program has the built-in ones embedded and does not read these.
+install(DIRECTORY sequences/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsim/sequences)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/seqsim/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/seqsim)
 install(EXPORT seqsimTargets NAMESPACE seqsim::

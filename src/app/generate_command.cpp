@@ -23,7 +23,12 @@ std::string usage_text(const po::options_description& options) {
          "order) and triangles, so the vertex correspondence between frames is known. The body\n"
          "stands on y = 0, up +y, facing +z at the start; units are metres. The same options give\n"
          "the same files, byte for byte. Frame files of a longer earlier sequence in DIR are removed.\n\n"
-      << options << "\nSee docs/sequences.md for how the body and the motions are built.\n";
+      << options
+      << "\nA motion or body is a built-in name (see --list) or a definition file: a path with a '/'\n"
+         "or ending in .motion (.body). The built-in ones are the files of sequences/ in the source\n"
+         "tree (installed to share/seqsim/sequences), built into the program; copy one to start a new\n"
+         "one. See sequences/README.md for the formats, docs/sequences.md for how the body and the\n"
+         "motions are built.\n";
   return out.str();
 }
 
@@ -45,8 +50,9 @@ int generate_command(const std::vector<std::string>& args) {
   po::options_description options("Options");
   options.add_options()
       ("help,h", "print this help and exit")
-      ("list", "list the motions and body shapes and exit")
-      ("motion,m", po::value(&parameters.motion)->default_value(defaults.motion), "motion (see --list)")
+      ("list", "list the built-in motions and body shapes and exit")
+      ("motion,m", po::value(&parameters.motion)->default_value(defaults.motion),
+       "motion: a built-in name (see --list) or a .motion file")
       ("output,o", po::value(&output_directory), "output directory, created if missing (required)")
       ("frames,n", po::value(&parameters.frames)->default_value(defaults.frames),
        "frames; the motion always spans the whole sequence, so this sets the sampling density")
@@ -56,7 +62,8 @@ int generate_command(const std::vector<std::string>& args) {
        "seed of the small random variation of amplitudes, phase, lean and path; 0 = none")
       ("height", po::value(&parameters.height)->default_value(defaults.height, "1.70"),
        "body height in metres (soles to the top of the head, rest pose)")
-      ("body,b", po::value(&parameters.body)->default_value(defaults.body), "body shape (see --list)")
+      ("body,b", po::value(&parameters.body)->default_value(defaults.body),
+       "body shape: a built-in name (see --list) or a .body file")
       ("quiet,q", "no summary line on stderr");
   po::variables_map vm;
   try {

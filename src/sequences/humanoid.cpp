@@ -6,37 +6,16 @@
 #include <optional>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/sequences/body_file.hpp"
 #include "seqsim/sequences/level_set_mesher.hpp"
 #include "seqsim/sequences/mesh_topology.hpp"
+#include "seqsim/sequences/sequence_files.hpp"
 
 namespace seqsim {
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
 double radians(double degrees) { return degrees * pi / 180.0; }
-
-/// Relative sizes of a body shape; 1 (0 for belly) is the default body. Lengths and radii are
-/// fractions of the height before the final normalisation to the exact requested height.
-struct BodyProportions {
-  double leg_length = 1.0;
-  double arm_length = 1.0;
-  double trunk_length = 1.0;
-  double trunk_width = 1.0;      ///< lateral spread of the two columns that form the trunk
-  double trunk_thickness = 1.0;  ///< radii of the trunk columns
-  double limb_thickness = 1.0;   ///< radii of arms, legs and neck
-  double shoulder_width = 1.0;
-  double head_size = 1.0;
-  double belly = 0.0;            ///< radius of a sphere bulging from the abdomen (0: none)
-};
-
-BodyProportions proportions(const std::string& body) {
-  if (body == "default") return {};
-  if (body == "stocky") return {0.88, 0.93, 1.0, 1.12, 1.12, 1.28, 1.08, 1.04, 0.07};
-  if (body == "slender") return {1.06, 1.04, 1.0, 0.9, 0.88, 0.85, 0.96, 0.97, 0.0};
-  std::string names;
-  for (const std::string& name : body_names()) names += (names.empty() ? "" : ", ") + name;
-  throw OptionError("unknown body '" + body + "' (valid: " + names + ")");
-}
 
 Eigen::Vector3d mirrored(const Eigen::Vector3d& p) { return {-p.x(), p.y(), p.z()}; }
 
@@ -164,13 +143,10 @@ Eigen::AlignedBox3d HumanoidModel::bounds() const {
   return box;
 }
 
-std::vector<std::string> body_names() { return {"default", "stocky", "slender"}; }
+std::vector<std::string> body_names() { return built_in_names(SequenceKind::body); }
 
 std::string body_description(const std::string& body) {
-  proportions(body);  // validates the name
-  if (body == "default") return "average adult proportions";
-  if (body == "stocky") return "short legs and arms, wide thick trunk with a belly, thick limbs";
-  return "long legs, narrow trunk, thin limbs";
+  return parse_body_file(find_sequence_file(body, SequenceKind::body)).description;
 }
 
 double lowest_point(const HumanoidModel& model, const std::array<RigidTransform, joint_count>& transforms) {
@@ -183,11 +159,11 @@ double lowest_point(const HumanoidModel& model, const std::array<RigidTransform,
 }
 
 HumanoidModel make_humanoid(const std::string& body, double height) {
-  const BodyProportions shape = proportions(body);
+  const BodyDefinition shape = parse_body_file(find_sequence_file(body, SequenceKind::body));
   if (!(height >= 0.1 && height <= 100.0))
     throw OptionError("height must be between 0.1 and 100 metres, not " + std::to_string(height));
-  HumanoidModel model = build_body(shape);
-  model.body = body;
+  HumanoidModel model = build_body(shape.proportions);
+  model.body = shape.name;
   model.height = height;
 
   // Exact normalisation: the lowest and highest skin points are on end spheres of the parts

@@ -5,6 +5,9 @@ seqsim_module_tests(sequences
   skeleton_test.cpp
   humanoid_test.cpp
   skinning_test.cpp
+  expression_test.cpp
+  motion_file_test.cpp
+  body_file_test.cpp
   motions_test.cpp
   synthetic_sequence_test.cpp
   generate_command_test.cpp

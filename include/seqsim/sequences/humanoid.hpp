@@ -47,16 +47,18 @@ struct HumanoidModel {
 /// ground, used to keep the feet on y = 0.
 double lowest_point(const HumanoidModel& model, const std::array<RigidTransform, joint_count>& transforms);
 
-/// The body shapes: "default" (average adult proportions after Drillis and Contini's segment
-/// lengths as fractions of height), "stocky" (short legs, wide thick trunk and limbs) and
-/// "slender" (long legs, narrow trunk, thin limbs).
+/// The built-in body shapes, sequences/bodies/*.body: "default" (average adult proportions
+/// after Drillis and Contini's segment lengths as fractions of height), "stocky" (short legs,
+/// wide thick trunk and limbs) and "slender" (long legs, narrow trunk, thin limbs).
 std::vector<std::string> body_names();
-/// One line describing the body shape. \throw OptionError for an unknown name.
+/// One line describing the body shape: the description line of its file.
+/// \throw OptionError for an unknown name; InputError for a bad file.
 std::string body_description(const std::string& body);
 
-/// The humanoid with body shape \p body scaled to \p height metres.
+/// The humanoid with body shape \p body (a built-in name or a .body file, see body_file.hpp)
+/// scaled to \p height metres; model.body is the name or the file's stem.
 /// \throw OptionError for an unknown body (the message lists the valid names) or a height
-///        outside [0.1, 100].
+///        outside [0.1, 100]; InputError for a .body file that cannot be read or is not valid.
 HumanoidModel make_humanoid(const std::string& body, double height);
 
 /// Result of meshing the rest pose.

@@ -1,9 +1,12 @@
 #pragma once
 /// \file
 /// Procedural motions for the synthetic humanoid: joint-angle curves (shaped sinusoids of the
-/// gait phase) and a root path, defined over the normalised sequence time t in [0, 1).
+/// gait phase) and a root path, defined over the normalised sequence time t in [0, 1). The
+/// curves are data, .motion files (see motion_file.hpp and sequences/README.md); the built-in
+/// ones are sequences/motions/*.motion, built into the library.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,13 +14,16 @@
 
 namespace seqsim {
 
-/// The motions, in the order listed: "run-circle", "dance", "sprint", "walk", "jump".
+class MotionDefinition;
+
+/// The built-in motions, in the order listed: "run-circle", "dance", "sprint", "walk", "jump".
 /// run-circle, dance (rock and roll) and sprint mirror the synthetic set of Huang, Hilton and
 /// Starck, "A Study of Shape Similarity for Temporal Surface Sequences of People" (3DIM 2007),
 /// Section 4, which used 150-frame motion-capture clips of an articulated character.
 std::vector<std::string> motion_names();
-/// One line saying what the motion does. \throw OptionError for an unknown name.
-std::string motion_description(const std::string& name);
+/// One line saying what the motion does: the description line of its file.
+/// \throw OptionError for an unknown name; InputError for a bad file.
+std::string motion_description(const std::string& name_or_file);
 
 /// Small random changes that make sequences with different seeds differ (drawn from the seed
 /// with seqsim::Rng, so the same seed always gives the same motion).
@@ -29,7 +35,8 @@ struct MotionVariation {
   double path_scale = 1.0;     ///< scales the root path (circle radius, stride), in [0.9, 1.1]
 };
 
-/// The variation of \p motion for \p seed; seed 0 gives no variation (the nominal motion).
+/// The variation of \p motion (a built-in name or a file's stem) for \p seed; seed 0 gives no
+/// variation (the nominal motion).
 MotionVariation motion_variation(const std::string& motion, std::uint64_t seed);
 
 /// One instant of a motion: the pose (its root offset is horizontal only) and how far above the
@@ -39,23 +46,26 @@ struct MotionSample {
   double lift = 0.0;
 };
 
-/// A named motion with its variation, for a body of a given height (paths and lifts scale
-/// with the height). Every motion completes a whole number of cycles over t in [0, 1), and
+/// A motion with its variation, for a body of a given height (paths and lifts scale with the
+/// height). Every built-in motion completes a whole number of cycles over t in [0, 1), and
 /// run-circle and dance return to their start, so those sequences loop.
 class Motion {
  public:
-  /// \throw OptionError for an unknown name (the message lists the valid ones).
-  Motion(const std::string& name, std::uint64_t seed, double height);
+  /// \p name_or_file: a built-in name, or a .motion file (a path with a '/' or ending in
+  /// .motion, see names_a_file); a file's variation is drawn as for a motion named by its stem.
+  /// \throw OptionError for an unknown name (the message lists the valid ones); InputError for
+  ///        a file that cannot be read or is not a valid motion (naming file and line).
+  Motion(const std::string& name_or_file, std::uint64_t seed, double height);
 
-  const std::string& name() const { return name_; }
+  /// The built-in name, or the file's stem.
+  const std::string& name() const;
   const MotionVariation& variation() const { return variation_; }
   /// The motion at normalised time \p t (frame k of n is at t = k / n).
+  /// \throw NumericalError when the file's curves give a value that is not finite.
   MotionSample sample(double t) const;
 
  private:
-  using Curve = MotionSample (*)(double t, const MotionVariation& variation, double height);
-  std::string name_;
-  Curve curve_;
+  std::shared_ptr<const MotionDefinition> definition_;
   MotionVariation variation_;
   double height_;
 };

@@ -19,8 +19,8 @@ namespace seqsim {
 
 /// What to generate. Same parameters, same output, bit for bit, whatever the thread count.
 struct SyntheticSequenceParameters {
-  std::string motion = "run-circle";  ///< one of motion_names()
-  std::string body = "default";       ///< one of body_names()
+  std::string motion = "run-circle";  ///< one of motion_names(), or a .motion file
+  std::string body = "default";       ///< one of body_names(), or a .body file
   int frames = 150;                   ///< Huang et al. 2007 used 150-frame clips
   int target_vertices = 20000;        ///< their character had about 20k vertices
   std::uint64_t seed = 1;             ///< motion variation; 0 gives the nominal motion
@@ -37,7 +37,8 @@ class SyntheticSequence {
  public:
   /// \throw OptionError naming the bad field (an unknown motion or body, with the valid names;
   ///        frames outside [1, max_frames]; target vertices or height out of range), checked
-  ///        before any costly work; NumericalError if meshing fails.
+  ///        before any costly work; InputError for a .motion or .body file that cannot be read
+  ///        or is not valid (naming file and line); NumericalError if meshing fails.
   explicit SyntheticSequence(const SyntheticSequenceParameters& parameters);
 
   const SyntheticSequenceParameters& parameters() const { return parameters_; }
