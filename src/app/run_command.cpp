@@ -142,7 +142,7 @@ std::vector<std::string> split_list(const std::string& text, char separator) {
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
   std::string output_directory, descriptor_list, on_error, up, per_vertex;
-  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs;
+  std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, clip_manifests;
   std::vector<FamilyOptionValues> family_values = family_options();
   int threads = 0, max_in_flight = 0;
   std::uint64_t seed = 1;
@@ -166,6 +166,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("clip", po::value(&clip_specs)->multitoken()->composing(),
        "NAME PATTERN: a named clip of the frames matching the quoted glob PATTERN (or a directory); "
        "repeatable, clips in the order given. Without it each frame's clip is its directory")
+      ("clips", po::value(&clip_manifests)->composing()->value_name("FILE"),
+       "clips listed in a manifest, one 'NAME PATTERN' a line, patterns relative to the manifest's directory "
+       "(see sequences/README.md); repeatable. Same as a --clip for each line; --clip clips come after them")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
@@ -208,8 +211,12 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     std::cout << descriptor_listing();
     return 0;
   }
-  if (inputs.empty() && clip_specs.empty()) throw OptionError("no frames given");
+  if (inputs.empty() && clip_specs.empty() && clip_manifests.empty()) throw OptionError("no frames given");
   if (clip_specs.size() % 2 != 0) throw OptionError("--clip takes a name and a pattern: --clip walk 'walk/*.obj'");
+  // Manifests are read (and their patterns matched) now, so a bad one leaves an earlier run's outputs.
+  std::vector<ManifestClip> manifest_clips;
+  for (const std::string& manifest : clip_manifests)
+    for (ManifestClip& clip : read_clip_manifest(manifest)) manifest_clips.push_back(std::move(clip));
   if (threads < 0 || threads > max_threads)
     throw OptionError("--threads must be in [0, " + std::to_string(max_threads) + "], not " + std::to_string(threads));
   if (max_in_flight < 0 || max_in_flight > max_frames_in_flight)
@@ -255,7 +262,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   RunProvenance provenance;
   provenance.keep_order = vm.count("keep-order") > 0;
   for (int k = 0; k < argc; ++k) provenance.command_line += (k ? " " : "") + std::string(argv[k]);
-  const bool from_stdin = inputs.size() == 1 && inputs.front() == "-" && clip_specs.empty();
+  const bool from_stdin = inputs.size() == 1 && inputs.front() == "-" && clip_specs.empty() && clip_manifests.empty();
   if (from_stdin) {
     config.path_stream = &std::cin;
     provenance.frame_source = "stdin";
@@ -265,6 +272,10 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     if (!inputs.empty()) config.frame_paths = collect_frame_paths(inputs, provenance.keep_order);
     config.frame_clips.resize(config.frame_paths.size());
     std::transform(config.frame_paths.begin(), config.frame_paths.end(), config.frame_clips.begin(), default_clip_name);
+    for (const ManifestClip& clip : manifest_clips) {
+      config.frame_paths.insert(config.frame_paths.end(), clip.frames.begin(), clip.frames.end());
+      config.frame_clips.insert(config.frame_clips.end(), clip.frames.size(), clip.name);
+    }
     for (std::size_t k = 0; k + 1 < clip_specs.size(); k += 2) {
       for (const std::string& path : expand_clip_pattern(clip_specs[k + 1])) {
         config.frame_paths.push_back(path);

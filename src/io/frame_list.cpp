@@ -1,9 +1,13 @@
 #include "seqsim/io/frame_list.hpp"
 
+#include <glob.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <glob.h>
+#include <fstream>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/io/mesh_reader.hpp"
@@ -115,6 +119,49 @@ std::vector<std::string> expand_clip_pattern(const std::string& pattern) {
   if (paths.empty()) throw InputError(pattern, 0, "no frame files match this clip pattern");
   std::sort(paths.begin(), paths.end(), natural_less);
   return paths;
+}
+
+std::vector<ManifestClip> read_clip_manifest(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, 0, "is a directory, not a clip manifest");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, std::string("cannot open clip manifest: ") + std::strerror(errno));
+  const fs::path directory = fs::path(path).parent_path();
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  std::vector<ManifestClip> clips;
+  std::string text;
+  for (std::size_t line = 1; std::getline(in, text); ++line) {
+    for (std::size_t k = 0; k < text.size(); ++k)
+      if (text[k] == '#' && (k == 0 || blank(text[k - 1]))) {
+        text.resize(k);
+        break;
+      }
+    std::size_t first = 0, last = text.size();
+    while (first < last && blank(text[first])) ++first;
+    while (last > first && blank(text[last - 1])) --last;
+    if (first == last) continue;
+    std::size_t name_end = first;
+    while (name_end < last && !blank(text[name_end])) ++name_end;
+    std::size_t pattern_start = name_end;
+    while (pattern_start < last && blank(text[pattern_start])) ++pattern_start;
+    ManifestClip clip;
+    clip.name = text.substr(first, name_end - first);
+    clip.line = line;
+    if (pattern_start == last)
+      throw InputError(path, line,
+                       "clip '" + clip.name + "' has no pattern: expected NAME PATTERN, e.g. walk walk/*.obj");
+    const std::string pattern = text.substr(pattern_start, last - pattern_start);
+    clip.pattern = pattern.front() == '/' ? pattern : (directory / pattern).string();
+    try {
+      clip.frames = expand_clip_pattern(clip.pattern);
+    } catch (const InputError& error) {
+      throw InputError(path, line, "clip '" + clip.name + "': " + error.what());
+    }
+    clips.push_back(std::move(clip));
+  }
+  if (in.bad()) throw InputError(path, 0, "cannot read clip manifest");
+  if (clips.empty()) throw InputError(path, 0, "the clip manifest lists no clip (one 'NAME PATTERN' a line)");
+  return clips;
 }
 
 }  // namespace seqsim

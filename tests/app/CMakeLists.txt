@@ -1,5 +1,6 @@
 seqsim_module_tests(app
   cli_test.cpp
+  clips_cli_test.cpp
   transitions_cli_test.cpp
   plot_test.cpp
   dictionary_cli_test.cpp

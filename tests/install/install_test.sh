@@ -33,3 +33,12 @@ cmake --build "$work/consumer" > "$work.build.log" 2>&1 || { cat "$work.build.lo
 test -x "$work/prefix/bin/seqsim"
 "$work/prefix/bin/seqsim" --version
 test -f "$work/prefix/share/seqsim/viz/plot.py"
+# The definitions are installed to copy from; the program has the built-in ones embedded, so it
+# generates from any directory, and reads an installed file given as a path.
+test -f "$work/prefix/share/seqsim/sequences/README.md"
+test -f "$work/prefix/share/seqsim/sequences/clips/demo.clips"
+(cd / && "$work/prefix/bin/seqsim" generate --list | grep -q "^  run-circle: ")
+(cd / && "$work/prefix/bin/seqsim" generate --motion walk --frames 1 --vertices 1000 -q -o "$work/generated/walk")
+(cd / && "$work/prefix/bin/seqsim" generate --motion "$work/prefix/share/seqsim/sequences/motions/walk.motion" \
+  --body "$work/prefix/share/seqsim/sequences/bodies/default.body" --frames 1 --vertices 1000 -q -o "$work/generated/walk-file")
+cmp "$work/generated/walk/frame_0000.obj" "$work/generated/walk-file/frame_0000.obj"

@@ -90,3 +90,45 @@ TEST_CASE("collect_frame_paths keeps a missing frame, which then fails by name w
   CHECK(collect_frame_paths({missing}, true) == std::vector<std::string>{missing});
   CHECK_THAT(input_error([&] { read_mesh(missing); }), Contains(missing) && Contains("cannot open"));
 }
+
+TEST_CASE("read_clip_manifest: one clip a line, patterns relative to the manifest, comments and blanks") {
+  const std::string root = test::fresh_directory("manifest");
+  std::filesystem::create_directories(root + "/clips");
+  std::filesystem::create_directories(root + "/frames/walk#2");
+  for (const std::string name : {"10.obj", "2.obj"}) test::write_text(root + "/frames/walk#2/" + name, "");
+  test::write_text(root + "/frames/jump.obj", "");
+  test::write_text(root + "/clips/list.clips",
+                   "# a comment\r\n"
+                   "\n"
+                   "   walk    ../frames/walk#2/*.obj   # a '#' after a blank starts a comment\n"
+                   "jump#1\t../frames/jump.obj\n"
+                   "all " + root + "/frames/walk#2\n");  // absolute; a directory
+  const std::vector<ManifestClip> clips = read_clip_manifest(root + "/clips/list.clips");
+  REQUIRE(clips.size() == 3);
+  CHECK(clips[0].name == "walk");
+  CHECK(clips[0].line == 3);
+  CHECK(clips[0].pattern == root + "/clips/../frames/walk#2/*.obj");
+  CHECK(clips[0].frames == std::vector<std::string>{root + "/clips/../frames/walk#2/2.obj",
+                                                    root + "/clips/../frames/walk#2/10.obj"});
+  CHECK(clips[1].name == "jump#1");
+  CHECK(clips[1].frames == std::vector<std::string>{root + "/clips/../frames/jump.obj"});
+  CHECK(clips[2].name == "all");
+  CHECK(clips[2].line == 5);
+  CHECK(clips[2].frames.size() == 2);
+}
+
+TEST_CASE("read_clip_manifest errors name the manifest and the line") {
+  const std::string root = test::fresh_directory("manifest-errors");
+  test::write_text(root + "/frame.obj", "");
+  const auto error_of = [&](const std::string& text) {
+    test::write_text(root + "/m.clips", text);
+    return input_error([&] { read_clip_manifest(root + "/m.clips"); });
+  };
+  CHECK_THAT(error_of("a frame.obj\nb\n"), Contains(root + "/m.clips:2: clip 'b' has no pattern"));
+  CHECK_THAT(error_of("a frame.obj\nb   # only a comment\n"), Contains("m.clips:2: clip 'b' has no pattern"));
+  CHECK_THAT(error_of("\n\na none*.obj\n"), Contains("m.clips:3: clip 'a': " + root + "/none*.obj: no frame files match"));
+  CHECK_THAT(error_of("# nothing\n"), Contains("m.clips: the clip manifest lists no clip"));
+  CHECK_THAT(error_of(""), Contains("lists no clip"));
+  CHECK_THAT(input_error([&] { read_clip_manifest(root + "/absent.clips"); }), Contains("absent.clips: cannot open"));
+  CHECK_THAT(input_error([&] { read_clip_manifest(root); }), Contains("is a directory, not a clip manifest"));
+}

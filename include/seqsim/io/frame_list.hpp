@@ -2,6 +2,7 @@
 /// \file
 /// Which files make a sequence, and in what order.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -27,5 +28,23 @@ std::string default_clip_name(const std::string& path);
 /// directory or a file; the matches in natural order.
 /// \throw InputError when nothing matches, or a match is not a regular file.
 std::vector<std::string> expand_clip_pattern(const std::string& pattern);
+
+/// One clip of a clip manifest.
+struct ManifestClip {
+  std::string name;
+  std::string pattern;              ///< as matched: a relative pattern joined to the manifest's directory
+  std::size_t line = 0;             ///< 1-based line of the manifest
+  std::vector<std::string> frames;  ///< expand_clip_pattern(pattern)
+};
+
+/// Reads a clip manifest (`seqsim --clips FILE`, sequences/README.md): one clip a line,
+/// `NAME PATTERN`, where NAME is the first word and PATTERN the rest of the line, a glob, a
+/// directory or a file as for `--clip NAME PATTERN`, relative to the manifest's directory unless
+/// absolute. A '#' at the start of a line or after a blank starts a comment; blank lines are
+/// skipped. A name on several lines gives one clip, as repeating --clip does.
+/// \throw InputError(path, line, ...) for a line with no pattern or a pattern that matches no
+///        frame file (or a match that is not a regular file); InputError(path, 0, ...) for a
+///        manifest that cannot be read or lists no clip.
+std::vector<ManifestClip> read_clip_manifest(const std::string& path);
 
 }  // namespace seqsim
