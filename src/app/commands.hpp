@@ -24,7 +24,4 @@ int path_command(const std::vector<std::string>& args);
 /// `seqsim plot OUTDIR`: similarity curves, matrices and ROC curves as PNG files (viz/plot.py).
 int plot_command(const std::vector<std::string>& args);
 
-/// Splits "a,b,c" into its non-empty parts.
-std::vector<std::string> split_list(const std::string& text, char separator = ',');
-
 }  // namespace seqsim::app

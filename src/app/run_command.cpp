@@ -14,7 +14,6 @@
 #include "commands.hpp"
 #include "transition_options.hpp"
 #include "seqsim/core/error.hpp"
-#include "seqsim/descriptors/pose_oblivious_values.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/io/mesh_reader.hpp"
@@ -61,7 +60,7 @@ std::string descriptor_listing() {
         << "  paper: " << descriptor->citation() << "\n"
         << "  metric: " << metric_name(descriptor->default_metric()) << " (default)\n";
     for (const ParameterValue& p : descriptor->parameters())
-      out << "  " << name << "." << p.name << " = " << p.default_value << "  " << p.doc << "\n";
+      out << "  " << name << "." << p.name << " = " << p.default_value << "  (" << p.constraint << ") " << p.doc << "\n";
   }
   return out.str();
 }
@@ -69,7 +68,7 @@ std::string descriptor_listing() {
 /// Applies "--metric l1" (all descriptors) or "--metric d2=chi2,shell=l1".
 void apply_metrics(const std::vector<std::string>& specs, std::vector<std::shared_ptr<Descriptor>>& descriptors) {
   for (const std::string& spec_list : specs)
-    for (const std::string& spec : split_list(spec_list)) {
+    for (const std::string& spec : option_list_items("metric", {spec_list})) {
       const auto eq = spec.find('=');
       if (eq == std::string::npos) {
         const Metric metric = parse_metric(spec);
@@ -84,10 +83,11 @@ void apply_metrics(const std::vector<std::string>& specs, std::vector<std::share
     }
 }
 
-/// Applies "--param d2.samples=200000,d1.bins=32".
+/// Applies "--param d2.samples=200000,d1.bins=32" (a list value keeps its commas:
+/// "NAME.template=sphere,a.obj,d1.bins=32" is two assignments, see split_assignments()).
 void apply_parameters(const std::vector<std::string>& specs, std::vector<std::shared_ptr<Descriptor>>& descriptors) {
   for (const std::string& spec_list : specs)
-    for (const std::string& spec : split_list(spec_list)) {
+    for (const std::string& spec : split_assignments(spec_list)) {
       const auto dot = spec.find('.');
       const auto eq = spec.find('=');
       if (dot == std::string::npos || eq == std::string::npos || eq < dot)
@@ -130,18 +130,10 @@ void apply_family_options(std::vector<FamilyOptionValues>& options, const std::v
 
 }  // namespace
 
-std::vector<std::string> split_list(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(text);
-  while (std::getline(in, part, separator))
-    if (!part.empty()) parts.push_back(part);
-  return parts;
-}
 
 int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   po::options_description options("Options");
-  std::string output_directory, descriptor_list, on_error, up, per_vertex;
+  std::string output_directory, descriptor_list, on_error, up;
   std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, clip_manifests;
   std::vector<FamilyOptionValues> family_values = family_options();
   int threads = 0, max_in_flight = 0;
@@ -173,9 +165,6 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2, at most 100000")
-      ("per-vertex", po::value(&per_vertex),
-       "df,cf: also write each frame's per-vertex DF / CF values (normalised, as binned by df, cf, cdf) to "
-       "OUTPUT/per_vertex/<frame index>_<df|cf>.npy, #V x 1 float32")
       ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)");
   for (FamilyOptionValues& entry : family_values)
     options.add_options()(entry.option.name.c_str(),
@@ -232,7 +221,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   else throw OptionError("--on-error must be fail or skip, not '" + on_error + "'");
   if (up != "x" && up != "y" && up != "z") throw OptionError("--up must be x, y or z, not '" + up + "'");
   config.up_axis = parse_axis(up);
-  const std::vector<std::string> names = descriptor_list == "all" ? descriptor_names() : split_list(descriptor_list);
+  const std::vector<std::string> names =
+      descriptor_list == "all" ? descriptor_names() : option_list_items("descriptors", {descriptor_list});
   for (const std::string& name : names) {
     std::shared_ptr<Descriptor> descriptor = make_descriptor(name);
     for (const auto& chosen : config.descriptors)
@@ -245,13 +235,20 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   std::vector<FamilyOptionValues> before_parameters, after_parameters;
   for (const FamilyOptionValues& entry : family_values)
     (entry.option.sets_parameters ? before_parameters : after_parameters).push_back(entry);
+  std::vector<std::function<void(const FrameContext&)>> frame_hooks;
   FamilySetup setup;
   setup.threads = threads;
+  setup.output_directory = output_directory;
+  setup.add_frame_hook = [&frame_hooks](std::function<void(const FrameContext&)> hook) {
+    frame_hooks.push_back(std::move(hook));
+  };
   apply_family_options(before_parameters, config.descriptors, setup);
   apply_parameters(parameter_specs, config.descriptors);
   apply_family_options(after_parameters, config.descriptors, setup);
-  if (!per_vertex.empty())
-    config.frame_hook = per_vertex_writer(output_directory + "/per_vertex", split_list(per_vertex), config.descriptors);
+  if (!frame_hooks.empty())
+    config.frame_hook = [frame_hooks](const FrameContext& frame) {
+      for (const auto& hook : frame_hooks) hook(frame);
+    };
 
   // Everything that can be checked without a frame is checked before the first one is read.
   if (!vm.count("no-transitions")) check_transition_options(transition_options, config.descriptors);

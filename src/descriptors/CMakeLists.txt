@@ -13,19 +13,18 @@ target_sources(seqsim PRIVATE
   frame_context.cpp
   frame_volume.cpp
   gaussian_mixture.cpp
+  parameters.cpp
   pose_oblivious_values.cpp
   registry.cpp
   sampled_histogram.cpp
   shape_histogram.cpp
+  shape_histogram_descriptor.cpp
   spectral_descriptors.cpp
   spectral_signatures.cpp
   spherical_harmonics.cpp
-  spherical_histogram_pca.cpp
   spherical_histogram_rotation.cpp
   spin_image.cpp
-  surface_shell_histogram.cpp
   template_basis.cpp
   template_descriptors.cpp
   template_mapping.cpp
-  volume_shell_histogram.cpp
 )

@@ -6,24 +6,20 @@
 
 namespace seqsim {
 
-std::vector<ParameterField> describe(CDFHistogramParameters& p) {
-  std::vector<ParameterField> fields = describe_fields(p.diameter);
-  for (ParameterField& field : describe_fields(p.centricity)) fields.push_back(std::move(field));
-  fields.push_back({"df_bins", &p.df_bins, "DF bins of the 2-D histogram (paper section V: 64)"});
-  fields.push_back({"cf_bins", &p.cf_bins, "CF bins of the 2-D histogram (paper section V: 32)"});
-  return fields;
+void describe(ParameterList& list, CDFHistogramParameters& p) {
+  describe(list, p.diameter);
+  describe(list, p.centricity);
+  list.integer("df_bins", p.df_bins, Range::at_least(1), "DF bins of the 2-D histogram (paper section V: 64)");
+  list.integer("cf_bins", p.cf_bins, Range::at_least(1), "CF bins of the 2-D histogram (paper section V: 32)");
 }
 
 void validate(const CDFHistogramParameters& p) {
-  validate(p.diameter, "cdf.");
-  validate(p.centricity, "cdf.");
-  if (p.df_bins < 1 || p.cf_bins < 1 || static_cast<long>(p.df_bins) * p.cf_bins > 1000000)
-    throw OptionError("cdf.df_bins and cdf.cf_bins must be positive with a product of at most 1000000");
+  validate(p.diameter, "");
+  if (static_cast<long>(p.df_bins) * p.cf_bins > 1000000)
+    throw OptionError("df_bins x cf_bins must be at most 1000000");
 }
 
-CDFHistogram::CDFHistogram(CDFHistogramParameters params) : DescriptorWithParameters(params, Metric::ChiSquare) {
-  validate(params_);
-}
+CDFHistogram::CDFHistogram(CDFHistogramParameters params) : DescriptorWithParameters(params, Metric::ChiSquare) {}
 
 std::string_view CDFHistogram::summary() const {
   return "pose-oblivious: joint area-weighted 2-D histogram of DF (rows) x CF (columns), unfolded";

@@ -5,20 +5,12 @@
 
 namespace seqsim {
 
-std::vector<ParameterField> describe(CFHistogramParameters& p) {
-  std::vector<ParameterField> fields = describe_fields(p.centricity);
-  fields.push_back({"bins", &p.bins, "histogram bins over CF in [0, 1] (64, as the paper's 1-D signatures)"});
-  return fields;
+void describe(ParameterList& list, CFHistogramParameters& p) {
+  describe(list, p.centricity);
+  list.integer("bins", p.bins, Range::between(1, 100000), "histogram bins over CF in [0, 1] (64, as the paper's 1-D signatures)");
 }
 
-void validate(const CFHistogramParameters& p) {
-  validate(p.centricity, "cf.");
-  if (p.bins < 1 || p.bins > 100000) throw OptionError("cf.bins must be in [1, 100000]");
-}
-
-CFHistogram::CFHistogram(CFHistogramParameters params) : DescriptorWithParameters(params, Metric::ChiSquare) {
-  validate(params_);
-}
+CFHistogram::CFHistogram(CFHistogramParameters params) : DescriptorWithParameters(params, Metric::ChiSquare) {}
 
 std::string_view CFHistogram::summary() const {
   return "pose-oblivious: area-weighted histogram of the centricity function (mean geodesic distance)";

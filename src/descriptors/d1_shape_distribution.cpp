@@ -6,21 +6,14 @@
 
 namespace seqsim {
 
-std::vector<ParameterField> describe(D1Parameters& p) {
-  return {{"samples", &p.samples, "random surface points (as D2: N = 1 million)"},
-          {"bins", &p.bins, "histogram bins (Osada et al. 2002, 4.2: 64)"},
-          {"radius", &p.radius, "histogram covers [0, radius x L], L = run length unit (first frame's centroid-ball diameter)"}};
+void describe(ParameterList& list, D1Parameters& p) {
+  list.integer("samples", p.samples, Range::at_least(1), "random surface points (as D2: N = 1 million)");
+  list.integer("bins", p.bins, Range::at_least(1), "histogram bins (Osada et al. 2002, 4.2: 64)");
+  list.real("radius", p.radius, Range::positive(),
+            "histogram covers [0, radius x L], L = run length unit (first frame's centroid-ball diameter)");
 }
 
-void validate(const D1Parameters& p) {
-  if (p.samples < 1) throw OptionError("d1.samples must be at least 1");
-  if (p.bins < 1) throw OptionError("d1.bins must be at least 1");
-  if (!(p.radius > 0.0)) throw OptionError("d1.radius must be positive");
-}
-
-D1ShapeDistribution::D1ShapeDistribution(D1Parameters params) : DescriptorWithParameters(params, Metric::L2) {
-  validate(params_);
-}
+D1ShapeDistribution::D1ShapeDistribution(D1Parameters params) : DescriptorWithParameters(params, Metric::L2) {}
 
 std::string_view D1ShapeDistribution::summary() const {
   return "histogram of distances from the surface centre of mass to random surface points";

@@ -6,22 +6,14 @@
 
 namespace seqsim {
 
-std::vector<ParameterField> describe(D2Parameters& p) {
-  return {{"samples", &p.samples, "random point pairs (temporal-sequence paper 5.1.1: N = 1 million)"},
-          {"bins", &p.bins, "histogram bins (Osada et al. 2002, 4.2: 64)"},
-          {"range", &p.range, "histogram covers [0, range x L], L = run length unit (first frame's centroid-ball diameter)"}};
+void describe(ParameterList& list, D2Parameters& p) {
+  list.integer("samples", p.samples, Range::at_least(1), "random point pairs (temporal-sequence paper 5.1.1: N = 1 million)");
+  list.integer("bins", p.bins, Range::at_least(1), "histogram bins (Osada et al. 2002, 4.2: 64)");
+  list.real("range", p.range, Range::positive(),
+            "histogram covers [0, range x L], L = run length unit (first frame's centroid-ball diameter)");
 }
 
-void validate(const D2Parameters& p) {
-  if (p.samples < 1) throw OptionError("d2.samples must be at least 1");
-  if (p.bins < 1) throw OptionError("d2.bins must be at least 1");
-  if (!(p.range > 0.0)) throw OptionError("d2.range must be positive");
-}
-
-D2ShapeDistribution::D2ShapeDistribution(D2Parameters params)
-    : DescriptorWithParameters(params, Metric::L2) {
-  validate(params_);
-}
+D2ShapeDistribution::D2ShapeDistribution(D2Parameters params) : DescriptorWithParameters(params, Metric::L2) {}
 
 std::string_view D2ShapeDistribution::summary() const {
   return "histogram of distances between random pairs of area-weighted surface points";

@@ -5,20 +5,14 @@
 
 namespace seqsim {
 
-std::vector<ParameterField> describe(DFHistogramParameters& p) {
-  std::vector<ParameterField> fields = describe_fields(p.diameter);
-  fields.push_back({"bins", &p.bins, "histogram bins over DF in [0, 1] (paper section V: 64)"});
-  return fields;
+void describe(ParameterList& list, DFHistogramParameters& p) {
+  describe(list, p.diameter);
+  list.integer("bins", p.bins, Range::between(1, 100000), "histogram bins over DF in [0, 1] (paper section V: 64)");
 }
 
-void validate(const DFHistogramParameters& p) {
-  validate(p.diameter, "df.");
-  if (p.bins < 1 || p.bins > 100000) throw OptionError("df.bins must be in [1, 100000]");
-}
+void validate(const DFHistogramParameters& p) { validate(p.diameter, ""); }
 
-DFHistogram::DFHistogram(DFHistogramParameters params) : DescriptorWithParameters(params, Metric::ChiSquare) {
-  validate(params_);
-}
+DFHistogram::DFHistogram(DFHistogramParameters params) : DescriptorWithParameters(params, Metric::ChiSquare) {}
 
 std::string_view DFHistogram::summary() const {
   return "pose-oblivious: area-weighted histogram of the local diameter (shape diameter) function, Embree rays";

@@ -16,7 +16,7 @@
 namespace seqsim {
 namespace {
 
-// The per-frame intermediates, each a distinct type for FrameContext::shared<T>.
+// The per-frame intermediates, each a distinct type for FrameContext::product<T>.
 template <bool refit>
 struct FrameRayScene {
   std::shared_ptr<const RayScene> scene;
@@ -42,12 +42,12 @@ std::string key_of(const CentricityOptions& o) {
 const RayScene& frame_ray_scene(const FrameContext& frame, bool refit) {
   if (refit)
     return *frame
-                .shared<FrameRayScene<true>>([](const FrameContext& f) {
+                .product<FrameRayScene<true>>("", [&f = frame] {
                   return FrameRayScene<true>{RayScenePool::frames().acquire(f.mesh())};
                 })
                 .scene;
   return *frame
-              .shared<FrameRayScene<false>>([](const FrameContext& f) {
+              .product<FrameRayScene<false>>("", [&f = frame] {
                 return FrameRayScene<false>{std::make_shared<const RayScene>(f.mesh(), false)};
               })
               .scene;
@@ -55,7 +55,7 @@ const RayScene& frame_ray_scene(const FrameContext& frame, bool refit) {
 
 const ShapeDiameterValues& frame_shape_diameter(const FrameContext& frame, const ShapeDiameterOptions& options) {
   return frame.product<ShapeDiameterValues>(key_of(options), [&] {
-    return shape_diameter(frame.mesh(), frame_ray_scene(frame, options.refit != 0), options,
+    return shape_diameter(frame.mesh(), frame_ray_scene(frame, options.refit), options,
                           derive_seed(frame.seed(), 0, hash_name("shape-diameter")));
   });
 }
@@ -68,7 +68,7 @@ const CentricityValues& frame_centricity(const FrameContext& frame, const Centri
 
 const Eigen::VectorXd& frame_vertex_weights(const FrameContext& frame) {
   return frame
-      .shared<FrameVertexWeights>([](const FrameContext& f) {
+      .product<FrameVertexWeights>("", [&f = frame] {
         const TriangleSoup& mesh = f.mesh();
         const Eigen::VectorXd& areas = f.face_areas();
         const double total = f.total_area();
@@ -90,19 +90,21 @@ Eigen::VectorXd weighted_unit_histogram(const Eigen::VectorXd& values, const Eig
   return histogram / total;
 }
 
-std::vector<ParameterField> describe_fields(ShapeDiameterOptions& o) {
-  return {{"cone_angle", &o.cone_angle, "full cone opening angle in degrees (paper IV: 120)"},
-          {"rays", &o.rays, "rays per cone (paper IV: 50)"},
-          {"trim_low", &o.trim_low, "fraction of the shortest hits discarded (paper IV: bottom 10%)"},
-          {"trim_high", &o.trim_high, "fraction of the longest hits discarded (paper IV: top 30%)"},
-          {"smoothing_passes", &o.smoothing_passes, "passes of one-ring averaging (paper IV: one)"},
-          {"refit", &o.refit, "1: refit a pooled Embree scene of the same topology instead of a new BVH per frame (measured slower, see docs)"}};
+void describe(ParameterList& list, ShapeDiameterOptions& o) {
+  list.real("cone_angle", o.cone_angle, {0.0, 180.0, true, true}, "full cone opening angle in degrees (paper IV: 120)");
+  list.integer("rays", o.rays, Range::between(1, 4096), "rays per cone (paper IV: 50)");
+  list.real("trim_low", o.trim_low, {0.0, 1.0, false, true},
+            "fraction of the shortest hits discarded (paper IV: bottom 10%; trim_low + trim_high < 1)");
+  list.real("trim_high", o.trim_high, {0.0, 1.0, false, true}, "fraction of the longest hits discarded (paper IV: top 30%)");
+  list.integer("smoothing_passes", o.smoothing_passes, Range::between(0, 1000), "passes of one-ring averaging (paper IV: one)");
+  list.boolean("refit", o.refit,
+               "refit a pooled Embree scene of the same topology instead of a new BVH per frame (measured slower, see docs)");
 }
 
-std::vector<ParameterField> describe_fields(CentricityOptions& o) {
-  return {{"exact", &o.exact, "1: all-pairs geodesics (exact, slow); 0: mean over sampled sources (unbiased)"},
-          {"sources", &o.sources, "sampled source vertices when exact = 0 (error measured in docs)"},
-          {"shortcut_edges", &o.shortcut_edges, "1: short-cut edges across adjacent triangles (Hilaga et al. 2001)"}};
+void describe(ParameterList& list, CentricityOptions& o) {
+  list.boolean("exact", o.exact, "true: all-pairs geodesics (exact, slow); false: mean over sampled sources (unbiased)");
+  list.integer("sources", o.sources, Range::at_least(1), "sampled source vertices when exact is false (error measured in docs)");
+  list.boolean("shortcut_edges", o.shortcut_edges, "short-cut edges across adjacent triangles (Hilaga et al. 2001)");
 }
 
 std::vector<std::string> per_vertex_field_names() { return {"df", "cf"}; }

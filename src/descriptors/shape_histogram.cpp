@@ -33,24 +33,16 @@ WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint6
   return out;
 }
 
-void describe_volume_sampling(VolumeSamplingParameters& volume, std::vector<ParameterField>& fields) {
-  fields.push_back({"voxels", &volume.voxels,
-                    "voxels across the largest side of the run's first-frame bounding box (issue 4: 64); interior "
-                    "voxels from OpenVDB distances and an exterior flood fill, weighted by their inside fraction"});
-  fields.push_back({"subsamples", &volume.subsamples,
-                    "samples per voxel and axis (seqsim choice, 3: 27 per voxel; 1 = voxel centres, whose spherical "
-                    "histograms change 4x more when the shape moves by a fraction of a voxel)"});
-  fields.push_back(
-      {"hole_closing", &volume.hole_closing,
-       "extra wall thickness in voxels sealing holes up to 2 (hole_closing + 0.87) voxels wide, and filling "
-       "gaps as narrow (seqsim choice: 0, as OpenVDB's signed conversion)"});
-}
-
-void validate_volume_sampling(const VolumeSamplingParameters& volume, const std::string& descriptor) {
-  if (volume.voxels < 4 || volume.voxels > 1024) throw OptionError(descriptor + ".voxels must be in [4, 1024]");
-  if (volume.subsamples < 1 || volume.subsamples > 8) throw OptionError(descriptor + ".subsamples must be in [1, 8]");
-  if (!(volume.hole_closing >= 0.0 && volume.hole_closing <= 8.0))
-    throw OptionError(descriptor + ".hole_closing must be in [0, 8] voxels");
+void describe(ParameterList& list, VolumeSamplingParameters& volume) {
+  list.integer("voxels", volume.voxels, Range::between(4, 1024),
+               "voxels across the largest side of the run's first-frame bounding box (issue 4: 64); interior "
+               "voxels from OpenVDB distances and an exterior flood fill, weighted by their inside fraction");
+  list.integer("subsamples", volume.subsamples, Range::between(1, 8),
+               "samples per voxel and axis (seqsim choice, 3: 27 per voxel; 1 = voxel centres, whose spherical "
+               "histograms change 4x more when the shape moves by a fraction of a voxel)");
+  list.real("hole_closing", volume.hole_closing, Range::between(0, 8),
+            "extra wall thickness in voxels sealing holes up to 2 (hole_closing + 0.87) voxels wide, and filling "
+            "gaps as narrow (seqsim choice: 0, as OpenVDB's signed conversion)");
 }
 
 WeightedPoints volume_points(const FrameContext& frame, const VolumeSamplingParameters& parameters) {
@@ -148,27 +140,18 @@ Eigen::VectorXd shell_histogram(const WeightedPoints& points, double outer, int 
   return accumulate(points, shells, [&](const Eigen::Vector3d& d) { return clamped_bin(d.norm(), outer, shells); });
 }
 
-void describe_spherical_bins(SphericalBinParameters& bins, std::vector<ParameterField>& fields) {
-  fields.push_back({"shells", &bins.shells, "shells Ns (temporal-sequence paper 5.1.3: Ns = 10)"});
-  fields.push_back(
-      {"polar_bins", &bins.polar_bins, "polar bins Nb; the azimuth gets 2 Nb (paper 5.1.3: Nb = 20, 9 degree bins)"});
-  fields.push_back({"radius", &bins.radius,
-                    "outer radius in units of L = run length unit (first frame's centroid-ball diameter); the "
-                    "outermost shell also holds everything beyond"});
-}
-
-void validate_spherical_bins(const SphericalBinParameters& bins, const std::string& descriptor) {
-  if (bins.shells < 1) throw OptionError(descriptor + ".shells must be at least 1");
-  if (bins.polar_bins < 1 || bins.polar_bins > 360) throw OptionError(descriptor + ".polar_bins must be in [1, 360]");
-  if (!(bins.radius > 0.0)) throw OptionError(descriptor + ".radius must be positive");
+void describe(ParameterList& list, SphericalBinParameters& bins, bool spherical) {
+  list.integer("shells", bins.shells, Range::at_least(1), "shells Ns (temporal-sequence paper 5.1.3: Ns = 10)");
+  if (spherical)
+    list.integer("polar_bins", bins.polar_bins, Range::between(1, 360),
+                 "polar bins Nb; the azimuth gets 2 Nb (paper 5.1.3: Nb = 20, 9 degree bins)");
+  list.real("radius", bins.radius, Range::positive(),
+            "outer radius in units of L = run length unit (first frame's centroid-ball diameter); the outermost "
+            "shell also holds everything beyond");
 }
 
 SphericalGrid spherical_grid(const SphericalBinParameters& bins, double length) {
   return SphericalGrid{bins.shells, bins.polar_bins, 2 * bins.polar_bins, bins.radius * length};
-}
-
-void validate_samples(int samples, const std::string& descriptor) {
-  if (samples < 1) throw OptionError(descriptor + ".samples must be at least 1");
 }
 
 }  // namespace seqsim

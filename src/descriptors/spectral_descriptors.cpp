@@ -197,77 +197,63 @@ template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
 struct SpectralParameters : SpectralSettings {};
 
 template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
-std::vector<ParameterField> describe(SpectralParameters<O, S, E>& p) {
-  std::vector<ParameterField> fields = {
-      {"eigenpairs", &p.eigenpairs,
-       "k smallest eigenpairs (paper: 300; 100 by default from measured cost and accuracy, see docs)"}};
+void describe(ParameterList& list, SpectralParameters<O, S, E>& p) {
+  list.integer("eigenpairs", p.eigenpairs, Range::at_least(3),
+               "k smallest eigenpairs (paper: 300; 100 by default from measured cost and accuracy, see docs)");
   if (O == SpectralOperator::KLBO)
-    fields.push_back({"kinetic_epsilon", &p.kinetic_epsilon,
-                      "KLBO density K = max(epsilon, s H), s = sqrt(area / 4 pi) (paper eq. 22: 1e-8)"});
+    list.real("kinetic_epsilon", p.kinetic_epsilon, Range::positive(),
+              "KLBO density K = max(epsilon, s H), s = sqrt(area / 4 pi) (paper eq. 22: 1e-8)");
   if (S == SpectralSignature::HKS || S == SpectralSignature::SIHKS)
-    fields.push_back({"samples", &p.samples, "times, log-spaced over [4 ln10 / lambda_max, 4 ln10 / lambda_f] (paper: 100)"});
+    list.integer("samples", p.samples, Range::at_least(2),
+                 "times, log-spaced over [4 ln10 / lambda_max, 4 ln10 / lambda_f] (paper: 100)");
   if (S == SpectralSignature::SIHKS)
-    fields.push_back({"frequencies", &p.frequencies, "Fourier magnitudes kept (paper settings: the first 15)"});
+    list.integer("frequencies", p.frequencies, Range::at_least(1),
+                 "Fourier magnitudes kept, at most samples - 1 (paper settings: the first 15)");
   if (S == SpectralSignature::WKS) {
-    fields.push_back({"samples", &p.samples, "energies over [log lambda_f, log lambda_max] (paper: 100)"});
-    fields.push_back({"wks_variance", &p.wks_variance, "Gaussian width in energy steps (Aubry et al.; paper: wksvar = 6)"});
+    list.integer("samples", p.samples, Range::at_least(2), "energies over [log lambda_f, log lambda_max] (paper: 100)");
+    list.real("wks_variance", p.wks_variance, Range::positive(),
+              "Gaussian width in energy steps (Aubry et al.; paper: wksvar = 6)");
   }
   if (S == SpectralSignature::IWKS) {
-    fields.push_back({"samples", &p.samples, "energies over [cbrt lambda_f, cbrt lambda_max] (paper eq. 26: 100)"});
-    fields.push_back({"iwks_variance", &p.iwks_variance,
-                      "Gaussian width in cube-root energy steps (paper: iwksvar 2.5 to 5 by benchmark; 5)"});
-    fields.push_back({"beta", &p.beta, "curvature term S = beta c / mean(c), c = max principal curvature (paper eq. 27: 0.5)"});
+    list.integer("samples", p.samples, Range::at_least(2),
+                 "energies over [cbrt lambda_f, cbrt lambda_max] (paper eq. 26: 100)");
+    list.real("iwks_variance", p.iwks_variance, Range::positive(),
+              "Gaussian width in cube-root energy steps (paper: iwksvar 2.5 to 5 by benchmark; 5)");
+    list.real("beta", p.beta, Range::at_least(0),
+              "curvature term S = beta c / mean(c), c = max principal curvature (paper eq. 27: 0.5)");
   }
-  fields.push_back({"run_grid", &p.run_grid,
-                    "1: times/energies from the run's first frame's spectrum; 0: each frame's own (the paper's per-shape grid)"});
+  list.boolean("run_grid", p.run_grid,
+               "true: times/energies from the run's first frame's spectrum; false: each frame's own (the paper's "
+               "per-shape grid)");
   if (E != SpectralEncoding::Moments) {
-    fields.push_back({"area_weighted", &p.area_weighted,
-                      "1: vertices weigh their Voronoi area in dictionary and encoding; 0: equal weights (paper's 1/T)"});
-    fields.push_back({"components", &p.components, "GMM components K of the dictionary (paper settings: 38)"});
-    fields.push_back({"em_iterations", &p.em_iterations, "EM iterations, a fixed count (keeps the dictionary continuous in the data)"});
-    fields.push_back({"dictionary_samples", &p.dictionary_samples,
-                      "per-vertex signatures (seeded sample) of the run's first frame, or spread over the --dictionary meshes, that the dictionary is fitted on"});
-    fields.push_back({"dictionary_seed", &p.dictionary_seed, "seed of the dictionary sample and k-means++ initialisation"});
+    list.boolean("area_weighted", p.area_weighted,
+                 "true: vertices weigh their Voronoi area in dictionary and encoding; false: equal weights (paper's 1/T)");
+    list.integer("components", p.components, Range::at_least(1), "GMM components K of the dictionary (paper settings: 38)");
+    list.integer("em_iterations", p.em_iterations, Range::at_least(0),
+                 "EM iterations, a fixed count (keeps the dictionary continuous in the data)");
+    list.integer("dictionary_samples", p.dictionary_samples, Range::at_least(1),
+                 "per-vertex signatures (seeded sample) of the run's first frame, or spread over the --dictionary "
+                 "meshes, that the dictionary is fitted on; at least components");
+    list.integer("dictionary_seed", p.dictionary_seed, Range::at_least(0),
+                 "seed of the dictionary sample and k-means++ initialisation");
   }
   if (E == SpectralEncoding::FisherVector)
-    fields.push_back({"improved", &p.improved,
-                      "1: power and L2 normalisation (Perronnin et al. 2010); 0: raw eqs. 31-33 (default: a "
-                      "first-frame dictionary gives that frame FV ~0, which L2 normalisation turns into noise)"});
+    list.boolean("improved", p.improved,
+                 "true: power and L2 normalisation (Perronnin et al. 2010); false: raw eqs. 31-33 (default: a "
+                 "first-frame dictionary gives that frame FV ~0, which L2 normalisation turns into noise)");
   if (E == SpectralEncoding::SuperVector) {
-    fields.push_back({"sv_mass_weight", &p.sv_mass_weight,
-                      "s of eq. 34 in units of the dictionary's mean standard deviation (1)"});
-    fields.push_back({"sv_normalize", &p.sv_normalize, "1: L2-normalise the super vector"});
+    list.real("sv_mass_weight", p.sv_mass_weight, Range::at_least(0),
+              "s of eq. 34 in units of the dictionary's mean standard deviation (1)");
+    list.boolean("sv_normalize", p.sv_normalize, "L2-normalise the super vector");
   }
-  return fields;
 }
 
 template <SpectralOperator O, SpectralSignature S, SpectralEncoding E>
 void validate(const SpectralParameters<O, S, E>& p) {
-  const std::string name = descriptor_name(O, S, E) + ".";
-  const auto flag = [&](int value, const char* field) {
-    if (value != 0 && value != 1) throw OptionError(name + field + " must be 0 or 1");
-  };
-  if (p.eigenpairs < 3) throw OptionError(name + "eigenpairs must be at least 3");
-  if (!(p.kinetic_epsilon > 0.0) || !std::isfinite(p.kinetic_epsilon))
-    throw OptionError(name + "kinetic_epsilon must be positive");
-  if (p.samples < 2) throw OptionError(name + "samples must be at least 2");
-  if (S == SpectralSignature::SIHKS && (p.frequencies < 1 || p.frequencies > p.samples - 1))
-    throw OptionError(name + "frequencies must be between 1 and samples - 1");
-  if (!(p.wks_variance > 0.0) || !std::isfinite(p.wks_variance)) throw OptionError(name + "wks_variance must be positive");
-  if (!(p.iwks_variance > 0.0) || !std::isfinite(p.iwks_variance))
-    throw OptionError(name + "iwks_variance must be positive");
-  if (!(p.beta >= 0.0) || !std::isfinite(p.beta)) throw OptionError(name + "beta must be zero or positive");
-  flag(p.run_grid, "run_grid");
-  flag(p.area_weighted, "area_weighted");
-  flag(p.improved, "improved");
-  flag(p.sv_normalize, "sv_normalize");
-  if (p.components < 1) throw OptionError(name + "components must be at least 1");
-  if (p.em_iterations < 0) throw OptionError(name + "em_iterations must not be negative");
+  if (S == SpectralSignature::SIHKS && p.frequencies > p.samples - 1)
+    throw OptionError("frequencies must be at most samples - 1");
   if (E != SpectralEncoding::Moments && p.dictionary_samples < p.components)
-    throw OptionError(name + "dictionary_samples must be at least components");
-  if (p.dictionary_seed < 0) throw OptionError(name + "dictionary_seed must not be negative");
-  if (!(p.sv_mass_weight >= 0.0) || !std::isfinite(p.sv_mass_weight))
-    throw OptionError(name + "sv_mass_weight must be zero or positive");
+    throw OptionError("dictionary_samples must be at least components");
 }
 
 namespace {
@@ -279,14 +265,15 @@ class SpectralDescriptor final : public DescriptorWithParameters<SpectralParamet
   using Base = DescriptorWithParameters<SpectralParameters<O, S, E>>;
 
  public:
-  SpectralDescriptor() : Base(SpectralParameters<O, S, E>{}, Metric::L2), name_(descriptor_name(O, S, E)) {
-    validate(this->params_);
-  }
+  SpectralDescriptor() : Base(SpectralParameters<O, S, E>{}, Metric::L2), name_(descriptor_name(O, S, E)) {}
 
   std::string_view name() const override { return name_; }
   std::string_view summary() const override { return summary_text(); }
   std::string_view citation() const override { return citation_text(); }
   Metric default_metric() const override { return Metric::L2; }
+  /// Intrinsic operators; the signatures are made dimensionless (scaled by the total mass, the
+  /// KLBO density by sqrt(area)), the grid and dictionary come from the run's own first frame.
+  Invariance invariance() const override { return Invariance::similarity(); }
 
   Eigen::VectorXd compute(const FrameContext& frame) const override {
     const SpectralSettings& p = this->params_;
@@ -392,11 +379,11 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
 // Public functions
 
 const CotanLaplacian& frame_laplacian(const FrameContext& frame) {
-  return frame.shared<CotanLaplacian>([](const FrameContext& f) { return cotan_laplacian(f.mesh()); });
+  return frame.product<CotanLaplacian>("", [&f = frame] { return cotan_laplacian(f.mesh()); });
 }
 
 const PrincipalCurvatures& frame_curvatures(const FrameContext& frame) {
-  return frame.shared<PrincipalCurvatures>([](const FrameContext& f) { return principal_curvatures(f.mesh()); });
+  return frame.product<PrincipalCurvatures>("", [&f = frame] { return principal_curvatures(f.mesh()); });
 }
 
 const OperatorEigenbasis& frame_eigenbasis(const FrameContext& frame, SpectralOperator op, int eigenpairs,
@@ -513,13 +500,7 @@ class SpectralFamily : public DescriptorFamily {
   }
   bool configure(const FamilyOption&, const std::vector<std::string>& values,
                  const std::vector<std::shared_ptr<Descriptor>>& selected, const FamilySetup& setup) const override {
-    std::vector<std::string> arguments;
-    for (const std::string& value : values) {
-      std::istringstream parts(value);
-      for (std::string part; std::getline(parts, part, ',');)
-        if (!part.empty()) arguments.push_back(part);
-    }
-    if (arguments.empty()) throw OptionError("--dictionary: no mesh files given");
+    const std::vector<std::string> arguments = option_list_items("dictionary", values);
     std::vector<const Descriptor*> users;
     std::vector<SpectralDictionaryUser*> targets;
     for (const auto& d : selected)

@@ -99,20 +99,12 @@ Eigen::VectorXd spherical_harmonic_energies(const WeightedPoints& points, int sh
   return energies;
 }
 
-std::vector<ParameterField> describe(SphericalHarmonicsParameters& p) {
-  std::vector<ParameterField> fields = {
-      {"shells", &p.shells, "concentric shells (temporal-sequence paper 5.1.4: Ns = 10)"},
-      {"bandwidth", &p.bandwidth, "frequency bands kept, l < bandwidth (paper 5.1.4: Nbw = 10)"},
-      {"radius", &p.radius, "outer radius in units of L = run length unit (first frame's centroid-ball diameter)"}};
-  describe_volume_sampling(p.volume, fields);
-  return fields;
-}
-
-void validate(const SphericalHarmonicsParameters& p) {
-  if (p.shells < 1) throw OptionError("spherical-harmonics.shells must be at least 1");
-  if (p.bandwidth < 1 || p.bandwidth > 64) throw OptionError("spherical-harmonics.bandwidth must be in [1, 64]");
-  if (!(p.radius > 0.0)) throw OptionError("spherical-harmonics.radius must be positive");
-  validate_volume_sampling(p.volume, "spherical-harmonics");
+void describe(ParameterList& list, SphericalHarmonicsParameters& p) {
+  list.integer("shells", p.shells, Range::at_least(1), "concentric shells (temporal-sequence paper 5.1.4: Ns = 10)");
+  list.integer("bandwidth", p.bandwidth, Range::between(1, 64), "frequency bands kept, l < bandwidth (paper 5.1.4: Nbw = 10)");
+  list.real("radius", p.radius, Range::positive(),
+            "outer radius in units of L = run length unit (first frame's centroid-ball diameter)");
+  describe(list, p.volume);
 }
 
 SphericalHarmonicsDescriptor::SphericalHarmonicsDescriptor(SphericalHarmonicsParameters params)

@@ -33,35 +33,6 @@ std::vector<std::pair<int, int>> tilt_grid(const RotationSearchParameters& searc
   return grid;
 }
 
-void validate_search(const SphericalBinParameters& bins, const RotationSearchParameters& search,
-                     const std::string& descriptor) {
-  if (!(search.step > 0.0) || fine_per_coarse(bins, search.step) == 0)
-    throw OptionError(descriptor +
-                      ".step must divide the coarse azimuth bin of 180 / polar_bins degrees into a whole "
-                      "number (1 to 3600) of steps");
-  if (!(search.tilt_max >= 0.0 && search.tilt_max <= 90.0))
-    throw OptionError(descriptor + ".tilt_max must be in [0, 90] degrees");
-  if (!(search.tilt_step > 0.0)) throw OptionError(descriptor + ".tilt_step must be positive");
-  if (search.tilt_max / search.tilt_step > 12.0)
-    throw OptionError(descriptor +
-                      ".tilt_max / tilt_step must be at most 12 (at most 441 tilts, each an FFT per pair)");
-  if (search.brute_force != 0 && search.brute_force != 1) throw OptionError(descriptor + ".brute_force must be 0 or 1");
-}
-
-void describe_search(RotationSearchParameters& search, std::vector<ParameterField>& fields) {
-  fields.push_back({"step", &search.step,
-                    "rotation search step in degrees: fine azimuth bin width (temporal-sequence paper 3.3: 1 degree)"});
-  fields.push_back({"tilt_max", &search.tilt_max,
-                    "largest tilt of the up axis searched, degrees (0 = rotation about the up axis only, as adopted "
-                    "for people; paper 3.3 also searches the polar angle)"});
-  fields.push_back({"tilt_step", &search.tilt_step,
-                    "tilt grid spacing, degrees (seqsim choice: each tilt adds one FFT product per pair)"});
-  fields.push_back(
-      {"brute_force", &search.brute_force,
-       "1 = try every shift one by one (the paper's loop, for comparison), 0 = FFT cross-correlation; same "
-       "minimum"});
-}
-
 const AzimuthRotationSearch& search_for(const RotationHistogramLayout& layout) {
   return azimuth_rotation_search(layout.rings, layout.coarse_bins, layout.fine_per_coarse);
 }
@@ -141,7 +112,7 @@ double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::Vector
   };
   const auto target = [&](const Eigen::VectorXd& v) { return v.data() + layout.target_offset; };
 
-  if (metric == Metric::L2 && search.brute_force == 0) {
+  if (metric == Metric::L2 && !search.brute_force) {
     double best = std::numeric_limits<double>::infinity();
     for (int t = 0; t < layout.tilts; ++t) {
       best = std::min(best, fft.min_squared_distance(query(a, t), target(b)));
@@ -174,72 +145,27 @@ double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::Vector
   return metric == Metric::L2 ? std::sqrt(std::max(0.0, best)) : best;
 }
 
-std::vector<ParameterField> describe(SurfaceSphericalRotationParameters& p) {
-  std::vector<ParameterField> fields;
-  describe_spherical_bins(p.bins, fields);
-  fields.push_back({"samples", &p.samples, surface_samples_parameter_doc});
-  describe_search(p.search, fields);
-  return fields;
+void describe(ParameterList& list, RotationSearchParameters& search) {
+  list.real("step", search.step, Range::positive(),
+            "rotation search step in degrees: fine azimuth bin width; a coarse bin (180 / polar_bins degrees) must be a "
+            "whole number of steps (temporal-sequence paper 3.3: 1 degree)");
+  list.real("tilt_max", search.tilt_max, Range::between(0, 90),
+            "largest tilt of the up axis searched, degrees (0 = rotation about the up axis only, as adopted "
+            "for people; paper 3.3 also searches the polar angle)");
+  list.real("tilt_step", search.tilt_step, Range::positive(),
+            "tilt grid spacing, degrees; tilt_max / tilt_step at most 12 (seqsim choice: each tilt adds one FFT "
+            "product per pair)");
+  list.boolean("brute_force", search.brute_force,
+               "try every shift one by one (the paper's loop, for comparison) instead of FFT cross-correlation; same "
+               "minimum");
 }
 
-void validate(const SurfaceSphericalRotationParameters& p) {
-  validate_spherical_bins(p.bins, "surface-spherical-rotation");
-  validate_samples(p.samples, "surface-spherical-rotation");
-  validate_search(p.bins, p.search, "surface-spherical-rotation");
-}
-
-SurfaceSphericalRotationHistogram::SurfaceSphericalRotationHistogram(SurfaceSphericalRotationParameters params)
-    : DescriptorWithParameters(params, Metric::L2) {
-  validate(params_);
-}
-
-std::string_view SurfaceSphericalRotationHistogram::summary() const {
-  return "spherical-coordinate histogram of surface area, compared up to rotation about the up axis (SHsr)";
-}
-
-std::string_view SurfaceSphericalRotationHistogram::citation() const { return shape_histogram_citation; }
-
-Eigen::VectorXd SurfaceSphericalRotationHistogram::compute(const FrameContext& frame) const {
-  return rotation_histogram_vector(surface_points(frame, params_.samples, hash_name(name())), params_.bins,
-                                   params_.search, frame.reference_length(), frame.reference().up_axis);
-}
-
-double SurfaceSphericalRotationHistogram::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-  return rotation_histogram_distance(a, b, params_.bins, params_.search, metric());
-}
-
-std::vector<ParameterField> describe(VolumeSphericalRotationParameters& p) {
-  std::vector<ParameterField> fields;
-  describe_spherical_bins(p.bins, fields);
-  describe_volume_sampling(p.volume, fields);
-  describe_search(p.search, fields);
-  return fields;
-}
-
-void validate(const VolumeSphericalRotationParameters& p) {
-  validate_spherical_bins(p.bins, "volume-spherical-rotation");
-  validate_volume_sampling(p.volume, "volume-spherical-rotation");
-  validate_search(p.bins, p.search, "volume-spherical-rotation");
-}
-
-VolumeSphericalRotationHistogram::VolumeSphericalRotationHistogram(VolumeSphericalRotationParameters params)
-    : DescriptorWithParameters(params, Metric::L2) {
-  validate(params_);
-}
-
-std::string_view VolumeSphericalRotationHistogram::summary() const {
-  return "spherical-coordinate histogram of the interior volume, compared up to rotation about the up axis (SHvr)";
-}
-
-std::string_view VolumeSphericalRotationHistogram::citation() const { return shape_histogram_citation; }
-
-Eigen::VectorXd VolumeSphericalRotationHistogram::compute(const FrameContext& frame) const {
-  return rotation_histogram_vector(volume_points(frame, params_.volume), params_.bins, params_.search,
-                                   frame.reference_length(), frame.reference().up_axis);
-}
-
-double VolumeSphericalRotationHistogram::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-  return rotation_histogram_distance(a, b, params_.bins, params_.search, metric());
+void validate(const SphericalBinParameters& bins, const RotationSearchParameters& search) {
+  if (fine_per_coarse(bins, search.step) == 0)
+    throw OptionError("step must divide the coarse azimuth bin of 180 / polar_bins degrees into a whole number "
+                      "(1 to 3600) of steps");
+  if (search.tilt_max / search.tilt_step > 12.0)
+    throw OptionError("tilt_max / tilt_step must be at most 12 (at most 441 tilts, each an FFT per pair)");
 }
 
 }  // namespace seqsim

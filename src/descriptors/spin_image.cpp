@@ -10,20 +10,15 @@
 
 namespace seqsim {
 
-std::vector<ParameterField> describe(SpinImageParameters& p) {
-  return {{"bins", &p.bins, "bins per coordinate, Nb = Nb_alpha = Nb_beta (temporal-sequence paper 5.1.2: 40)"},
-          {"radius", &p.radius,
-           "support in units of L = run length unit: alpha in [-radius L, radius L], beta in [0, radius L]"},
-          {"samples", &p.samples, surface_samples_parameter_doc}};
+void describe(ParameterList& list, SpinImageParameters& p) {
+  list.integer("bins", p.bins, Range::between(1, 4096),
+               "bins per coordinate, Nb = Nb_alpha = Nb_beta (temporal-sequence paper 5.1.2: 40)");
+  list.real("radius", p.radius, Range::positive(),
+            "support in units of L = run length unit: alpha in [-radius L, radius L], beta in [0, radius L]");
+  list.integer("samples", p.samples, Range::at_least(1), surface_samples_parameter_doc);
 }
 
-void validate(const SpinImageParameters& p) {
-  if (p.bins < 1 || p.bins > 4096) throw OptionError("spin-image.bins must be in [1, 4096]");
-  if (!(p.radius > 0.0)) throw OptionError("spin-image.radius must be positive");
-  validate_samples(p.samples, "spin-image");
-}
-
-SpinImage::SpinImage(SpinImageParameters params) : DescriptorWithParameters(params, Metric::L2) { validate(params_); }
+SpinImage::SpinImage(SpinImageParameters params) : DescriptorWithParameters(params, Metric::L2) {}
 
 std::string_view SpinImage::summary() const {
   return "histogram of surface points by distance along and from the first principal axis (global spin image)";

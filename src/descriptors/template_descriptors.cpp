@@ -23,30 +23,12 @@ namespace {
 constexpr const char* sphere_word = "sphere";
 constexpr const char* first_frame_word = "first-frame";
 
-/// Items separated by ':' or ',' (on the command line only ':' works: -p splits its value at
-/// commas into several parameters).
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items(1);
-  for (const char c : text) {
-    if (c == ':' || c == ',')
-      items.emplace_back();
-    else
-      items.back() += c;
-  }
-  if (text.empty()) items.clear();
-  return items;
-}
-
 NormalizationOptions normalization_options(const TemplateDescriptorParameters& p) {
   NormalizationOptions options;
   options.centre = p.centre;
   options.scale = p.scale;
   options.rotate = p.rotate;
   return options;
-}
-
-TemplateFeature feature_kind(const TemplateDescriptorParameters& p) {
-  return static_cast<TemplateFeature>(p.feature);  // validate() keeps it in range
 }
 
 TriangleSoup normalized_mesh(const TriangleSoup& mesh, const TemplateDescriptorParameters& p) {
@@ -64,11 +46,11 @@ struct NormalizedFrame {
 /// product keyed by the settings it depends on, shared by the family's descriptors.
 const NormalizedFrame& normalized_frame(const FrameContext& frame, const TemplateDescriptorParameters& p) {
   const std::string key = std::to_string(p.centre) + std::to_string(p.scale) + std::to_string(p.rotate) + ":" +
-                          std::to_string(p.feature);
+                          std::to_string(static_cast<int>(p.feature));
   return frame.product<NormalizedFrame>(key, [&] {
     NormalizedFrame made;
     made.mesh = normalized_mesh(frame.mesh(), p);
-    const TemplateFeature kind = feature_kind(p);
+    const TemplateFeature kind = p.feature;
     if (kind == TemplateFeature::ShapeDiameter || kind == TemplateFeature::Centricity) {
       // DF and CF come from the per-frame shared values (pose_oblivious_values.hpp), so a run that
       // also computes df, cf or cdf with the default options casts its rays and runs its Dijkstra
@@ -143,13 +125,13 @@ PreparedTemplate template_shape(const std::string& item, const TemplateDescripto
   }
   // DF and CF of the template are computed on the template mesh itself (as normalised and
   // decimated), with the rays and sources a frame of seed template_feature_seed would get.
-  t.own_feature = feature_function(t.mesh, feature_kind(p), template_feature_seed).at_vertices;
+  t.own_feature = feature_function(t.mesh, p.feature, template_feature_seed).at_vertices;
   if (p.divide) {
     const double largest = t.own_feature.cwiseAbs().maxCoeff();
     if (!(t.own_feature.cwiseAbs().minCoeff() > 1e-6 * largest))
       throw NumericalError("template " + item +
                            ": its own feature function vanishes at a vertex, so g = f / f_T is undefined "
-                           "(set divide=0, or use another template or feature)");
+                           "(set divide=false, or use another template or feature)");
   }
   return t;
 }
@@ -157,8 +139,8 @@ PreparedTemplate template_shape(const std::string& item, const TemplateDescripto
 /// The frames a PCA basis is learned from: pca_frames of pca_sample's, evenly spaced.
 std::vector<std::string> pca_sample_paths(const TemplateDescriptorParameters& p) {
   if (p.pca_sample.empty())
-    throw OptionError("basis=1 (PCA) needs pca_sample: a directory of frames or files separated by ':'");
-  const std::vector<std::string> all = collect_frame_paths(split_list(p.pca_sample), false);
+    throw OptionError("basis=pca needs pca_sample: directories of frames or mesh files, separated by commas");
+  const std::vector<std::string> all = collect_frame_paths(p.pca_sample, false);
   std::vector<std::string> chosen;
   const std::size_t count = std::min<std::size_t>(all.size(), static_cast<std::size_t>(p.pca_frames));
   for (std::size_t k = 0; k < count; ++k) chosen.push_back(all[k * all.size() / count]);
@@ -169,11 +151,11 @@ std::vector<PreparedTemplate> prepare_templates(const std::vector<std::string>& 
                                                 const TemplateDescriptorParameters& p, const TriangleSoup* first_frame) {
   std::vector<PreparedTemplate> templates;
   for (const std::string& item : items) templates.push_back(template_shape(item, p, first_frame));
-  if (p.basis == 0) {
+  if (p.basis == TemplateBasisKind::laplace_beltrami) {
     for (PreparedTemplate& t : templates) t.basis = laplace_beltrami_basis(t.mesh, p.coefficients);
     return templates;
   }
-  if (p.basis == 2) {
+  if (p.basis == TemplateBasisKind::diffusion_wavelets) {
     for (PreparedTemplate& t : templates) t.basis = diffusion_wavelet_basis(t.mesh, p.coefficients);
     return templates;
   }
@@ -182,7 +164,7 @@ std::vector<PreparedTemplate> prepare_templates(const std::vector<std::string>& 
   for (std::size_t k = 0; k < paths.size(); ++k) {
     NormalizedFrame model;
     model.mesh = normalized_mesh(read_mesh(paths[k]).mesh, p);
-    model.feature = feature_function(model.mesh, feature_kind(p), derive_seed(1, k, 0));
+    model.feature = feature_function(model.mesh, p.feature, derive_seed(1, k, 0));
     for (std::size_t i = 0; i < templates.size(); ++i)
       samples[i].push_back(mapped_function(model, templates[i], mapping, p, shepard_seed(derive_seed(1, k, 0))));
   }
@@ -196,61 +178,50 @@ std::vector<PreparedTemplate> prepare_templates(const std::vector<std::string>& 
 // ---------------------------------------------------------------------------------------------
 // Parameters
 
-std::vector<ParameterField> describe(TemplateDescriptorParameters& p) {
-  return {
-      {"template", &p.templates,
-       "templates separated by ':' (or ','): mesh files, 'sphere', 'first-frame' (empty: the name's own); "
-       "several are concatenated (paper Table 3)"},
-      {"sphere_subdivisions", &p.sphere_subdivisions, "built-in sphere: icosphere subdivisions (3 = 642 vertices, "
-                                                      "near the paper's ~500-vertex templates)"},
-      {"template_vertices", &p.template_vertices,
-       "mesh and first-frame templates are decimated to this many vertices (paper: QSlim, ~500); 0 = as given"},
-      {"coefficients", &p.coefficients, "m, coefficients per template (paper 9.2: 20)"},
-      {"feature", &p.feature,
-       "0 = distance to the centre of mass (paper 9.2), 1 = mean curvature, 2 = Gaussian curvature, 3/4/5 = "
-       "normal x/y/z (with divide=0), 6 = shape diameter (DF), 7 = centricity (CF) (normalised, as df/cf with "
-       "their defaults)"},
-      {"shepard_alpha", &p.shepard_alpha, "Shepard exponent alpha (paper Table 1: 1, 2, 3)"},
-      {"shepard_samples", &p.shepard_samples, "Shepard: area-uniform samples of the frame"},
-      {"basis", &p.basis,
-       "0 = Laplace-Beltrami eigenbasis (paper 7.1), 1 = PCA basis learned from pca_sample (7.3), 2 = diffusion "
-       "wavelets (7.2)"},
-      {"pca_sample", &p.pca_sample, "PCA: a directory of frames or mesh files separated by ':' (or ',')"},
-      {"pca_frames", &p.pca_frames, "PCA: frames of pca_sample used, evenly spaced"},
-      {"heat_time", &p.heat_time,
-       "eigenbasis: t of the weighted distance sum e^(-t lambda_i) (c_i - c'_i)^2 (paper 8); 0 = L2"},
-      {"level_weight", &p.level_weight,
-       "diffusion wavelets: t of the weighted distance sum e^(t l_i) (c_i - c'_i)^2, l_i the level (paper 8); 0 = L2"},
-      {"centre", &p.centre, "normalisation: centre of mass to the origin (0/1, paper 9.2)"},
-      {"scale", &p.scale, "normalisation: scale to unit variance (0/1, paper 9.2)"},
-      {"rotate", &p.rotate, "normalisation: area-weighted PCA rotation (0/1, paper 9.2)"},
-      {"divide", &p.divide, "1: g = mapped f / template's own f (paper 9); 0: g = mapped f"},
-  };
+void describe(ParameterList& list, TemplateDescriptorParameters& p) {
+  list.list("template", p.templates,
+            "templates separated by commas: mesh files, 'sphere', 'first-frame' (empty: the name's own); several "
+            "are concatenated (paper Table 3)");
+  list.integer("sphere_subdivisions", p.sphere_subdivisions, Range::between(0, 6),
+               "built-in sphere: icosphere subdivisions (3 = 642 vertices, near the paper's ~500-vertex templates)");
+  list.integer("template_vertices", p.template_vertices, Range::at_least(4).with_zero(),
+               "mesh and first-frame templates are decimated to this many vertices (paper: QSlim, ~500); 0 = as given");
+  list.integer("coefficients", p.coefficients, Range::between(1, 1000), "m, coefficients per template (paper 9.2: 20)");
+  list.choice("feature", p.feature,
+              {{"distance", TemplateFeature::DistanceToCentre},
+               {"mean-curvature", TemplateFeature::MeanCurvature},
+               {"gaussian-curvature", TemplateFeature::GaussianCurvature},
+               {"normal-x", TemplateFeature::NormalX},
+               {"normal-y", TemplateFeature::NormalY},
+               {"normal-z", TemplateFeature::NormalZ},
+               {"shape-diameter", TemplateFeature::ShapeDiameter},
+               {"centricity", TemplateFeature::Centricity}},
+              "the function mapped: distance to the centre of mass (paper 9.2), mean or Gaussian curvature, a normal "
+              "component (with divide=false), shape diameter (DF) or centricity (CF) (normalised, as df/cf with "
+              "their defaults)");
+  list.real("shepard_alpha", p.shepard_alpha, Range::positive(16), "Shepard exponent alpha (paper Table 1: 1, 2, 3)");
+  list.integer("shepard_samples", p.shepard_samples, Range::between(1, 10'000'000),
+               "Shepard: area-uniform samples of the frame");
+  list.choice("basis", p.basis,
+              {{"lbo", TemplateBasisKind::laplace_beltrami},
+               {"pca", TemplateBasisKind::pca},
+               {"wavelet", TemplateBasisKind::diffusion_wavelets}},
+              "lbo = Laplace-Beltrami eigenbasis (paper 7.1), pca = PCA basis learned from pca_sample (7.3), "
+              "wavelet = diffusion wavelets (7.2)");
+  list.list("pca_sample", p.pca_sample, "PCA: directories of frames or mesh files, separated by commas");
+  list.integer("pca_frames", p.pca_frames, Range::between(1, 100'000), "PCA: frames of pca_sample used, evenly spaced");
+  list.real("heat_time", p.heat_time, Range::at_least(0),
+            "eigenbasis: t of the weighted distance sum e^(-t lambda_i) (c_i - c'_i)^2 (paper 8); 0 = L2");
+  list.real("level_weight", p.level_weight, Range::between(-50, 50),
+            "diffusion wavelets: t of the weighted distance sum e^(t l_i) (c_i - c'_i)^2, l_i the level (paper 8); 0 = L2");
+  list.boolean("centre", p.centre, "normalisation: centre of mass to the origin (paper 9.2)");
+  list.boolean("scale", p.scale, "normalisation: scale to unit variance (paper 9.2)");
+  list.boolean("rotate", p.rotate, "normalisation: area-weighted PCA rotation (paper 9.2)");
+  list.boolean("divide", p.divide, "true: g = mapped f / template's own f (paper 9); false: g = mapped f");
 }
 
 void validate(const TemplateDescriptorParameters& p) {
-  auto flag = [](int value, const char* name) {
-    if (value != 0 && value != 1) throw OptionError(std::string("template.") + name + " must be 0 or 1");
-  };
-  flag(p.centre, "centre");
-  flag(p.scale, "scale");
-  flag(p.rotate, "rotate");
-  flag(p.divide, "divide");
-  if (p.basis < 0 || p.basis > 2) throw OptionError("template.basis must be 0, 1 or 2");
-  if (p.feature < 0 || p.feature > 7) throw OptionError("template.feature must be in [0, 7]");
-  if (p.sphere_subdivisions < 0 || p.sphere_subdivisions > 6) throw OptionError("template.sphere_subdivisions must be in [0, 6]");
-  if (p.template_vertices != 0 && p.template_vertices < 4) throw OptionError("template.template_vertices must be 0 or >= 4");
-  if (p.coefficients < 1 || p.coefficients > 1000) throw OptionError("template.coefficients must be in [1, 1000]");
-  if (!(p.shepard_alpha > 0.0 && p.shepard_alpha <= 16.0)) throw OptionError("template.shepard_alpha must be in (0, 16]");
-  if (p.shepard_samples < 1 || p.shepard_samples > 10'000'000)
-    throw OptionError("template.shepard_samples must be in [1, 10000000]");
-  if (p.pca_frames < 1 || p.pca_frames > 100'000) throw OptionError("template.pca_frames must be in [1, 100000]");
-  if (!(p.heat_time >= 0.0)) throw OptionError("template.heat_time must be >= 0");
-  if (!std::isfinite(p.level_weight) || std::abs(p.level_weight) > 50.0)
-    throw OptionError("template.level_weight must be in [-50, 50]");
-  if (p.templates.empty()) return;
-  for (const std::string& item : split_list(p.templates)) {
-    if (item.empty()) throw OptionError("template: an empty name in the list '" + p.templates + "'");
+  for (const std::string& item : p.templates) {
     if (item == sphere_word || item == first_frame_word) continue;
     if (!is_mesh_file_name(item))
       throw OptionError("template file " + item + ": not a mesh file name (.obj, .off, .ply), nor 'sphere' or 'first-frame'");
@@ -268,7 +239,6 @@ TemplateDescriptor::TemplateDescriptor(Source source, TemplateMapping mapping, T
       mapping_(mapping) {
   const char* source_name = source == Source::Sphere ? "sphere" : source == Source::FirstFrame ? "frame" : "combined";
   name_ = std::string("template-") + source_name + "-" + mapping_name(mapping);
-  validate(params_);
 }
 
 TemplateDescriptor::~TemplateDescriptor() = default;
@@ -292,7 +262,7 @@ std::string_view TemplateDescriptor::citation() const {
 std::shared_ptr<const std::vector<PreparedTemplate>> TemplateDescriptor::templates(const FrameContext& frame) const {
   std::vector<std::string> items;
   if (!params_.templates.empty()) {
-    items = split_list(params_.templates);
+    items = params_.templates;
   } else if (source_ == Source::Sphere) {
     items = {sphere_word};
   } else if (source_ == Source::FirstFrame) {
@@ -340,9 +310,9 @@ Eigen::VectorXd TemplateDescriptor::compute(const FrameContext& frame) const {
   for (std::size_t i = 0; i < prepared->size(); ++i) {
     const TemplateBasis& basis = (*prepared)[i].basis;
     Eigen::VectorXd c = expansion_coefficients(basis, g[i]);
-    if (params_.basis == 0 && params_.heat_time > 0.0)
+    if (params_.basis == TemplateBasisKind::laplace_beltrami && params_.heat_time > 0.0)
       c = c.cwiseProduct((-0.5 * params_.heat_time * basis.values.array()).exp().matrix());
-    if (params_.basis == 2 && params_.level_weight != 0.0)
+    if (params_.basis == TemplateBasisKind::diffusion_wavelets && params_.level_weight != 0.0)
       c = c.cwiseProduct((0.5 * params_.level_weight * basis.values.array()).exp().matrix());
     size += c.size();
     parts.push_back(std::move(c));
@@ -380,7 +350,7 @@ std::unique_ptr<Descriptor> make_template_descriptor(const std::string& name) {
 namespace {
 
 /// The template family: 12 descriptors, and --template FILES, the template list (mesh files,
-/// 'sphere', 'first-frame'; ',' or ':' separated, repeatable, concatenated in order) of every
+/// 'sphere', 'first-frame'; comma-separated, repeatable, concatenated in order) of every
 /// selected template-* descriptor, whose name then gives only the mapping. Applied before
 /// --param, so NAME.template=... still sets one descriptor's own.
 class TemplateFamily : public DescriptorFamily {
@@ -390,17 +360,13 @@ class TemplateFamily : public DescriptorFamily {
   std::unique_ptr<Descriptor> make(const std::string& name) const override { return make_template_descriptor(name); }
   std::vector<FamilyOption> options() const override {
     return {{"template", "FILES",
-             "mesh files (',' or ':' separated, repeatable; also 'sphere', 'first-frame'): the templates of every "
+             "mesh files (comma-separated, repeatable; also 'sphere', 'first-frame'): the templates of every "
              "template-* descriptor, concatenated in the order given (the name then gives only the mapping)",
              true}};
   }
   bool configure(const FamilyOption&, const std::vector<std::string>& values,
                  const std::vector<std::shared_ptr<Descriptor>>& selected, const FamilySetup&) const override {
-    std::string joined;
-    for (const std::string& value : values)
-      for (const std::string& part : split_list(value))
-        if (!part.empty()) joined += (joined.empty() ? "" : ":") + part;
-    if (joined.empty()) throw OptionError("--template: no template given");
+    const std::string joined = join_commas(option_list_items("template", values));
     // Checks each item is a mesh file name or a built-in.
     for (const auto& d : selected) d->set_parameter("template", joined);
     return !selected.empty();

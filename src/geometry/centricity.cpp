@@ -43,15 +43,13 @@ std::vector<int> farthest_point_cells(const Vertices& V, const std::vector<int>&
 
 void validate(const CentricityOptions& o, const char* prefix) {
   const std::string p = prefix;
-  if (o.exact != 0 && o.exact != 1) throw OptionError(p + "exact must be 0 (sampled sources) or 1 (all pairs)");
   if (o.sources < 1) throw OptionError(p + "sources must be at least 1");
-  if (o.shortcut_edges != 0 && o.shortcut_edges != 1) throw OptionError(p + "shortcut_edges must be 0 or 1");
 }
 
 CentricityValues centricity(const TriangleSoup& mesh, const CentricityOptions& options, std::uint64_t seed) {
   validate(options, "");
   if (mesh.F.rows() == 0) throw NumericalError("centricity: the mesh has no face");
-  const GeodesicGraph graph(mesh, options.shortcut_edges != 0, true);
+  const GeodesicGraph graph(mesh, options.shortcut_edges, true);
   return centricity(graph, options, seed);
 }
 
@@ -70,7 +68,7 @@ CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions&
   result.mean_distance = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
   bool unreachable = false;
 
-  if (options.exact == 1 || static_cast<std::size_t>(options.sources) >= surface.size()) {
+  if (options.exact || static_cast<std::size_t>(options.sources) >= surface.size()) {
     // Exact: each vertex's own Dijkstra gives its mean directly, so no sum crosses threads.
     result.exact = true;
     result.sources = static_cast<int>(surface.size());

@@ -56,7 +56,6 @@ void validate(const ShapeDiameterOptions& o, const char* prefix) {
   if (!(o.trim_low >= 0.0 && o.trim_high >= 0.0 && o.trim_low + o.trim_high < 1.0))
     throw OptionError(p + "trim_low and trim_high must be non-negative with a sum below 1");
   if (o.smoothing_passes < 0 || o.smoothing_passes > 1000) throw OptionError(p + "smoothing_passes must be in [0, 1000]");
-  if (o.refit != 0 && o.refit != 1) throw OptionError(p + "refit must be 0 (new BVH per frame) or 1 (refit a pooled one)");
 }
 
 std::vector<Eigen::Vector3d> cone_directions(const ShapeDiameterOptions& options, double azimuth) {

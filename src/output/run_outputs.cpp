@@ -63,8 +63,16 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
   for (std::size_t d = 0; d < config.descriptors.size(); ++d) {
     const Descriptor& descriptor = *config.descriptors[d];
     json parameters = json::object();
-    for (const ParameterValue& p : descriptor.parameters())
-      parameters[p.name] = p.is_text ? json(p.value) : json::parse(p.value);
+    for (const ParameterValue& p : descriptor.parameters()) {
+      switch (p.kind) {
+        case ParameterKind::integer:
+        case ParameterKind::real: parameters[p.name] = json::parse(p.value); break;
+        case ParameterKind::boolean: parameters[p.name] = p.value == "true"; break;
+        case ParameterKind::list: parameters[p.name] = p.value.empty() ? json::array() : json(split_commas(p.value)); break;
+        case ParameterKind::choice:
+        case ParameterKind::text: parameters[p.name] = p.value; break;
+      }
+    }
     double total_ms = 0.0;
     for (const FrameRecord& frame : result.frames)
       if (d < frame.descriptor_milliseconds.size()) total_ms += frame.descriptor_milliseconds[d];

@@ -176,7 +176,7 @@ TEST_CASE("bad options give one clear line and exit 2") {
   CHECK(test::run_cli("x.obj --metric d2=cosine", &log) == 2);
   CHECK_THAT(log, Contains("unknown metric 'cosine'"));
   CHECK(test::run_cli("x.obj --param d2.bins=-3", &log) == 2);
-  CHECK_THAT(log, Contains("d2.bins must be at least 1"));
+  CHECK_THAT(log, Contains("parameter d2.bins: '-3' is out of range (integer, at least 1)"));
   CHECK(test::run_cli("x.obj --on-error=maybe", &log) == 2);
   CHECK(test::run_cli("--frobnicate", &log) == 2);
   CHECK(test::run_cli("", &log) == 2);

@@ -71,7 +71,7 @@ TEST_CASE("run with a dictionary option of unreadable files fails with the file 
   CHECK(test::run_cli(frames + " -o " + out + spectral + " --dictionary " + empty, &log) == 1);
   CHECK_THAT(log, Contains("--dictionary"));
   CHECK(test::run_cli(frames + " -o " + out + spectral + " --dictionary ,", &log) == 2);
-  CHECK_THAT(log, Contains("--dictionary: no mesh files given"));
+  CHECK_THAT(log, Contains("--dictionary ,: an empty item in the comma-separated list"));
   // Descriptors without a dictionary: the option is ignored with a note, the files are not read.
   CHECK(test::run_cli(frames + " -o " + out + " -q -d lbo-hks-moments --dictionary /no/such/dictionary.obj", &log) ==
         0);

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <filesystem>
 
 #include "seqsim/geometry/primitives.hpp"
@@ -42,14 +43,15 @@ TEST_CASE("run --template FILES gives every selected template descriptor those t
     CHECK(difference <= 1e-5 * by_param.cwiseAbs().maxCoeff());
   }
   const std::string run_json = test::read_text(dir + "/option/run.json");
-  CHECK(run_json.find("\"template\": \"" + template_file + "\"") != std::string::npos);
+  CHECK(run_json.find("\"template\": [\n") != std::string::npos);
+  CHECK(run_json.find("\"" + template_file + "\"") != std::string::npos);
 
   // Repeated and ',' separated: concatenated in the order given (two templates, 2 x 20 values).
   REQUIRE(test::run_cli(dir + "/frames -q --no-transitions -o " + dir + "/two -d template-sphere-projection " +
                             "--template sphere --template " + template_file,
                         &output) == 0);
-  CHECK(test::read_text(dir + "/two/run.json").find("\"template\": \"sphere:" + template_file + "\"") !=
-        std::string::npos);
+  const auto two = nlohmann::json::parse(test::read_text(dir + "/two/run.json"));
+  CHECK(two["descriptors"][0]["parameters"]["template"] == nlohmann::json::array({"sphere", template_file}));
   CHECK(test::read_text(dir + "/two/run.json").find("\"feature_dimension\": 40") != std::string::npos);
 
   // A template that cannot be read fails the run naming it; no template descriptor: a note.

@@ -1,11 +1,14 @@
 // Checks every registered descriptor passes, by being registered: a finite vector of one
-// dimension for every frame, invariance to vertex and face relabelling, results that do not
-// depend on the thread count, and parameters that round-trip through their text form.
+// dimension for every frame, invariance to vertex and face relabelling and to the rigid motions
+// and scaling the descriptor declares (Descriptor::invariance()), results that do not depend on
+// the thread count, and parameters that round-trip through their text form.
 
 #include <tbb/global_control.h>
 
 #include <catch2/catch.hpp>
+#include <Eigen/Geometry>
 #include <cmath>
+#include <string>
 
 #include "descriptor_checks.hpp"
 #include "seqsim/descriptors/registry.hpp"
@@ -33,6 +36,35 @@ Eigen::VectorXd describe(const Descriptor& descriptor, const TriangleSoup& mesh,
                          const std::shared_ptr<const RunContext>& run, int threads = 2) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   return descriptor.compute(FrameContext(mesh, 0, 7, run));
+}
+
+/// The similarity transform made of every part \p claimed says leaves the distances unchanged
+/// (the run's up axis is y); one transform, so that the check costs one description.
+struct Motion {
+  std::string what;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+};
+
+Motion claimed_motion(const Invariance& claimed) {
+  Motion motion;
+  if (claimed.rotation == Invariance::Rotation::any) {
+    motion.R = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    motion.what += "rotation ";
+  } else if (claimed.rotation == Invariance::Rotation::about_up_axis) {
+    motion.R = Eigen::AngleAxisd(2.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    motion.what += "rotation about the up axis ";
+  }
+  if (claimed.translation) {
+    motion.t = Eigen::Vector3d(0.4, -1.3, 2.1);
+    motion.what += "translation ";
+  }
+  if (claimed.scale) {
+    motion.scale = 2.7;
+    motion.what += "scaling";
+  }
+  return motion;
 }
 
 }  // namespace
@@ -68,6 +100,17 @@ TEST_CASE("every registered descriptor is finite, relabelling-invariant, thread-
         const double different = descriptor->distance(one, apart);
         CHECK(different > 0.0);
         CHECK(descriptor->distance(one, same) <= 0.25 * different);
+
+        // The whole run moved as the descriptor claims not to notice (its first frame too: the
+        // run's units and grids move with it): as close as relabelling must be. Voxel grids stay
+        // axis-aligned and samples fall elsewhere, so not bit for bit.
+        if (const Motion motion = claimed_motion(descriptor->invariance()); !motion.what.empty()) {
+          INFO("claimed invariance: " << motion.what);
+          const TriangleSoup moved = transformed(shape, motion.R, motion.t, motion.scale);
+          const Eigen::VectorXd after_motion = describe(*descriptor, moved, RunContext::from_first_frame(moved));
+          REQUIRE(after_motion.size() == one.size());
+          CHECK(descriptor->distance(one, after_motion) <= 0.25 * different);
+        }
 
         // Every parameter reads back its own text unchanged.
         const auto before = descriptor->parameters();

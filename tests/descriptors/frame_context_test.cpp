@@ -24,14 +24,14 @@ TEST_CASE("a shared intermediate is made once per frame, whatever the number of 
   const FrameContext frame(mesh, 3, 9, RunContext::from_first_frame(mesh));
   std::atomic<int> made{0};
   tbb::parallel_for(0, 64, [&](int) {
-    const auto& shared = frame.shared<ExpensiveIntermediate>([&](const FrameContext& f) {
+    const auto& shared = frame.product<ExpensiveIntermediate>("", [&, &f = frame] {
       ++made;
       return ExpensiveIntermediate{f.total_area()};
     });
     CHECK(shared.value == Approx(frame.total_area()));
   });
   CHECK(made == 1);
-  CHECK(frame.shared<OtherIntermediate>([](const FrameContext&) { return OtherIntermediate{5}; }).value == 5);
+  CHECK(frame.product<OtherIntermediate>("", [] { return OtherIntermediate{5}; }).value == 5);
   CHECK(made == 1);
 }
 

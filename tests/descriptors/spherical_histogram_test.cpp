@@ -5,9 +5,8 @@
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/registry.hpp"
-#include "seqsim/descriptors/spherical_histogram_pca.hpp"
+#include "seqsim/descriptors/shape_histogram_descriptor.hpp"
 #include "seqsim/descriptors/spherical_histogram_rotation.hpp"
-#include "seqsim/descriptors/volume_shell_histogram.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "test_support.hpp"
 #include "volume_test_shapes.hpp"
@@ -47,10 +46,10 @@ const std::vector<std::string> spherical_names = {"surface-spherical-pca", "surf
 TEST_CASE("volume shell histogram of a ball matches the closed-form shell volumes") {
   // Ball of radius R: L = 2R, outer radius 0.6 L = 1.2 R, shells of 0.12 R; the volume fraction
   // between r1 and r2 is (r2^3 - r1^3) / R^3.
-  VolumeShellParameters coarse;  // a ball fills its box: 32 voxels x 2^3 samples suffice here
+  ShapeHistogramParameters coarse;  // a ball fills its box: 32 voxels x 2^3 samples suffice here
   coarse.volume.voxels = 32;
   coarse.volume.subsamples = 2;
-  const VolumeShellHistogram shell(coarse);
+  const ShapeHistogram shell(HistogramSampling::volume, HistogramPartition::shells, coarse);
   const Eigen::VectorXd h = test::describe_frame(shell, icosphere(4, 1.0));
   REQUIRE(h.size() == 10);
   CHECK(h.sum() == Approx(1.0));
@@ -210,7 +209,14 @@ TEST_CASE("spherical histogram parameters are checked") {
   rotation->set_parameter("step", "3");
   CHECK_THROWS_AS(rotation->set_parameter("polar_bins", "7"), OptionError);  // 25.7 degrees
   CHECK_THROWS_AS(rotation->set_parameter("tilt_max", "95"), OptionError);
-  CHECK_THROWS_AS(rotation->set_parameter("brute_force", "2"), OptionError);
+  CHECK_THROWS_WITH(rotation->set_parameter("brute_force", "2"), Contains("true|false"));
+  // A parameter another variant has is not this one's: shells have no polar bins, volumes no samples.
+  CHECK_THROWS_WITH(make_descriptor("surface-shell")->set_parameter("polar_bins", "10"), Contains("no parameter"));
+  CHECK_THROWS_WITH(make_descriptor("volume-shell")->set_parameter("samples", "10"), Contains("no parameter"));
+  CHECK_THROWS_WITH(make_descriptor("surface-spherical-pca")->set_parameter("step", "3"), Contains("no parameter"));
+  // The rule between fields names the descriptor and the field set.
+  CHECK_THROWS_WITH(rotation->set_parameter("polar_bins", "7"),
+                    Contains("parameter volume-spherical-rotation.polar_bins=7: step must divide"));
   CHECK_THROWS_AS(rotation->set_parameter("voxels", "2"), OptionError);
   for (const std::string& name : spherical_names)
     CHECK_THROWS_AS(make_descriptor(name)->set_parameter("shells", "0"), OptionError);

@@ -2,14 +2,14 @@
 #include <cmath>
 
 #include "descriptor_checks.hpp"
-#include "seqsim/descriptors/surface_shell_histogram.hpp"
+#include "seqsim/descriptors/shape_histogram_descriptor.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "test_support.hpp"
 
 using namespace seqsim;
 
 TEST_CASE("shell histogram of a sphere has all its area in the shell of R") {
-  const SurfaceShellHistogram shell;
+  const ShapeHistogram shell(HistogramSampling::surface, HistogramPartition::shells);
   const Eigen::VectorXd h = test::describe_frame(shell, icosphere(4, 2.0));
   REQUIRE(h.size() == 10);
   // Outer radius 0.6 L = 1.2 R over 10 shells: R is in shell floor(10 / 1.2) = 8.
@@ -27,7 +27,7 @@ TEST_CASE("shell histogram of a closed cylinder matches its closed-form area fra
     const double cap_part = s < height / 2 ? 0.0 : std::min(1.0, (s * s - height * height / 4) / (r * r));
     return (side * side_part + caps * cap_part) / (side + caps);
   };
-  const SurfaceShellHistogram shell;
+  const ShapeHistogram shell(HistogramSampling::surface, HistogramPartition::shells);
   const TriangleSoup mesh = cylinder(r, height, 256, 64);
   const double outer = 0.6 * centroid_ball_diameter(mesh);
   const Eigen::VectorXd h = test::describe_frame(shell, mesh);
@@ -39,7 +39,7 @@ TEST_CASE("shell histogram of a closed cylinder matches its closed-form area fra
 }
 
 TEST_CASE("shell histogram is invariant to rigid motion, scale and vertex order") {
-  const SurfaceShellHistogram shell;
+  const ShapeHistogram shell(HistogramSampling::surface, HistogramPartition::shells);
   for (const auto& shape : test::test_shapes()) {
     INFO(shape.name);
     const Eigen::VectorXd base = test::describe_frame(shell, shape.mesh);

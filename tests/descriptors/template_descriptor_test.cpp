@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
@@ -213,10 +214,11 @@ TEST_CASE("template descriptors: parameters, the weighted distance and errors na
   for (int i = 0; i < 8; ++i) CHECK(weighted[i] == Approx(plain[i] * std::exp(-0.25 * lambda[i])).margin(1e-12));
   CHECK_THROWS_WITH(d->set_parameter("template", "/nonexistent/bear.obj"), Contains("/nonexistent/bear.obj"));
   CHECK_THROWS_WITH(d->set_parameter("template", "sphere,notes.txt"), Contains("notes.txt"));
-  CHECK_THROWS_AS(d->set_parameter("feature", "8"), OptionError);
+  CHECK_THROWS_WITH(d->set_parameter("feature", "6"), Contains("one of distance|mean-curvature"));
+  CHECK_THROWS_WITH(d->set_parameter("template", "sphere,,sphere"), Contains("empty item"));
   d->set_parameter("template", "sphere,sphere");
   CHECK(test::describe_frame(*d, test::template_blob()).size() == 16);
-  d->set_parameter("basis", "1");
+  d->set_parameter("basis", "pca");
   CHECK_THROWS_WITH(test::describe_frame(*d, test::template_blob()), Contains("pca_sample"));
 }
 
@@ -245,9 +247,9 @@ TEST_CASE("template descriptors from a mesh file, and a PCA basis learned from s
     write_obj(sample + "-" + std::to_string(k) + ".obj", mesh);
   }
   std::string list;
-  for (int k = 0; k < 6; ++k) list += (k ? ":" : "") + sample + "-" + std::to_string(k) + ".obj";
+  for (int k = 0; k < 6; ++k) list += (k ? "," : "") + sample + "-" + std::to_string(k) + ".obj";
   const auto pca = make_descriptor("template-sphere-mvc");
-  pca->set_parameter("basis", "1");
+  pca->set_parameter("basis", "pca");
   pca->set_parameter("pca_sample", list);
   const Eigen::VectorXd c = test::describe_frame(*pca, test::template_blob());
   CHECK(c.size() == 5);  // 6 centred samples: rank 5
@@ -262,17 +264,23 @@ TEST_CASE("template descriptors from the command line: a run, and a template fil
   CHECK(test::run_cli(dir + "/frames -o " + dir + "/out -d template-sphere-projection,template-combined-shepard",
                       &output) == 0);
   INFO(output);
-  CHECK(test::read_text(dir + "/out/run.json").find("\"template\": \"\"") != std::string::npos);
+  CHECK(test::read_text(dir + "/out/run.json").find("\"template\": []") != std::string::npos);
   CHECK_FALSE(test::read_text(dir + "/out/template-combined-shepard.npy").empty());
   CHECK(test::run_cli(dir + "/frames -o " + dir + "/bad -d template-sphere-mvc -p template-sphere-mvc.template=" + dir +
                           "/missing.obj",
                       &output) != 0);
   CHECK_THAT(output, Contains(dir + "/missing.obj"));
-  // Several templates on the command line: ':' separates them (-p splits its value at commas).
-  CHECK(test::run_cli(dir + "/frames -o " + dir + "/two -d template-sphere-projection -p " +
-                          "template-sphere-projection.template=sphere:first-frame",
+  // Several templates on the command line: commas separate them, in -p as everywhere (a comma
+  // starts a new assignment only before NAME.field=).
+  CHECK(test::run_cli(dir + "/frames -o " + dir + "/two -d template-sphere-projection,d1 -p " +
+                          "template-sphere-projection.template=sphere,first-frame,d1.samples=1000",
                       &output) == 0);
-  CHECK(test::read_text(dir + "/two/run.json").find("sphere:first-frame") != std::string::npos);
+  const auto run = nlohmann::json::parse(test::read_text(dir + "/two/run.json"));
+  for (const auto& descriptor : run["descriptors"]) {
+    if (descriptor["name"] == "d1") CHECK(descriptor["parameters"]["samples"] == 1000);
+    if (descriptor["name"] == "template-sphere-projection")
+      CHECK(descriptor["parameters"]["template"] == nlohmann::json::array({"sphere", "first-frame"}));
+  }
 }
 
 TEST_CASE("template diffusion wavelets: orthonormal, coarse to fine, smooth functions in few coefficients") {
@@ -300,7 +308,7 @@ TEST_CASE("template diffusion wavelets: orthonormal, coarse to fine, smooth func
   CHECK(share(Eigen::VectorXd::Ones(n)) > 0.99);
   // As a descriptor basis: m = 20 values, level weighting e^(t l / 2).
   const auto d = make_descriptor("template-sphere-mvc");
-  d->set_parameter("basis", "2");
+  d->set_parameter("basis", "wavelet");
   const Eigen::VectorXd plain = test::describe_frame(*d, test::template_blob());
   CHECK(plain.size() == 20);
   d->set_parameter("level_weight", "0.3");
@@ -313,10 +321,10 @@ TEST_CASE("template diffusion wavelets: orthonormal, coarse to fine, smooth func
 
 TEST_CASE("template feature functions: curvatures and normal components through the same interface") {
   // On the (normalised) icosphere as its own template: H and K are constant (1/r, 1/r^2), so the
-  // descriptor is (1, 0, ..., 0); the normal's x component with divide=0 is x / r, a first
+  // descriptor is (1, 0, ..., 0); the normal's x component with divide=false is x / r, a first
   // harmonic: all its energy in the three l = 1 coefficients.
   const TriangleSoup sphere = icosphere(3);
-  for (const char* feature : {"1", "2"}) {
+  for (const char* feature : {"mean-curvature", "gaussian-curvature"}) {
     INFO("feature " << feature);
     const auto d = make_descriptor("template-sphere-mvc");
     d->set_parameter("feature", feature);
@@ -326,9 +334,9 @@ TEST_CASE("template feature functions: curvatures and normal components through 
     CHECK((test::describe_frame(*d, test::template_blob()) - unit_vector(20)).norm() > 0.05);
   }
   const auto normal = make_descriptor("template-sphere-projection");
-  normal->set_parameter("feature", "3");
-  CHECK_THROWS_WITH(test::describe_frame(*normal, sphere), Contains("divide=0"));
-  normal->set_parameter("divide", "0");
+  normal->set_parameter("feature", "normal-x");
+  CHECK_THROWS_WITH(test::describe_frame(*normal, sphere), Contains("divide=false"));
+  normal->set_parameter("divide", "false");
   const Eigen::VectorXd c = test::describe_frame(*normal, sphere);
   INFO(c.transpose());
   CHECK(std::abs(c[0]) < 1e-3);

@@ -1,5 +1,5 @@
 // Template family with the pose-oblivious per-vertex values as feature functions: shape diameter
-// (feature=6) and centricity (feature=7). The template's own descriptor, rigid-motion and scale
+// (feature=shape-diameter) and centricity (feature=centricity). The template's own descriptor, rigid-motion and scale
 // invariance, and the frame's values taken from the per-frame shared DF/CF.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -41,13 +41,13 @@ std::vector<test::NamedShape> smooth_shapes() {
   return {{"blob", test::template_blob()}, {"bent torus", test::template_bent_torus()}};
 }
 
-bool is_diameter(const char* feature) { return std::string(feature) == "6"; }
+bool is_diameter(const char* feature) { return std::string(feature) == "shape-diameter"; }
 
 }  // namespace
 
 TEST_CASE("template shape diameter and centricity features: the template's own descriptor is (1, 0, ..., 0)") {
   const TriangleSoup sphere = icosphere(3);
-  for (const char* feature : {"6", "7"}) {
+  for (const char* feature : {"shape-diameter", "centricity"}) {
     INFO("feature " << feature);
     // The icosphere as a frame, on the sphere template (its normalised self): mapped f = f_T at
     // every template vertex up to DF's float rays and cone orientation in the normalised
@@ -80,7 +80,7 @@ TEST_CASE("template shape diameter and centricity features: the template's own d
 }
 
 TEST_CASE("template shape diameter and centricity features are invariant to rigid motion and scale") {
-  for (const char* feature : {"6", "7"}) {
+  for (const char* feature : {"shape-diameter", "centricity"}) {
     for (const char* name : {"template-sphere-projection", "template-sphere-nearest"}) {
       const auto d = with_feature(name, feature);
       std::vector<Eigen::VectorXd> of_shapes;
@@ -107,7 +107,7 @@ TEST_CASE("template shape diameter and centricity features use the frame's share
   // divide=0, g is the frame's vertex values: exactly the per-frame shared DF / CF.
   const TriangleSoup mesh = test::template_blob();
   const FrameContext frame(mesh, 0, 11, RunContext::from_first_frame(mesh));
-  for (const char* feature : {"6", "7"}) {
+  for (const char* feature : {"shape-diameter", "centricity"}) {
     INFO("feature " << feature);
     auto d = with_feature("template-frame-mvc", feature);
     d->set_parameter("template_vertices", "0");
@@ -115,7 +115,7 @@ TEST_CASE("template shape diameter and centricity features use the frame's share
     const auto& t = dynamic_cast<const TemplateDescriptor&>(*d);
     const std::vector<Eigen::VectorXd> g = t.mapped_functions(frame);
     REQUIRE(g.size() == 1);
-    const Eigen::VectorXd& shared = std::string(feature) == "6"
+    const Eigen::VectorXd& shared = std::string(feature) == "shape-diameter"
                                         ? frame_shape_diameter(frame, ShapeDiameterOptions{}).normalized
                                         : frame_centricity(frame, CentricityOptions{}).normalized;
     REQUIRE(g[0].size() == shared.size());
@@ -129,5 +129,6 @@ TEST_CASE("template shape diameter and centricity features use the frame's share
   make_descriptor("df")->compute(frame);
   CHECK(&frame_shape_diameter(frame, ShapeDiameterOptions{}) == before);
   // Out of range.
-  CHECK_THROWS_WITH(make_descriptor("template-sphere-mvc")->set_parameter("feature", "8"), Contains("[0, 7]"));
+  CHECK_THROWS_WITH(make_descriptor("template-sphere-mvc")->set_parameter("feature", "diameter"),
+                    Contains("one of distance|mean-curvature|gaussian-curvature|normal-x|normal-y|normal-z|shape-diameter|centricity"));
 }

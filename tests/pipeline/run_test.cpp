@@ -121,8 +121,9 @@ namespace {
 struct PickyParameters {
   int limit = 0;
 };
-std::vector<ParameterField> describe(PickyParameters& p) { return {{"limit", &p.limit, "most faces described"}}; }
-void validate(const PickyParameters&) {}
+void describe(ParameterList& list, PickyParameters& p) {
+  list.integer("limit", p.limit, Range::at_least(0), "most faces described");
+}
 
 class PickyDescriptor : public DescriptorWithParameters<PickyParameters> {
  public:
@@ -131,6 +132,7 @@ class PickyDescriptor : public DescriptorWithParameters<PickyParameters> {
   std::string_view summary() const override { return "area, for small frames only"; }
   std::string_view citation() const override { return "a test"; }
   Metric default_metric() const override { return Metric::L1; }
+  Invariance invariance() const override { return {}; }
   Eigen::VectorXd compute(const FrameContext& frame) const override {
     if (frame.mesh().F.rows() > params_.limit) throw NumericalError("picky: too many faces");
     return Eigen::VectorXd::Constant(2, frame.total_area());

@@ -19,7 +19,8 @@ struct CDFHistogramParameters {
   int df_bins = 64;  ///< section V: 64 DF values
   int cf_bins = 32;  ///< section V: 32 CF values
 };
-std::vector<ParameterField> describe(CDFHistogramParameters& params);
+void describe(ParameterList& list, CDFHistogramParameters& params);
+/// trim_low + trim_high < 1; df_bins x cf_bins at most 1000000.
 void validate(const CDFHistogramParameters& params);
 
 class CDFHistogram final : public DescriptorWithParameters<CDFHistogramParameters> {
@@ -30,6 +31,7 @@ class CDFHistogram final : public DescriptorWithParameters<CDFHistogramParameter
   std::string_view citation() const override;
   /// Section VI, Tables I-III: chi-square gives CDF's best results on every database.
   Metric default_metric() const override { return Metric::ChiSquare; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   /// \return df_bins x cf_bins values summing to 1, row-major: entry df_bin * cf_bins + cf_bin.
   Eigen::VectorXd compute(const FrameContext& frame) const override;
 };

@@ -16,8 +16,7 @@ struct CFHistogramParameters {
   /// (section V, shape distributions and DF) and 32 for the CF axis of the 2-D CDF only; 64 here.
   int bins = 64;
 };
-std::vector<ParameterField> describe(CFHistogramParameters& params);
-void validate(const CFHistogramParameters& params);
+void describe(ParameterList& list, CFHistogramParameters& params);
 
 class CFHistogram final : public DescriptorWithParameters<CFHistogramParameters> {
  public:
@@ -27,6 +26,7 @@ class CFHistogram final : public DescriptorWithParameters<CFHistogramParameters>
   std::string_view citation() const override;
   /// Section VI and Table III: chi-square is CF's best metric on the combined database.
   Metric default_metric() const override { return Metric::ChiSquare; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   /// \return params().bins values summing to 1.
   Eigen::VectorXd compute(const FrameContext& frame) const override;
 };

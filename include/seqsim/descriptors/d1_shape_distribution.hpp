@@ -18,8 +18,7 @@ struct D1Parameters {
   /// Upper end in units of L: the 0.6 L ball about the centroid that the shell histograms cover.
   double radius = 0.6;
 };
-std::vector<ParameterField> describe(D1Parameters& params);
-void validate(const D1Parameters& params);
+void describe(ParameterList& list, D1Parameters& params);
 
 class D1ShapeDistribution final : public DescriptorWithParameters<D1Parameters> {
  public:
@@ -28,6 +27,7 @@ class D1ShapeDistribution final : public DescriptorWithParameters<D1Parameters> 
   std::string_view summary() const override;
   std::string_view citation() const override;
   Metric default_metric() const override { return Metric::L2; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   Eigen::VectorXd compute(const FrameContext& frame) const override;
 };
 

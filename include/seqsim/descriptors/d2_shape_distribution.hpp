@@ -26,8 +26,7 @@ struct D2Parameters {
   /// shell histograms cover; longer pairs fall into the last bin.
   double range = 1.2;
 };
-std::vector<ParameterField> describe(D2Parameters& params);
-void validate(const D2Parameters& params);
+void describe(ParameterList& list, D2Parameters& params);
 
 class D2ShapeDistribution final : public DescriptorWithParameters<D2Parameters> {
  public:
@@ -36,6 +35,7 @@ class D2ShapeDistribution final : public DescriptorWithParameters<D2Parameters> 
   std::string_view summary() const override;
   std::string_view citation() const override;
   Metric default_metric() const override { return Metric::L2; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   /// \return params().bins values summing to 1. \throw NumericalError on a zero-area surface.
   Eigen::VectorXd compute(const FrameContext& frame) const override;
 };

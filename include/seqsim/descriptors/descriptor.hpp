@@ -4,29 +4,41 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <memory>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
 #include <string_view>
-#include <variant>
 #include <vector>
 
+#include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/frame_context.hpp"
+#include "seqsim/descriptors/parameters.hpp"
 #include "seqsim/similarity/metrics.hpp"
 
 namespace seqsim {
 
-/// One field of a descriptor's parameters struct, exposed for --param and --list-descriptors.
-struct ParameterField {
-  std::string name;
-  std::variant<int*, double*, std::string*> field;  ///< a string holds e.g. a file name
-  std::string doc;  ///< meaning, and where the default comes from
-};
-
-/// A parameter as text: its current and default value.
+/// A parameter as text: its current and default value, kind and what values it takes.
 struct ParameterValue {
   std::string name;
   std::string value;
   std::string default_value;
   std::string doc;
-  bool is_text = false;  ///< a string field (written as a JSON string), else a number
+  ParameterKind kind = ParameterKind::integer;
+  std::string constraint;  ///< e.g. "integer, [1, 1000]", "one of lbo|pca|wavelet"
+};
+
+/// The transformations of a whole run (every frame and the run's reference frame alike) that a
+/// descriptor's method claims leave its distances unchanged. The conformance test checks every
+/// claim of every registered descriptor.
+struct Invariance {
+  enum class Rotation { none, about_up_axis, any };
+  Rotation rotation = Rotation::none;
+  bool translation = false;
+  bool scale = false;  ///< uniform scaling
+
+  /// Rotation, translation and uniform scaling: a similarity transform.
+  static Invariance similarity() { return {Rotation::any, true, true}; }
 };
 
 /// A per-frame shape descriptor: a vector computed from a frame, and a distance between two.
@@ -40,6 +52,8 @@ class Descriptor {
   /// The paper the method and its defaults come from.
   virtual std::string_view citation() const = 0;
   virtual Metric default_metric() const = 0;
+  /// What the method claims not to change under.
+  virtual Invariance invariance() const = 0;
 
   /// The descriptor vector of one frame. Pure: same frame (and seed), same result, on any
   /// thread count. \throw NumericalError when the frame admits no meaningful value.
@@ -53,45 +67,82 @@ class Descriptor {
   void set_metric(Metric metric) { metric_ = metric; }
 
   std::vector<ParameterValue> parameters() const;
-  /// \throw OptionError for an unknown name or a value that does not parse or is out of range.
+  /// Sets one parameter from its text form; a rejected value leaves the descriptor as it was.
+  /// \throw OptionError for an unknown name, a value that does not parse, is out of its declared
+  /// range, or breaks a rule between fields; the message names the descriptor and the field.
   void set_parameter(const std::string& name, const std::string& value);
 
  protected:
   explicit Descriptor(Metric metric) : metric_(metric) {}
-  /// The fields of this descriptor's parameters struct, as pointers into this object.
-  virtual std::vector<ParameterField> parameter_fields() = 0;
-  /// The same fields' values in a default-constructed parameters struct, as text.
-  virtual std::vector<std::string> default_values() const = 0;
-  /// Checks the parameters after a change. \throw OptionError.
-  virtual void validate_parameters() const = 0;
+  /// The declared fields bound to a copy of the current parameters (\p defaults: of a
+  /// default-constructed parameters struct), for reading.
+  virtual ParameterList parameter_list(bool defaults) const = 0;
+  /// Parses \p value into a copy of the parameters, checks the rules between fields, and keeps
+  /// the copy. \throw OptionError.
+  virtual void assign_parameter(const Parameter& field, const std::string& value) = 0;
 
  private:
   Metric metric_;
 };
 
-/// A field's current value as text.
-std::string field_text(const ParameterField& field);
+/// Rules between the fields of a parameters struct, checked after every change (each field's
+/// own range is declared with it). A parameters struct with such rules declares an overload
+/// `void validate(const Params&)` beside its `describe(ParameterList&, Params&)`.
+/// \throw OptionError saying which fields disagree (the caller adds the descriptor's name).
+template <class Params>
+void validate(const Params&) {}
 
-/// Implements the parameter plumbing for a descriptor whose parameters struct is Params;
-/// the free functions `describe(Params&)` (its fields) and `validate(const Params&)` go with it.
+/// Whether `describe(ParameterList&, Params&)` exists.
+template <class Params, class = void>
+struct has_describe : std::false_type {};
+template <class Params>
+struct has_describe<Params, std::void_t<decltype(describe(std::declval<ParameterList&>(), std::declval<Params&>()))>>
+    : std::true_type {};
+
+/// Implements the parameter plumbing for a descriptor whose parameters struct is Params, from
+/// the free function `describe(ParameterList&, Params&)` (and `validate(const Params&)`).
+/// A descriptor whose fields or rules depend on more than the struct (its variant) overrides
+/// declare() and check(), and checks its parameters in its own constructor.
 template <class Params>
 class DescriptorWithParameters : public Descriptor {
  public:
   const Params& params() const { return params_; }
 
  protected:
-  DescriptorWithParameters(Params params, Metric metric) : Descriptor(metric), params_(params) {
-    Params defaults;
-    for (const ParameterField& field : describe(defaults)) default_values_.push_back(field_text(field));
+  DescriptorWithParameters(Params params, Metric metric) : Descriptor(metric), params_(std::move(params)) {
+    validate(params_);
   }
-  std::vector<ParameterField> parameter_fields() override { return describe(params_); }
-  std::vector<std::string> default_values() const override { return default_values_; }
-  void validate_parameters() const override { validate(params_); }
+  /// Declares the fields of \p p (any Params, not necessarily this descriptor's). A Params with
+  /// no describe() must override this.
+  virtual void declare(ParameterList& list, Params& p) const {
+    if constexpr (has_describe<Params>::value)
+      describe(list, p);
+    else
+      throw std::logic_error(std::string(name()) + ": declare() is not overridden and its parameters have no describe()");
+  }
+  /// The rules between fields of \p p. \throw OptionError.
+  virtual void check(const Params& p) const { validate(p); }
+
+  ParameterList parameter_list(bool defaults) const override {
+    auto copy = std::make_shared<Params>(defaults ? Params{} : params_);
+    ParameterList list(copy);
+    declare(list, *copy);
+    return list;
+  }
+  void assign_parameter(const Parameter& field, const std::string& value) override {
+    Params candidate = params_;
+    ParameterList list;
+    declare(list, candidate);
+    list.find(field.name())->set(name(), value);
+    try {
+      check(candidate);
+    } catch (const OptionError& e) {
+      throw OptionError("parameter " + std::string(name()) + "." + field.name() + "=" + value + ": " + e.what());
+    }
+    params_ = std::move(candidate);
+  }
 
   Params params_;
-
- private:
-  std::vector<std::string> default_values_;
 };
 
 }  // namespace seqsim

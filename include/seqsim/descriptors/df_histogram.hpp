@@ -17,7 +17,8 @@ struct DFHistogramParameters {
   /// Histogram bins over DF in [0, 1]; section V: "a histogram of 64 entries".
   int bins = 64;
 };
-std::vector<ParameterField> describe(DFHistogramParameters& params);
+void describe(ParameterList& list, DFHistogramParameters& params);
+/// trim_low + trim_high < 1.
 void validate(const DFHistogramParameters& params);
 
 class DFHistogram final : public DescriptorWithParameters<DFHistogramParameters> {
@@ -29,6 +30,7 @@ class DFHistogram final : public DescriptorWithParameters<DFHistogramParameters>
   /// Section VI: chi-square and the correlation coefficient "usually give better results"; for DF
   /// chi-square is the better of the two on the combined database (Table III).
   Metric default_metric() const override { return Metric::ChiSquare; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   /// \return params().bins values summing to 1. \throw NumericalError when no ray hits the inside.
   Eigen::VectorXd compute(const FrameContext& frame) const override;
 };

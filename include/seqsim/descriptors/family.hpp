@@ -30,6 +30,10 @@ struct FamilyOption {
 /// What configure() may need of the run beyond the option's values.
 struct FamilySetup {
   int threads = 0;  ///< the run's --threads (0 = all cores), for preparation before the run
+  std::string output_directory;  ///< the run's -o: files a family writes go under it
+  /// Adds a function called for every frame whose descriptors all succeeded, while its context
+  /// is alive (RunConfig::frame_hook; e.g. --per-vertex writes per-vertex values).
+  std::function<void(std::function<void(const FrameContext&)>)> add_frame_hook;
 };
 
 class DescriptorFamily {

@@ -90,15 +90,11 @@ class FrameContext {
   /// A per-frame product of type T for options key \p key (a voxelization at one resolution,
   /// the DF values of one set of options, an eigenbasis, ...), made by \p make() once however
   /// many descriptors ask (see ProductCache: an exception is stored and every asker gets it).
-  /// Modules add products this way without touching this class.
+  /// Modules add products this way without touching this class; a product without options has
+  /// the empty key.
   template <class T, class Make>
   const T& product(const std::string& key, Make&& make) const {
     return products_.get<T>(key, std::forward<Make>(make));
-  }
-  /// The product of type T that has no options: product<T>("", [&] { return make(*this); }).
-  template <class T, class Make>
-  const T& shared(Make&& make) const {
-    return product<T>(std::string(), [&] { return make(*this); });
   }
 
  private:

@@ -16,7 +16,7 @@ double run_voxel_size(const RunReference& reference, int voxels_across);
 
 /// The volume samples of \p frame at run_voxel_size(frame.reference(), volume.voxels) with the
 /// hole closing and subsamples of \p volume (see VoxelizationOptions), made on first request and
-/// shared through frame.shared() by every descriptor asking for the same settings; a failure (no
+/// shared through frame.product() by every descriptor asking for the same settings; a failure (no
 /// interior) is remembered and thrown again to every descriptor that asks, without voxelizing
 /// again. \throw NumericalError naming the frame when the frame has no interior.
 const VolumeSamples& frame_volume(const FrameContext& frame, const VolumeSamplingParameters& volume);

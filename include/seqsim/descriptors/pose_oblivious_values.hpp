@@ -39,9 +39,9 @@ const Eigen::VectorXd& frame_vertex_weights(const FrameContext& frame);
 /// each value counted with its weight. \pre same sizes, weights >= 0 with a positive sum.
 Eigen::VectorXd weighted_unit_histogram(const Eigen::VectorXd& values, const Eigen::VectorXd& weights, int bins);
 
-/// The parameters fields of the DF and CF options, for the descriptors' describe().
-std::vector<ParameterField> describe_fields(ShapeDiameterOptions& options);
-std::vector<ParameterField> describe_fields(CentricityOptions& options);
+/// The declared fields of the DF and CF options, for the descriptors' describe().
+void describe(ParameterList& list, ShapeDiameterOptions& options);
+void describe(ParameterList& list, CentricityOptions& options);
 
 /// Per-vertex fields a run can write.
 std::vector<std::string> per_vertex_field_names();  // {"df", "cf"}

@@ -44,8 +44,8 @@ struct VolumeSamplingParameters {
   /// holes up to about 1.7 voxels without filling any gap wider than that.
   double hole_closing = 0.0;
 };
-void describe_volume_sampling(VolumeSamplingParameters& volume, std::vector<ParameterField>& fields);
-void validate_volume_sampling(const VolumeSamplingParameters& volume, const std::string& descriptor);
+/// The volume sampling's declared fields (voxels, subsamples, hole_closing).
+void describe(ParameterList& list, VolumeSamplingParameters& volume);
 
 /// The frame's interior voxel centres (shared voxelization, see frame_volume.hpp) weighted by
 /// their inside fraction; centre = their weighted mean, the centre of mass of the solid.
@@ -111,10 +111,8 @@ struct SphericalBinParameters {
   double radius = 0.6;
 };
 
-/// Appends the fields of \p bins to \p fields (for describe()).
-void describe_spherical_bins(SphericalBinParameters& bins, std::vector<ParameterField>& fields);
-/// \throw OptionError naming \p descriptor for a value out of range.
-void validate_spherical_bins(const SphericalBinParameters& bins, const std::string& descriptor);
+/// The declared fields of \p bins: shells, polar_bins (with \p spherical only), radius.
+void describe(ParameterList& list, SphericalBinParameters& bins, bool spherical);
 /// The coarse grid of \p bins with its radius in world units (\p length = L).
 SphericalGrid spherical_grid(const SphericalBinParameters& bins, double length);
 
@@ -124,8 +122,5 @@ inline constexpr const char* surface_samples_parameter_doc =
 /// Citation of the shape-histogram descriptors.
 inline constexpr const char* shape_histogram_citation =
     "Ankerst et al., 3D shape histograms, SSD 1999; Huang, Hilton, Starck, IJCV 2010, 3.3";
-
-/// \throw OptionError naming \p descriptor unless samples >= 1.
-void validate_samples(int samples, const std::string& descriptor);
 
 }  // namespace seqsim

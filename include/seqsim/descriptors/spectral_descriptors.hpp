@@ -17,7 +17,7 @@
 /// Run-level data come from the run's first frame (RunContext::first_frame), computed once per
 /// run (RunContext::product) and shared by all frames and descriptors, so that each frame's vector is computable alone
 /// in the streaming pipeline:
-/// - the sample grid (times or energies) from the first frame's spectrum when run_grid = 1, so
+/// - the sample grid (times or energies) from the first frame's spectrum when run_grid is true, so
 ///   that all frames are sampled at the same scales (0: each frame's own spectrum, the paper's
 ///   per-shape choice);
 /// - the GMM dictionary, fitted on a seeded sample of at most dictionary_samples of the first
@@ -68,12 +68,12 @@ struct SpectralSettings {
   /// IWKS: the desired mean of the curvature term (paper eq. 27; settings m = 0.5 for three of
   /// its four benchmarks, and figure 5).
   double beta = 0.5;
-  /// 1: sample times / energies from the run's first frame's spectrum (same scales for every
-  /// frame); 0: from each frame's own spectrum (the paper's per-shape grid).
-  int run_grid = 1;
-  /// 1: each vertex weighs its Voronoi area in encodings and dictionary (a surface average,
-  /// independent of tessellation density); 0: every vertex weighs the same (the paper's 1/T).
-  int area_weighted = 1;
+  /// true: sample times / energies from the run's first frame's spectrum (same scales for every
+  /// frame); false: from each frame's own spectrum (the paper's per-shape grid).
+  bool run_grid = true;
+  /// true: each vertex weighs its Voronoi area in encodings and dictionary (a surface average,
+  /// independent of tessellation density); false: every vertex weighs the same (the paper's 1/T).
+  bool area_weighted = true;
   /// GMM components K (paper settings: 38).
   int components = 38;
   /// EM iterations, a fixed count: a stopping threshold would make the dictionary jump with the
@@ -83,26 +83,26 @@ struct SpectralSettings {
   int dictionary_samples = 10000;
   /// Seed of the dictionary sample and of the k-means++ initialisation.
   int dictionary_seed = 1;
-  /// FV: 1 = power and L2 normalisation (Perronnin et al.'s "improved" Fisher vector); 0 = the
-  /// raw eqs. 31 to 33. Default 0: the FV is the gradient of the log-likelihood, which vanishes
+  /// FV: true = power and L2 normalisation (Perronnin et al.'s "improved" Fisher vector); false = the
+  /// raw eqs. 31 to 33. Default false: the FV is the gradient of the log-likelihood, which vanishes
   /// on the data the GMM was fitted to, so with a first-frame dictionary the first frame's FV is
   /// ~0 and frames near it small: L2 normalisation turns them into noise directions.
-  int improved = 0;
+  bool improved = false;
   /// SV: s of eq. 34, in units of the dictionary's mean standard deviation (so it balances the
   /// u_k whatever the signature's scale).
   double sv_mass_weight = 1.0;
   /// SV: L2 normalisation of the vector.
-  int sv_normalize = 1;
+  bool sv_normalize = true;
 };
 
 /// The per-vertex signatures a descriptor encodes: #V x D, scaled as the family uses them (HKS,
 /// WKS and the wave part of the IWKS multiplied by the total mass sum(B), which makes them
 /// dimensionless: unchanged by a uniform scaling of the run), the grid given by \p range.
-/// Computed once per frame and key through FrameContext::shared.
+/// Computed once per frame and key through FrameContext::product.
 const Eigen::MatrixXd& frame_signature(const FrameContext& frame, SpectralOperator op, SpectralSignature signature,
                                        const SpectralSettings& settings, const SpectralRange& range);
 
-/// Shared per-frame intermediates (FrameContext::shared), for this family and any other user
+/// Shared per-frame intermediates (FrameContext::product), for this family and any other user
 /// (the template family may take a frame's eigenbasis from here).
 const CotanLaplacian& frame_laplacian(const FrameContext& frame);
 const PrincipalCurvatures& frame_curvatures(const FrameContext& frame);
@@ -125,7 +125,7 @@ bool uses_spectral_dictionary(const Descriptor& descriptor);
 
 /// A GMM dictionary for \p descriptor (an FV or SV spectral descriptor, with its parameters) from
 /// the signatures of \p meshes: a seeded sample of dictionary_samples per-vertex signatures taken
-/// evenly over the meshes, each signature on the grid of the first mesh when run_grid = 1.
+/// evenly over the meshes, each signature on the grid of the first mesh when run_grid is true.
 /// \throw OptionError when \p descriptor is not an FV or SV spectral descriptor.
 std::shared_ptr<const GaussianMixture> learn_spectral_dictionary(const Descriptor& descriptor,
                                                                  const std::vector<TriangleSoup>& meshes);

@@ -41,8 +41,7 @@ struct SphericalHarmonicsParameters {
   double radius = 0.6;
   VolumeSamplingParameters volume;
 };
-std::vector<ParameterField> describe(SphericalHarmonicsParameters& params);
-void validate(const SphericalHarmonicsParameters& params);
+void describe(ParameterList& list, SphericalHarmonicsParameters& params);
 
 class SphericalHarmonicsDescriptor final : public DescriptorWithParameters<SphericalHarmonicsParameters> {
  public:
@@ -51,6 +50,7 @@ class SphericalHarmonicsDescriptor final : public DescriptorWithParameters<Spher
   std::string_view summary() const override;
   std::string_view citation() const override;
   Metric default_metric() const override { return Metric::L2; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   /// \return shells x bandwidth band energies. \throw NumericalError when the frame has no
   /// interior.
   Eigen::VectorXd compute(const FrameContext& frame) const override;

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// Spherical-coordinate shape histograms compared up to rotation, with surface samples (SHsr,
-/// `surface-spherical-rotation`) and volume samples (SHvr, `volume-spherical-rotation`, the
-/// temporal-sequence paper's best descriptor).
+/// Spherical-coordinate shape histograms compared up to rotation: the vector and distance of the
+/// shape histograms `surface-spherical-rotation` (SHsr) and `volume-spherical-rotation` (SHvr, the
+/// temporal-sequence paper's best descriptor); see shape_histogram_descriptor.hpp.
 ///
 /// Ankerst, Kastenmueller, Kriegel, Seidl, "3D shape histograms for similarity search and
 /// classification in spatial databases", SSD 1999; Huang, Hilton, Starck, "Shape similarity for 3D
@@ -37,8 +37,8 @@ struct RotationSearchParameters {
   /// Spacing of the tilts, in degrees, on a square grid of tilt directions within tilt_max (not
   /// from the paper, whose polar shifts are 1 degree: each tilt costs one more FFT per pair).
   double tilt_step = 5.0;
-  /// 1 = the paper's loop over every shift (for comparison and benchmarks), 0 = FFT; same minimum.
-  int brute_force = 0;
+  /// The paper's loop over every shift (for comparison and benchmarks) instead of FFT; same minimum.
+  bool brute_force = false;
 };
 
 /// Where each part sits in the descriptor vector of a rotation-searched histogram.
@@ -69,45 +69,10 @@ double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::Vector
                                    const SphericalBinParameters& bins, const RotationSearchParameters& search,
                                    Metric metric);
 
-struct SurfaceSphericalRotationParameters {
-  SphericalBinParameters bins;
-  /// Area-weighted surface samples; as many as D2's pairs (paper 5.1.1: N = 1 million).
-  int samples = 1'000'000;
-  RotationSearchParameters search;
-};
-std::vector<ParameterField> describe(SurfaceSphericalRotationParameters& params);
-void validate(const SurfaceSphericalRotationParameters& params);
-
-class SurfaceSphericalRotationHistogram final : public DescriptorWithParameters<SurfaceSphericalRotationParameters> {
- public:
-  explicit SurfaceSphericalRotationHistogram(SurfaceSphericalRotationParameters params = {});
-  std::string_view name() const override { return "surface-spherical-rotation"; }
-  std::string_view summary() const override;
-  std::string_view citation() const override;
-  Metric default_metric() const override { return Metric::L2; }
-  /// \throw NumericalError on a zero-area surface.
-  Eigen::VectorXd compute(const FrameContext& frame) const override;
-  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override;
-};
-
-struct VolumeSphericalRotationParameters {
-  SphericalBinParameters bins;
-  VolumeSamplingParameters volume;
-  RotationSearchParameters search;
-};
-std::vector<ParameterField> describe(VolumeSphericalRotationParameters& params);
-void validate(const VolumeSphericalRotationParameters& params);
-
-class VolumeSphericalRotationHistogram final : public DescriptorWithParameters<VolumeSphericalRotationParameters> {
- public:
-  explicit VolumeSphericalRotationHistogram(VolumeSphericalRotationParameters params = {});
-  std::string_view name() const override { return "volume-spherical-rotation"; }
-  std::string_view summary() const override;
-  std::string_view citation() const override;
-  Metric default_metric() const override { return Metric::L2; }
-  /// \throw NumericalError when the frame has no interior.
-  Eigen::VectorXd compute(const FrameContext& frame) const override;
-  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override;
-};
+/// The search's declared fields (each with its own range).
+void describe(ParameterList& list, RotationSearchParameters& search);
+/// Rules between the search and the bins: a coarse azimuth bin is a whole number of steps; at
+/// most 12 tilt steps. \throw OptionError.
+void validate(const SphericalBinParameters& bins, const RotationSearchParameters& search);
 
 }  // namespace seqsim

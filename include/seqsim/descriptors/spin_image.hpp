@@ -27,8 +27,7 @@ struct SpinImageParameters {
   /// Area-weighted surface samples; as many as D2's pairs (paper 5.1.1: N = 1 million).
   int samples = 1'000'000;
 };
-std::vector<ParameterField> describe(SpinImageParameters& params);
-void validate(const SpinImageParameters& params);
+void describe(ParameterList& list, SpinImageParameters& params);
 
 class SpinImage final : public DescriptorWithParameters<SpinImageParameters> {
  public:
@@ -37,6 +36,7 @@ class SpinImage final : public DescriptorWithParameters<SpinImageParameters> {
   std::string_view summary() const override;
   std::string_view citation() const override;
   Metric default_metric() const override { return Metric::L2; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   /// \return bins x bins values (alpha-major) summing to 1. \throw NumericalError on a zero-area
   /// surface.
   Eigen::VectorXd compute(const FrameContext& frame) const override;

@@ -14,7 +14,7 @@
 ///   descriptor), `shepard` (alpha = 2), `mvc` (mean-value coordinates), `nearest` (nearest
 ///   surface point).
 /// e.g. `template-sphere-mvc`. The `template` parameter, a list of mesh files and the words
-/// `sphere` and `first-frame` separated by ':' (or ','), replaces the name's template (so any name can
+/// `sphere` and `first-frame` separated by commas, replaces the name's template (so any name can
 /// combine templates). The basis (Laplace-Beltrami eigenbasis, PCA from the frames given by
 /// `pca_sample`, or diffusion wavelets) is a parameter. See docs/descriptors-template.md.
 ///
@@ -33,10 +33,17 @@
 
 namespace seqsim {
 
+/// The basis the mapped function is expanded in (paper section 7).
+enum class TemplateBasisKind {
+  laplace_beltrami,   ///< `lbo`: Laplace-Beltrami eigenbasis of the template (7.1)
+  pca,                ///< `pca`: PCA basis learned from the frames of pca_sample (7.3)
+  diffusion_wavelets  ///< `wavelet`: diffusion wavelets (7.2)
+};
+
 struct TemplateDescriptorParameters {
-  /// Comma-separated templates: mesh files (.obj, .off, .ply), `sphere`, `first-frame`; empty =
-  /// the name's own template. Several: descriptors concatenated (paper Table 3: best).
-  std::string templates;
+  /// Templates: mesh files (.obj, .off, .ply), `sphere`, `first-frame`; empty = the name's own
+  /// template. Several: descriptors concatenated (paper Table 3: best).
+  std::vector<std::string> templates;
   /// Built-in sphere: icosphere subdivisions; 3 = 642 vertices, the nearest icosphere to the
   /// paper's ~500-vertex templates (section 9, implementation).
   int sphere_subdivisions = 3;
@@ -45,22 +52,20 @@ struct TemplateDescriptorParameters {
   int template_vertices = 500;
   /// m, coefficients kept per template (paper 9.2: m = 20).
   int coefficients = 20;
-  /// Feature function (TemplateFeature): 0 = distance to the centre of mass (paper's experiments),
-  /// 1 = mean curvature, 2 = Gaussian curvature, 3, 4, 5 = normal x, y, z (these vanish on parts
-  /// of any closed template: use divide=0), 6 = shape diameter (DF), 7 = centricity (CF): the
-  /// normalised per-vertex values of the pose-oblivious family with its default options, the
-  /// frame's shared with df/cf/cdf, the template's own computed on the template mesh.
-  int feature = 0;
+  /// Feature function: the distance to the centre of mass (paper's experiments), mean or
+  /// Gaussian curvature, a normal component (these vanish on parts of any closed template: use
+  /// divide=false), shape diameter (DF) or centricity (CF): the normalised per-vertex values of
+  /// the pose-oblivious family with its default options, the frame's shared with df/cf/cdf, the
+  /// template's own computed on the template mesh.
+  TemplateFeature feature = TemplateFeature::DistanceToCentre;
   /// Shepard exponent alpha (paper Table 1: 1, 2, 3; 2 matches the mean-value far field).
   double shepard_alpha = 2.0;
   /// Shepard: area-uniform samples of the frame (paper: not given).
   int shepard_samples = 10000;
-  /// Basis: 0 = Laplace-Beltrami eigenbasis (7.1), 1 = PCA basis (7.3) learned from pca_sample,
-  /// 2 = diffusion wavelets (7.2).
-  int basis = 0;
-  /// PCA sample: a directory of frames or mesh files separated by ':' or ','; pca_frames of them,
-  /// evenly spaced, are normalised and mapped to learn the basis (the paper: its whole database).
-  std::string pca_sample;
+  TemplateBasisKind basis = TemplateBasisKind::laplace_beltrami;
+  /// PCA sample: directories of frames or mesh files; pca_frames of their frames, evenly spaced,
+  /// are normalised and mapped to learn the basis (the paper: its whole database).
+  std::vector<std::string> pca_sample;
   int pca_frames = 40;
   /// Eigenbasis weight e^(-t lambda_i) on the squared differences (paper section 8), applied as
   /// e^(-t lambda_i / 2) on the coefficients so that the L2 distance is the weighted one; 0 = plain
@@ -69,15 +74,15 @@ struct TemplateDescriptorParameters {
   /// Diffusion wavelets: weight e^(t l_i) by level l_i (paper section 8; t > 0 stresses the
   /// coarse levels), applied as e^(t l_i / 2) on the coefficients; 0 = plain Euclidean.
   double level_weight = 0.0;
-  /// Normalisation steps (paper 9.2), each 0 or 1; the same is applied to frames and templates.
-  int centre = 1;
-  int scale = 1;
-  int rotate = 1;
-  /// 1: g = f^ / f_T (paper section 9, implementation); 0: g = f^ (for features that vanish on
-  /// the template, e.g. curvature on a flat part).
-  int divide = 1;
+  /// Normalisation steps (paper 9.2); the same is applied to frames and templates.
+  bool centre = true;
+  bool scale = true;
+  bool rotate = true;
+  /// true: g = f^ / f_T (paper section 9, implementation); false: g = f^ (for features that
+  /// vanish on the template, e.g. curvature on a flat part).
+  bool divide = true;
 };
-std::vector<ParameterField> describe(TemplateDescriptorParameters& params);
+void describe(ParameterList& list, TemplateDescriptorParameters& params);
 /// Also reads every template file once. \throw OptionError (bad value), InputError (a template
 /// file that cannot be read, naming it).
 void validate(const TemplateDescriptorParameters& params);
@@ -100,6 +105,7 @@ class TemplateDescriptor final : public DescriptorWithParameters<TemplateDescrip
   std::string_view summary() const override;
   std::string_view citation() const override;
   Metric default_metric() const override { return Metric::L2; }
+  Invariance invariance() const override { return Invariance::similarity(); }
   /// \return m coefficients per template, concatenated. \throw NumericalError (a degenerate
   /// frame or template), InputError (a template file that cannot be read), OptionError (PCA
   /// basis without pca_sample).

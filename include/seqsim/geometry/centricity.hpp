@@ -13,18 +13,18 @@
 namespace seqsim {
 
 struct CentricityOptions {
-  /// 1: exact, every vertex a Dijkstra source (all pairs, O(V^2 log V); the paper computes it
-  /// exactly). 0: fast, the weighted mean of the distances from `sources` stratified random
+  /// true: exact, every vertex a Dijkstra source (all pairs, O(V^2 log V); the paper computes it
+  /// exactly). false: fast, the weighted mean of the distances from `sources` stratified random
   /// sources (one drawn in each of `sources` compact cells of vertices around farthest-point
   /// centres, weighted by the cell's share of the vertices): an unbiased estimate of the same
   /// mean because geodesic distance is symmetric, with far less variance than independent draws.
-  int exact = 0;
+  bool exact = false;
   /// Sampled sources in fast mode; a mesh with no more surface vertices than this is done exactly.
   /// The default's histogram error against exact mode is measured in
   /// docs/descriptors-pose-oblivious.md, "Measured".
   int sources = 256;
   /// Short-cut edges across adjacent triangles (Hilaga et al. 2001, 4.2; used by the paper).
-  int shortcut_edges = 1;
+  bool shortcut_edges = true;
 };
 
 /// \throw OptionError naming \p prefix (e.g. "cf.") and the bad field.

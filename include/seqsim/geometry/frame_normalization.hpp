@@ -15,21 +15,20 @@
 
 namespace seqsim {
 
-/// Each step can be switched off: a capture with a fixed volume may want no rotation (0/1 ints,
-/// as descriptor parameters are).
+/// Each step can be switched off: a capture with a fixed volume may want no rotation.
 struct NormalizationOptions {
   /// Translate the surface centre of mass to the origin (paper 9.2).
-  int centre = 1;
+  bool centre = true;
   /// Scale uniformly so that the area-weighted mean of |p - c|^2 over the surface is 1, i.e. the
   /// sum of the three coordinate variances is 1 (paper 9.2 "unit variance"; the unit sphere is
   /// then left as it is).
-  int scale = 1;
+  bool scale = true;
   /// Rotate so that the principal axes of the surface covariance (largest variance first) become
   /// x, y, z (paper 9.2). Sign rule: the first two axes point towards the positive third moment
   /// (skewness) of the surface along them; the third is their cross product, so the map is a
   /// proper rotation (a shape and its mirror image stay distinguishable). An axis whose third
   /// moment vanishes (a symmetric shape) keeps the eigen solver's sign.
-  int rotate = 1;
+  bool rotate = true;
 };
 
 /// p -> scale * rotation * (p - centre), as computed for one mesh.

@@ -33,7 +33,7 @@ struct ShapeDiameterOptions {
   /// build), but a BVH refitted far from the pose it was built for casts rays more slowly; the
   /// build is about 2% of a frame's DF, so refitting lost more than it saved on the captured
   /// sequences (docs/descriptors-pose-oblivious.md, "Measured"). Results agree up to exact ties.
-  int refit = 0;
+  bool refit = false;
 };
 
 /// \throw OptionError naming \p prefix (e.g. "df.") and the bad field.
