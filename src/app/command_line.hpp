@@ -9,6 +9,26 @@
 
 namespace seqsim::app {
 
+/// Parses \p args against the \p shown options (--help lists them) and the \p hidden ones that
+/// take the positional arguments as \p positional says.
+/// \throw OptionError with Boost's message, after \p prefix, for anything it rejects.
+inline boost::program_options::variables_map parse_command_line(
+    const std::vector<std::string>& args, const boost::program_options::options_description& shown,
+    const boost::program_options::options_description& hidden,
+    const boost::program_options::positional_options_description& positional, const std::string& prefix = "") {
+  namespace po = boost::program_options;
+  po::options_description all;
+  all.add(shown).add(hidden);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& error) {
+    throw OptionError(prefix + error.what());
+  }
+  return vm;
+}
+
 /// Parses \p args against \p options plus one positional argument stored in \p directory.
 /// \throw OptionError with Boost's message for anything it rejects.
 inline boost::program_options::variables_map parse_with_directory(
@@ -19,16 +39,7 @@ inline boost::program_options::variables_map parse_with_directory(
   hidden.add_options()("directory", po::value(&directory));
   po::positional_options_description positional;
   positional.add("directory", 1);
-  po::options_description all;
-  all.add(options).add(hidden);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& error) {
-    throw OptionError(error.what());
-  }
-  return vm;
+  return parse_command_line(args, options, hidden, positional);
 }
 
 }  // namespace seqsim::app

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/evaluation/run_evaluation.hpp"
@@ -55,15 +56,7 @@ int eval_command(const std::vector<std::string>& args) {
   hidden.add_options()("directory", po::value(&directories)->composing());
   po::positional_options_description positional;
   positional.add("directory", -1);
-  po::options_description all;
-  all.add(options).add(hidden);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& error) {
-    throw OptionError(std::string("eval: ") + error.what());
-  }
+  const po::variables_map vm = parse_command_line(args, options, hidden, positional, "eval: ");
   if (vm.count("help")) {
     std::cout << usage_text(options);
     return 0;

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "transition_options.hpp"
 #include "seqsim/core/error.hpp"
@@ -177,18 +178,10 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   hidden.add_options()("input", po::value(&inputs)->composing());
   po::positional_options_description positional;
   positional.add("input", -1);
-  po::options_description all;
-  all.add(options).add(transition_group).add(hidden);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& error) {
-    throw OptionError(error.what());
-  }
+  po::options_description shown;
+  shown.add(options).add(transition_group);
+  const po::variables_map vm = parse_command_line(args, shown, hidden, positional);
   if (vm.count("help")) {
-    po::options_description shown;
-    shown.add(options).add(transition_group);
     std::cout << usage_text(shown);
     return 0;
   }

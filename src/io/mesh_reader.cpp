@@ -71,6 +71,21 @@ struct LineScanner {
   }
 };
 
+/// Calls \p use(scan) with a scanner over each line of \p text in turn (lines counted from 1).
+template <class Use>
+void for_each_line(std::string_view text, const std::string& path, Use&& use) {
+  const char* cursor = text.data();
+  const char* const text_end = text.data() + text.size();
+  std::size_t line_number = 0;
+  while (cursor < text_end) {
+    const char* line_end = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<std::size_t>(text_end - cursor)));
+    if (!line_end) line_end = text_end;
+    LineScanner scan{cursor, line_end, path, ++line_number};
+    cursor = line_end + 1;
+    use(scan);
+  }
+}
+
 /// Rejects content that is plainly not the expected text format, with a hint of what it is.
 void check_is_text(std::string_view text, const std::string& path, const char* format) {
   const std::string_view head = text.substr(0, 4096);
@@ -159,16 +174,8 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path) {
   long max_index = 0;
   std::size_t max_index_line = 0;
 
-  const char* cursor = text.data();
-  const char* const text_end = text.data() + text.size();
-  std::size_t line_number = 0;
-  while (cursor < text_end) {
-    const char* line_end = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<std::size_t>(text_end - cursor)));
-    if (!line_end) line_end = text_end;
-    ++line_number;
-    LineScanner scan{cursor, line_end, path, line_number};
-    cursor = line_end + 1;
-    if (scan.at_end()) continue;
+  for_each_line(text, path, [&](LineScanner& scan) {
+    if (scan.at_end()) return;
     const std::string_view keyword = scan.token();
     if (keyword == "v") {
       for (const char* axis : {"x coordinate", "y coordinate", "z coordinate"}) {
@@ -196,7 +203,7 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path) {
                     std::to_string(std::numeric_limits<int>::max()) + ")");
         } else if (index > max_index) {
           max_index = index;
-          max_index_line = line_number;
+          max_index_line = scan.line;
         }
         corners.push_back(index - 1);
       }
@@ -212,7 +219,7 @@ LoadedMesh parse_obj(std::string_view text, const std::string& path) {
     } else if (!is_ignored_obj_statement(keyword)) {
       scan.fail("unknown statement '" + std::string(keyword.substr(0, 32)) + "' (not an OBJ file?)");
     }
-  }
+  });
   const long vertex_count = static_cast<long>(xyz.size() / 3);
   if (max_index > vertex_count)
     throw InputError(path, max_index_line,
@@ -229,21 +236,15 @@ LoadedMesh parse_off(std::string_view text, const std::string& path) {
   text = without_byte_order_mark(text);
   check_is_text(text, path, "OFF");
   // Tokens across lines (OFF allows free layout), remembering each token's line for messages.
-  const char* cursor = text.data();
-  const char* const text_end = text.data() + text.size();
-  std::size_t line_number = 0;
   std::vector<std::pair<std::string_view, std::size_t>> tokens;
-  while (cursor < text_end) {
-    const char* line_end = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<std::size_t>(text_end - cursor)));
-    if (!line_end) line_end = text_end;
-    ++line_number;
-    LineScanner scan{cursor, line_end, path, line_number};
-    cursor = line_end + 1;
-    while (!scan.at_end()) tokens.emplace_back(scan.token(), line_number);
-  }
+  std::size_t last_line = 0;
+  for_each_line(text, path, [&](LineScanner& scan) {
+    last_line = scan.line;
+    while (!scan.at_end()) tokens.emplace_back(scan.token(), scan.line);
+  });
   std::size_t next = 0;
   auto take = [&](const char* what) -> std::pair<std::string_view, std::size_t> {
-    if (next >= tokens.size()) throw InputError(path, line_number, std::string("unexpected end of file, expected ") + what);
+    if (next >= tokens.size()) throw InputError(path, last_line, std::string("unexpected end of file, expected ") + what);
     return tokens[next++];
   };
   auto number = [&](const char* what) {

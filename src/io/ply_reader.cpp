@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include "seqsim/core/error.hpp"
@@ -413,31 +414,34 @@ T load(const char* p, bool swap) {
   return value;
 }
 
-double load_real(Scalar t, const char* p, bool swap) {
+/// Calls \p use with the scalar of type \p t stored at \p p, as its own C++ type.
+template <class Use>
+auto with_scalar(Scalar t, const char* p, bool swap, Use use) {
   switch (t) {
-    case Scalar::int8: return load<std::int8_t>(p, swap);
-    case Scalar::uint8: return load<std::uint8_t>(p, swap);
-    case Scalar::int16: return load<std::int16_t>(p, swap);
-    case Scalar::uint16: return load<std::uint16_t>(p, swap);
-    case Scalar::int32: return load<std::int32_t>(p, swap);
-    case Scalar::uint32: return load<std::uint32_t>(p, swap);
-    case Scalar::float32: return load<float>(p, swap);
-    case Scalar::float64: return load<double>(p, swap);
+    case Scalar::int8: return use(load<std::int8_t>(p, swap));
+    case Scalar::uint8: return use(load<std::uint8_t>(p, swap));
+    case Scalar::int16: return use(load<std::int16_t>(p, swap));
+    case Scalar::uint16: return use(load<std::uint16_t>(p, swap));
+    case Scalar::int32: return use(load<std::int32_t>(p, swap));
+    case Scalar::uint32: return use(load<std::uint32_t>(p, swap));
+    case Scalar::float32: return use(load<float>(p, swap));
+    case Scalar::float64: return use(load<double>(p, swap));
   }
-  return 0.0;
+  return use(0);
+}
+
+double load_real(Scalar t, const char* p, bool swap) {
+  return with_scalar(t, p, swap, [](auto value) { return static_cast<double>(value); });
 }
 
 /// \pre is_integer(t)
 std::int64_t load_integer(Scalar t, const char* p, bool swap) {
-  switch (t) {
-    case Scalar::int8: return load<std::int8_t>(p, swap);
-    case Scalar::uint8: return load<std::uint8_t>(p, swap);
-    case Scalar::int16: return load<std::int16_t>(p, swap);
-    case Scalar::uint16: return load<std::uint16_t>(p, swap);
-    case Scalar::int32: return load<std::int32_t>(p, swap);
-    case Scalar::uint32: return load<std::uint32_t>(p, swap);
-    default: return 0;
-  }
+  return with_scalar(t, p, swap, [](auto value) -> std::int64_t {
+    if constexpr (std::is_integral_v<decltype(value)>)
+      return value;
+    else
+      return 0;
+  });
 }
 
 /// Reads the data section of a binary file.
