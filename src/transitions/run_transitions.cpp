@@ -13,7 +13,6 @@
 #include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/csv_table.hpp"
 #include "seqsim/io/run_directory.hpp"
-#include "seqsim/output/run_outputs.hpp"
 
 namespace seqsim {
 std::vector<WeightedDescriptor> parse_transition_descriptors(const std::string& spec) {
