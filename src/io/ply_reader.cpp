@@ -290,6 +290,18 @@ std::string corner_count_message(const std::string& where, std::uint64_t corners
   return where + ": face with " + std::to_string(corners) + " corner" + (corners == 1 ? "" : "s") + ", at least 3 needed";
 }
 
+/// Sizes V and tri for the header's vertex and face counts (checked against the data before)
+/// and returns the sink that checks and collects the faces.
+FaceSink start_mesh(const Header& header, const Layout& layout, const std::string& path, Vertices& V,
+                    std::vector<int>& tri) {
+  const Element& vertex = header.elements[layout.vertex_element];
+  const Element& face = header.elements[layout.face_element];
+  check_vertex_count(vertex, path);
+  V.resize(static_cast<Eigen::Index>(vertex.count), 3);
+  tri.reserve(static_cast<std::size_t>(face.count) * 3);
+  return FaceSink(path, static_cast<std::int64_t>(vertex.count));
+}
+
 /// Reads the data section of an ascii file: one element entry per line, blank lines skipped.
 void read_ascii(std::string_view data, const Header& header, const Layout& layout, const std::string& path,
                 Vertices& V, std::vector<int>& tri, MeshReadStats& stats) {
@@ -308,17 +320,12 @@ void read_ascii(std::string_view data, const Header& header, const Layout& layou
                                          " (truncated file or wrong count)");
     lines_left -= e.count;
   }
-  const Element& vertex = header.elements[layout.vertex_element];
-  const Element& face = header.elements[layout.face_element];
-  check_vertex_count(vertex, path);
-  V.resize(static_cast<Eigen::Index>(vertex.count), 3);
-  tri.reserve(static_cast<std::size_t>(face.count) * 3);
-  FaceSink sink(path, static_cast<std::int64_t>(vertex.count));
+  FaceSink sink = start_mesh(header, layout, path, V, tri);
 
   std::size_t pos = 0;
   std::size_t line = header.lines;
-  // The next non-blank line; the check above guarantees there is one.
-  auto next_line = [&]() -> std::string_view {
+  // The next non-blank line, if any.
+  auto next_nonblank = [&]() -> std::optional<std::string_view> {
     while (pos < data.size()) {
       std::size_t end = data.find('\n', pos);
       if (end == std::string_view::npos) end = data.size();
@@ -327,6 +334,11 @@ void read_ascii(std::string_view data, const Header& header, const Layout& layou
       ++line;
       if (!Words(text).at_end()) return text;
     }
+    return std::nullopt;
+  };
+  // The check above guarantees there is one.
+  auto next_line = [&]() -> std::string_view {
+    if (const auto text = next_nonblank()) return *text;
     throw InputError(path, line, "unexpected end of data");
   };
   for (std::size_t e = 0; e < header.elements.size(); ++e) {
@@ -386,14 +398,8 @@ void read_ascii(std::string_view data, const Header& header, const Layout& layou
       if (is_face) sink.end(stats, tri);
     }
   }
-  while (pos < data.size()) {
-    std::size_t end = data.find('\n', pos);
-    if (end == std::string_view::npos) end = data.size();
-    const std::string_view text = data.substr(pos, end - pos);
-    pos = end + 1;
-    ++line;
-    if (!Words(text).at_end()) throw InputError(path, line, "data after the last element (the header's counts do not match the data)");
-  }
+  if (next_nonblank())
+    throw InputError(path, line, "data after the last element (the header's counts do not match the data)");
 }
 
 constexpr bool host_is_big_endian() {
@@ -468,12 +474,7 @@ void read_binary(std::string_view data, const Header& header, const Layout& layo
                                                " (truncated file or wrong count)");
     bytes_left -= element.count * least;
   }
-  const Element& vertex = header.elements[layout.vertex_element];
-  const Element& face = header.elements[layout.face_element];
-  check_vertex_count(vertex, path);
-  V.resize(static_cast<Eigen::Index>(vertex.count), 3);
-  tri.reserve(static_cast<std::size_t>(face.count) * 3);
-  FaceSink sink(path, static_cast<std::int64_t>(vertex.count));
+  FaceSink sink = start_mesh(header, layout, path, V, tri);
 
   const char* pos = data.data();
   const char* const end = data.data() + data.size();

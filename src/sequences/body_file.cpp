@@ -45,9 +45,7 @@ BodyDefinition parse_body_file(const SequenceFile& file) {
   double values[1 + field_count] = {pi};
   std::size_t set_on[field_count] = {};
   std::size_t description_line = 0;
-  const auto fail = [&](const Line& line, const std::string& what) {
-    throw InputError(file.path, line.number, what + " (column " + std::to_string(line.column) + ")");
-  };
+  const auto fail = [&](const Line& line, const std::string& what) { definition_files::fail(file.path, line, what); };
   const Expression::Lookup lookup = [&](std::string_view name, std::string& why) -> int {
     if (name == "pi") return 0;
     for (std::size_t k = 0; k < field_count; ++k)
@@ -61,13 +59,7 @@ BodyDefinition parse_body_file(const SequenceFile& file) {
   for (const Line& line : definition_files::meaningful_lines(file.text)) {
     const std::string word = definition_files::leading_name(line);
     if (word == "description") {
-      const Line rest = definition_files::rest_after(line, word.size());
-      if (description_line)
-        fail(line, "description given twice (first on line " + std::to_string(description_line) + ")");
-      if (rest.text.empty() || rest.text.front() == '=')
-        fail(rest, "expected 'description TEXT' (the rest of the line, no '=')");
-      body.description = rest.text;
-      description_line = line.number;
+      definition_files::read_description(file.path, line, body.description, description_line);
       continue;
     }
     std::size_t k = 0;

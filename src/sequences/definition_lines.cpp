@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "seqsim/core/error.hpp"
+
 namespace seqsim::definition_files {
 namespace {
 
@@ -48,6 +50,21 @@ Line rest_after(const Line& line, std::size_t length) {
   std::size_t start = length;
   while (start < line.text.size() && is_blank(line.text[start])) ++start;
   return {line.number, line.column + start, line.text.substr(start)};
+}
+
+void fail(const std::string& path, const Line& line, const std::string& what) {
+  throw InputError(path, line.number, what + " (column " + std::to_string(line.column) + ")");
+}
+
+void read_description(const std::string& path, const Line& line, std::string& description,
+                      std::size_t& description_line) {
+  const Line rest = rest_after(line, std::string_view("description").size());
+  if (description_line)
+    fail(path, line, "description given twice (first on line " + std::to_string(description_line) + ")");
+  if (rest.text.empty() || rest.text.front() == '=')
+    fail(path, rest, "expected 'description TEXT' (the rest of the line, no '=')");
+  description = rest.text;
+  description_line = line.number;
 }
 
 }  // namespace seqsim::definition_files

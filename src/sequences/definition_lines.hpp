@@ -27,4 +27,13 @@ std::string leading_name(const Line& line);
 /// What follows the first \p length characters of \p line, leading blanks skipped, with its column.
 Line rest_after(const Line& line, std::size_t length);
 
+/// An InputError naming \p path, \p line's number and column, and \p what.
+[[noreturn]] void fail(const std::string& path, const Line& line, const std::string& what);
+
+/// Reads the text of a `description TEXT` line (\p line starts with the word) into
+/// \p description; \p description_line is where an earlier one was (0: none) and becomes this
+/// line. \throw InputError for a second description or one without text.
+void read_description(const std::string& path, const Line& line, std::string& description,
+                      std::size_t& description_line);
+
 }  // namespace seqsim::definition_files

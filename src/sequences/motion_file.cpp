@@ -122,9 +122,7 @@ MotionDefinition::MotionDefinition(const SequenceFile& file) : name_(file.name),
   std::vector<std::size_t> channel_line(channel_count, 0);
   std::size_t description_line = 0, cycles_line = 0, pelvis_line = 0;
 
-  const auto fail = [&](const Line& line, const std::string& what) -> void {
-    throw InputError(path_, line.number, what + " (column " + std::to_string(line.column) + ")");
-  };
+  const auto fail = [&](const Line& line, const std::string& what) { definition_files::fail(path_, line, what); };
   const Expression::Lookup lookup = [&](std::string_view name, std::string& why) -> int {
     const bool gait = name == "phase" || name == "p";
     if (gait && cycles_line == 0) {
@@ -161,13 +159,7 @@ MotionDefinition::MotionDefinition(const SequenceFile& file) : name_(file.name),
     Statement statement;
     statement.line = line.number;
     if (word == "description") {
-      const Line rest = definition_files::rest_after(line, word.size());
-      if (description_line)
-        fail(line, "description given twice (first on line " + std::to_string(description_line) + ")");
-      if (rest.text.empty() || rest.text.front() == '=')
-        fail(rest, "expected 'description TEXT' (the rest of the line, no '=')");
-      description_ = rest.text;
-      description_line = line.number;
+      definition_files::read_description(path_, line, description_, description_line);
       continue;
     }
     if (word == "let") {
