@@ -6,4 +6,5 @@ seqsim_module_tests(app
   dictionary_cli_test.cpp
   template_cli_test.cpp
   bad_options_cli_test.cpp
+  sigkill_cli_test.cpp
 )
