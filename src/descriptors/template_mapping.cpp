@@ -34,9 +34,15 @@ Eigen::Vector3d barycentric(const TriangleSoup& mesh, Eigen::Index f, const Eige
   return Eigen::Vector3d(1.0 - v - w, v, w);
 }
 
+/// Projection (paper 6.1): template vertex t gets f at a point where the ray from the origin
+/// through t meets the model. Where it meets it several times, the one with the largest f: the
+/// paper's rule (section 2, for the ray-based descriptor the framework generalises: "one resolves
+/// the ambiguity by selecting the larger function value"); of equal values, the farthest. For the
+/// distance to the centre the farthest hit has the largest value (Vranic and Saupe's extent), so
+/// that feature casts one ray per vertex; the others follow each ray through all its hits.
 Eigen::VectorXd project_by_rays(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points) {
-  // The farthest hit from the origin along direction d is the first hit of the ray coming back
-  // from outside: origin R d, direction -d, stopped at the origin (t_far = R).
+  // Rays come back from outside: origin R d, direction -d, stopped at the origin (t_far = R), so
+  // the first hit is the farthest from the origin and later ones come nearer.
   const double radius = 1.01 * model.V.rowwise().norm().maxCoeff() + 1e-6;
   const std::shared_ptr<const RayScene> scene = RayScenePool::frames().acquire(model);
   std::vector<Ray> rays(static_cast<std::size_t>(points.rows()));
@@ -66,6 +72,38 @@ Eigen::VectorXd project_by_rays(const TriangleSoup& model, const FeatureFunction
     out[i] = feature.kind == TemplateFeature::DistanceToCentre
                  ? std::max(0.0, r)
                  : feature.at(model, hit.face, r * directions[static_cast<std::size_t>(i)]);
+  }
+  if (feature.kind == TemplateFeature::DistanceToCentre) return out;
+
+  // The nearer hits: each ray is cast again from just past its last hit until it finds none.
+  // Surfaces closer together along a ray than `step` count as one (the first of them).
+  const float step = static_cast<float>(1e-5 * radius);
+  std::vector<std::size_t> open;  // rays whose last cast hit, as indices into rays
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    if (hits[i].face >= 0) open.push_back(i);
+  std::vector<Ray> again;
+  std::vector<RayHit> found;
+  while (!open.empty()) {
+    again.clear();
+    for (const std::size_t i : open) {
+      Ray ray = rays[i];
+      ray.t_near = hits[i].distance + step;
+      again.push_back(ray);
+    }
+    found.assign(again.size(), RayHit{});
+    scene->intersect(again.data(), found.data(), again.size());
+    std::vector<std::size_t> still_open;
+    for (std::size_t k = 0; k < open.size(); ++k) {
+      const std::size_t i = open[k];
+      if (found[k].face < 0 || !(found[k].distance > hits[i].distance)) continue;
+      hits[i] = found[k];
+      const double r = radius - static_cast<double>(found[k].distance);
+      const double value = feature.at(model, found[k].face, r * directions[i]);
+      const auto row = static_cast<Eigen::Index>(i);
+      if (value > out[row]) out[row] = value;  // strictly larger: a tie keeps the farther hit
+      still_open.push_back(i);
+    }
+    open.swap(still_open);
   }
   return out;
 }

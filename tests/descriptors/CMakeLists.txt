@@ -14,5 +14,6 @@ seqsim_module_tests(descriptors
   spin_image_test.cpp
   surface_shell_histogram_test.cpp
   template_descriptor_test.cpp
+  template_mapping_test.cpp
   template_pose_oblivious_feature_test.cpp
 )

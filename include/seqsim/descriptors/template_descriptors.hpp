@@ -10,9 +10,10 @@
 /// Names TEMPLATE-MAPPING:
 /// - TEMPLATE: `sphere` (built-in icosphere, 642 vertices), `frame` (the run's first frame,
 ///   decimated to template_vertices), `combined` (sphere and first frame, concatenated);
-/// - MAPPING: `projection` (farthest ray hit from the origin, as Vranic and Saupe's ray-based
-///   descriptor), `shepard` (alpha = 2), `mvc` (mean-value coordinates), `nearest` (nearest
-///   surface point).
+/// - MAPPING: `projection` (the ray from the origin; of several hits the one with the largest
+///   feature value, the paper's rule: for the distance, the farthest, as Vranic and Saupe's
+///   ray-based descriptor), `shepard` (alpha = 2), `mvc` (mean-value coordinates), `nearest`
+///   (nearest surface point).
 /// e.g. `template-sphere-mvc`. The `template` parameter, a list of mesh files and the words
 /// `sphere` and `first-frame` separated by commas, replaces the name's template (so any name can
 /// combine templates). The basis (Laplace-Beltrami eigenbasis, PCA from the frames given by

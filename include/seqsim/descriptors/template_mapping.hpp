@@ -52,8 +52,10 @@ std::uint64_t centricity_seed(std::uint64_t frame_seed);
 /// Mapping methods (paper section 6).
 enum class TemplateMapping {
   /// 6.1, as in the ray-based descriptor of Vranic and Saupe (paper 9.1): template vertex t gets
-  /// f at the farthest intersection of the model with the ray from the origin through t (the
-  /// extent along that direction); 0 where the ray misses the model.
+  /// f at an intersection of the model with the ray from the origin through t; of several, the
+  /// one with the largest f (the paper's rule, section 2), of equal values the farthest. For the
+  /// distance to the centre that is the farthest intersection, the extent along the direction.
+  /// 0 where the ray misses the model.
   Projection,
   /// 6.2: Shepard interpolation of f at area-uniform surface samples, w = |t - p|^-alpha.
   Shepard,
