@@ -149,10 +149,10 @@ std::string body_description(const std::string& body) {
   return parse_body_file(find_sequence_file(body, SequenceKind::body)).description;
 }
 
-double lowest_point(const HumanoidModel& model, const std::array<RigidTransform, joint_count>& transforms) {
+double lowest_point(const HumanoidModel& model, const std::array<JointTransform, joint_count>& transforms) {
   double lowest = std::numeric_limits<double>::infinity();
   for (const BodyPart& part : model.parts) {
-    const RigidTransform& moved = transforms[static_cast<std::size_t>(index(part.joint))];
+    const JointTransform& moved = transforms[static_cast<std::size_t>(index(part.joint))];
     lowest = std::min({lowest, moved(part.shape.a).y() - part.shape.radius_a, moved(part.shape.b).y() - part.shape.radius_b});
   }
   return lowest;

@@ -36,11 +36,11 @@ std::string_view joint_name(Joint joint) { return names[static_cast<std::size_t>
 
 Pose::Pose() { rotations.fill(Eigen::Matrix3d::Identity()); }
 
-std::array<RigidTransform, joint_count> joint_transforms(const JointPositions& rest, const Pose& pose) {
-  std::array<RigidTransform, joint_count> global;
+std::array<JointTransform, joint_count> joint_transforms(const JointPositions& rest, const Pose& pose) {
+  std::array<JointTransform, joint_count> global;
   for (int j = 0; j < joint_count; ++j) {
     // Local transform: rotate about the joint's own rest position.
-    RigidTransform local;
+    JointTransform local;
     local.rotation = pose.rotations[static_cast<std::size_t>(j)];
     local.translation = rest[static_cast<std::size_t>(j)] - local.rotation * rest[static_cast<std::size_t>(j)];
     const int parent = parents[static_cast<std::size_t>(j)];
@@ -48,7 +48,7 @@ std::array<RigidTransform, joint_count> joint_transforms(const JointPositions& r
       local.translation += pose.root_offset;
       global[static_cast<std::size_t>(j)] = local;
     } else {
-      const RigidTransform& up = global[static_cast<std::size_t>(parent)];
+      const JointTransform& up = global[static_cast<std::size_t>(parent)];
       global[static_cast<std::size_t>(j)] = {up.rotation * local.rotation, up.rotation * local.translation + up.translation};
     }
   }

@@ -83,7 +83,7 @@ SkinWeights skin_weights(const HumanoidModel& model, const Vertices& rest, doubl
 }
 
 Vertices linear_blend_skinning(const Vertices& rest, const SkinWeights& weights,
-                               const std::array<RigidTransform, joint_count>& transforms) {
+                               const std::array<JointTransform, joint_count>& transforms) {
   assert(rest.rows() == weights.joints.rows());
   Vertices posed(rest.rows(), 3);
   for (Eigen::Index v = 0; v < rest.rows(); ++v) {

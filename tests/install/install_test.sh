@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the built seqsim into a temporary prefix and builds and runs a consumer project
-# that finds it with find_package(seqsim). The consumer also compiles every installed header,
-# one source per module: installed headers may include only each other and the public
-# dependencies (Eigen, TBB).
+# that finds it with find_package(seqsim). The consumer also compiles one source that includes
+# every installed header: installed headers may include only each other and the public
+# dependencies (Eigen, TBB), and no two may define the same name.
 #   install_test.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 build=$1 source=$2 work=$3
@@ -17,16 +17,9 @@ if grep -rnE "$private" "$include"; then
   exit 1
 fi
 mkdir -p "$work/headers"
-headers=()
-for module in "$include"/seqsim/*/; do
-  module=$(basename "$module")
-  (cd "$include" && find "seqsim/$module" -name '*.hpp' | sort | sed 's/.*/#include "&"/') > "$work/headers/$module.cpp"
-  headers+=("$work/headers/$module.cpp")
-done
-(cd "$include" && find seqsim -maxdepth 1 -name '*.hpp' | sort | sed 's/.*/#include "&"/') > "$work/headers/seqsim.cpp"
-headers+=("$work/headers/seqsim.cpp")
+(cd "$include" && find seqsim -name '*.hpp' | sort | sed 's/.*/#include "&"/') > "$work/headers/all_headers.cpp"
 cmake -S "$source/tests/install/consumer" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$work/prefix" -DSEQSIM_HEADER_SOURCES="$(IFS=';'; echo "${headers[*]}")" \
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DSEQSIM_ALL_HEADERS="$work/headers/all_headers.cpp" \
   > "$work.configure.log" 2>&1 || { cat "$work.configure.log"; exit 1; }
 cmake --build "$work/consumer" > "$work.build.log" 2>&1 || { cat "$work.build.log"; exit 1; }
 "$work/consumer/consumer"

@@ -26,7 +26,7 @@ TEST_CASE("Skeleton lists parents before children and names every joint") {
 
 TEST_CASE("The rest pose gives identity transforms") {
   const HumanoidModel model = make_humanoid("default", 1.7);
-  for (const RigidTransform& t : joint_transforms(model.joints, Pose())) {
+  for (const JointTransform& t : joint_transforms(model.joints, Pose())) {
     CHECK(t.rotation.isApprox(Eigen::Matrix3d::Identity()));
     CHECK(t.translation.norm() < 1e-12);
   }

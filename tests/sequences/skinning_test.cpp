@@ -82,9 +82,9 @@ TEST_CASE("Thighs do not move each other") {
 
 TEST_CASE("Skinning with identity transforms reproduces the rest mesh, with one rigid motion moves it rigidly") {
   const SkinnedRest& s = skinned();
-  std::array<RigidTransform, joint_count> transforms;
+  std::array<JointTransform, joint_count> transforms;
   CHECK(linear_blend_skinning(s.rest.mesh.V, s.weights, transforms).isApprox(s.rest.mesh.V, 1e-14));
-  RigidTransform motion;
+  JointTransform motion;
   motion.rotation = Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
   motion.translation = {0.5, -0.2, 3.0};
   transforms.fill(motion);

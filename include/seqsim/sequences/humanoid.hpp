@@ -45,7 +45,7 @@ struct HumanoidModel {
 /// Lowest y of the body parts, each moved rigidly by its joint's transform (exact for the
 /// round cones, whose lowest points lie on their end spheres): where a posed body touches the
 /// ground, used to keep the feet on y = 0.
-double lowest_point(const HumanoidModel& model, const std::array<RigidTransform, joint_count>& transforms);
+double lowest_point(const HumanoidModel& model, const std::array<JointTransform, joint_count>& transforms);
 
 /// The built-in body shapes, sequences/bodies/*.body: "default" (average adult proportions
 /// after Drillis and Contini's segment lengths as fractions of height), "stocky" (short legs,

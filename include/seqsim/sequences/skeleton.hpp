@@ -56,8 +56,9 @@ struct Pose {
   const Eigen::Matrix3d& operator[](Joint joint) const { return rotations[index(joint)]; }
 };
 
-/// The map p -> rotation p + translation.
-struct RigidTransform {
+/// A joint's rigid motion from the rest pose to a pose, p -> rotation p + translation (what
+/// forward kinematics gives per joint and skinning blends).
+struct JointTransform {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   Eigen::Vector3d operator()(const Eigen::Vector3d& p) const { return rotation * p + translation; }
@@ -67,6 +68,6 @@ struct RigidTransform {
 /// attached to that joint to its posed position. The chain is rotated about each joint's
 /// rest position: G_j = G_parent(j) * T(r_j) * R_j * T(-r_j), with the pelvis translated by
 /// the pose's root offset.
-std::array<RigidTransform, joint_count> joint_transforms(const JointPositions& rest, const Pose& pose);
+std::array<JointTransform, joint_count> joint_transforms(const JointPositions& rest, const Pose& pose);
 
 }  // namespace seqsim

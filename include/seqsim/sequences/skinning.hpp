@@ -49,6 +49,6 @@ SkinWeights skin_weights(const HumanoidModel& model, const Vertices& rest,
 /// Posed positions: v' = sum_k w_k (R_k v + t_k) over the vertex's influences.
 /// \pre rest.rows() == weights.joints.rows().
 Vertices linear_blend_skinning(const Vertices& rest, const SkinWeights& weights,
-                               const std::array<RigidTransform, joint_count>& transforms);
+                               const std::array<JointTransform, joint_count>& transforms);
 
 }  // namespace seqsim
