@@ -1,14 +1,14 @@
-// Pose-oblivious signature (Gal, Shamir, Cohen-Or 2007): DF with Embree, CF on the geodesic
-// graph, DF / CF / CDF histograms.
+// Pose-oblivious signature (Gal, Shamir, Cohen-Or 2007): the DF / CF / CDF histograms and the
+// per-frame shared DF and CF values. The shape diameter, centricity, geodesic graph and ray scene
+// themselves are tested in tests/geometry.
 
 #include <tbb/global_control.h>
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
-#include <cmath>
 #include <filesystem>
-#include <functional>
 
+#include "body_test_shapes.hpp"
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/cdf_histogram.hpp"
@@ -17,8 +17,8 @@
 #include "seqsim/descriptors/df_histogram.hpp"
 #include "seqsim/descriptors/pose_oblivious_values.hpp"
 #include "seqsim/geometry/centricity.hpp"
+#include "seqsim/geometry/geodesic_graph.hpp"
 #include "seqsim/geometry/primitives.hpp"
-#include "seqsim/geometry/ray_scene.hpp"
 #include "seqsim/geometry/shape_diameter.hpp"
 #include "seqsim/io/npy.hpp"
 #include "seqsim/io/obj_writer.hpp"
@@ -29,78 +29,6 @@
 using namespace seqsim;
 
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
-
-/// Flips every face when the signed volume is negative, so builders need not care.
-void orient_outward(TriangleSoup& mesh) {
-  double volume = 0.0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    volume += Eigen::Vector3d(mesh.V.row(mesh.F(f, 0)))
-                  .dot(Eigen::Vector3d(mesh.V.row(mesh.F(f, 1))).cross(Eigen::Vector3d(mesh.V.row(mesh.F(f, 2)))));
-  if (volume < 0.0) mesh.F.col(1).swap(mesh.F.col(2));
-}
-
-/// A closed tube of radius radius(s) around a curve in the xz-plane, s in [0, 1] by arc length,
-/// with flat caps: \p rings + 1 rings of \p segments vertices and two cap centres.
-TriangleSoup tube(const std::function<Eigen::Vector3d(double)>& curve, const std::function<double(double)>& radius,
-                  int rings, int segments) {
-  TriangleSoup mesh;
-  mesh.V.resize((rings + 1) * segments + 2, 3);
-  const Eigen::Vector3d binormal(0.0, 1.0, 0.0);
-  for (int i = 0; i <= rings; ++i) {
-    const double s = static_cast<double>(i) / rings;
-    const double h = 1e-4;
-    const Eigen::Vector3d tangent = (curve(std::min(1.0, s + h)) - curve(std::max(0.0, s - h))).normalized();
-    const Eigen::Vector3d normal = binormal.cross(tangent);
-    for (int j = 0; j < segments; ++j) {
-      const double a = 2.0 * pi * j / segments;
-      mesh.V.row(i * segments + j) = (curve(s) + radius(s) * (std::cos(a) * normal + std::sin(a) * binormal)).transpose();
-    }
-  }
-  const int first = (rings + 1) * segments, last = first + 1;
-  mesh.V.row(first) = curve(0.0).transpose();
-  mesh.V.row(last) = curve(1.0).transpose();
-  std::vector<Eigen::Vector3i> faces;
-  auto at = [&](int i, int j) { return i * segments + (j % segments); };
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segments; ++j) {
-      faces.emplace_back(at(i, j), at(i + 1, j), at(i + 1, j + 1));
-      faces.emplace_back(at(i, j), at(i + 1, j + 1), at(i, j + 1));
-    }
-  for (int j = 0; j < segments; ++j) {
-    faces.emplace_back(first, at(0, j + 1), at(0, j));
-    faces.emplace_back(last, at(rings, j), at(rings, j + 1));
-  }
-  mesh.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (std::size_t f = 0; f < faces.size(); ++f) mesh.F.row(static_cast<Eigen::Index>(f)) = faces[f].transpose();
-  orient_outward(mesh);
-  return mesh;
-}
-
-/// A "body": a thick trunk (s < 0.4) narrowing into a thin limb (s > 0.5) of radius \p limb,
-/// length 3, lying along x; \p bend_degrees bends the limb at s = 0.7 around a circular "elbow"
-/// of radius 0.4 (arc length preserved: the same body in another pose).
-TriangleSoup body(double limb, double bend_degrees, int rings = 120, int segments = 32) {
-  const double length = 3.0, elbow_at = 0.7 * length, elbow_radius = 0.4;
-  const double bend = bend_degrees * pi / 180.0, elbow_length = elbow_radius * bend;
-  auto curve = [=](double s) {
-    const double x = s * length;
-    if (x <= elbow_at || bend == 0.0) return Eigen::Vector3d(x, 0.0, 0.0);
-    const double along = std::min(x - elbow_at, elbow_length), angle = along / elbow_radius;
-    Eigen::Vector3d p(elbow_at + elbow_radius * std::sin(angle), 0.0, elbow_radius * (1.0 - std::cos(angle)));
-    if (x - elbow_at > elbow_length) p += (x - elbow_at - elbow_length) * Eigen::Vector3d(std::cos(bend), 0.0, std::sin(bend));
-    return p;
-  };
-  auto radius = [=](double s) {
-    const double trunk = 0.35;
-    if (s <= 0.4) return trunk;
-    if (s >= 0.5) return limb;
-    const double t = (s - 0.4) / 0.1;
-    return trunk + (limb - trunk) * 0.5 * (1.0 - std::cos(pi * t));
-  };
-  return tube(curve, radius, rings, segments);
-}
 
 TriangleSoup two_spheres(double r1, double r2, double gap) {
   const TriangleSoup a = icosphere(4, r1);
@@ -122,81 +50,6 @@ double chi2(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return metric_
 
 }  // namespace
 
-TEST_CASE("the cone samples its cap uniformly and the outlier rule keeps the middle 60 percent") {
-  const ShapeDiameterOptions options;
-  const auto directions = cone_directions(options, 0.3);
-  REQUIRE(directions.size() == 50);
-  double mean_cos = 0.0;
-  for (const auto& d : directions) {
-    CHECK(d.norm() == Approx(1.0));
-    CHECK(d.z() >= std::cos(pi / 3.0) - 1e-12);  // within 60 degrees of the axis
-    mean_cos += d.z() / 50.0;
-  }
-  CHECK(mean_cos == Approx(0.75));  // uniform over the cap: cos theta uniform in [1/2, 1]
-  std::vector<double> lengths;
-  for (int k = 50; k >= 1; --k) lengths.push_back(k);
-  CHECK(trimmed_mean(lengths, 0.1, 0.3) == Approx(20.5));  // 6..35 kept
-  std::vector<double> one{3.0};
-  CHECK(trimmed_mean(one, 0.1, 0.3) == 3.0);
-}
-
-TEST_CASE("DF of a sphere is the cone-averaged chord 2R cos(theta) under the sampling and outlier rule") {
-  const double R = 1.5;
-  const TriangleSoup sphere = icosphere(4, R);
-  const RayScene scene(sphere);
-  for (double angle : {120.0, 60.0}) {
-    ShapeDiameterOptions options;
-    options.cone_angle = angle;
-    // Chords of a sphere are 2R cos(theta): the same trimmed mean over the pattern's polar angles.
-    std::vector<double> chords;
-    for (const auto& d : cone_directions(options)) chords.push_back(2.0 * R * d.z());
-    const double expected = trimmed_mean(chords, options.trim_low, options.trim_high);
-    // Continuous closed form: cos theta uniform on [c, 1] keeps quantiles 0.1..0.7, mean at 0.4.
-    const double c = std::cos(angle * pi / 360.0);
-    CHECK(expected == Approx(2.0 * R * (c + 0.4 * (1.0 - c))).epsilon(1e-3));
-    const ShapeDiameterValues df = shape_diameter(sphere, scene, options, 3);
-    INFO("cone " << angle << " expected " << expected);
-    CHECK(df.counts.missed == 0);
-    CHECK(df.counts.rejected == 0);
-    CHECK(df.raw.minCoeff() == Approx(expected).epsilon(0.01));
-    CHECK(df.raw.maxCoeff() == Approx(expected).epsilon(0.01));
-    CHECK(df.normalized.minCoeff() > 0.99);
-  }
-  CHECK(2.0 * R * (0.5 + 0.4 * 0.5) == Approx(1.4 * R));  // the default cone: DF = 1.4 R
-}
-
-TEST_CASE("DF of a long cylinder away from the caps is the trimmed mean of its chords, about 0.91 of the diameter") {
-  const double r = 0.5, height = 12.0;
-  const TriangleSoup tube_mesh = cylinder(r, height, 64, 96);
-  const ShapeDiameterOptions options;
-  // An infinite cylinder's chord at polar angle theta and azimuth phi (from the circumference):
-  // 2 r cos(theta) / (cos^2 theta + sin^2 theta cos^2 phi); averaged over the cone's azimuth.
-  double reference = 0.0;
-  const int turns = 360;
-  for (int k = 0; k < turns; ++k) {
-    std::vector<double> chords;
-    for (const auto& d : cone_directions(options, 2.0 * pi * k / turns)) {
-      const double cos_t = d.z(), sin_t = std::sqrt(1.0 - d.z() * d.z());
-      const double cos_p = sin_t > 0.0 ? d.x() / sin_t : 1.0;
-      chords.push_back(2.0 * r * cos_t / (cos_t * cos_t + sin_t * sin_t * cos_p * cos_p));
-    }
-    reference += trimmed_mean(chords, options.trim_low, options.trim_high) / turns;
-  }
-  CHECK(reference == Approx(0.912 * 2.0 * r).epsilon(0.01));
-  const ShapeDiameterValues df = shape_diameter(tube_mesh, RayScene(tube_mesh), options, 5);
-  double mean = 0.0;
-  int count = 0;
-  for (Eigen::Index i = 0; i < tube_mesh.V.rows(); ++i) {
-    if (std::abs(tube_mesh.V(i, 2)) > height / 2 - 4 * r || std::abs(tube_mesh.V.row(i).head<2>().norm() - r) > 1e-9)
-      continue;
-    CHECK(df.smoothed[i] == Approx(reference).epsilon(0.03));
-    mean += df.smoothed[i];
-    ++count;
-  }
-  REQUIRE(count > 1000);
-  CHECK(mean / count == Approx(reference).epsilon(0.01));
-}
-
 TEST_CASE("two separate spheres of radii 1 and 2 give a DF histogram with two modes in the right bins") {
   const TriangleSoup mesh = two_spheres(1.0, 2.0, 0.5);
   const Eigen::VectorXd h = test::describe_frame(DFHistogram(), mesh);
@@ -208,29 +61,8 @@ TEST_CASE("two separate spheres of radii 1 and 2 give a DF histogram with two mo
   CHECK(h.sum() - h[31] - h[32] - h[63] < 0.01);
 }
 
-TEST_CASE("CF on a sphere is constant at pi R / 2 and short-cut edges bring graph distances closer to geodesics") {
-  const double R = 1.0;
-  const TriangleSoup sphere = icosphere(3, R);
-  CentricityOptions exact;
-  exact.exact = 1;
-  const CentricityValues with = centricity(sphere, exact, 1);
-  exact.shortcut_edges = 0;
-  const CentricityValues without = centricity(sphere, exact, 1);
-  const double geodesic_mean = pi * R / 2.0;  // mean of R * angle over the sphere
-  const double error_with = with.mean_distance.mean() / geodesic_mean - 1.0;
-  const double error_without = without.mean_distance.mean() / geodesic_mean - 1.0;
-  INFO("relative error with short-cuts " << error_with << ", without " << error_without);
-  CHECK(error_with > -0.01);  // graph paths never cut through the volume
-  CHECK(error_with < 0.05);
-  CHECK(error_with < 0.6 * error_without);
-  CHECK(with.normalized.minCoeff() > 0.98);
-  CHECK(with.exact);
-  CHECK(with.components == 1);
-  CHECK(with.linking_edges == 0);
-}
-
 TEST_CASE("CF fast mode estimates the exact histogram with a small error on a few-thousand-vertex body") {
-  const TriangleSoup mesh = body(0.12, 0.0, 80, 32);
+  const TriangleSoup mesh = test::limb_body(0.12, 0.0, 80, 32);
   REQUIRE(mesh.V.rows() > 2500);
   const GeodesicGraph graph(mesh);
   CentricityOptions exact_options;
@@ -264,16 +96,16 @@ TEST_CASE("DF, CF and CDF are invariant to rigid motion, uniform scale, relabell
     std::string name;
     TriangleSoup a, b;
   };
-  const TriangleSoup shape = body(0.12, 40.0);
+  const TriangleSoup shape = test::limb_body(0.12, 40.0);
   const Eigen::Matrix3d R = test::some_rotation();
   std::vector<Case> cases = {
       {"rigid + scale", shape, transformed(shape, R, Eigen::Vector3d(0.3, -2.0, 5.0), 2.5)},
       {"relabelled", shape, test::relabelled(shape)},
-      {"re-tessellated body", shape, body(0.12, 40.0, 84, 22)},
+      {"re-tessellated body", shape, test::limb_body(0.12, 40.0, 84, 22)},
       {"re-tessellated torus", torus(1.0, 0.3, 96, 48), torus(1.0, 0.3, 60, 30)},
   };
   // Reference scale, per descriptor: the distance between two different bodies.
-  const TriangleSoup other = body(0.22, 40.0);
+  const TriangleSoup other = test::limb_body(0.22, 40.0);
   const FrameContext shape_frame = frame_of(shape), other_frame = frame_of(other);
   const std::vector<const Descriptor*> descriptors = {&df, &cf, &cdf};
   std::vector<double> different;
@@ -291,7 +123,7 @@ TEST_CASE("DF, CF and CDF are invariant to rigid motion, uniform scale, relabell
 }
 
 TEST_CASE("pose-obliviousness: one body in two poses is much closer in CDF than two different bodies") {
-  const TriangleSoup straight = body(0.12, 0.0), bent = body(0.12, 90.0), other = body(0.22, 0.0);
+  const TriangleSoup straight = test::limb_body(0.12, 0.0), bent = test::limb_body(0.12, 90.0), other = test::limb_body(0.22, 0.0);
   const CDFHistogram cdf;
   const D2ShapeDistribution d2;
   const Eigen::VectorXd s = test::describe_frame(cdf, straight), b = test::describe_frame(cdf, bent),
@@ -367,19 +199,6 @@ TEST_CASE("a mesh with a hole and a mesh with two components give finite values 
     CHECK(cf.normalized.allFinite());
     CHECK(frame_shape_diameter(frame, ShapeDiameterOptions{}).normalized.allFinite());
     CHECK(CDFHistogram().compute(frame).allFinite());
-    // Many components: every one is linked (a minimum spanning tree has components - 1 edges).
-    TriangleSoup many;
-    const TriangleSoup unit = icosphere(1, 0.2);
-    many.V.resize(unit.V.rows() * 30, 3);
-    many.F.resize(unit.F.rows() * 30, 3);
-    for (int k = 0; k < 30; ++k) {
-      many.V.middleRows(k * unit.V.rows(), unit.V.rows()) = unit.V.rowwise() + Eigen::RowVector3d(k % 6, k / 6, 0.1 * k);
-      many.F.middleRows(k * unit.F.rows(), unit.F.rows()) = unit.F.array() + static_cast<int>(k * unit.V.rows());
-    }
-    const GeodesicGraph graph(many);
-    CHECK(graph.components() == 30);
-    CHECK(graph.linking_edge_count() == 29);
-    CHECK(centricity(graph, CentricityOptions{}, 1).normalized.allFinite());
   }
   SECTION("no enclosed volume") {
     TriangleSoup square;
@@ -391,8 +210,8 @@ TEST_CASE("a mesh with a hole and a mesh with two components give finite values 
   }
 }
 
-TEST_CASE("values are shared per frame, do not depend on the thread count, and a refitted scene casts like a new one") {
-  const TriangleSoup mesh = body(0.12, 30.0, 60, 16);
+TEST_CASE("values are shared per frame and do not depend on the thread count") {
+  const TriangleSoup mesh = test::limb_body(0.12, 30.0, 60, 16);
   const CDFHistogram cdf;
   const DFHistogram df;
   Eigen::VectorXd one, two;
@@ -413,18 +232,6 @@ TEST_CASE("values are shared per frame, do not depend on the thread count, and a
   CHECK(&first != &frame_shape_diameter(frame, other));
   CHECK(&frame_ray_scene(frame) == &frame_ray_scene(frame));
   CHECK(&frame_ray_scene(frame, true) != &frame_ray_scene(frame, false));
-
-  // Refit: the scene of one pose updated to another pose hits what a fresh scene hits.
-  const TriangleSoup pose = body(0.12, 80.0, 60, 16);
-  RayScenePool pool(true, 2);
-  { const auto scene = pool.acquire(mesh); }
-  const auto refitted = pool.acquire(pose);
-  CHECK(pool.builds() == 1);
-  CHECK(pool.refits() == 1);
-  const RayScene fresh(pose, false);
-  const ShapeDiameterValues a = shape_diameter(pose, *refitted, {}, 11), b = shape_diameter(pose, fresh, {}, 11);
-  CHECK((a.raw - b.raw).cwiseAbs().maxCoeff() < 1e-6);
-  CHECK(a.counts.missed == b.counts.missed);
 }
 
 TEST_CASE("a run of df, cf and cdf gives the same matrices bit for bit on 1 and 2 threads") {

@@ -1,8 +1,12 @@
 seqsim_module_tests(geometry
+  centricity_test.cpp
   curvature_test.cpp
   eigen_solver_test.cpp
+  geodesic_graph_test.cpp
   laplacian_test.cpp
   primitives_test.cpp
+  ray_scene_test.cpp
+  shape_diameter_test.cpp
   surface_sampler_test.cpp
   template_geometry_test.cpp
   voxelization_test.cpp
