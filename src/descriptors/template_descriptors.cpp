@@ -79,6 +79,7 @@ struct MappedFunction {
 MappingOptions mapping_options(TemplateMapping mapping, const TemplateDescriptorParameters& p, std::uint64_t seed) {
   MappingOptions options;
   options.mapping = mapping;
+  options.projection_hit = p.projection_hit;
   options.shepard_alpha = p.shepard_alpha;
   options.shepard_samples = p.shepard_samples;
   options.seed = seed;
@@ -199,6 +200,10 @@ void describe(ParameterList& list, TemplateDescriptorParameters& p) {
               "the function mapped: distance to the centre of mass (paper 9.2), mean or Gaussian curvature, a normal "
               "component (with divide=false), shape diameter (DF) or centricity (CF) (normalised, as df/cf with "
               "their defaults)");
+  list.choice("projection_hit", p.projection_hit,
+              {{"largest", ProjectionHit::largest}, {"farthest", ProjectionHit::farthest}},
+              "projection mapping, several hits on a ray: the largest feature value (the paper's rule, section 2) or "
+              "the farthest hit (measured better for some features, docs); the same for feature=distance");
   list.real("shepard_alpha", p.shepard_alpha, Range::positive(16), "Shepard exponent alpha (paper Table 1: 1, 2, 3)");
   list.integer("shepard_samples", p.shepard_samples, Range::between(1, 10'000'000),
                "Shepard: area-uniform samples of the frame");

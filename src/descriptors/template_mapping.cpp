@@ -40,7 +40,8 @@ Eigen::Vector3d barycentric(const TriangleSoup& mesh, Eigen::Index f, const Eige
 /// the ambiguity by selecting the larger function value"); of equal values, the farthest. For the
 /// distance to the centre the farthest hit has the largest value (Vranic and Saupe's extent), so
 /// that feature casts one ray per vertex; the others follow each ray through all its hits.
-Eigen::VectorXd project_by_rays(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points) {
+Eigen::VectorXd project_by_rays(const TriangleSoup& model, const FeatureFunction& feature, const Vertices& points,
+                                ProjectionHit rule) {
   // Rays come back from outside: origin R d, direction -d, stopped at the origin (t_far = R), so
   // the first hit is the farthest from the origin and later ones come nearer.
   const double radius = 1.01 * model.V.rowwise().norm().maxCoeff() + 1e-6;
@@ -73,7 +74,7 @@ Eigen::VectorXd project_by_rays(const TriangleSoup& model, const FeatureFunction
                  ? std::max(0.0, r)
                  : feature.at(model, hit.face, r * directions[static_cast<std::size_t>(i)]);
   }
-  if (feature.kind == TemplateFeature::DistanceToCentre) return out;
+  if (feature.kind == TemplateFeature::DistanceToCentre || rule == ProjectionHit::farthest) return out;
 
   // The nearer hits: each ray is cast again from just past its last hit until it finds none.
   // Surfaces closer together along a ray than `step` count as one (the first of them).
@@ -248,7 +249,7 @@ Eigen::VectorXd map_feature(const TriangleSoup& model, const FeatureFunction& fe
                             const MappingOptions& options) {
   if (model.F.rows() == 0) throw NumericalError("template mapping: the model has no faces");
   switch (options.mapping) {
-    case TemplateMapping::Projection: return project_by_rays(model, feature, points);
+    case TemplateMapping::Projection: return project_by_rays(model, feature, points, options.projection_hit);
     case TemplateMapping::Shepard: return shepard(model, feature, points, options);
     case TemplateMapping::MeanValue: return mean_value_interpolate(model, feature.at_vertices, points).col(0);
     case TemplateMapping::Nearest: return nearest_point(model, feature, points);

@@ -12,9 +12,11 @@ using namespace seqsim;
 
 namespace {
 
-Eigen::VectorXd projected(const TriangleSoup& model, TemplateFeature feature, const Vertices& points) {
+Eigen::VectorXd projected(const TriangleSoup& model, TemplateFeature feature, const Vertices& points,
+                          ProjectionHit rule = ProjectionHit::largest) {
   MappingOptions options;
   options.mapping = TemplateMapping::Projection;
+  options.projection_hit = rule;
   return map_feature(model, feature_function(model, feature), points, options);
 }
 
@@ -44,4 +46,20 @@ TEST_CASE("template projection takes the hit with the largest feature value, not
   CHECK(mean.maxCoeff() == Approx(1.0).epsilon(0.02));
   const Eigen::VectorXd extent = projected(spheres, TemplateFeature::DistanceToCentre, directions);
   CHECK(extent.minCoeff() == Approx(3.0).epsilon(0.02));
+}
+
+TEST_CASE("template projection with projection_hit=farthest takes the farthest hit for every feature") {
+  const TriangleSoup t = torus(2.0, 0.5, 192, 96);
+  Vertices points(2, 3);
+  points << -1.0, 0.0, 0.0, 1.0, 0.0, 0.0;
+  const Eigen::VectorXd normal_x = projected(t, TemplateFeature::NormalX, points, ProjectionHit::farthest);
+  CHECK(normal_x[0] < -0.99);  // x = -2.5, normal along -x
+  CHECK(normal_x[1] > 0.99);
+  const TriangleSoup spheres = test::merged({icosphere(3, 3.0), icosphere(3, 2.0), icosphere(3, 1.0)});
+  const Vertices directions = icosphere(1).V * test::some_rotation().transpose();
+  const Eigen::VectorXd mean = projected(spheres, TemplateFeature::MeanCurvature, directions, ProjectionHit::farthest);
+  CHECK(mean.maxCoeff() == Approx(1.0 / 3.0).epsilon(0.02));  // the outermost sphere's 1 / 3
+  // The distance feature is the same under both rules, bit for bit.
+  CHECK(projected(spheres, TemplateFeature::DistanceToCentre, directions, ProjectionHit::farthest) ==
+        projected(spheres, TemplateFeature::DistanceToCentre, directions, ProjectionHit::largest));
 }

@@ -59,6 +59,8 @@ struct TemplateDescriptorParameters {
   /// the pose-oblivious family with its default options, the frame's shared with df/cf/cdf, the
   /// template's own computed on the template mesh.
   TemplateFeature feature = TemplateFeature::DistanceToCentre;
+  /// Projection: of several hits on a ray, the largest feature value (the paper) or the farthest.
+  ProjectionHit projection_hit = ProjectionHit::largest;
   /// Shepard exponent alpha (paper Table 1: 1, 2, 3; 2 matches the mean-value far field).
   double shepard_alpha = 2.0;
   /// Shepard: area-uniform samples of the frame (paper: not given).

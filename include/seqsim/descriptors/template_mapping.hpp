@@ -67,8 +67,16 @@ enum class TemplateMapping {
   Nearest,
 };
 
+/// Projection: which of several points on one ray gives its value.
+enum class ProjectionHit {
+  largest,  ///< the largest feature value (the paper's rule, section 2); ties: the farthest
+  farthest  ///< the farthest from the origin, whatever the feature (Vranic and Saupe's extent)
+};
+
 struct MappingOptions {
   TemplateMapping mapping = TemplateMapping::MeanValue;
+  /// Projection only; the two agree for the distance to the centre.
+  ProjectionHit projection_hit = ProjectionHit::largest;
   /// Shepard exponent alpha. Paper 9.2 tries 1, 2, 3; 2 is the one whose far-field behaviour
   /// matches the mean-value interpolant (the paper's reason for the range).
   double shepard_alpha = 2.0;
