@@ -47,24 +47,6 @@ bool wait_until_catches(pid_t pid, const std::string& executable, int signal_num
 const std::string fast = " -q --param d2.samples=20000,d1.samples=20000,surface-shell.samples=20000";
 const std::string first_three = " -d d2,d1,surface-shell";
 
-/// The values of the column named \p name (the files here have no quoted fields).
-std::vector<std::string> csv_column(const std::string& csv, const std::string& name) {
-  std::vector<std::string> values;
-  std::istringstream lines(csv);
-  std::string line, field;
-  std::getline(lines, line);
-  std::istringstream header(line);
-  std::size_t column = 0;
-  while (std::getline(header, field, ',') && field != name) ++column;
-  while (std::getline(lines, line)) {
-    std::istringstream fields(line);
-    std::string field;
-    for (std::size_t k = 0; k <= column; ++k) std::getline(fields, field, ',');
-    values.push_back(field);
-  }
-  return values;
-}
-
 }  // namespace
 
 TEST_CASE("seqsim on a directory writes matrices, features, frames.csv and run.json that load back") {
@@ -82,7 +64,7 @@ TEST_CASE("seqsim on a directory writes matrices, features, frames.csv and run.j
     CHECK(read_npy(out + "/" + name + ".features.npy").rows() == 12);
   }
   // Natural order: frame_2 before frame_10, whatever the directory listing says.
-  const auto listed = csv_column(test::read_text(out + "/frames.csv"), "path");
+  const auto listed = test::csv_column(test::read_text(out + "/frames.csv"), "path");
   REQUIRE(listed.size() == 12);
   for (int k = 0; k < 12; ++k) CHECK(listed[k] == frames + "/frame_" + std::to_string(k) + ".obj");
   const auto run = nlohmann::json::parse(test::read_text(out + "/run.json"));
@@ -101,10 +83,10 @@ TEST_CASE("seqsim sorts shell-glob order naturally and keeps the given order wit
   const std::string shuffled = paths[10] + " " + paths[2] + " " + paths[1] + " " + paths[0];
   const std::string out = test::fresh_directory("cli-order-out");
   REQUIRE(test::run_cli(shuffled + " -o " + out + " -d d1" + fast) == 0);
-  CHECK(csv_column(test::read_text(out + "/frames.csv"), "path") ==
+  CHECK(test::csv_column(test::read_text(out + "/frames.csv"), "path") ==
         std::vector<std::string>{paths[0], paths[1], paths[2], paths[10]});
   REQUIRE(test::run_cli(shuffled + " --keep-order -o " + out + " -d d1" + fast) == 0);
-  CHECK(csv_column(test::read_text(out + "/frames.csv"), "path") ==
+  CHECK(test::csv_column(test::read_text(out + "/frames.csv"), "path") ==
         std::vector<std::string>{paths[10], paths[2], paths[1], paths[0]});
 }
 
@@ -118,16 +100,16 @@ TEST_CASE("frames are grouped into clips by directory, or by --clip NAME PATTERN
   REQUIRE(test::run_cli(root + "/walk " + root + "/run -o " + out + " -d d1" + fast) == 0);
   std::string csv = test::read_text(out + "/frames.csv");
   // Natural order of the full paths: run/ sorts before walk/.
-  CHECK(csv_column(csv, "clip") ==
+  CHECK(test::csv_column(csv, "clip") ==
         std::vector<std::string>{root + "/run", root + "/run", root + "/walk", root + "/walk", root + "/walk"});
-  CHECK(csv_column(csv, "frame_in_clip") == std::vector<std::string>{"0", "1", "0", "1", "2"});
+  CHECK(test::csv_column(csv, "frame_in_clip") == std::vector<std::string>{"0", "1", "0", "1", "2"});
   CHECK(read_npy(out + "/d1.npy").rows() == 5);
 
   REQUIRE(test::run_cli("--clip walk '" + root + "/walk/*.obj' --clip run " + root + "/run -o " + out + " -d d1" +
                         fast) == 0);
   csv = test::read_text(out + "/frames.csv");
-  CHECK(csv_column(csv, "clip") == std::vector<std::string>{"walk", "walk", "walk", "run", "run"});
-  CHECK(csv_column(csv, "path")[2] == walk[2]);
+  CHECK(test::csv_column(csv, "clip") == std::vector<std::string>{"walk", "walk", "walk", "run", "run"});
+  CHECK(test::csv_column(csv, "path")[2] == walk[2]);
   const auto clips = nlohmann::json::parse(test::read_text(out + "/run.json"))["clips"];
   CHECK(clips.size() == 2);
   CHECK(clips[1]["name"] == "run");
@@ -166,7 +148,7 @@ TEST_CASE("on-error fail exits 1 keeping the finished frames, skip leaves the fr
   CHECK(read_npy(out + "/d2.npy").rows() == 4);
   const std::string csv = test::read_text(out + "/frames.csv");
   CHECK_THAT(csv, Contains(",failed,") && Contains("malformed face index"));
-  CHECK(csv_column(csv, "matrix_row") == std::vector<std::string>{"0", "1", "-1", "2", "3"});
+  CHECK(test::csv_column(csv, "matrix_row") == std::vector<std::string>{"0", "1", "-1", "2", "3"});
 }
 
 TEST_CASE("bad options give one clear line and exit 2") {

@@ -16,23 +16,6 @@ namespace {
 
 const std::string fast = " -q -d d1 --param d1.samples=5000 --no-transitions";
 
-/// The values of one column of frames.csv (no field there holds a comma).
-std::vector<std::string> csv_column(const std::string& csv, const std::string& name) {
-  std::vector<std::string> values;
-  std::istringstream lines(csv);
-  std::string line, field;
-  std::getline(lines, line);
-  std::istringstream header(line);
-  std::size_t column = 0;
-  while (std::getline(header, field, ',') && field != name) ++column;
-  while (std::getline(lines, line)) {
-    std::istringstream fields(line);
-    for (std::size_t k = 0; k <= column; ++k) std::getline(fields, field, ',');
-    values.push_back(field);
-  }
-  return values;
-}
-
 }  // namespace
 
 TEST_CASE("seqsim --clips runs the example manifest of sequences/clips on generated motions") {
@@ -47,10 +30,10 @@ TEST_CASE("seqsim --clips runs the example manifest of sequences/clips on genera
   std::string log;
   REQUIRE(test::run_cli("--clips " + root + "/sequences/clips/demo.clips -o " + out + fast, &log) == 0);
   const std::string csv = test::read_text(out + "/frames.csv");
-  CHECK(csv_column(csv, "clip") == std::vector<std::string>{"run-circle", "run-circle", "run-circle", "run-circle",
+  CHECK(test::csv_column(csv, "clip") == std::vector<std::string>{"run-circle", "run-circle", "run-circle", "run-circle",
                                                             "walk", "walk", "walk", "walk"});
-  CHECK(csv_column(csv, "frame_in_clip") == std::vector<std::string>{"0", "1", "2", "3", "0", "1", "2", "3"});
-  const std::vector<std::string> paths = csv_column(csv, "path");
+  CHECK(test::csv_column(csv, "frame_in_clip") == std::vector<std::string>{"0", "1", "2", "3", "0", "1", "2", "3"});
+  const std::vector<std::string> paths = test::csv_column(csv, "path");
   REQUIRE(paths.size() == 8);
   CHECK(fs::equivalent(paths[0], root + "/build/demo/run-circle/frame_0000.obj"));
   CHECK(fs::equivalent(paths[7], root + "/build/demo/walk/frame_0003.obj"));
@@ -65,13 +48,13 @@ TEST_CASE("seqsim --clips runs the example manifest of sequences/clips on genera
                         "/sequences/clips/../../build/demo/run-circle/*.obj' --clip walk " + root +
                         "/sequences/clips/../../build/demo/walk -o " + by_clip + fast) == 0);
   const std::string csv_by_clip = test::read_text(by_clip + "/frames.csv");
-  CHECK(csv_column(csv_by_clip, "path") == paths);
-  CHECK(csv_column(csv_by_clip, "clip") == csv_column(csv, "clip"));
+  CHECK(test::csv_column(csv_by_clip, "path") == paths);
+  CHECK(test::csv_column(csv_by_clip, "clip") == test::csv_column(csv, "clip"));
   CHECK(test::read_text(by_clip + "/d1.npy") == test::read_text(out + "/d1.npy"));
   const std::string relative = "cd " + root + "/sequences && " + std::string(SEQSIM_CLI_PATH) +
                                " --clips clips/demo.clips -o " + root + "/relative" + fast;
   CHECK(std::system(relative.c_str()) == 0);
-  CHECK(csv_column(test::read_text(root + "/relative/frames.csv"), "clip") == csv_column(csv, "clip"));
+  CHECK(test::csv_column(test::read_text(root + "/relative/frames.csv"), "clip") == test::csv_column(csv, "clip"));
 }
 
 TEST_CASE("Clip manifests combine with frame arguments and --clip: arguments, then manifests, then --clip") {
@@ -90,9 +73,9 @@ TEST_CASE("Clip manifests combine with frame arguments and --clip: arguments, th
   REQUIRE(test::run_cli(root + "/a/frame_1.obj --clip last " + root + "/b/frame_2.obj --clips " + root +
                         "/two.clips -o " + out + fast) == 0);
   const std::string csv = test::read_text(out + "/frames.csv");
-  CHECK(csv_column(csv, "clip") ==
+  CHECK(test::csv_column(csv, "clip") ==
         std::vector<std::string>{root + "/a", "second", "second", "second", "first", "first", "last"});
-  CHECK(csv_column(csv, "frame_in_clip") == std::vector<std::string>{"0", "0", "1", "2", "0", "1", "0"});
+  CHECK(test::csv_column(csv, "frame_in_clip") == std::vector<std::string>{"0", "0", "1", "2", "0", "1", "0"});
   CHECK(nlohmann::json::parse(test::read_text(out + "/run.json"))["clips"].size() == 4);
 }
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "seqsim/geometry/primitives.hpp"
+#include "seqsim/io/csv_table.hpp"
 
 namespace seqsim::test {
 
@@ -84,4 +85,12 @@ std::vector<std::string> write_breathing_sequence(const std::string& directory, 
   }
   return paths;
 }
+std::vector<std::string> csv_column(const std::string& csv, const std::string& name) {
+  const CsvTable table = parse_csv(csv, "frames.csv");
+  const std::size_t column = table.required_column(name);
+  std::vector<std::string> values;
+  for (const CsvRecord& record : table.records) values.push_back(record.fields[column]);
+  return values;
+}
+
 }  // namespace seqsim::test

@@ -35,6 +35,10 @@ int run_cli(const std::string& arguments, std::string* output = nullptr);
 /// Whether ../shared/data exists beside the checkout (real captures for optional tests).
 std::string shared_data_dir();
 
+/// The values of the column named \p name of CSV text (frames.csv), read with the project's
+/// CSV reader. \throw InputError when there is no such column.
+std::vector<std::string> csv_column(const std::string& csv, const std::string& name);
+
 }  // namespace seqsim::test
 
 namespace seqsim::test {
