@@ -185,22 +185,12 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
   return fit;
 }
 
-namespace {
-
-/// Zeroth, first and second moments of the posteriors about the weighted mean m of X:
-/// S0_k = sum_t p_t gamma_tk, S1_k = sum_t p_t gamma_tk (x_t - m), S2_k = ... (x_t - m)^2.
-/// Centring first keeps the expansions of (x - mu)^2 below well-conditioned.
-struct Moments {
-  Eigen::VectorXd s0;
-  Eigen::MatrixXd s1, s2;  // K x D
-  Eigen::MatrixXd centred_means;  // K x D: mu_k - m
-};
-
-Moments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& p) {
+PosteriorMoments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights) {
+  const Eigen::VectorXd p = normalised_weights(X, weights);
   const Eigen::MatrixXd g = gmm_posteriors(gmm, X).array().colwise() * p.array();  // T x K
   const Eigen::RowVectorXd m = p.transpose() * X;
   const Eigen::MatrixXd centred = X.rowwise() - m;
-  Moments out;
+  PosteriorMoments out;
   out.s0 = g.colwise().sum().transpose();
   out.s1 = g.transpose() * centred;
   out.s2 = g.transpose() * centred.cwiseAbs2();
@@ -208,12 +198,12 @@ Moments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, 
   return out;
 }
 
-}  // namespace
-
 Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
                               bool improved) {
-  const Eigen::VectorXd p = normalised_weights(X, weights);
-  const Moments moments = posterior_moments(gmm, X, p);
+  return fisher_vector(gmm, posterior_moments(gmm, X, weights), improved);
+}
+
+Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const PosteriorMoments& moments, bool improved) {
   const Eigen::Index k = gmm.components(), d = gmm.dimensions();
   Eigen::VectorXd fv = Eigen::VectorXd::Zero(2 * d * k);
   for (Eigen::Index c = 0; c < k; ++c) {
@@ -237,8 +227,10 @@ Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const Eigen::MatrixXd&
 
 Eigen::VectorXd super_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
                              double s, bool normalize) {
-  const Eigen::VectorXd p = normalised_weights(X, weights);
-  const Moments moments = posterior_moments(gmm, X, p);
+  return super_vector(gmm, posterior_moments(gmm, X, weights), s, normalize);
+}
+
+Eigen::VectorXd super_vector(const GaussianMixture& gmm, const PosteriorMoments& moments, double s, bool normalize) {
   const Eigen::Index k = gmm.components(), d = gmm.dimensions();
   Eigen::VectorXd sv = Eigen::VectorXd::Zero(k * (d + 1));
   for (Eigen::Index c = 0; c < k; ++c) {

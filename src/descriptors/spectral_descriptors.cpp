@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -293,9 +294,17 @@ class SpectralDescriptor final : public DescriptorWithParameters<SpectralParamet
     if (gmm.dimensions() != X.cols())
       throw NumericalError(name_ + ": the dictionary has " + std::to_string(gmm.dimensions()) +
                            " dimensions, the signature " + std::to_string(X.cols()));
-    if (E == SpectralEncoding::FisherVector) return fisher_vector(gmm, X, w, p.improved != 0);
+    // The posteriors are the encodings' cost: the Fisher and the super vector of one signature
+    // over one dictionary share them (the dictionary object, run-level or --dictionary, lives
+    // through the run, so its address identifies it).
+    const std::string key = "posterior-moments:" + signature_key(O, S, p, range) + ":" +
+                            std::to_string(p.area_weighted) + ":" +
+                            std::to_string(reinterpret_cast<std::uintptr_t>(&gmm));
+    const PosteriorMoments& moments =
+        frame.product<PosteriorMoments>(key, [&] { return posterior_moments(gmm, X, w); });
+    if (E == SpectralEncoding::FisherVector) return fisher_vector(gmm, moments, p.improved != 0);
     const double s = p.sv_mass_weight * gmm.variances.cwiseSqrt().mean();
-    return super_vector(gmm, X, w, s, p.sv_normalize != 0);
+    return super_vector(gmm, moments, s, p.sv_normalize != 0);
   }
 
   void set_dictionary(std::shared_ptr<const GaussianMixture> dictionary) override { dictionary_ = std::move(dictionary); }

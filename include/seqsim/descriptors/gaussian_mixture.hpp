@@ -69,6 +69,20 @@ Eigen::MatrixXd gmm_posteriors(const GaussianMixture& gmm, const Eigen::MatrixXd
 /// Mean log-likelihood of the rows of \p X under \p gmm, weighted by \p weights (empty = equal).
 double gmm_mean_log_likelihood(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights);
 
+/// What both encodings read of a sample: with p the normalised sample weights, gamma the
+/// posteriors and m = sum_t p_t x_t, the zeroth, first and second moments about m,
+/// S0_k = sum_t p_t gamma_tk, S1_k = sum_t p_t gamma_tk (x_t - m), S2_k = ... (x_t - m)^2, and
+/// the means about m (centring first keeps the expansions of (x - mu)^2 well-conditioned).
+/// Computing them once lets a Fisher and a super vector of one frame share the posteriors.
+struct PosteriorMoments {
+  Eigen::VectorXd s0;             ///< K
+  Eigen::MatrixXd s1, s2;         ///< K x D
+  Eigen::MatrixXd centred_means;  ///< K x D: mu_k - m
+};
+
+/// The moments of the rows of \p X (T x D) under \p gmm, weighted by \p weights (empty = 1/T).
+PosteriorMoments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights);
+
 /// Fisher Vector of the rows of \p X (KLBO paper eqs. 31 to 33), with 1/T replaced by the sample
 /// weights (empty = 1/T): [u_1 .. u_K, v_1 .. v_K], u_k and v_k of size D each,
 ///   u_jk = 1/sqrt(w_k) sum_t p_t gamma_tk (x_tj - mu_jk) / sigma_jk,
@@ -77,6 +91,8 @@ double gmm_mean_log_likelihood(const GaussianMixture& gmm, const Eigen::MatrixXd
 /// \return 2 D K values.
 Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
                               bool improved);
+/// The same from the sample's moments (posterior_moments).
+Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const PosteriorMoments& moments, bool improved);
 
 /// Super Vector of the rows of \p X (KLBO paper eqs. 34, 35; Zhou et al. 2010):
 /// [s_1, u_1, .., s_K, u_K] with p_k = sum_t p_t gamma_tk, s_k = s sqrt(p_k),
@@ -87,5 +103,7 @@ Eigen::VectorXd fisher_vector(const GaussianMixture& gmm, const Eigen::MatrixXd&
 /// \return K (D + 1) values.
 Eigen::VectorXd super_vector(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights,
                              double s, bool normalize);
+/// The same from the sample's moments (posterior_moments).
+Eigen::VectorXd super_vector(const GaussianMixture& gmm, const PosteriorMoments& moments, double s, bool normalize);
 
 }  // namespace seqsim
