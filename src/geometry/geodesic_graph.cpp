@@ -147,6 +147,20 @@ std::vector<Edge> linking_edges(const Vertices& V, const std::vector<std::vector
   return links;
 }
 
+/// The bucket width of the shortest-path queue: the 30% quantile of the positive arc lengths, so
+/// that few vertices improve again inside the bucket they are expanded in (on the crane frame
+/// each vertex was expanded 1.0003 times; 2%, 30% and 60% quantiles took 1.1, 1.0 and 1.15 times
+/// as long), but at least 1/4096 of \p extent (the bounding box diagonal), so that a mesh of many
+/// tiny edges does not need a huge number of buckets.
+double bucket_width(std::vector<double> lengths, double extent) {
+  lengths.erase(std::remove_if(lengths.begin(), lengths.end(), [](double l) { return !(l > 0.0); }), lengths.end());
+  if (lengths.empty()) return 1.0;
+  const auto at = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() * 3 / 10);
+  std::nth_element(lengths.begin(), at, lengths.end());
+  const double width = std::max(*at, extent / 4096.0);
+  return std::isfinite(width) && width > 0.0 ? width : 1.0;
+}
+
 }  // namespace
 
 GeodesicGraph::GeodesicGraph(const TriangleSoup& mesh, bool shortcut_edges, bool link_components)
@@ -237,78 +251,78 @@ GeodesicGraph::GeodesicGraph(const TriangleSoup& mesh, bool shortcut_edges, bool
     ++offsets_[static_cast<std::size_t>(e.b) + 1];
   }
   std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
-  arcs_.resize(offsets_.back());
+  targets_.resize(offsets_.back());
+  lengths_.resize(offsets_.back());
   std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
   for (const Edge& e : edges) {
-    arcs_[fill[static_cast<std::size_t>(e.a)]++] = {e.b, e.length};
-    arcs_[fill[static_cast<std::size_t>(e.b)]++] = {e.a, e.length};
+    const std::size_t at_a = fill[static_cast<std::size_t>(e.a)]++, at_b = fill[static_cast<std::size_t>(e.b)]++;
+    targets_[at_a] = e.b;
+    lengths_[at_a] = e.length;
+    targets_[at_b] = e.a;
+    lengths_[at_b] = e.length;
   }
+  const double extent = n ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm() : 0.0;
+  bucket_width_ = bucket_width(lengths_, extent);
+}
+
+std::vector<std::pair<int, double>> GeodesicGraph::arcs(int v) const {
+  std::vector<std::pair<int, double>> result;
+  const auto i = static_cast<std::size_t>(v);
+  for (std::size_t k = offsets_[i]; k < offsets_[i + 1]; ++k) result.emplace_back(targets_[k], lengths_[k]);
+  return result;
 }
 
 void GeodesicGraph::distances_from(int source, std::vector<double>& distances, Scratch& scratch) const {
   const auto n = static_cast<std::size_t>(vertex_count());
   distances.assign(n, std::numeric_limits<double>::infinity());
-  // Dijkstra with an indexed 4-ary heap and decrease-key: each vertex enters the heap once (a
-  // lazy binary heap of (distance, vertex) pairs took 1.6x as long on the crane frame).
-  std::vector<int>& heap = scratch.heap;
-  std::vector<int>& position = scratch.position;
-  heap.clear();
-  position.assign(n, -1);
+  // Label-correcting shortest paths with a bucket queue of width bucket_width_ (Dial; Dinitz;
+  // the sequential form of Meyer and Sanders' delta-stepping): bucket b holds the vertices whose
+  // distance fell into [b w, (b + 1) w) when they improved. Buckets are emptied in increasing
+  // order; a vertex is expanded when taken with a distance it was not yet expanded with, so one
+  // that improves again inside the current bucket is expanded again. Relaxing never lowers a
+  // distance below the current bucket (lengths are non-negative), so once the last bucket is
+  // empty no arc can shorten any distance. The result is then exactly the one Dijkstra gives:
+  // every distance is the smallest value over all paths of the lengths added in path order
+  // (floating-point addition is monotone), whatever order the vertices were expanded in.
+  std::vector<std::vector<int>>& buckets = scratch.buckets;
+  std::vector<double>& expanded = scratch.expanded;
+  std::vector<int>& improved = scratch.improved;
+  expanded.assign(n, std::numeric_limits<double>::infinity());
+  for (auto& bucket : buckets) bucket.clear();
   double* dist = distances.data();
-  auto sift_up = [&](std::size_t i) {
-    const int v = heap[i];
-    const double key = dist[v];
-    while (i > 0) {
-      const std::size_t parent = (i - 1) / 4;
-      if (!(key < dist[heap[parent]])) break;
-      heap[i] = heap[parent];
-      position[static_cast<std::size_t>(heap[i])] = static_cast<int>(i);
-      i = parent;
-    }
-    heap[i] = v;
-    position[static_cast<std::size_t>(v)] = static_cast<int>(i);
-  };
-  auto sift_down = [&](std::size_t i) {
-    const std::size_t size = heap.size();
-    const int v = heap[i];
-    const double key = dist[v];
-    for (;;) {
-      const std::size_t first = 4 * i + 1;
-      if (first >= size) break;
-      std::size_t best = first;
-      const std::size_t last = std::min(first + 4, size);
-      for (std::size_t c = first + 1; c < last; ++c)
-        if (dist[heap[c]] < dist[heap[best]]) best = c;
-      if (!(dist[heap[best]] < key)) break;
-      heap[i] = heap[best];
-      position[static_cast<std::size_t>(heap[i])] = static_cast<int>(i);
-      i = best;
-    }
-    heap[i] = v;
-    position[static_cast<std::size_t>(v)] = static_cast<int>(i);
-  };
+  double* done = expanded.data();
+  const int* targets = targets_.data();
+  const double* lengths = lengths_.data();
+  const std::size_t* offsets = offsets_.data();
+  const double inverse_width = 1.0 / bucket_width_;
   dist[source] = 0.0;
-  heap.push_back(source);
-  position[static_cast<std::size_t>(source)] = 0;
-  while (!heap.empty()) {
-    const int v = heap.front();
-    position[static_cast<std::size_t>(v)] = -2;  // settled
-    heap.front() = heap.back();
-    heap.pop_back();
-    if (!heap.empty()) sift_down(0);
-    const double d = dist[v];
-    const Arc* end = arcs_.data() + offsets_[static_cast<std::size_t>(v) + 1];
-    for (const Arc* arc = arcs_.data() + offsets_[static_cast<std::size_t>(v)]; arc != end; ++arc) {
-      const double candidate = d + arc->length;
-      if (candidate < dist[arc->target]) {
-        dist[arc->target] = candidate;
-        const int at = position[static_cast<std::size_t>(arc->target)];
-        if (at == -1) {
-          heap.push_back(arc->target);
-          sift_up(heap.size() - 1);
-        } else if (at >= 0) {
-          sift_up(static_cast<std::size_t>(at));  // settled vertices (-2) never improve
-        }
+  if (buckets.empty()) buckets.emplace_back();
+  buckets[0].push_back(source);
+  for (std::size_t b = 0; b < buckets.size(); ++b) {
+    for (std::size_t j = 0; j < buckets[b].size(); ++j) {
+      const int v = buckets[b][j];
+      const double d = dist[v];
+      if (done[v] == d) continue;  // expanded with this distance already
+      done[v] = d;
+      // Relax without branches (which of them improve is unpredictable), noting the improved.
+      const std::size_t first = offsets[v], end = offsets[v + 1];
+      if (end - first > improved.size()) improved.resize(end - first);
+      int* noted = improved.data();
+      std::size_t count = 0;
+      for (std::size_t k = first; k != end; ++k) {
+        const int t = targets[k];
+        const double candidate = d + lengths[k];
+        const double current = dist[t];
+        const bool better = candidate < current;
+        dist[t] = better ? candidate : current;
+        noted[count] = t;
+        count += better;
+      }
+      for (std::size_t i = 0; i < count; ++i) {
+        const int t = noted[i];
+        const auto slot = static_cast<std::size_t>(dist[t] * inverse_width);
+        if (slot >= buckets.size()) buckets.resize(slot + 1);
+        buckets[slot].push_back(t);
       }
     }
   }

@@ -8,6 +8,7 @@
 /// Cohen-Or, "Pose-oblivious shape signature", TVCG 2007, section V (with linking edges).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "seqsim/geometry/triangle_soup.hpp"
@@ -41,21 +42,24 @@ class GeodesicGraph {
 
   /// Reusable buffers for distances_from(), one per thread.
   struct Scratch {
-    std::vector<int> heap;      // vertices, a 4-ary min-heap on their distance
-    std::vector<int> position;  // each vertex's index in heap, -1 when not in it
+    std::vector<std::vector<int>> buckets;  // the bucket queue of distances_from()
+    std::vector<double> expanded;           // the distance each vertex was last expanded with
+    std::vector<int> improved;              // the arcs' targets that one expansion improved
   };
   /// Shortest-path lengths from \p source to every vertex (infinity where unreachable) into
-  /// \p distances (resized to vertex_count()).
+  /// \p distances (resized to vertex_count()): exactly Dijkstra's, the smallest sum over all paths
+  /// of their arc lengths added in path order (label-correcting with a bucket queue, see the
+  /// source).
   void distances_from(int source, std::vector<double>& distances, Scratch& scratch) const;
+  /// The arcs leaving mesh vertex \p v: (mesh vertex, length), for tests.
+  std::vector<std::pair<int, double>> arcs(int v) const;
 
  private:
   Vertices positions_;
-  struct Arc {
-    int target;
-    double length;
-  };
   std::vector<std::size_t> offsets_;  // #V + 1
-  std::vector<Arc> arcs_;             // the arcs leaving vertex v: [offsets_[v], offsets_[v + 1])
+  std::vector<int> targets_;          // the arcs leaving vertex v: [offsets_[v], offsets_[v + 1])
+  std::vector<double> lengths_;
+  double bucket_width_ = 1.0;  // of the shortest-path bucket queue
   std::vector<char> on_surface_;
   int surface_vertices_ = 0;
   int components_ = 0;
