@@ -114,43 +114,38 @@ void RayScene::commit() {
 }
 
 void RayScene::intersect(const Ray* rays, RayHit* hits, std::size_t count) const {
-  constexpr std::size_t batch = 64;
-  alignas(16) RTCRayHit stream[batch];
+  // One ray at a time (rtcIntersect1). A cone's rays share their origin but spread over 120
+  // degrees, too little alike for packets: on the crane frame rtcIntersect1M streams of a cone's
+  // 50 rays and rtcIntersect16 packets (also of rays sorted by direction over blocks of
+  // neighbouring vertices) were 15-30% slower than single rays, and the hits are the same.
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  for (std::size_t start = 0; start < count; start += batch) {
-    const std::size_t n = std::min(batch, count - start);
-    for (std::size_t k = 0; k < n; ++k) {
-      const Ray& ray = rays[start + k];
-      RTCRayHit& r = stream[k];
-      r.ray.org_x = ray.origin[0];
-      r.ray.org_y = ray.origin[1];
-      r.ray.org_z = ray.origin[2];
-      r.ray.dir_x = ray.direction[0];
-      r.ray.dir_y = ray.direction[1];
-      r.ray.dir_z = ray.direction[2];
-      r.ray.tnear = ray.t_near;
-      r.ray.tfar = ray.t_far;
-      r.ray.time = 0.0f;
-      r.ray.mask = 0xFFFFFFFFu;
-      r.ray.id = static_cast<unsigned>(k);
-      r.ray.flags = 0;
-      r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      r.hit.primID = RTC_INVALID_GEOMETRY_ID;
-      r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    }
-    rtcIntersect1M(static_cast<RTCScene>(scene_), &context, stream, static_cast<unsigned>(n), sizeof(RTCRayHit));
-    for (std::size_t k = 0; k < n; ++k) {
-      const RTCRayHit& r = stream[k];
-      RayHit& hit = hits[start + k];
-      if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-        hit.face = -1;
-        hit.distance = 0.0f;
-      } else {
-        hit.face = static_cast<int>(r.hit.primID);
-        hit.distance = r.ray.tfar;
-      }
+  RTCRayHit r;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Ray& ray = rays[k];
+    r.ray.org_x = ray.origin[0];
+    r.ray.org_y = ray.origin[1];
+    r.ray.org_z = ray.origin[2];
+    r.ray.dir_x = ray.direction[0];
+    r.ray.dir_y = ray.direction[1];
+    r.ray.dir_z = ray.direction[2];
+    r.ray.tnear = ray.t_near;
+    r.ray.tfar = ray.t_far;
+    r.ray.time = 0.0f;
+    r.ray.mask = 0xFFFFFFFFu;
+    r.ray.id = 0;
+    r.ray.flags = 0;
+    r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    r.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(static_cast<RTCScene>(scene_), &context, &r);
+    RayHit& hit = hits[k];
+    if (r.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      hit.face = -1;
+      hit.distance = 0.0f;
+    } else {
+      hit.face = static_cast<int>(r.hit.primID);
+      hit.distance = r.ray.tfar;
     }
   }
 }

@@ -128,6 +128,12 @@ Eigen::VectorXd shape_diameter_at_points(const RayScene& scene, const TriangleSo
   const Eigen::Vector3d extent = bounding_box_extent(mesh);
   const auto t_near = static_cast<float>(1e-5 * extent.norm());
   std::atomic<std::int64_t> cast{0}, missed{0}, rejected{0}, without{0};
+  // (b - a) x (c - a) of every face, once: hits test it against their ray.
+  std::vector<Eigen::Vector3d> face_normals(static_cast<std::size_t>(mesh.F.rows()));
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    face_normals[static_cast<std::size_t>(f)] = (b - a).cross(c - a);
+  }
 
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, count, 32), [&](const tbb::blocked_range<Eigen::Index>& range) {
     std::vector<Ray> rays(pattern.size());
@@ -170,11 +176,9 @@ Eigen::VectorXd shape_diameter_at_points(const RayScene& scene, const TriangleSo
           ++local_missed;
           continue;
         }
-        const auto f = static_cast<Eigen::Index>(hits[k].face);
-        const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
         // Accept only exits: the hit triangle's outward normal along the ray (section IV: ignore
         // intersections whose normal points like the origin's).
-        if (!(sign * (b - a).cross(c - a).dot(directions[k]) > 0.0)) {
+        if (!(sign * face_normals[static_cast<std::size_t>(hits[k].face)].dot(directions[k]) > 0.0)) {
           ++local_rejected;
           continue;
         }

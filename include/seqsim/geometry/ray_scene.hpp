@@ -43,8 +43,8 @@ class RayScene {
   /// a BVH refit for a refittable scene, a rebuild otherwise. \pre V.rows() == vertex_count().
   void update_vertices(const Vertices& V);
 
-  /// Closest hits of \p count rays (any count; cast as Embree ray streams of coherent rays,
-  /// e.g. one cone from one origin).
+  /// Closest hits of \p count rays (any count; cast one by one with rtcIntersect1, which was
+  /// faster than streams or packets for the spread cones of the shape diameter).
   void intersect(const Ray* rays, RayHit* hits, std::size_t count) const;
 
   Eigen::Index vertex_count() const { return vertex_count_; }
