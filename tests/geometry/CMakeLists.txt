@@ -4,6 +4,7 @@ seqsim_module_tests(geometry
   eigen_solver_test.cpp
   geodesic_graph_test.cpp
   laplacian_test.cpp
+  mean_value_coordinates_test.cpp
   primitives_test.cpp
   ray_scene_test.cpp
   shape_diameter_test.cpp

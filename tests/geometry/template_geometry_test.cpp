@@ -65,7 +65,10 @@ TEST_CASE("template normalisation steps can be switched off") {
 }
 
 TEST_CASE("template mean-value interpolation reproduces linear functions inside and outside closed meshes") {
-  // Ju, Schaefer, Warren 2005: linear precision, everywhere off the surface.
+  // Ju, Schaefer, Warren 2005: linear precision, everywhere off the surface, of the exact
+  // evaluation (the far field's is tested in mean_value_coordinates_test.cpp).
+  MeanValueOptions exact;
+  exact.far_field = 0.0;
   const std::vector<std::pair<std::string, TriangleSoup>> shapes = {
       {"icosphere", icosphere(2)},
       {"box", box(Eigen::Vector3d(2.0, 1.0, 0.6), 3)},
@@ -88,7 +91,7 @@ TEST_CASE("template mean-value interpolation reproduces linear functions inside 
     else
       points << 0.0, 0.0, 0.0, 0.2, -0.1, 0.1, -0.3, 0.2, 0.05, 0.1, 0.1, -0.2,  // inside
           3.0, 1.0, -2.0, 0.0, 5.0, 0.0;                                          // outside
-    const Eigen::MatrixXd out = mean_value_interpolate(mesh, values, points);
+    const Eigen::MatrixXd out = mean_value_interpolate(mesh, values, points, exact);
     for (Eigen::Index q = 0; q < points.rows(); ++q) {
       const Eigen::RowVector3d p = points.row(q);
       INFO("point " << p);
