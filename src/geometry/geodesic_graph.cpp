@@ -295,12 +295,20 @@ void GeodesicGraph::distances_from(int source, std::vector<double>& distances, S
   const double* lengths = lengths_.data();
   const std::size_t* offsets = offsets_.data();
   const double inverse_width = 1.0 / bucket_width_;
+  // Arcs are prefetched for the vertex this many places ahead in the bucket (the arc arrays
+  // outgrow a core's L2 cache; 4 gained about 15% on the crane frame, 2, 8 and 16 less).
+  constexpr std::size_t lookahead = 4;
   dist[source] = 0.0;
   if (buckets.empty()) buckets.emplace_back();
   buckets[0].push_back(source);
   for (std::size_t b = 0; b < buckets.size(); ++b) {
     for (std::size_t j = 0; j < buckets[b].size(); ++j) {
       const int v = buckets[b][j];
+      if (j + lookahead < buckets[b].size()) {
+        const std::size_t ahead = offsets[buckets[b][j + lookahead]];
+        __builtin_prefetch(targets + ahead);
+        __builtin_prefetch(lengths + ahead);
+      }
       const double d = dist[v];
       if (done[v] == d) continue;  // expanded with this distance already
       done[v] = d;
