@@ -5,16 +5,23 @@
 // 642 template vertices, expansion). The frame is $SEQSIM_TEMPLATE_MESH (e.g. a crane or
 // elephant-gallop frame), else a 10,242-vertex icosphere so that the benchmark always runs.
 //
+// template_mvc_interpolation times the mean-value mapping alone, exact and with the far field.
+//
 //   SEQSIM_TEMPLATE_MESH=/tmp/data/crane/mesh_0000.obj build-tmpl/bench/seqsim_bench --benchmark_filter=template
 
 #include <benchmark/benchmark.h>
+#include <Eigen/Geometry>
+
+#include <tbb/global_control.h>
 
 #include <cstdlib>
+#include <string>
 
 #include "seqsim/descriptors/template_basis.hpp"
 #include "seqsim/descriptors/template_descriptors.hpp"
 #include "seqsim/geometry/decimation.hpp"
 #include "seqsim/geometry/frame_normalization.hpp"
+#include "seqsim/geometry/mean_value_coordinates.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 
@@ -72,5 +79,29 @@ void template_descriptor_frame(benchmark::State& state) {
   state.counters["frame_vertices"] = static_cast<double>(mesh.V.rows());
 }
 BENCHMARK(template_descriptor_frame)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Mean-value interpolation alone, of the distance to the centre (the family's default feature) of
+/// the normalised frame. Args: points (0: the 642-vertex template sphere, 1: the frame decimated
+/// to 500 vertices and turned, standing in for the first frame on a later one) and evaluation (0 exact,
+/// 1 the default far field). Single-threaded, so CPU time is the cost per frame on one core.
+void template_mvc_interpolation(benchmark::State& state) {
+  const TriangleSoup& raw = template_bench_mesh();
+  const TriangleSoup mesh = normalized(raw, frame_normalization(raw));
+  const TriangleSoup sphere = icosphere(3, 1.0);
+  Vertices points = state.range(0) == 0 ? Vertices(normalized(sphere, frame_normalization(sphere)).V)
+                                        : Vertices(decimated(mesh, 500).V);
+  // The first frame's vertices lie near, not on, a later frame: turned by 0.2 rad about y here
+  // (on the frame itself every point would take a vertex's value).
+  if (state.range(0) == 1) points = points * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose();
+  const Eigen::MatrixXd values = mesh.V.rowwise().norm();
+  MeanValueOptions options;
+  if (state.range(1) == 0) options.far_field = 0.0;
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state) benchmark::DoNotOptimize(mean_value_interpolate(mesh, values, points, options).data());
+  state.SetLabel(std::string(state.range(0) == 0 ? "sphere" : "frame") + (state.range(1) == 0 ? " exact" : " far field"));
+  state.counters["faces"] = static_cast<double>(mesh.F.rows());
+  state.counters["points"] = static_cast<double>(points.rows());
+}
+BENCHMARK(template_mvc_interpolation)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 }  // namespace
