@@ -192,7 +192,7 @@ TEST_CASE("mean-value interpolation gives the same bits for any number of thread
   }
 }
 
-TEST_CASE("mean-value interpolation rejects a far-field ratio outside [0, 1)") {
+TEST_CASE("mean-value interpolation rejects a far-field ratio below 0 or not below 1") {
   const TriangleSoup mesh = icosphere(1);
   const Eigen::MatrixXd values = Eigen::MatrixXd::Ones(mesh.V.rows(), 1);
   const Vertices points = Vertices::Zero(1, 3);
