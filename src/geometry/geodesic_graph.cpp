@@ -149,7 +149,7 @@ std::vector<Edge> linking_edges(const Vertices& V, const std::vector<std::vector
 
 /// The bucket width of the shortest-path queue: the 30% quantile of the positive arc lengths, so
 /// that few vertices improve again inside the bucket they are expanded in (on the crane frame
-/// each vertex was expanded 1.0003 times; 2%, 30% and 60% quantiles took 1.1, 1.0 and 1.15 times
+/// each vertex was expanded 1.002 times; 2%, 30% and 60% quantiles took 1.1, 1.0 and 1.15 times
 /// as long), but at least 1/4096 of \p extent (the bounding box diagonal), so that a mesh of many
 /// tiny edges does not need a huge number of buckets.
 double bucket_width(std::vector<double> lengths, double extent) {
