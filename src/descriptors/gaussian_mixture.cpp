@@ -26,11 +26,20 @@ Eigen::VectorXd normalised_weights(const Eigen::MatrixXd& X, const Eigen::Vector
   return weights / total;
 }
 
-/// T x K log(w_k N(x_t; mu_k, Sigma_k)).
-Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& X) {
+/// [X, X^2]: T x 2D, the samples and their squares side by side, so that each EM step is one
+/// matrix product for the log joints and one for the statistics.
+Eigen::MatrixXd with_squares(const Eigen::MatrixXd& X) {
+  Eigen::MatrixXd out(X.rows(), 2 * X.cols());
+  out << X, X.cwiseAbs2();
+  return out;
+}
+
+/// T x K log(w_k N(x_t; mu_k, Sigma_k)) from \p XX = with_squares(X).
+Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& XX) {
   const Eigen::Index k = gmm.components(), d = gmm.dimensions();
-  if (X.cols() != d)
-    throw NumericalError("gmm: samples have " + std::to_string(X.cols()) + " dimensions, the mixture " + std::to_string(d));
+  if (XX.cols() != 2 * d)
+    throw NumericalError("gmm: samples have " + std::to_string(XX.cols() / 2) + " dimensions, the mixture " +
+                         std::to_string(d));
   const Eigen::MatrixXd inverse = gmm.variances.cwiseInverse();  // K x D
   Eigen::RowVectorXd constant(k);
   for (Eigen::Index c = 0; c < k; ++c) {
@@ -38,8 +47,11 @@ Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& X) 
     const double quadratic = (gmm.means.row(c).array().square() * inverse.row(c).array()).sum();
     constant[c] = (gmm.weights[c] > 0.0 ? std::log(gmm.weights[c]) : minus_infinity) - 0.5 * (log_det + quadratic);
   }
-  // -1/2 sum_d (x^2 - 2 x mu + mu^2) / sigma^2, the mu^2 part in the constant.
-  Eigen::MatrixXd out = -0.5 * (X.cwiseAbs2() * inverse.transpose()) + X * gmm.means.cwiseProduct(inverse).transpose();
+  // -1/2 sum_d (x^2 - 2 x mu + mu^2) / sigma^2, the mu^2 part in the constant: [x, x^2] times
+  // [mu / sigma^2, -1/2 sigma^2].
+  Eigen::MatrixXd coefficients(2 * d, k);
+  coefficients << gmm.means.cwiseProduct(inverse).transpose(), -0.5 * inverse.transpose();
+  Eigen::MatrixXd out = XX * coefficients;
   out.rowwise() += constant;
   return out;
 }
@@ -123,14 +135,14 @@ GaussianMixture kmeans_initialisation(const Eigen::MatrixXd& X, const Eigen::Vec
 }  // namespace
 
 Eigen::MatrixXd gmm_posteriors(const GaussianMixture& gmm, const Eigen::MatrixXd& X) {
-  Eigen::MatrixXd posterior = log_joint(gmm, X);
+  Eigen::MatrixXd posterior = log_joint(gmm, with_squares(X));
   normalise_rows(posterior);
   return posterior;
 }
 
 double gmm_mean_log_likelihood(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights) {
   const Eigen::VectorXd p = normalised_weights(X, weights);
-  Eigen::MatrixXd posterior = log_joint(gmm, X);
+  Eigen::MatrixXd posterior = log_joint(gmm, with_squares(X));
   return normalise_rows(posterior).dot(p);
 }
 
@@ -155,15 +167,16 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
 
   GmmFit fit;
   fit.mixture = kmeans_initialisation(X, p, k, floor, options.seed);
-  Eigen::MatrixXd posterior = log_joint(fit.mixture, X);
+  const Eigen::MatrixXd XX = with_squares(X);
+  Eigen::MatrixXd posterior = log_joint(fit.mixture, XX);
   double current = normalise_rows(posterior).dot(p);
   fit.log_likelihood.push_back(current);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     // M-step (Sanchez et al. 2013, appendix A), weighted by p.
     const Eigen::MatrixXd responsibility = posterior.array().colwise() * p.array();  // T x K
     const Eigen::VectorXd mass = responsibility.colwise().sum().transpose();
-    const Eigen::MatrixXd first = responsibility.transpose() * X;                     // K x D
-    const Eigen::MatrixXd second = responsibility.transpose() * X.cwiseAbs2();        // K x D
+    const Eigen::MatrixXd statistics = responsibility.transpose() * XX;  // K x 2D: [sum r x, sum r x^2]
+    const auto first = statistics.leftCols(d), second = statistics.rightCols(d);
     for (Eigen::Index c = 0; c < k; ++c) {
       fit.mixture.weights[c] = mass[c];
       if (!(mass[c] > 1e-300)) continue;  // no samples: the component is dead, its parameters unused
@@ -172,7 +185,7 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
       fit.mixture.variances.row(c) = variance.cwiseMax(floor);
     }
     fit.mixture.weights /= fit.mixture.weights.sum();
-    posterior = log_joint(fit.mixture, X);
+    posterior = log_joint(fit.mixture, XX);
     const double next = normalise_rows(posterior).dot(p);
     fit.log_likelihood.push_back(next);
     fit.iterations = iteration;
@@ -190,10 +203,11 @@ PosteriorMoments posterior_moments(const GaussianMixture& gmm, const Eigen::Matr
   const Eigen::MatrixXd g = gmm_posteriors(gmm, X).array().colwise() * p.array();  // T x K
   const Eigen::RowVectorXd m = p.transpose() * X;
   const Eigen::MatrixXd centred = X.rowwise() - m;
+  const Eigen::MatrixXd statistics = g.transpose() * with_squares(centred);  // K x 2D
   PosteriorMoments out;
   out.s0 = g.colwise().sum().transpose();
-  out.s1 = g.transpose() * centred;
-  out.s2 = g.transpose() * centred.cwiseAbs2();
+  out.s1 = statistics.leftCols(X.cols());
+  out.s2 = statistics.rightCols(X.cols());
   out.centred_means = gmm.means.rowwise() - m;
   return out;
 }
