@@ -1,8 +1,7 @@
 #include "seqsim/descriptors/d1_shape_distribution.hpp"
 
 #include "seqsim/core/error.hpp"
-#include "seqsim/descriptors/sampled_histogram.hpp"
-#include "seqsim/geometry/surface_sampler.hpp"
+#include "seqsim/descriptors/shape_histogram.hpp"
 
 namespace seqsim {
 
@@ -25,12 +24,9 @@ std::string_view D1ShapeDistribution::citation() const {
 
 Eigen::VectorXd D1ShapeDistribution::compute(const FrameContext& frame) const {
   if (!(frame.total_area() > 0.0)) throw NumericalError("d1: the surface has zero area");
-  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
-  const Eigen::Vector3d centre = frame.surface_centroid();
-  const double upper = params_.radius * frame.reference_length();
-  return sampled_histogram(params_.samples, params_.bins, frame.seed(), hash_name(name()), [&](Rng& rng) {
-    return clamped_bin((sampler.sample(rng) - centre).norm(), upper, params_.bins);
-  });
+  // The distances to the surface centroid of the frame's shared sample: the shell histogram.
+  return shell_histogram(shared_surface_points(frame, params_.samples), params_.radius * frame.reference_length(),
+                         params_.bins);
 }
 
 }  // namespace seqsim

@@ -2,7 +2,7 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/sampled_histogram.hpp"
-#include "seqsim/geometry/surface_sampler.hpp"
+#include "seqsim/descriptors/shape_histogram.hpp"
 
 namespace seqsim {
 
@@ -25,12 +25,16 @@ std::string_view D2ShapeDistribution::citation() const {
 
 Eigen::VectorXd D2ShapeDistribution::compute(const FrameContext& frame) const {
   if (!(frame.total_area() > 0.0)) throw NumericalError("d2: the surface has zero area");
-  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
+  // N pairs from the frame's shared sample of N independent points: point k with point k + 1
+  // (cyclically). Each pair is two independent uniform surface points, as Osada et al. draw
+  // them, and no pair repeats; neighbouring pairs share a point, which leaves the histogram
+  // unbiased and costs a little variance at N = 1 million.
+  const Vertices& points = shared_surface_points(frame, params_.samples).points;
+  const Eigen::Index n = points.rows();
   const double upper = params_.range * frame.reference_length();
-  return sampled_histogram(params_.samples, params_.bins, frame.seed(), hash_name(name()), [&](Rng& rng) {
-    const Eigen::Vector3d a = sampler.sample(rng);
-    const Eigen::Vector3d b = sampler.sample(rng);
-    return clamped_bin((a - b).norm(), upper, params_.bins);
+  return counted_histogram(n, params_.bins, [&](Eigen::Index k) {
+    const Eigen::Index next = k + 1 == n ? 0 : k + 1;
+    return clamped_bin((points.row(k) - points.row(next)).norm(), upper, params_.bins);
   });
 }
 

@@ -22,22 +22,19 @@ int clamped_bin(double value, double upper, int bins) {
   return static_cast<int>(scaled);
 }
 
-Eigen::VectorXd sampled_histogram(int samples, int bins, std::uint64_t seed, std::uint64_t stream,
-                                  const std::function<int(Rng&)>& draw_bin) {
-  constexpr int chunk_size = 1 << 15;
-  const int chunks = (samples + chunk_size - 1) / chunk_size;
+Eigen::VectorXd counted_histogram(Eigen::Index count, int bins, const std::function<int(Eigen::Index)>& bin_of) {
+  if (count <= 0) throw NumericalError("a histogram of no values");
+  constexpr Eigen::Index chunk_size = 1 << 15;
+  const Eigen::Index chunks = (count + chunk_size - 1) / chunk_size;
   std::vector<std::int64_t> counts(static_cast<std::size_t>(chunks) * static_cast<std::size_t>(bins), 0);
-  tbb::parallel_for(0, chunks, [&](int chunk) {
-    Rng rng(derive_seed(seed, 0, stream, static_cast<std::uint64_t>(chunk)));
+  tbb::parallel_for(Eigen::Index{0}, chunks, [&](Eigen::Index chunk) {
     std::int64_t* local = counts.data() + static_cast<std::size_t>(chunk) * static_cast<std::size_t>(bins);
-    const int count = std::min(chunk_size, samples - chunk * chunk_size);
-    for (int k = 0; k < count; ++k) ++local[draw_bin(rng)];
+    const Eigen::Index last = std::min(count, (chunk + 1) * chunk_size);
+    for (Eigen::Index k = chunk * chunk_size; k < last; ++k) ++local[bin_of(k)];
   });
   Eigen::VectorXd histogram = Eigen::VectorXd::Zero(bins);
-  for (int chunk = 0; chunk < chunks; ++chunk)
-    for (int b = 0; b < bins; ++b)
-      histogram[b] += static_cast<double>(counts[static_cast<std::size_t>(chunk) * static_cast<std::size_t>(bins) + static_cast<std::size_t>(b)]);
-  return histogram / static_cast<double>(samples);
+  for (std::size_t i = 0; i < counts.size(); ++i) histogram[static_cast<Eigen::Index>(i % static_cast<std::size_t>(bins))] += static_cast<double>(counts[i]);
+  return histogram / static_cast<double>(count);
 }
 
 }  // namespace seqsim

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "seqsim/core/error.hpp"
@@ -21,7 +22,7 @@ WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint6
   const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
   WeightedPoints out;
   out.points.resize(samples, 3);
-  constexpr int chunk_size = 1 << 15;  // as sampled_histogram(): fixed chunks, one generator each
+  constexpr int chunk_size = 1 << 15;  // fixed chunks, one generator each
   const int chunks = (samples + chunk_size - 1) / chunk_size;
   tbb::parallel_for(0, chunks, [&](int chunk) {
     Rng rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk)));
@@ -31,6 +32,11 @@ WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint6
   out.weights = Eigen::VectorXd::Constant(samples, 1.0 / samples);
   out.centre = frame.surface_centroid();
   return out;
+}
+
+const WeightedPoints& shared_surface_points(const FrameContext& frame, int samples) {
+  return frame.product<WeightedPoints>("surface-points:" + std::to_string(samples),
+                                       [&] { return surface_points(frame, samples, hash_name("surface-points")); });
 }
 
 void describe(ParameterList& list, VolumeSamplingParameters& volume) {
@@ -98,6 +104,11 @@ SphericalAxes principal_axes(const WeightedPoints& points) {
   return axes;
 }
 
+const SphericalAxes& shared_surface_axes(const FrameContext& frame, int samples) {
+  return frame.product<SphericalAxes>("surface-principal-axes:" + std::to_string(samples),
+                                      [&] { return principal_axes(shared_surface_points(frame, samples)); });
+}
+
 Eigen::Index SphericalGrid::bin(const Eigen::Vector3d& d, const SphericalAxes& axes) const {
   const Eigen::Vector3d p = axes * d;
   const double r = p.norm();
@@ -109,6 +120,48 @@ Eigen::Index SphericalGrid::bin(const Eigen::Vector3d& d, const SphericalAxes& a
   if (azimuth_angle < 0.0) azimuth_angle += 2.0 * M_PI;
   const int azimuth = std::clamp(static_cast<int>(azimuth_angle * (azimuth_bins / (2.0 * M_PI))), 0, azimuth_bins - 1);
   return index(shell, polar, azimuth);
+}
+
+SphericalBinner::SphericalBinner(const SphericalGrid& grid) : grid_(grid) {
+  for (int k = 1; k < grid.polar_bins; ++k) polar_edges_.push_back(std::cos(k * M_PI / grid.polar_bins));
+  for (int k = 0; k <= grid.azimuth_bins; ++k) {
+    const double angle = 2.0 * M_PI * k / grid.azimuth_bins;
+    edge_x_.push_back(k == grid.azimuth_bins ? 1.0 : std::cos(angle));
+    edge_y_.push_back(k == grid.azimuth_bins ? 0.0 : std::sin(angle));
+  }
+}
+
+Eigen::Index SphericalBinner::bin(const Eigen::Vector3d& p) const {
+  const double r = p.norm();
+  if (!(r > 0.0)) return 0;
+  const int shell = clamped_bin(r, grid_.outer_radius, grid_.shells);
+  // acos is decreasing: the polar bin counts the edges whose cosine is at least p_z / r.
+  const double z = std::clamp(p[2] / r, -1.0, 1.0);
+  const int polar = static_cast<int>(
+      std::upper_bound(polar_edges_.begin(), polar_edges_.end(), z, [](double v, double edge) { return v > edge; }) -
+      polar_edges_.begin());
+  const int n = grid_.azimuth_bins;
+  const double x = p[0], y = p[1];
+  if (x == 0.0 && y == 0.0) return grid_.index(shell, polar, 0);  // atan2(0, 0) = 0
+  if (n <= 2) {  // edges half a turn apart or more: the sector test below needs less
+    double angle = std::atan2(y, x);
+    if (angle < 0.0) angle += 2.0 * M_PI;
+    return grid_.index(shell, polar, std::clamp(static_cast<int>(angle * (n / (2.0 * M_PI))), 0, n - 1));
+  }
+  // Estimate: atan of the smaller over the larger magnitude by a cubic-in-t^2 polynomial (error
+  // below 1e-4 rad), unfolded to [0, 2 pi); any error under a bin width is corrected below.
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double t = std::min(ax, ay) / std::max(ax, ay), s = t * t;
+  double angle = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * t + t;
+  if (ay > ax) angle = 0.5 * M_PI - angle;
+  if (x < 0.0) angle = M_PI - angle;
+  if (y < 0.0) angle = 2.0 * M_PI - angle;
+  int k = std::clamp(static_cast<int>(angle * (n / (2.0 * M_PI))), 0, n - 1);
+  // p is in sector k when it is on or left of edge k and right of edge k + 1.
+  const auto left_of = [&](int edge) { return edge_x_[static_cast<std::size_t>(edge)] * y - edge_y_[static_cast<std::size_t>(edge)] * x >= 0.0; };
+  if (!left_of(k)) k = k == 0 ? n - 1 : k - 1;
+  else if (left_of(k + 1)) k = k + 1 == n ? 0 : k + 1;
+  return grid_.index(shell, polar, k);
 }
 
 namespace {
@@ -133,7 +186,8 @@ Eigen::VectorXd accumulate(const WeightedPoints& points, Eigen::Index bins, BinO
 
 Eigen::VectorXd spherical_histogram(const WeightedPoints& points, const SphericalAxes& axes,
                                     const SphericalGrid& grid) {
-  return accumulate(points, grid.size(), [&](const Eigen::Vector3d& d) { return grid.bin(d, axes); });
+  const SphericalBinner binner(grid);
+  return accumulate(points, grid.size(), [&](const Eigen::Vector3d& d) { return binner.bin(axes * d); });
 }
 
 Eigen::VectorXd shell_histogram(const WeightedPoints& points, double outer, int shells) {

@@ -2,8 +2,6 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
-#include "seqsim/descriptors/sampled_histogram.hpp"
-#include "seqsim/geometry/surface_sampler.hpp"
 
 namespace seqsim {
 namespace {
@@ -16,18 +14,6 @@ std::string histogram_name(HistogramSampling sampling, HistogramPartition partit
     case HistogramPartition::spherical_rotation: return prefix + "spherical-rotation";
   }
   return prefix;
-}
-
-/// SHss: each sample binned as it is drawn (sampled_histogram), no point set kept.
-Eigen::VectorXd surface_shell_histogram(const FrameContext& frame, const ShapeHistogramParameters& p,
-                                        std::uint64_t stream) {
-  if (!(frame.total_area() > 0.0)) throw NumericalError("surface-shell: the surface has zero area");
-  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
-  const Eigen::Vector3d centre = frame.surface_centroid();
-  const double outer = p.bins.radius * frame.reference_length();
-  return sampled_histogram(p.samples, p.bins.shells, frame.seed(), stream, [&](Rng& rng) {
-    return clamped_bin((sampler.sample(rng) - centre).norm(), outer, p.bins.shells);
-  });
 }
 
 }  // namespace
@@ -82,15 +68,15 @@ void ShapeHistogram::check(const ShapeHistogramParameters& p) const {
 
 Eigen::VectorXd ShapeHistogram::compute(const FrameContext& frame) const {
   const double length = frame.reference_length();
-  const std::uint64_t stream = hash_name(name());
-  if (sampling_ == HistogramSampling::surface && partition_ == HistogramPartition::shells)
-    return surface_shell_histogram(frame, params_, stream);
-  const WeightedPoints points = sampling_ == HistogramSampling::surface ? surface_points(frame, params_.samples, stream)
-                                                                        : volume_points(frame, params_.volume);
+  const bool surface = sampling_ == HistogramSampling::surface;
+  WeightedPoints volume;
+  if (!surface) volume = volume_points(frame, params_.volume);
+  const WeightedPoints& points = surface ? shared_surface_points(frame, params_.samples) : volume;
   switch (partition_) {
     case HistogramPartition::shells: return shell_histogram(points, params_.bins.radius * length, params_.bins.shells);
     case HistogramPartition::spherical_pca:
-      return spherical_histogram(points, principal_axes(points), spherical_grid(params_.bins, length));
+      return spherical_histogram(points, surface ? shared_surface_axes(frame, params_.samples) : principal_axes(points),
+                                 spherical_grid(params_.bins, length));
     case HistogramPartition::spherical_rotation:
       return rotation_histogram_vector(points, params_.bins, params_.search, length, frame.reference().up_axis);
   }

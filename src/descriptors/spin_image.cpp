@@ -29,8 +29,8 @@ std::string_view SpinImage::citation() const {
 }
 
 Eigen::VectorXd SpinImage::compute(const FrameContext& frame) const {
-  const WeightedPoints points = surface_points(frame, params_.samples, hash_name(name()));
-  const Eigen::Vector3d axis = principal_axes(points).row(2).transpose();
+  const WeightedPoints& points = shared_surface_points(frame, params_.samples);
+  const Eigen::Vector3d axis = shared_surface_axes(frame, params_.samples).row(2).transpose();
   const double support = params_.radius * frame.reference_length();
   const int n = params_.bins;
   Eigen::VectorXd histogram = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n) * n);

@@ -7,6 +7,8 @@
 #include "seqsim/descriptors/d1_shape_distribution.hpp"
 #include "seqsim/descriptors/d2_shape_distribution.hpp"
 #include "seqsim/descriptors/sampled_histogram.hpp"
+#include "seqsim/descriptors/shape_histogram.hpp"
+#include "seqsim/descriptors/shape_histogram_descriptor.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "test_support.hpp"
 
@@ -131,4 +133,31 @@ TEST_CASE("a real parameter must be a finite number of normal magnitude") {
   CHECK(d2.params().range == D2Parameters{}.range);  // a refused value leaves it as it was
   d2.set_parameter("range", "1e-300");
   CHECK(d2.params().range == 1e-300);
+}
+
+TEST_CASE("D1 and D2 and the surface shell histogram bin the one shared surface sample of a frame") {
+  const TriangleSoup mesh = torus(1.0, 0.4, 48, 24);
+  const FrameContext frame(mesh, 2, 5, RunContext::from_first_frame(mesh));
+  D1ShapeDistribution d1;
+  d1.set_parameter("bins", "10");
+  d1.set_parameter("radius", "0.6");
+  const ShapeHistogram shell(HistogramSampling::surface, HistogramPartition::shells);
+  // Same points, same bins: the two histograms agree to the last bit.
+  CHECK(d1.compute(frame) == shell.compute(frame));
+
+  // D2's pairs are consecutive points of that sample, cyclically.
+  const D2ShapeDistribution d2;
+  const Vertices& points = shared_surface_points(frame, 1'000'000).points;
+  REQUIRE(points.rows() == 1'000'000);
+  const double upper = 1.2 * frame.reference_length();
+  Eigen::VectorXd expected = Eigen::VectorXd::Zero(64);
+  for (Eigen::Index k = 0; k < points.rows(); ++k)
+    expected[clamped_bin((points.row(k) - points.row((k + 1) % points.rows())).norm(), upper, 64)] += 1.0;
+  CHECK(d2.compute(frame) == expected / static_cast<double>(points.rows()));
+
+  // Another frame (its own seed) draws another sample.
+  const FrameContext other(mesh, 3, 6, RunContext::from_first_frame(mesh));
+  CHECK(shared_surface_points(other, 1000).points != shared_surface_points(frame, 1000).points);
+  // A smaller sample is the same stream's first points (fixed chunks, one generator each).
+  CHECK(shared_surface_points(frame, 1000).points == points.topRows(1000));
 }

@@ -4,6 +4,7 @@
 
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/descriptors/shape_histogram_descriptor.hpp"
 #include "seqsim/descriptors/spherical_histogram_rotation.hpp"
@@ -224,4 +225,26 @@ TEST_CASE("spherical histogram parameters are checked") {
   const auto a = make_descriptor("volume-spherical-rotation");
   const Eigen::VectorXd v = test::describe_frame(*a, icosphere(3, 1.0));
   CHECK_THROWS_AS(rotation->distance(v, v), NumericalError);
+}
+
+TEST_CASE("the spherical binner finds the bins of the acos and atan2 definition") {
+  Rng rng(derive_seed(11, 0, 3));
+  for (const SphericalGrid grid : {SphericalGrid{10, 20, 40, 1.0}, SphericalGrid{10, 20, 360, 1.0},
+                                   SphericalGrid{3, 1, 2, 1.0}, SphericalGrid{4, 7, 3, 2.0}}) {
+    const SphericalBinner binner(grid);
+    const SphericalAxes identity = SphericalAxes::Identity();
+    int mismatches = 0;
+    for (int i = 0; i < 200'000; ++i) {
+      Eigen::Vector3d p(2.0 * rng.uniform() - 1.0, 2.0 * rng.uniform() - 1.0, 2.0 * rng.uniform() - 1.0);
+      if (i % 10 == 0) p[i % 3 == 0 ? 0 : 1] = 0.0;  // on the coordinate planes too
+      if (binner.bin(p) != grid.bin(p, identity)) ++mismatches;
+    }
+    INFO(grid.azimuth_bins << " azimuth bins");
+    CHECK(mismatches == 0);
+    // The special points: the centre, the poles, the positive and negative axes.
+    for (const Eigen::Vector3d p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0, 0, -0.5),
+                                    Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(-0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0),
+                                    Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(0.3, -0.0, 0.1)})
+      CHECK(binner.bin(p) == grid.bin(p, identity));
+  }
 }

@@ -78,6 +78,12 @@ TEST_CASE("spin image is unchanged by rigid motion") {
   const SpinImage spin(params);
   const TriangleSoup shape = test::tripod_in_general_position();
   const Eigen::VectorXd s = in_run(spin, shape, shape);
+  // The moved copy draws the moved samples, except where the face areas' last bits (which differ
+  // with the instruction set: FMA or not) tip a step of the alias table's construction and a few
+  // faces trade samples: measured 6e-5 with AVX-512, well below the distance between two
+  // independent samples (checked here).
+  const FrameContext other_seed(shape, 0, 8, RunContext::from_first_frame(shape));
+  CHECK(spin.distance(s, spin.compute(other_seed)) > 2e-3);
   CHECK(spin.distance(s, in_run(spin, transformed(shape, test::some_rotation(2.3), Eigen::Vector3d(4, -1, 2)), shape)) <
-        1e-9);
+        1e-3);
 }

@@ -1,12 +1,9 @@
 #pragma once
 /// \file
-/// Histograms of a random variable sampled on a surface, deterministic for any thread count.
+/// Histograms of sampled values, deterministic for any thread count.
 
 #include <Eigen/Core>
-#include <cstdint>
 #include <functional>
-
-#include "seqsim/core/random.hpp"
 
 namespace seqsim {
 
@@ -15,11 +12,9 @@ namespace seqsim {
 /// below 0 to the first. \throw NumericalError for NaN (a value or a range that is not a number).
 int clamped_bin(double value, double upper, int bins);
 
-/// Draws \p samples values with \p draw_bin (which returns a bin in [0, bins)) and returns the
-/// normalised histogram. Work is split into fixed chunks, each with its own generator seeded by
-/// derive_seed(seed, 0, stream, chunk), and counts are integers: the result does not depend on
-/// how TBB schedules the chunks.
-Eigen::VectorXd sampled_histogram(int samples, int bins, std::uint64_t seed, std::uint64_t stream,
-                                  const std::function<int(Rng&)>& draw_bin);
+/// The normalised histogram of \p count values whose bins (in [0, bins)) \p bin_of gives by
+/// index, counted in parallel in fixed chunks with integer counts: the result does not depend
+/// on the thread count. \throw NumericalError when \p count is 0.
+Eigen::VectorXd counted_histogram(Eigen::Index count, int bins, const std::function<int(Eigen::Index)>& bin_of);
 
 }  // namespace seqsim

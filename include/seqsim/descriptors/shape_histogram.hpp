@@ -31,6 +31,11 @@ struct WeightedPoints {
 /// \throw NumericalError on a zero-area surface.
 WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint64_t stream);
 
+/// The frame's one surface sample of \p samples points (surface_points with the stream
+/// "surface-points"), drawn once per frame and count as a per-frame product: d1, d2, the surface
+/// histograms and the spin image bin the same points instead of each drawing its own.
+const WeightedPoints& shared_surface_points(const FrameContext& frame, int samples);
+
 /// How the volume descriptors voxelize a frame (shared: descriptors with equal settings share one
 /// voxelization per frame).
 struct VolumeSamplingParameters {
@@ -71,6 +76,9 @@ SphericalAxes up_axes(Axis up_axis);
 /// temporal-sequence paper reports (5.1.3). \pre at least one point.
 SphericalAxes principal_axes(const WeightedPoints& points);
 
+/// principal_axes(shared_surface_points(frame, samples)), once per frame and count.
+const SphericalAxes& shared_surface_axes(const FrameContext& frame, int samples);
+
 /// Bins of a spherical-coordinate histogram: shells x polar bins x azimuth bins, equal widths
 /// (radius over [0, outer_radius], the outermost shell also taking everything beyond as
 /// Ankerst's outer shell is unbounded; polar angle over [0, pi]; azimuth over [0, 2 pi)).
@@ -87,7 +95,26 @@ struct SphericalGrid {
     return (static_cast<Eigen::Index>(shell) * polar_bins + polar) * azimuth_bins + azimuth;
   }
   /// Bin of offset \p d from the centre, in the frame \p axes. A point at the centre is in bin 0.
+  /// The definition: shell of |p|, polar bin of acos(p_z / |p|), azimuth bin of atan2(p_y, p_x)
+  /// in [0, 2 pi), with p = axes d. SphericalBinner finds the same bins faster.
   Eigen::Index bin(const Eigen::Vector3d& d, const SphericalAxes& axes) const;
+};
+
+/// SphericalGrid::bin without inverse trigonometric functions, for binning a million points:
+/// the polar bin by comparing p_z / |p| with the cosines of the bin edges, the azimuth bin from
+/// a cheap arctangent estimate corrected by the signs of cross products with the two edge
+/// directions. Equal to SphericalGrid::bin except for points within rounding of a bin edge
+/// (tested on random points).
+class SphericalBinner {
+ public:
+  explicit SphericalBinner(const SphericalGrid& grid);
+  /// Bin of \p p, an offset from the centre already in the histogram's axes.
+  Eigen::Index bin(const Eigen::Vector3d& p) const;
+
+ private:
+  SphericalGrid grid_;
+  std::vector<double> polar_edges_;  ///< cos(k pi / polar_bins), k = 1 .. polar_bins - 1, decreasing
+  std::vector<double> edge_x_, edge_y_;  ///< azimuth edge k at angle 2 pi k / azimuth_bins, k = 0 .. azimuth_bins
 };
 
 /// Normalised spherical-coordinate histogram (sums to 1), layout SphericalGrid::index.
