@@ -13,6 +13,11 @@ option(SEQSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SEQSIM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(SEQSIM_WITH_CHOLMOD "Use CHOLMOD for the spectral eigen solves when it is installed" ON)
 set(SEQSIM_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address,undefined")
+# The build machine's vector units by default (AVX2/AVX-512 and FMA speed up Eigen's
+# products, which the spectral and GMM steps are made of): such a binary may not run on an older
+# CPU, and its results can differ from a portable build's in the last bits (fused multiply-add).
+set(SEQSIM_ARCH "native" CACHE STRING
+  "Instruction set our targets are compiled for (-march=VALUE), e.g. native or x86-64-v3; empty = the compiler's portable default")
 
 include(GNUInstallDirs)
 include(cmake/SeqsimDependencies.cmake)
