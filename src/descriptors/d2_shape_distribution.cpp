@@ -1,6 +1,7 @@
 #include "seqsim/descriptors/d2_shape_distribution.hpp"
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/sampled_histogram.hpp"
 #include "seqsim/descriptors/shape_histogram.hpp"
 
@@ -25,16 +26,14 @@ std::string_view D2ShapeDistribution::citation() const {
 
 Eigen::VectorXd D2ShapeDistribution::compute(const FrameContext& frame) const {
   if (!(frame.total_area() > 0.0)) throw NumericalError("d2: the surface has zero area");
-  // N pairs from the frame's shared sample of N independent points: point k with point k + 1
-  // (cyclically). Each pair is two independent uniform surface points, as Osada et al. draw
-  // them, and no pair repeats; neighbouring pairs share a point, which leaves the histogram
-  // unbiased and costs a little variance at N = 1 million.
-  const Vertices& points = shared_surface_points(frame, params_.samples).points;
-  const Eigen::Index n = points.rows();
+  // N independent pairs, as Osada et al. draw them: point k of the frame's shared sample with
+  // point k of a second sample of D2's own. (Pairing the shared sample with itself, k with
+  // k + 1, would save the second sample, but neighbouring pairs would share a point.)
+  const Vertices& first = shared_surface_points(frame, params_.samples).points;
+  const Vertices second = surface_points(frame, params_.samples, hash_name(name())).points;
   const double upper = params_.range * frame.reference_length();
-  return counted_histogram(n, params_.bins, [&](Eigen::Index k) {
-    const Eigen::Index next = k + 1 == n ? 0 : k + 1;
-    return clamped_bin((points.row(k) - points.row(next)).norm(), upper, params_.bins);
+  return counted_histogram(first.rows(), params_.bins, [&](Eigen::Index k) {
+    return clamped_bin((first.row(k) - second.row(k)).norm(), upper, params_.bins);
   });
 }
 
