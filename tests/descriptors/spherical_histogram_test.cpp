@@ -242,7 +242,7 @@ TEST_CASE("the spherical binner finds the bins of the acos and atan2 definition"
     INFO(grid.azimuth_bins << " azimuth bins");
     CHECK(mismatches == 0);
     // The special points: the centre, the poles, the positive and negative axes.
-    for (const Eigen::Vector3d p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0, 0, -0.5),
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0, 0, -0.5),
                                     Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(-0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0),
                                     Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(0.3, -0.0, 0.1)})
       CHECK(binner.bin(p) == grid.bin(p, identity));
