@@ -1,4 +1,5 @@
 seqsim_module_tests(transitions
   transition_search_test.cpp
   motion_graph_test.cpp
+  floor_alignment_test.cpp
 )
