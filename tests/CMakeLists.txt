@@ -25,8 +25,9 @@ function(seqsim_module_tests module)
     PROPERTIES ENVIRONMENT "SEQSIM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-# core and output have no test folder: other modules' tests exercise them (the error types and
-# ProductCache throughout, run outputs in pipeline: and app:, eval outputs in evaluation:).
+# core has no test folder: other modules' tests exercise it (the error types and ProductCache
+# throughout). output's run and eval files are tested in pipeline:, app: and evaluation:, its
+# animation exporters in output:.
 add_subdirectory(io)
 add_subdirectory(geometry)
 add_subdirectory(similarity)
@@ -35,9 +36,20 @@ add_subdirectory(pipeline)
 add_subdirectory(sequences)
 add_subdirectory(evaluation)
 add_subdirectory(transitions)
+add_subdirectory(output)
 add_subdirectory(app)
 
 # The library installs, with only its public headers, and another CMake project finds it.
 add_test(NAME "install: find_package(seqsim) from another project"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+
+# Real clients of the animation exports (tests/clients): Blender imports the point caches and
+# the glTF file, the Khronos validator checks the glTF files. Skipped (exit 77) where the client
+# is not installed; `bash quickstart.sh test` installs both.
+foreach(client blender gltf-validator)
+  add_test(NAME "clients: ${client} on the exported animations"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/clients_test.sh ${client} $<TARGET_FILE:seqsim_cli>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/clients-${client} ${PROJECT_BINARY_DIR}/npm/node_modules)
+  set_tests_properties("clients: ${client} on the exported animations" PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

@@ -1,0 +1,3 @@
+seqsim_module_tests(output
+  animation_export_test.cpp
+)
