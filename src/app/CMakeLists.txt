@@ -1,7 +1,9 @@
 # app: the seqsim executable, a thin main over the library (command_line.hpp, commands.hpp and
 # transition_options.hpp are its own).
 add_executable(seqsim_cli
+  animation_export.cpp
   eval_command.cpp
+  export_command.cpp
   generate_command.cpp
   main.cpp
   plot_command.cpp

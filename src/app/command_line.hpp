@@ -1,7 +1,10 @@
 #pragma once
 // Option parsing shared by the subcommands that take one run directory.
 
+#include <unistd.h>
+
 #include <boost/program_options.hpp>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -41,5 +44,8 @@ inline boost::program_options::variables_map parse_with_directory(
   positional.add("directory", 1);
   return parse_command_line(args, options, hidden, positional);
 }
+
+/// Whether long work draws a progress line: on a terminal, not in CI, not with --quiet.
+inline bool show_progress(bool quiet) { return !quiet && ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr; }
 
 }  // namespace seqsim::app

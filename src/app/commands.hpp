@@ -21,6 +21,8 @@ int transitions_command(const std::vector<std::string>& args);
 /// `seqsim path OUTDIR`: a playlist through the motion graph (cheapest path or random walk).
 int path_command(const std::vector<std::string>& args);
 
+/// `seqsim export OUTDIR -o FILE`: a run's frames as a point cache, glTF or OBJ sequence.
+int export_command(const std::vector<std::string>& args);
 /// `seqsim plot OUTDIR`: similarity curves, matrices and ROC curves as PNG files (viz/plot.py).
 int plot_command(const std::vector<std::string>& args);
 

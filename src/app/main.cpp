@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
       args.erase(args.begin());
       return seqsim::app::path_command(args);
     }
+    if (!args.empty() && args.front() == "export") {
+      args.erase(args.begin());
+      return seqsim::app::export_command(args);
+    }
     if (!args.empty() && args.front() == "run") args.erase(args.begin());
     return seqsim::app::run_command(args, argc, argv);
   } catch (const seqsim::OptionError& error) {

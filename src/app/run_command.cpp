@@ -38,7 +38,9 @@ extern "C" void request_stop(int) { stop_requested.store(true); }
 std::string usage_text(const po::options_description& options) {
   std::ostringstream out;
   out << "Usage: seqsim [run] FRAME... [options]\n"
-         "       seqsim generate --motion NAME -o DIR [options]   (see seqsim generate --help)\n\n"
+         "       seqsim generate --motion NAME -o DIR [options]   (see seqsim generate --help)\n"
+         "       seqsim eval|transitions|path|export|plot RUN_DIR [options]   (on a finished run; see\n"
+         "       seqsim COMMAND --help)\n\n"
          "Computes shape descriptors for every frame of a mesh sequence (OBJ, OFF, PLY; one file\n"
          "per frame) in a streaming pipeline and writes frame-to-frame distance matrices.\n"
          "FRAME is a mesh file, a directory (all mesh files in it) or '-' (paths one per line on\n"
@@ -274,7 +276,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     }
     provenance.frame_source = "arguments";
   }
-  config.show_progress = !vm.count("quiet") && ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr;
+  config.show_progress = show_progress(vm.count("quiet") > 0);
   config.stop_requested = &stop_requested;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);

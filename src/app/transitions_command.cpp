@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -19,6 +20,7 @@
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/obj_writer.hpp"
 #include "seqsim/output/run_outputs.hpp"
+#include "animation_export.hpp"
 #include "transition_options.hpp"
 
 namespace po = boost::program_options;
@@ -75,19 +77,37 @@ void load_saved_parameters(const std::string& directory, TransitionOptions& opti
   if (!spec.empty()) options.descriptors = spec;
 }
 
-void write_playlist(const std::string& base, const std::vector<PlaylistEntry>& playlist, const RunDirectory& run) {
+/// Playlist rows as CSV and JSON; \p placements (floor alignment) and \p centroids (when the
+/// frames were exported) may be empty.
+void write_playlist(const std::string& base, const std::vector<PlaylistEntry>& playlist, const RunDirectory& run,
+                    const std::string& alignment, Axis up, const std::vector<PlaylistPlacement>& placements,
+                    const std::vector<Eigen::Vector3d>& centroids) {
   const ClipLayout& layout = run.layout;
   auto clip_of = [&](int row) { return layout.clip_names[static_cast<std::size_t>(layout.clip_of_row[static_cast<std::size_t>(row)])]; };
+  auto placement_json = [](const FloorTransform& place) {
+    const Eigen::Matrix4d m = place.matrix();
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+    return nlohmann::json{{"yaw_degrees", place.yaw * 180.0 / M_PI},
+                          {"shift", {place.shift.x(), place.shift.y(), place.shift.z()}},
+                          {"matrix", rows}};
+  };
   std::ostringstream csv;
-  csv << "output_frame,clip,frame,row,via_transition,blend_from_clip,blend_from_frame,blend_weight,path\n";
+  csv << std::setprecision(9);
+  csv << "output_frame,clip,frame,row,via_transition,blend_from_clip,blend_from_frame,blend_weight,path,"
+         "yaw_degrees,shift_x,shift_y,shift_z\n";
   nlohmann::json entries = nlohmann::json::array();
   for (std::size_t k = 0; k < playlist.size(); ++k) {
     const PlaylistEntry& e = playlist[k];
     const bool blends = e.blend_from_row >= 0;
+    FloorTransform place;
+    place.up = up;
+    if (!placements.empty()) place = placements[k].placement;
     csv << k << "," << csv_field(clip_of(e.row)) << "," << layout.frame_of_row[static_cast<std::size_t>(e.row)] << "," << e.row
         << "," << (e.via_transition ? 1 : 0) << "," << (blends ? csv_field(clip_of(e.blend_from_row)) : "") << ","
         << (blends ? std::to_string(layout.frame_of_row[static_cast<std::size_t>(e.blend_from_row)]) : "") << ","
-        << e.blend_weight << "," << csv_field(run.row_paths[static_cast<std::size_t>(e.row)]) << "\n";
+        << e.blend_weight << "," << csv_field(run.row_paths[static_cast<std::size_t>(e.row)]) << ","
+        << place.yaw * 180.0 / M_PI << "," << place.shift.x() << "," << place.shift.y() << "," << place.shift.z() << "\n";
     nlohmann::json entry = {{"output_frame", k},
                             {"clip", clip_of(e.row)},
                             {"frame", layout.frame_of_row[static_cast<std::size_t>(e.row)]},
@@ -99,36 +119,16 @@ void write_playlist(const std::string& base, const std::vector<PlaylistEntry>& p
       entry["blend_from_clip"] = clip_of(e.blend_from_row);
       entry["blend_from_frame"] = layout.frame_of_row[static_cast<std::size_t>(e.blend_from_row)];
     }
+    if (!placements.empty()) {
+      entry["placement"] = placement_json(placements[k].placement);
+      if (blends) entry["blend_from_placement"] = placement_json(placements[k].blend_placement);
+    }
+    if (!centroids.empty()) entry["centroid"] = {centroids[k].x(), centroids[k].y(), centroids[k].z()};
     entries.push_back(entry);
   }
   write_file_atomically(base + ".csv", csv.str());
-  write_file_atomically(base + ".json", nlohmann::json{{"frames", entries}}.dump(2) + "\n");
-}
-
-/// The playlist as an OBJ sequence; cross-fades need the two frames to share topology.
-void write_playlist_meshes(const std::string& directory, const std::vector<PlaylistEntry>& playlist,
-                           const RunDirectory& run, bool blend) {
-  std::filesystem::create_directories(directory);
-  for (std::size_t k = 0; k < playlist.size(); ++k) {
-    const PlaylistEntry& e = playlist[k];
-    TriangleSoup frame = read_mesh(run.row_paths[static_cast<std::size_t>(e.row)]).mesh;
-    if (blend && e.blend_from_row >= 0) {
-      const std::string& old_path = run.row_paths[static_cast<std::size_t>(e.blend_from_row)];
-      const TriangleSoup old = read_mesh(old_path).mesh;
-      if (old.V.rows() != frame.V.rows() || old.F.rows() != frame.F.rows() || old.F != frame.F)
-        throw Error("cannot blend " + old_path + " into " + run.row_paths[static_cast<std::size_t>(e.row)] +
-                    ": the frames do not share vertices and faces (use --no-blend to copy frames instead)");
-      // Rigidly align the outgoing frame to the incoming one, then cross-fade vertex positions.
-      const RigidTransform align = kabsch(old.V, frame.V);
-      for (Eigen::Index i = 0; i < frame.V.rows(); ++i) {
-        const Eigen::Vector3d from = align.apply(old.V.row(i).transpose());
-        frame.V.row(i) = ((1.0 - e.blend_weight) * from + e.blend_weight * frame.V.row(i).transpose()).transpose();
-      }
-    }
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%04zu.obj", k);
-    write_obj((std::filesystem::path(directory) / name).string(), frame);
-  }
+  write_file_atomically(base + ".json",
+                        nlohmann::json{{"alignment", alignment}, {"up", axis_name(up)}, {"frames", entries}}.dump(2) + "\n");
 }
 
 /// The row of \p reference, which must be a frame of the pruned motion graph.
@@ -165,7 +165,8 @@ int transitions_command(const std::vector<std::string>& args) {
 }
 
 int path_command(const std::vector<std::string>& args) {
-  std::string from, to, start, name = "playlist", obj_directory;
+  std::string from, to, start, name = "playlist", obj_directory, export_path, alignment_name = "floor", up_name;
+  double fps = 0.0;
   int walk = 0;
   double penalty = -1.0;
   std::uint64_t seed = 1;
@@ -180,8 +181,17 @@ int path_command(const std::vector<std::string>& args) {
       ("penalty", po::value(&penalty)->default_value(-1.0, "auto"),
        "cost added per transition so paths do not hop needlessly; auto = the transition threshold")
       ("name", po::value(&name)->default_value(name), "playlist file names in RUN_DIR: NAME.csv and NAME.json")
-      ("write-obj", po::value(&obj_directory), "also write the playlist as an OBJ sequence into this directory")
-      ("no-blend", "with --write-obj: copy frames instead of cross-fading after transitions")
+      ("export", po::value(&export_path),
+       "also write the playlist's frames: FILE.pc2 or FILE.mdd (a point cache, with FILE.obj as its base mesh), "
+       "FILE.glb (glTF 2.0), or a directory of OBJ files (any other name)")
+      ("write-obj", po::value(&obj_directory), "the same as --export DIR: an OBJ sequence in this directory")
+      ("align", po::value(&alignment_name)->default_value(alignment_name),
+       "placing exported frames: floor (turn about the up axis and move along the floor so each clip continues "
+       "where the last one stood, accumulated along the playlist), rigid (frames where captured, the outgoing "
+       "frame of a blend fitted rigidly), none")
+      ("no-blend", "with --export: copy frames instead of cross-fading after transitions")
+      ("fps", po::value(&fps), "frame rate of the exported animation (default: the run's transition --fps)")
+      ("up", po::value(&up_name), "up axis x, y or z for --align floor and glTF (default: the run's --up, else y)")
       ("quiet,q", "no summary line");
   std::string directory;
   const auto vm = parse_with_directory(args, general, directory);
@@ -191,7 +201,9 @@ int path_command(const std::vector<std::string>& args) {
                  "Plays a finished run's motion graph (with the transition settings saved in\n"
                  "RUN_DIR/transitions.json): the cheapest frame sequence between two frames, or a\n"
                  "random walk. Writes RUN_DIR/NAME.csv and NAME.json (output frame -> clip, frame,\n"
-                 "via_transition, blend weight) and, on request, the frames as OBJ files.\n\n"
+                 "via_transition, blend weight, placement) and, with --export, the frames as an\n"
+                 "animation (PC2, MDD, glTF or OBJ files), each clip turned and moved along the floor\n"
+                 "so that it continues where the last one stood. See docs/transitions.md.\n\n"
               << general;
     return 0;
   }
@@ -201,9 +213,17 @@ int path_command(const std::vector<std::string>& args) {
   if (walk == 0 && (from.empty() || to.empty())) throw OptionError("--from and --to go together");
   if (walk < 0 || walk > max_walk_frames)
     throw OptionError("--walk must be in [1, " + std::to_string(max_walk_frames) + "] frames");
+  if (!obj_directory.empty() && !export_path.empty()) throw OptionError("give --export or --write-obj, not both");
+  if (!obj_directory.empty()) export_path = obj_directory;
+  const PlaylistAlignment alignment = parse_alignment(alignment_name);
+  if (vm.count("fps") && !(fps > 0.0 && fps <= TransitionParameters::max_fps))
+    throw OptionError("--fps must be in (0, " + std::to_string(static_cast<int>(TransitionParameters::max_fps)) + "]");
+  const std::optional<Axis> up_option = up_name.empty() ? std::nullopt : std::optional<Axis>(parse_axis(up_name));
   const RunDirectory run = read_run_directory(directory);
+  const Axis up = up_option.value_or(run.up.value_or(Axis::Y));
   TransitionOptions options;
   load_saved_parameters(directory, options);
+  if (!vm.count("fps")) fps = options.parameters.fps;
   const auto descriptors = transition_descriptors(options, run.descriptor_names);
   const RunTransitions t = compute_run_transitions(run.descriptor_names, run.matrices, run.layout, descriptors, options.parameters);
   std::vector<PlaylistEntry> playlist;
@@ -221,9 +241,25 @@ int path_command(const std::vector<std::string>& args) {
     playlist = shortest_playlist(t.graph, run.layout, t.search.filtered, graph_row(from, run, t.graph),
                                  graph_row(to, run, t.graph), hop);
   }
+  std::vector<PlaylistPlacement> placements;
+  if (alignment == PlaylistAlignment::floor) {
+    std::map<std::pair<int, int>, FloorTransform> fitted;  // a walk takes the same transitions again and again
+    placements = accumulate_floor_placements(playlist, t.graph, up, [&](const Transition& transition) {
+      const auto key = std::make_pair(transition.from, transition.to);
+      auto it = fitted.find(key);
+      if (it == fitted.end()) it = fitted.emplace(key, align_transition_on_floor(run, transition, up)).first;
+      return it->second;
+    });
+  }
+  // The playlist first: it stands without the frames, and stays when an export fails.
   const std::string base = (std::filesystem::path(directory) / name).string();
-  write_playlist(base, playlist, run);
-  if (!obj_directory.empty()) write_playlist_meshes(obj_directory, playlist, run, !vm.count("no-blend"));
+  write_playlist(base, playlist, run, alignment_name, up, placements, {});
+  if (!export_path.empty()) {
+    const auto writer = open_animation(export_path, playlist.size(), {fps, up});
+    const std::vector<Eigen::Vector3d> centroids = write_playlist_frames(
+        *writer, playlist, placements, run, alignment, !vm.count("no-blend"), show_progress(vm.count("quiet") > 0));
+    write_playlist(base, playlist, run, alignment_name, up, placements, centroids);
+  }
   std::size_t hops = 0;
   for (const auto& e : playlist) hops += e.via_transition;
   if (!vm.count("quiet"))

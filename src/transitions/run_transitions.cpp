@@ -119,13 +119,14 @@ void write_transition_outputs(const std::string& directory, const RunTransitions
   write_file_atomically((dir / "transitions.json").string(), document.dump(2) + "\n");
 }
 
-RunDirectory read_run_directory(const std::string& directory) {
+RunDirectory read_run_directory(const std::string& directory, bool with_matrices) {
   const RunIndex index = read_run_index(directory);
   RunDirectory run;
   run.directory = directory;
+  run.up = index.up;
   for (std::size_t d = 0; d < index.descriptors.size(); ++d) {
     run.descriptor_names.push_back(index.descriptors[d].name);
-    run.matrices.push_back(read_run_matrix(index, d));
+    if (with_matrices) run.matrices.push_back(read_run_matrix(index, d));
   }
   std::vector<std::string> clips;
   std::vector<int> frame_numbers;

@@ -1,12 +1,14 @@
 // End-to-end: transitions written by a run, `seqsim transitions`, `seqsim path`.
 
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/obj_writer.hpp"
+#include "seqsim/transitions/floor_alignment.hpp"
 #include "test_support.hpp"
 
 using namespace seqsim;
@@ -101,4 +103,90 @@ TEST_CASE("blending refuses frames of different topology and copies them with --
   CHECK(status == 1);
   CHECK_THAT(log, Contains("do not share vertices and faces") && Contains("--no-blend"));
   REQUIRE(test::run_cli("path " + out + " --walk 200 -q --no-blend --write-obj " + obj, &log) == 0);
+}
+
+namespace {
+
+/// A generated straight walk (5 exact gait cycles, 60 frames) and a run on it whose transitions
+/// join frames of the same phase (template-frame-shepard tells left from right foot forward).
+std::string walk_run(const std::string& name) {
+  const std::string root = test::fresh_directory(name);
+  std::string log;
+  REQUIRE(test::run_cli("generate --motion walk --frames 60 --vertices 1500 -q -o " + root + "/walk", &log) == 0);
+  REQUIRE(test::run_cli(root + "/walk -o " + root + "/run -d template-frame-shepard -q", &log) == 0);
+  return root;
+}
+
+}  // namespace
+
+TEST_CASE("exported walks travel along the floor: no snapping back, no tilt, heading kept at transitions") {
+  const std::string root = walk_run("floor-walk");
+  std::string log;
+  REQUIRE(test::run_cli("path " + root + "/run --walk 300 --no-blend -q --export " + root + "/out", &log) == 0);
+  const auto playlist = nlohmann::json::parse(test::read_text(root + "/run/playlist.json"));
+  CHECK(playlist["alignment"] == "floor");
+  CHECK(playlist["up"] == "y");
+  const auto& frames = playlist["frames"];
+  REQUIRE(frames.size() == 300);
+  int hops = 0;
+  std::vector<double> z;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    char name[48];
+    std::snprintf(name, sizeof name, "/out/frame_%04zu.obj", k);
+    const TriangleSoup out = read_mesh(root + name).mesh;
+    const TriangleSoup source = read_mesh(frames[k]["path"].get<std::string>()).mesh;
+    // The vertical is left alone: every vertex keeps its height.
+    CHECK((out.V.col(1) - source.V.col(1)).cwiseAbs().maxCoeff() < 1e-6);
+    z.push_back(frames[k]["centroid"][2].get<double>());
+    CHECK(std::abs(frames[k]["centroid"][0].get<double>()) < 0.01);  // no sideways drift
+    if (frames[k]["via_transition"].get<bool>()) {
+      ++hops;
+      // Heading carries on: this frame lies where uninterrupted playback would have put the
+      // frame after the outgoing one (the same phase of the gait), turned by about nothing.
+      const auto& before = frames[k - 1];
+      FloorTransform placed;
+      placed.yaw = before["placement"]["yaw_degrees"].get<double>() * M_PI / 180.0;
+      for (int c = 0; c < 3; ++c) placed.shift[c] = before["placement"]["shift"][static_cast<std::size_t>(c)].get<double>();
+      char next[48];
+      std::snprintf(next, sizeof next, "/walk/frame_%04d.obj", before["frame"].get<int>() + 1);
+      const Vertices playback = placed.apply(read_mesh(root + next).mesh.V);
+      const FloorTransform gap = floor_alignment(playback, out.V, Axis::Y);
+      CHECK(std::abs(gap.yaw) < 0.1 * M_PI / 180.0);
+      CHECK(gap.shift.norm() < 0.02);
+    }
+  }
+  REQUIRE(hops >= 4);
+  // Position grows linearly with the output frame: the walk never snaps back to the capture's start.
+  const double per_frame = (z.back() - z.front()) / static_cast<double>(z.size() - 1);
+  CHECK(per_frame > 0.1);
+  for (std::size_t k = 0; k < z.size(); ++k) CHECK(std::abs(z[k] - (z.front() + per_frame * static_cast<double>(k))) < 0.05);
+
+  // --align rigid: frames stay where they were captured (those outside blends are the source files).
+  REQUIRE(test::run_cli("path " + root + "/run --walk 300 --no-blend --align rigid -q --export " + root + "/rigid", &log) == 0);
+  const auto rigid = nlohmann::json::parse(test::read_text(root + "/run/playlist.json"))["frames"];
+  CHECK_FALSE(rigid[0].contains("placement"));
+  const TriangleSoup last = read_mesh(root + "/rigid/frame_0299.obj").mesh;
+  CHECK((last.V - read_mesh(rigid[299]["path"].get<std::string>()).mesh.V).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(test::run_cli("path " + root + "/run --walk 10 --align sideways", &log) == 2);
+  CHECK_THAT(log, Contains("--align must be floor, rigid or none"));
+}
+
+TEST_CASE("seqsim export writes a run's own frames as one animation file") {
+  const std::string root = walk_run("export-run");
+  std::string log;
+  REQUIRE(test::run_cli("export " + root + "/run -o " + root + "/walk.pc2 --frames 10-19", &log) == 0);
+  CHECK_THAT(log, Contains("10 frames") && Contains("pc2"));
+  const std::string pc2 = test::read_text(root + "/walk.pc2");
+  const TriangleSoup frame = read_mesh(root + "/walk/frame_0010.obj").mesh;
+  REQUIRE(pc2.size() == 32 + 10 * static_cast<std::size_t>(frame.V.rows()) * 12);
+  float x0;
+  std::memcpy(&x0, pc2.data() + 32, 4);
+  CHECK(std::abs(x0 - frame.V(0, 0)) < 1e-6);
+  CHECK((read_mesh(root + "/walk.obj").mesh.V - frame.V).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(test::run_cli("export " + root + "/run -o " + root + "/x.glb --frames nosuch:1-2", &log) == 2);
+  CHECK_THAT(log, Contains("no clip named 'nosuch'"));
+  CHECK(test::run_cli("export " + root + "/run -o " + root + "/x.glb --frames 70-80", &log) == 2);
+  CHECK_THAT(log, Contains("no frame of the run lies in that range"));
+  CHECK(test::run_cli("export " + root + "/run", &log) == 2);
+  CHECK_FALSE(std::filesystem::exists(root + "/x.glb"));
 }

@@ -3,9 +3,11 @@
 /// Transitions of a whole run: which descriptor drives them, the search, the motion graph, and
 /// the files transitions.json, transitions.csv and motion_graph.dot (docs/output-formats.md).
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "seqsim/core/axis.hpp"
 #include "seqsim/io/npy.hpp"
 #include "seqsim/transitions/motion_graph.hpp"
 
@@ -50,10 +52,12 @@ struct RunDirectory {
   std::vector<MatrixXfRowMajor> matrices;
   ClipLayout layout;                     ///< of the matrix rows
   std::vector<std::string> row_paths;    ///< frame file of each row
+  std::optional<Axis> up;                ///< the run's up axis, when run.json records it
 };
 
-/// Reads frames.csv, run.json and the matrices it lists. \throw InputError naming the file.
-RunDirectory read_run_directory(const std::string& directory);
+/// Reads frames.csv, run.json and (unless \p with_matrices is false) the matrices it lists.
+/// \throw InputError naming the file.
+RunDirectory read_run_directory(const std::string& directory, bool with_matrices = true);
 
 /// "CLIP:FRAME" (or "FRAME" when the run has one clip) to a matrix row. \throw OptionError.
 int parse_frame_reference(const std::string& text, const ClipLayout& layout);
