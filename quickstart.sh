@@ -9,6 +9,12 @@ cd "$(dirname "$0")"
 packages=(cmake make g++ pkg-config libeigen3-dev libopenvdb-dev libboost-iostreams-dev libembree-dev
   libopenmesh-dev libtbb-dev libboost-program-options-dev catch2 libspectra-dev libnanoflann-dev
   libfftw3-dev nlohmann-json3-dev libbenchmark-dev libsuitesparse-dev python3-matplotlib python3-numpy)
+# The tests also open exported animations in real clients: Blender, and the Khronos glTF
+# validator (an npm package, installed into build/npm below).
+if [ "${1:-demo}" = test ]; then
+  packages+=(blender)
+  command -v npm > /dev/null || packages+=(nodejs npm)
+fi
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
@@ -36,6 +42,10 @@ case "${1:-demo}" in
     echo "quickstart: outputs in build/demo/out, plots in build/demo/out/plots (see docs/output-formats.md)"
     ;;
   test)
+    if [ ! -d build/npm/node_modules/gltf-validator ]; then
+      npm install --no-audit --no-fund --silent --prefix build/npm gltf-validator@2.0.0-dev.3.10 ||
+        echo "quickstart: could not install the npm package gltf-validator; its test will be skipped" >&2
+    fi
     ctest --test-dir build --output-on-failure -j"$(nproc)"
     ;;
   *)
