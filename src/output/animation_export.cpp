@@ -153,11 +153,13 @@ class GlbWriter final : public AnimationWriter {
                                                 : std::array<double, 3>{-y, x, z};
       for (int c = 0; c < 3; ++c) p[static_cast<std::size_t>(i) * 3 + static_cast<std::size_t>(c)] = static_cast<float>(q[static_cast<std::size_t>(c)]);
     }
-    std::vector<std::uint32_t> f(static_cast<std::size_t>(frame.F.rows()) * 3);
+    auto f = std::make_shared<std::vector<std::uint32_t>>(static_cast<std::size_t>(frame.F.rows()) * 3);
     for (Eigen::Index t = 0; t < frame.F.rows(); ++t)
-      for (int c = 0; c < 3; ++c) f[static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(frame.F(t, c));
+      for (int c = 0; c < 3; ++c) (*f)[static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(frame.F(t, c));
     positions_.push_back(std::move(p));
-    faces_.push_back(std::move(f));
+    // Frames of one topology share one copy of the faces.
+    if (!faces_.empty() && *faces_.back() == *f) faces_.push_back(faces_.back());
+    else faces_.push_back(std::move(f));
   }
   void finish() override;
 
@@ -172,7 +174,7 @@ class GlbWriter final : public AnimationWriter {
   std::size_t frames_;
   AnimationSettings settings_;
   std::vector<std::vector<float>> positions_;
-  std::vector<std::vector<std::uint32_t>> faces_;
+  std::vector<std::shared_ptr<const std::vector<std::uint32_t>>> faces_;
   std::string bin_;
   nlohmann::json views_ = nlohmann::json::array();
   nlohmann::json accessors_ = nlohmann::json::array();
@@ -218,7 +220,8 @@ void GlbWriter::finish() {
   if (n != frames_) throw Error(path_ + ": " + std::to_string(n) + " frames written, " + std::to_string(frames_) + " announced");
   if (n == 0) throw Error(path_ + ": a glTF animation needs at least one frame");
   bool one_mesh = true;
-  for (std::size_t k = 1; k < n && one_mesh; ++k) one_mesh = faces_[k] == faces_[0] && positions_[k].size() == positions_[0].size();
+  for (std::size_t k = 1; k < n && one_mesh; ++k)
+    one_mesh = *faces_[k] == *faces_[0] && positions_[k].size() == positions_[0].size();
   const double fps = settings_.fps;
   nlohmann::json nodes = nlohmann::json::array(), meshes = nlohmann::json::array(), animation_channels = nlohmann::json::array(),
                  animation_samplers = nlohmann::json::array(), scene_nodes = nlohmann::json::array();
@@ -231,7 +234,7 @@ void GlbWriter::finish() {
   if (one_mesh) {
     const std::vector<float>& base = positions_[0];
     nlohmann::json primitive = {{"attributes", {{"POSITION", add_positions(base)}}},
-                                {"indices", add_indices(faces_[0], base.size() / 3)},
+                                {"indices", add_indices(*faces_[0], base.size() / 3)},
                                 {"mode", 4}};
     nlohmann::json mesh = {{"name", "seqsim animation"}};
     if (n > 1) {
@@ -276,10 +279,10 @@ void GlbWriter::finish() {
     // otherwise; step interpolation holds each key until the next.
     for (std::size_t k = 0; k < n; ++k) {
       nlohmann::json primitive = {{"attributes", {{"POSITION", add_positions(positions_[k])}}},
-                                  {"indices", add_indices(faces_[k], positions_[k].size() / 3)},
+                                  {"indices", add_indices(*faces_[k], positions_[k].size() / 3)},
                                   {"mode", 4}};
       positions_[k] = {};
-      faces_[k] = {};
+      faces_[k].reset();
       char name[40];
       std::snprintf(name, sizeof name, "frame_%04zu", k);
       meshes.push_back({{"name", name}, {"primitives", nlohmann::json::array({primitive})}});
