@@ -51,6 +51,20 @@ seqsim_target_defaults(seqsim)
 
 add_subdirectory(src)
 
+# The Python package (python/, docs/python.md), on by default where pybind11 is found. The
+# interpreter is Debian's /usr/bin/python3 when there is one (python3-numpy serves it; another
+# python3 may come first on PATH); -DPython_EXECUTABLE=... picks another.
+if(EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the bindings are built for")
+endif()
+find_package(Python 3.8 COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(SEQSIM_BUILD_PYTHON "Build the Python package seqsim (pybind11)" ${pybind11_FOUND})
+if(SEQSIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(SEQSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

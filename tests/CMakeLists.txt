@@ -53,3 +53,12 @@ foreach(client blender gltf-validator)
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/clients-${client} ${PROJECT_BINARY_DIR}/npm/node_modules)
   set_tests_properties("clients: ${client} on the exported animations" PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# The Python package (python/) against the command line, with pytest, in the interpreter the
+# bindings were built for. Skipped (exit 77) where pytest is missing; quickstart installs it.
+if(SEQSIM_BUILD_PYTHON)
+  add_test(NAME "python: the seqsim package against the command line"
+    COMMAND bash -c "'${Python_EXECUTABLE}' -c 'import pytest' 2>/dev/null || { echo 'SKIPPED: pytest is not installed for ${Python_EXECUTABLE} (apt-get install python3-pytest)'; exit 77; }; exec '${Python_EXECUTABLE}' -m pytest -q -p no:cacheprovider '${CMAKE_CURRENT_SOURCE_DIR}/python'")
+  set_tests_properties("python: the seqsim package against the command line" PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEQSIM_CLI=$<TARGET_FILE:seqsim_cli>;SEQSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

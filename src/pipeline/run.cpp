@@ -64,7 +64,7 @@ class FrameSource {
     work->record.frame_in_clip = frames_in_clip_[clip]++;
     const auto start = Clock::now();
     try {
-      LoadedMesh loaded = read_mesh(path);
+      LoadedMesh loaded = config_.read_frame ? config_.read_frame(path) : read_mesh(path);
       work->record.read_stats = loaded.stats;
       work->record.vertices = static_cast<std::size_t>(loaded.mesh.V.rows());
       work->record.faces = static_cast<std::size_t>(loaded.mesh.F.rows());

@@ -47,6 +47,10 @@ struct RunConfig {
   bool show_progress = false;
   /// Checked between frames: when it becomes true the run stops reading and finishes cleanly.
   const std::atomic<bool>* stop_requested = nullptr;
+  /// How a frame path is read; empty = read_mesh. A caller whose frames are already in memory
+  /// (the Python bindings) names them and hands them over here; an exception is that frame's
+  /// failure, as a reader's would be.
+  std::function<LoadedMesh(const std::string& path)> read_frame;
   /// Called on the worker thread of each frame whose descriptors all succeeded, while the frame's
   /// context and its shared intermediates are alive (e.g. --per-vertex writes per-vertex values).
   /// An exception fails the frame as a descriptor's would.

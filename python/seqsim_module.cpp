@@ -1,0 +1,495 @@
+// seqsim._seqsim: the compiled part of the Python package (python/seqsim/__init__.py wraps it).
+// Thin: it converts numpy arrays and Python values to the library's types and back, runs the
+// pipeline with the GIL released, and turns the library's exceptions into seqsim.Error's
+// subclasses. docs/python.md documents the API.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/descriptors/registry.hpp"
+#include "seqsim/io/frame_list.hpp"
+#include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/output/run_outputs.hpp"
+#include "seqsim/pipeline/run.hpp"
+#include "seqsim/sequences/synthetic_sequence.hpp"
+#include "seqsim/transitions/run_transitions.hpp"
+#include "seqsim/version.hpp"
+
+namespace py = pybind11;
+using namespace seqsim;
+
+namespace {
+
+// ---- errors -----------------------------------------------------------------------------
+
+PyObject* error_type = nullptr;
+PyObject* input_error_type = nullptr;
+PyObject* option_error_type = nullptr;
+PyObject* numerical_error_type = nullptr;
+PyObject* output_error_type = nullptr;
+
+PyObject* new_exception(py::module_& m, const char* name, PyObject* bases, const char* doc) {
+  const std::string qualified = std::string("seqsim.") + name;
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases, nullptr);
+  if (type == nullptr) throw py::error_already_set();
+  m.add_object(name, py::handle(type));
+  return type;
+}
+
+void raise(PyObject* type, const std::exception& error) { PyErr_SetString(type, error.what()); }
+
+void translate(std::exception_ptr pointer) {
+  try {
+    if (pointer) std::rethrow_exception(pointer);
+  } catch (const InputError& error) {
+    py::object instance = py::reinterpret_steal<py::object>(PyObject_CallFunction(input_error_type, "s", error.what()));
+    if (!instance) throw py::error_already_set();
+    instance.attr("path") = error.path();
+    instance.attr("line") = error.line() == 0 ? py::object(py::none()) : py::object(py::int_(error.line()));
+    PyErr_SetObject(input_error_type, instance.ptr());
+  } catch (const OptionError& error) {
+    raise(option_error_type, error);
+  } catch (const NumericalError& error) {
+    raise(numerical_error_type, error);
+  } catch (const OutputError& error) {
+    raise(output_error_type, error);
+  } catch (const Error& error) {
+    raise(error_type, error);
+  }
+}
+
+// ---- arrays -----------------------------------------------------------------------------
+
+/// A frame from numpy arrays: V (n x 3, any real dtype, any layout), F (m x 3, any integer dtype).
+/// Checked like a file's contents, then cleaned like one (unreferenced vertices, degenerate and
+/// duplicate faces dropped). \p name names the frame in errors.
+LoadedMesh mesh_from_arrays(const py::handle& vertices, const py::handle& faces, const std::string& name) {
+  const auto V = py::array_t<double, py::array::forcecast>::ensure(vertices);
+  if (!V || V.ndim() != 2 || V.shape(1) != 3)
+    throw InputError(name, 0, "vertices must be an array of shape (n, 3) of real numbers");
+  const py::array F_any = py::array::ensure(faces);
+  if (!F_any || F_any.ndim() != 2 || F_any.shape(1) != 3 || (F_any.dtype().kind() != 'i' && F_any.dtype().kind() != 'u'))
+    throw InputError(name, 0, "faces must be an array of shape (m, 3) of integers");
+  const auto F = py::array_t<long long, py::array::forcecast>::ensure(F_any);
+  LoadedMesh loaded;
+  const auto v = V.unchecked<2>();
+  const auto f = F.unchecked<2>();
+  loaded.mesh.V.resize(v.shape(0), 3);
+  for (py::ssize_t i = 0; i < v.shape(0); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double x = v(i, c);
+      if (!std::isfinite(x))
+        throw InputError(name, 0, "vertex " + std::to_string(i) + " has a non-finite coordinate");
+      loaded.mesh.V(i, c) = x;
+    }
+  loaded.mesh.F.resize(f.shape(0), 3);
+  for (py::ssize_t t = 0; t < f.shape(0); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const long long index = f(t, c);
+      if (index < 0 || index >= v.shape(0))
+        throw InputError(name, 0, "face " + std::to_string(t) + " refers to vertex " + std::to_string(index) + ", but there are " +
+                                      std::to_string(v.shape(0)) + " vertices");
+      loaded.mesh.F(t, c) = static_cast<int>(index);
+    }
+  finish_loaded_mesh(loaded, name);
+  return loaded;
+}
+
+py::tuple mesh_to_arrays(const TriangleSoup& mesh) {
+  py::array_t<double> V({mesh.V.rows(), Eigen::Index{3}});
+  std::copy(mesh.V.data(), mesh.V.data() + mesh.V.size(), V.mutable_data());
+  py::array_t<int> F({mesh.F.rows(), Eigen::Index{3}});
+  std::copy(mesh.F.data(), mesh.F.data() + mesh.F.size(), F.mutable_data());
+  return py::make_tuple(V, F);
+}
+
+// ---- descriptors ------------------------------------------------------------------------
+
+std::string parameter_text(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::float_>(value)) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.17g", value.cast<double>());
+    return text;
+  }
+  if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    std::string joined;
+    for (const auto& item : value) joined += (joined.empty() ? "" : ",") + parameter_text(item);
+    return joined;
+  }
+  throw OptionError("a parameter value must be a bool, int, float, str or a list of them, not " +
+                    py::str(value.get_type()).cast<std::string>());
+}
+
+/// Descriptors by name with \p parameters ({"d2.samples": 1000} or {"d2": {"samples": 1000}})
+/// and \p metrics ({"d2": "chi2"}) applied. Unknown names are OptionErrors.
+std::vector<std::shared_ptr<Descriptor>> make_descriptors(const std::vector<std::string>& names, const py::dict& parameters,
+                                                          const py::dict& metrics) {
+  std::vector<std::shared_ptr<Descriptor>> descriptors;
+  for (const std::string& name : names) {
+    std::shared_ptr<Descriptor> d = make_descriptor(name);
+    for (const auto& chosen : descriptors)
+      if (chosen->name() == d->name()) throw OptionError("descriptor " + name + " given twice");
+    descriptors.push_back(std::move(d));
+  }
+  auto find = [&](const std::string& name) -> Descriptor& {
+    const std::string canonical(make_descriptor(name)->name());
+    for (auto& d : descriptors)
+      if (d->name() == canonical) return *d;
+    throw OptionError("parameters or a metric for " + name + ", which is not among the run's descriptors");
+  };
+  for (const auto& [key, value] : parameters) {
+    const std::string k = py::str(key).cast<std::string>();
+    if (py::isinstance<py::dict>(value)) {
+      Descriptor& d = find(k);
+      for (const auto& [field, v] : value.cast<py::dict>()) d.set_parameter(py::str(field).cast<std::string>(), parameter_text(v));
+      continue;
+    }
+    const auto dot = k.find('.');
+    if (dot == std::string::npos)
+      throw OptionError("parameter '" + k + "': write NAME.FIELD, or give NAME a dict of fields");
+    find(k.substr(0, dot)).set_parameter(k.substr(dot + 1), parameter_text(value));
+  }
+  for (const auto& [key, value] : metrics) find(py::str(key).cast<std::string>()).set_metric(parse_metric(py::str(value).cast<std::string>()));
+  return descriptors;
+}
+
+/// For calls about one descriptor: bare field names ({"samples": 1000}) are that descriptor's.
+py::dict own_parameters(const std::string& name, const py::dict& parameters) {
+  py::dict out;
+  for (const auto& [key, value] : parameters) {
+    const std::string k = py::str(key).cast<std::string>();
+    if (k.find('.') == std::string::npos && !py::isinstance<py::dict>(value)) out[py::str(name + "." + k)] = value;
+    else out[key] = value;
+  }
+  return out;
+}
+
+py::dict descriptor_info(const std::string& name) {
+  const std::unique_ptr<Descriptor> d = make_descriptor(name);
+  py::list parameters;
+  for (const ParameterValue& p : d->parameters()) {
+    py::dict entry;
+    entry["name"] = p.name;
+    entry["default"] = p.default_value;
+    entry["constraint"] = p.constraint;
+    entry["doc"] = p.doc;
+    parameters.append(entry);
+  }
+  const Invariance inv = d->invariance();
+  py::dict invariance;
+  invariance["rotation"] = inv.rotation == Invariance::Rotation::any ? "any"
+                           : inv.rotation == Invariance::Rotation::about_up_axis ? "about_up_axis"
+                                                                                  : "none";
+  invariance["translation"] = inv.translation;
+  invariance["scale"] = inv.scale;
+  py::dict info;
+  info["name"] = std::string(d->name());
+  info["family"] = std::string(family_of(name).name());
+  info["summary"] = std::string(d->summary());
+  info["citation"] = std::string(d->citation());
+  info["metric"] = std::string(metric_name(d->metric()));
+  info["invariance"] = invariance;
+  info["parameters"] = parameters;
+  return info;
+}
+
+Eigen::VectorXd vector_from(const py::handle& value, const char* what) {
+  const auto a = py::array_t<double, py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 1) throw OptionError(std::string(what) + " must be a one-dimensional array");
+  Eigen::VectorXd v(a.shape(0));
+  const auto u = a.unchecked<1>();
+  for (py::ssize_t i = 0; i < u.shape(0); ++i) v[i] = u(i);
+  return v;
+}
+
+py::array_t<double> to_numpy(const Eigen::VectorXd& v) {
+  py::array_t<double> out(v.size());
+  std::copy(v.data(), v.data() + v.size(), out.mutable_data());
+  return out;
+}
+
+// ---- runs -------------------------------------------------------------------------------
+
+/// A finished run: the pipeline's result and the configuration that made it (run.json needs it).
+struct PyRun {
+  RunConfig config;
+  RunResult result;
+  std::map<std::string, LoadedMesh> arrays;  // frames given as arrays, by their names
+
+  std::size_t descriptor_index(const std::string& name) const {
+    const std::string canonical(make_descriptor(name)->name());
+    for (std::size_t d = 0; d < result.descriptor_names.size(); ++d)
+      if (result.descriptor_names[d] == canonical) return d;
+    throw OptionError("descriptor " + name + " is not in this run");
+  }
+};
+
+/// A float32 matrix of \p run as a numpy array that shares its memory (read-only; \p owner keeps
+/// the run alive).
+py::array matrix_view(const MatrixXfRowMajor& m, const py::object& owner) {
+  py::array_t<float> view({m.rows(), m.cols()}, {static_cast<py::ssize_t>(sizeof(float) * m.cols()), static_cast<py::ssize_t>(sizeof(float))},
+                          m.data(), owner);
+  py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return std::move(view);
+}
+
+py::list frame_table(const RunResult& result) {
+  py::list frames;
+  for (const FrameRecord& f : result.frames) {
+    py::dict row;
+    row["index"] = f.index;
+    row["path"] = f.path;
+    row["clip"] = f.clip;
+    row["frame_in_clip"] = f.frame_in_clip;
+    row["status"] = f.status == FrameStatus::Ok ? "ok" : "failed";
+    row["message"] = f.message;
+    row["matrix_row"] = f.matrix_row;
+    row["vertices"] = f.vertices;
+    row["faces"] = f.faces;
+    row["area"] = f.area;
+    py::list failed;
+    for (const DescriptorFailure& failure : f.descriptor_failures) failed.append(result.descriptor_names[failure.descriptor]);
+    row["failed_descriptors"] = failed;
+    frames.append(row);
+  }
+  return frames;
+}
+
+/// Runs the pipeline on \p frames (paths, or (V, F) pairs) with the GIL released. A Ctrl-C
+/// (SIGINT seen by Python) stops it cleanly: what finished is kept, and KeyboardInterrupt is
+/// raised after the outputs (when \p output is given) are written.
+std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clips, const std::vector<std::string>& names,
+                                  const py::dict& parameters, const py::dict& metrics, int threads, std::uint64_t seed,
+                                  const std::string& up, const std::string& on_error, const std::string& output,
+                                  bool transitions) {
+  auto run = std::make_shared<PyRun>();
+  RunConfig& config = run->config;
+  if (threads < 0 || threads > 1024) throw OptionError("threads must be in [0, 1024], not " + std::to_string(threads));
+  config.threads = threads;
+  config.seed = seed;
+  config.up_axis = parse_axis(up);
+  if (on_error == "fail") config.on_error = OnError::Fail;
+  else if (on_error == "skip") config.on_error = OnError::Skip;
+  else throw OptionError("on_error must be 'fail' or 'skip', not '" + on_error + "'");
+  config.descriptors = make_descriptors(names.empty() ? descriptor_names() : names, parameters, metrics);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const py::handle frame = frames[k];
+    if (py::isinstance<py::str>(frame) || py::hasattr(frame, "__fspath__")) {
+      config.frame_paths.push_back(py::str(py::module_::import("os").attr("fspath")(frame)).cast<std::string>());
+    } else if (py::isinstance<py::tuple>(frame) && py::len(frame) == 2) {
+      const std::string name = "<array " + std::to_string(k) + ">";
+      run->arrays.emplace(name, mesh_from_arrays(frame.cast<py::tuple>()[0], frame.cast<py::tuple>()[1], name));
+      config.frame_paths.push_back(name);
+    } else {
+      throw OptionError("frame " + std::to_string(k) + ": expected a path or a (vertices, faces) pair of arrays");
+    }
+  }
+  // A frame's clip: the name given, else its directory ("arrays" for arrays).
+  const py::list clip_list = clips.is_none() ? py::list() : py::list(clips);
+  if (!clips.is_none() && clip_list.size() != config.frame_paths.size())
+    throw OptionError("clips must name one clip per frame: " + std::to_string(clip_list.size()) + " for " +
+                      std::to_string(config.frame_paths.size()) + " frames");
+  for (std::size_t k = 0; k < config.frame_paths.size(); ++k) {
+    const std::string& path = config.frame_paths[k];
+    if (!clips.is_none() && !clip_list[k].is_none()) config.frame_clips.push_back(py::str(clip_list[k]).cast<std::string>());
+    else config.frame_clips.push_back(run->arrays.count(path) ? "arrays" : default_clip_name(path));
+  }
+  if (!run->arrays.empty()) {
+    const auto* arrays = &run->arrays;
+    config.read_frame = [arrays](const std::string& path) {
+      const auto it = arrays->find(path);
+      return it != arrays->end() ? it->second : read_mesh(path);
+    };
+  }
+  if (!output.empty()) prepare_output_directory(output);
+
+  std::atomic<bool> stop{false};
+  config.stop_requested = &stop;
+  {
+    py::gil_scoped_release release;
+    auto future = std::async(std::launch::async, [&] { return run_sequence(config); });
+    while (future.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        PyErr_Clear();  // raised again below, once the run has stopped and its outputs are written
+        stop = true;
+      }
+    }
+    run->result = future.get();
+  }
+  config.stop_requested = nullptr;
+  if (!output.empty()) {
+    write_run_tables(output, run->result);
+    const std::size_t rows = run->result.distances.empty() ? 0 : static_cast<std::size_t>(run->result.distances.front().rows());
+    if (transitions && rows >= 2) {
+      std::vector<std::string> clip_names;
+      std::vector<int> numbers;
+      for (const FrameRecord& frame : run->result.frames)
+        if (frame.matrix_row >= 0) clip_names.push_back(frame.clip), numbers.push_back(static_cast<int>(frame.frame_in_clip));
+      const ClipLayout layout = ClipLayout::from_rows(clip_names, numbers);
+      const auto chosen = default_transition_descriptors(run->result.descriptor_names);
+      write_transition_outputs(output, compute_run_transitions(run->result.descriptor_names, run->result.distances, layout, chosen, {}),
+                               layout);
+    }
+    RunProvenance provenance;
+    provenance.command_line = "python: seqsim.run(...)";
+    provenance.frame_source = "python";
+    write_run_json(output, config, run->result, provenance);
+  }
+  if (run->result.interrupted) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  return run;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_seqsim, m) {
+  m.doc() = "seqsim's compiled core; use the seqsim package, which wraps it (docs/python.md).";
+  m.attr("__version__") = version_string;
+
+  error_type = new_exception(m, "Error", PyExc_Exception, "Base of every error seqsim raises.");
+  PyObject* input_bases = PyTuple_Pack(2, error_type, PyExc_ValueError);
+  input_error_type = new_exception(m, "InputError", input_bases,
+                                   "A bad input file or array: .path names it, .line is the 1-based line or None.");
+  Py_DECREF(input_bases);
+  PyObject* option_bases = PyTuple_Pack(2, error_type, PyExc_ValueError);
+  option_error_type = new_exception(m, "OptionError", option_bases, "A bad option, parameter, name or value.");
+  Py_DECREF(option_bases);
+  PyObject* numerical_bases = PyTuple_Pack(2, error_type, PyExc_ArithmeticError);
+  numerical_error_type = new_exception(m, "NumericalError", numerical_bases,
+                                       "A frame that admits no meaningful value of a descriptor.");
+  Py_DECREF(numerical_bases);
+  PyObject* output_bases = PyTuple_Pack(2, error_type, PyExc_OSError);
+  output_error_type = new_exception(m, "OutputError", output_bases, "An output that cannot be written (the reason is in the message).");
+  Py_DECREF(output_bases);
+  py::register_exception_translator(translate);
+
+  m.def(
+      "read_mesh",
+      [](const std::string& path) {
+        LoadedMesh loaded;
+        {
+          py::gil_scoped_release release;
+          loaded = read_mesh(path);
+        }
+        return mesh_to_arrays(loaded.mesh);
+      },
+      py::arg("path"),
+      "Reads an OBJ, OFF or PLY file as seqsim does: (V, F), float64 (n, 3) and int32 (m, 3), after "
+      "dropping unreferenced vertices and degenerate or duplicate faces.");
+  m.def("descriptor_names", &descriptor_names, "Every descriptor's name, family by family.");
+  m.def("descriptor_info", &descriptor_info, py::arg("name"),
+        "A descriptor's family, summary, citation, default metric, claimed invariances and parameters "
+        "(name, default, constraint, doc).");
+  m.def(
+      "describe",
+      [](const std::string& name, const py::handle& vertices, const py::handle& faces, const py::dict& parameters,
+         std::uint64_t seed, const std::string& up) {
+        const LoadedMesh loaded = mesh_from_arrays(vertices, faces, "<array>");
+        const auto descriptors = make_descriptors({name}, own_parameters(name, parameters), py::dict());
+        Eigen::VectorXd v;
+        {
+          py::gil_scoped_release release;
+          if (!(face_areas(loaded.mesh).sum() > 0.0)) throw InputError("<array>", 0, "the surface has zero area");
+          const auto run = RunContext::from_first_frame(loaded.mesh, parse_axis(up));
+          const FrameContext frame(loaded.mesh, 0, derive_seed(seed, 0, 0), run);
+          v = descriptors.front()->compute(frame);
+        }
+        return to_numpy(v);
+      },
+      py::arg("name"), py::arg("vertices"), py::arg("faces"), py::arg("parameters") = py::dict(), py::arg("seed") = 1,
+      py::arg("up") = "y",
+      "The descriptor vector (float64) of one frame, taken as the first frame of a run of its own "
+      "(parameters: {\"samples\": 1000} or {\"d2.samples\": 1000}) "
+      "(the run's units, dictionaries and templates come from it): the first row a run would give.");
+  m.def(
+      "distance",
+      [](const std::string& name, const py::handle& a, const py::handle& b, const py::dict& parameters,
+         const std::string& metric) {
+        py::dict metrics;
+        if (!metric.empty()) metrics[py::str(name)] = metric;
+        const auto descriptors = make_descriptors({name}, own_parameters(name, parameters), metrics);
+        const Eigen::VectorXd va = vector_from(a, "a"), vb = vector_from(b, "b");
+        if (va.size() != vb.size())
+          throw OptionError("the two vectors differ in length: " + std::to_string(va.size()) + " and " + std::to_string(vb.size()));
+        py::gil_scoped_release release;
+        return descriptors.front()->distance(va, vb);
+      },
+      py::arg("name"), py::arg("a"), py::arg("b"), py::arg("parameters") = py::dict(), py::arg("metric") = "",
+      "The distance between two descriptor vectors under the descriptor's metric (rotation search included).");
+
+  m.def(
+      "generate",
+      [](const std::string& motion, int frames, int vertices, const std::string& body, std::uint64_t seed, double height,
+         const std::string& output) -> py::object {
+        SyntheticSequenceParameters p;
+        p.motion = motion;
+        p.frames = frames;
+        p.target_vertices = vertices;
+        p.body = body;
+        p.seed = seed;
+        p.height = height;
+        std::unique_ptr<SyntheticSequence> sequence;
+        std::vector<std::string> paths;
+        {
+          py::gil_scoped_release release;
+          sequence = std::make_unique<SyntheticSequence>(p);
+          if (!output.empty()) paths = write_sequence(*sequence, output);
+        }
+        if (!output.empty()) return py::cast(paths);
+        py::list meshes;
+        for (int k = 0; k < sequence->frame_count(); ++k) meshes.append(mesh_to_arrays(sequence->frame(k)));
+        return std::move(meshes);
+      },
+      py::arg("motion") = "run-circle", py::arg("frames") = 150, py::arg("vertices") = 20000, py::arg("body") = "default",
+      py::arg("seed") = 1, py::arg("height") = 1.70, py::arg("output") = "",
+      "A synthetic sequence of the procedural humanoid, as `seqsim generate` makes it: with output, the "
+      "frame files written there (their paths); without, a list of (V, F) arrays. Every frame shares one "
+      "set of vertices and faces.");
+
+  py::class_<PyRun, std::shared_ptr<PyRun>>(m, "Result", "A finished run, as the pipeline left it.")
+      .def_property_readonly("descriptor_names", [](const PyRun& r) { return r.result.descriptor_names; })
+      .def_property_readonly("frames", [](const PyRun& r) { return frame_table(r.result); },
+                             "One dict per input frame: path, clip, status, matrix_row, ...")
+      .def_property_readonly("rows", [](const PyRun& r) {
+        return r.result.distances.empty() ? 0 : static_cast<std::size_t>(r.result.distances.front().rows());
+      })
+      .def_property_readonly("interrupted", [](const PyRun& r) { return r.result.interrupted; })
+      .def_property_readonly("stopped_on_error", [](const PyRun& r) { return r.result.stopped_on_error; })
+      .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.result.wall_seconds; })
+      .def(
+          "distances",
+          [](py::object self, const std::string& name) {
+            const PyRun& r = self.cast<const PyRun&>();
+            return matrix_view(r.result.distances[r.descriptor_index(name)], self);
+          },
+          py::arg("name"), "The N x N float32 distance matrix (read-only, shared with the result).")
+      .def(
+          "features",
+          [](py::object self, const std::string& name) {
+            const PyRun& r = self.cast<const PyRun&>();
+            return matrix_view(r.result.features[r.descriptor_index(name)], self);
+          },
+          py::arg("name"), "The N x D float32 descriptor vectors (read-only, shared with the result).");
+  m.def("_run", &run_frames, py::arg("frames"), py::arg("clips"), py::arg("descriptors"), py::arg("parameters"),
+        py::arg("metrics"), py::arg("threads"), py::arg("seed"), py::arg("up"), py::arg("on_error"), py::arg("output"),
+        py::arg("transitions"));
+}
