@@ -20,8 +20,12 @@
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/registry.hpp"
+#include "seqsim/evaluation/groundtruth.hpp"
+#include "seqsim/evaluation/roc.hpp"
+#include "seqsim/evaluation/run_evaluation.hpp"
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/output/eval_outputs.hpp"
 #include "seqsim/output/run_outputs.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "seqsim/sequences/synthetic_sequence.hpp"
@@ -359,6 +363,148 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
   return run;
 }
 
+// ---- transitions and playlists ----------------------------------------------------------
+
+ClipLayout layout_of(const RunResult& result) {
+  std::vector<std::string> clips;
+  std::vector<int> numbers;
+  for (const FrameRecord& frame : result.frames)
+    if (frame.matrix_row >= 0) clips.push_back(frame.clip), numbers.push_back(static_cast<int>(frame.frame_in_clip));
+  return ClipLayout::from_rows(clips, numbers);
+}
+
+RunTransitions run_transitions(const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap,
+                               double threshold, double factor) {
+  TransitionParameters p;
+  p.fps = fps;
+  p.window_seconds = window;
+  p.min_gap_seconds = min_gap;
+  p.threshold = threshold;
+  p.threshold_factor = factor;
+  validate(p);
+  if (run.result.distances.empty() || run.result.distances.front().rows() < 2)
+    throw OptionError("transitions need a run of at least two frames");
+  const auto chosen = descriptors.empty() || descriptors == "auto" ? default_transition_descriptors(run.result.descriptor_names)
+                                                                   : parse_transition_descriptors(descriptors);
+  return compute_run_transitions(run.result.descriptor_names, run.result.distances, layout_of(run.result), chosen, p);
+}
+
+py::dict row_dict(const ClipLayout& layout, int row) {
+  py::dict d;
+  d["row"] = row;
+  d["clip"] = layout.clip_names[static_cast<std::size_t>(layout.clip_of_row[static_cast<std::size_t>(row)])];
+  d["frame"] = layout.frame_of_row[static_cast<std::size_t>(row)];
+  return d;
+}
+
+py::list transitions_list(const RunTransitions& t, const ClipLayout& layout) {
+  py::list out;
+  for (const Transition& tr : t.search.transitions) {
+    bool in_graph = false;
+    for (const Transition& g : t.graph.transitions) in_graph = in_graph || (g.from == tr.from && g.to == tr.to);
+    py::dict d;
+    d["from"] = row_dict(layout, tr.from);
+    d["to"] = row_dict(layout, tr.to);
+    d["cost"] = tr.cost;
+    d["blend_frames"] = tr.blend_frames;
+    d["in_graph"] = in_graph;
+    out.append(d);
+  }
+  return out;
+}
+
+py::list playlist_list(const std::vector<PlaylistEntry>& playlist, const ClipLayout& layout) {
+  py::list out;
+  for (const PlaylistEntry& e : playlist) {
+    py::dict d = row_dict(layout, e.row);
+    d["via_transition"] = e.via_transition;
+    d["blend_from_row"] = e.blend_from_row >= 0 ? py::object(py::int_(e.blend_from_row)) : py::object(py::none());
+    d["blend_weight"] = e.blend_weight;
+    out.append(d);
+  }
+  return out;
+}
+
+// ---- evaluation -------------------------------------------------------------------------
+
+Eigen::MatrixXd square_matrix(const py::handle& value, const char* what) {
+  const auto a = py::array_t<double, py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 2 || a.shape(0) != a.shape(1)) throw OptionError(std::string(what) + " must be a square matrix");
+  Eigen::MatrixXd m(a.shape(0), a.shape(1));
+  const auto u = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < u.shape(0); ++i)
+    for (py::ssize_t j = 0; j < u.shape(1); ++j) m(i, j) = u(i, j);
+  return m;
+}
+
+py::dict roc_dict(const RocCurve& curve, std::size_t missing) {
+  const RocSummary summary = summarize(curve);
+  py::dict out;
+  out["auc"] = summary.auc;
+  out["average_precision"] = summary.average_precision;
+  out["tpr_at_fpr_5"] = summary.tpr_at_fpr_5;
+  out["tpr_at_fpr_10"] = summary.tpr_at_fpr_10;
+  out["equal_error_rate"] = summary.equal_error_rate;
+  out["pairs"] = summary.pairs;
+  out["truly_similar_pairs"] = summary.truly_similar;
+  out["missing_pairs"] = missing;
+  py::array_t<double> fpr(curve.points.size()), tpr(curve.points.size()), threshold(curve.points.size());
+  for (std::size_t k = 0; k < curve.points.size(); ++k) {
+    fpr.mutable_at(k) = curve.points[k].fpr;
+    tpr.mutable_at(k) = curve.points[k].tpr;
+    threshold.mutable_at(k) = curve.points[k].threshold;
+  }
+  out["fpr"] = fpr;
+  out["tpr"] = tpr;
+  out["threshold"] = threshold;
+  return out;
+}
+
+/// Ground truth of frames with vertex correspondence (paths or (V, F) pairs): the registered
+/// Hausdorff matrix and the truly similar pairs, as `seqsim eval` computes them.
+py::dict ground_truth(const py::list& frames, const std::string& up, const py::object& threshold, double ratio) {
+  std::vector<TriangleSoup> meshes;
+  std::vector<std::string> labels;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const py::handle frame = frames[k];
+    if (py::isinstance<py::tuple>(frame) && py::len(frame) == 2) {
+      labels.push_back("<array " + std::to_string(k) + ">");
+      meshes.push_back(mesh_from_arrays(frame.cast<py::tuple>()[0], frame.cast<py::tuple>()[1], labels.back()).mesh);
+    } else {
+      labels.push_back(py::str(py::module_::import("os").attr("fspath")(frame)).cast<std::string>());
+      meshes.push_back(read_mesh(labels.back()).mesh);
+    }
+  }
+  if (meshes.size() < 2) throw OptionError("ground truth needs at least two frames");
+  require_shared_topology(meshes, labels);
+  const Axis axis = parse_axis(up);
+  const double height = height_along(meshes.front().V, axis);
+  if (!(height > 0.0)) throw NumericalError("the first frame has no extent along the up axis " + up);
+  const double limit = threshold.is_none() ? ratio * height : threshold.cast<double>();
+  if (!(limit > 0.0) || !std::isfinite(limit)) throw OptionError("the similarity threshold must be positive and finite");
+  std::vector<Vertices> vertices;
+  for (const auto& mesh : meshes) vertices.push_back(mesh.V);
+  Eigen::MatrixXd hausdorff;
+  {
+    py::gil_scoped_release release;
+    hausdorff = registered_hausdorff_matrix(vertices);
+  }
+  const SimilarityMask similar = truly_similar(hausdorff, limit);
+  py::array_t<double> h({hausdorff.rows(), hausdorff.cols()});
+  py::array_t<bool> t({hausdorff.rows(), hausdorff.cols()});
+  for (Eigen::Index i = 0; i < hausdorff.rows(); ++i)
+    for (Eigen::Index j = 0; j < hausdorff.cols(); ++j) {
+      h.mutable_at(i, j) = hausdorff(i, j);
+      t.mutable_at(i, j) = similar(i, j);
+    }
+  py::dict out;
+  out["hausdorff"] = h;
+  out["truly_similar"] = t;
+  out["threshold"] = limit;
+  out["height"] = height;
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_seqsim, m) {
@@ -489,6 +635,91 @@ PYBIND11_MODULE(_seqsim, m) {
             return matrix_view(r.result.features[r.descriptor_index(name)], self);
           },
           py::arg("name"), "The N x D float32 descriptor vectors (read-only, shared with the result).");
+  m.def("ground_truth", &ground_truth, py::arg("frames"), py::arg("up") = "y", py::arg("threshold") = py::none(),
+        py::arg("ratio") = default_similarity_ratio,
+        "Ground truth of frames that share vertices (paths or (V, F) pairs), as `seqsim eval` computes it: "
+        "{'hausdorff': N x N registered Hausdorff distances, 'truly_similar': N x N bool (below the threshold), "
+        "'threshold', 'height'}. The threshold is ratio (10/170) times the first frame's height along up, "
+        "unless given.");
+  m.def(
+      "roc",
+      [](const py::handle& distances, const py::handle& truly_similar_pairs) {
+        const Eigen::MatrixXd d = square_matrix(distances, "distances");
+        const auto t = py::array_t<bool, py::array::forcecast>::ensure(truly_similar_pairs);
+        if (!t || t.ndim() != 2 || t.shape(0) != d.rows() || t.shape(1) != d.cols())
+          throw OptionError("truly_similar must be a boolean matrix of the distances' shape");
+        SimilarityMask mask(d.rows(), d.cols());
+        for (Eigen::Index i = 0; i < d.rows(); ++i)
+          for (Eigen::Index j = 0; j < d.cols(); ++j) mask(i, j) = t.at(i, j);
+        const LabelledPairs pairs = upper_triangle_pairs(d, mask);
+        return roc_dict(roc_curve(pairs), pairs.missing);
+      },
+      py::arg("distances"), py::arg("truly_similar"),
+      "ROC analysis of a distance matrix against ground truth (the upper triangle's pairs; NaN "
+      "distances left out and counted): auc, average_precision, tpr_at_fpr_5/10, equal_error_rate, "
+      "pairs, and the curve (fpr, tpr, threshold arrays).");
+  m.def(
+      "evaluate",
+      [](const std::string& directory, const std::string& up, const py::object& threshold, bool write) {
+        EvaluationOptions options;
+        if (!up.empty()) options.up = parse_axis(up);
+        if (!threshold.is_none()) options.threshold = threshold.cast<double>();
+        RunEvaluation evaluation;
+        {
+          py::gil_scoped_release release;
+          evaluation = evaluate_run(directory, options);
+          if (write) write_evaluation_outputs(evaluation);
+        }
+        py::dict out;
+        for (const DescriptorEvaluation& d : evaluation.descriptors) {
+          const GroupRoc& all = d.groups.front();
+          out[py::str(d.name)] = d.curve ? roc_dict(*d.curve, all.missing_pairs) : py::dict();
+        }
+        return out;
+      },
+      py::arg("directory"), py::arg("up") = "", py::arg("threshold") = py::none(), py::arg("write") = true,
+      "`seqsim eval` on a finished run directory: per descriptor, the ROC numbers and curve over all "
+      "pairs (an empty dict where they are undefined); with write, eval.json and roc/ as the CLI writes.");
+  m.def(
+      "transitions",
+      [](const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap, double threshold,
+         double factor) {
+        const RunTransitions t = run_transitions(run, descriptors, fps, window, min_gap, threshold, factor);
+        return transitions_list(t, layout_of(run.result));
+      },
+      py::arg("result"), py::arg("descriptors") = "auto", py::arg("fps") = 25.0, py::arg("window") = 1.0 / 3.0,
+      py::arg("min_gap") = 1.0, py::arg("threshold") = 0.0, py::arg("factor") = 1.5,
+      "Motion-graph transitions of a Result, as the CLI's default search finds them (docs/transitions.md): "
+      "a list of {from, to (each {row, clip, frame}), cost, blend_frames, in_graph}. descriptors: 'auto' or "
+      "'NAME:W,NAME:W'; the others are the CLI's --fps, --window, --min-gap, --transition-threshold, "
+      "--transition-factor.");
+  m.def(
+      "playlist",
+      [](const PyRun& run, int walk, int start, int goal, std::uint64_t seed, const std::string& descriptors, double fps,
+         double window, double min_gap, double threshold, double factor, double penalty) {
+        const RunTransitions t = run_transitions(run, descriptors, fps, window, min_gap, threshold, factor);
+        const ClipLayout layout = layout_of(run.result);
+        std::vector<PlaylistEntry> playlist;
+        if (walk > 0) {
+          if (walk > 10'000'000) throw OptionError("walk must be in [1, 10000000] frames");
+          int first = start;
+          for (int row = 0; first < 0 && row < layout.rows(); ++row)
+            if (t.graph.kept[static_cast<std::size_t>(row)]) first = row;
+          if (first < 0) throw Error("the motion graph is empty: no transitions form a loop");
+          playlist = random_walk_playlist(t.graph, first, walk, seed);
+          assign_blend_weights(playlist, t.graph, layout);
+        } else {
+          if (start < 0 || goal < 0) throw OptionError("give walk=FRAMES, or start and goal rows");
+          playlist = shortest_playlist(t.graph, layout, t.search.filtered, start, goal, penalty >= 0 ? penalty : t.search.threshold);
+        }
+        return playlist_list(playlist, layout);
+      },
+      py::arg("result"), py::arg("walk") = 0, py::arg("start") = -1, py::arg("goal") = -1, py::arg("seed") = 1,
+      py::arg("descriptors") = "auto", py::arg("fps") = 25.0, py::arg("window") = 1.0 / 3.0, py::arg("min_gap") = 1.0,
+      py::arg("threshold") = 0.0, py::arg("factor") = 1.5, py::arg("penalty") = -1.0,
+      "A playlist through the motion graph, as `seqsim path`: a random walk of `walk` frames from row `start` "
+      "(default: the first row in the graph), or the cheapest path from row `start` to row `goal`. A list of "
+      "{row, clip, frame, via_transition, blend_from_row, blend_weight}.");
   m.def("_run", &run_frames, py::arg("frames"), py::arg("clips"), py::arg("descriptors"), py::arg("parameters"),
         py::arg("metrics"), py::arg("threads"), py::arg("seed"), py::arg("up"), py::arg("on_error"), py::arg("output"),
         py::arg("transitions"));

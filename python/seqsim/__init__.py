@@ -31,15 +31,20 @@ from ._seqsim import (  # noqa: F401  (re-exported)
     descriptor_names,
     describe,
     distance,
+    evaluate,
+    ground_truth,
+    playlist,
     read_mesh,
+    roc,
+    transitions,
 )
 from ._seqsim import generate as _generate
 from . import _seqsim
 
 __all__ = [
     "Error", "InputError", "NumericalError", "OptionError", "OutputError", "Result", "Run", "RunDirectory",
-    "__version__", "describe", "descriptor_info", "descriptor_names", "descriptors", "distance", "generate", "read_mesh",
-    "run",
+    "__version__", "describe", "descriptor_info", "descriptor_names", "descriptors", "distance", "evaluate", "generate",
+    "ground_truth", "playlist", "read_mesh", "roc", "run", "transitions",
 ]
 
 

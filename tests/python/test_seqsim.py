@@ -43,7 +43,9 @@ def cli(*args, check=True):
 @pytest.fixture(scope="session")
 def walk(tmp_path_factory):
     directory = tmp_path_factory.mktemp("walk") / "walk"
-    cli("generate", "--motion", "walk", "--frames", 6, "--vertices", 1000, "-q", "-o", directory)
+    # 10 frames of 5 gait cycles: every other frame is in the same phase, so some pairs are truly
+    # similar and the ROC numbers exist.
+    cli("generate", "--motion", "walk", "--frames", 10, "--vertices", 1000, "-q", "-o", directory)
     return sorted(str(p) for p in directory.glob("*.obj"))
 
 
@@ -161,6 +163,13 @@ def test_errors_are_one_hierarchy_with_files_and_lines(tmp_path):
         seqsim.describe("d2", np.where(V == 1, np.nan, V), F)
     with pytest.raises(seqsim.InputError, match="shape"):
         seqsim.describe("d2", V[:, :2], F)
+    # A frame a descriptor cannot describe (no ray from this tetrahedron's faces hits its inside).
+    with pytest.raises(seqsim.NumericalError, match="shape diameter") as caught:
+        seqsim.describe("df", V, F)
+    assert isinstance(caught.value, ArithmeticError)
+    in_run = seqsim.run([(V, F)], descriptors=["df", "d2"])
+    assert in_run.frames[0]["failed_descriptors"] == ["df"]
+    assert np.isnan(in_run.features("df")).all() and np.isfinite(in_run.features("d2")).all()
     with pytest.raises(seqsim.OptionError):
         seqsim.run([str(bad)], descriptors=["d2"], on_error="sometimes")
     blocker = tmp_path / "a-file"
@@ -178,10 +187,10 @@ def test_run_directory_reads_a_cli_run(cli_run):
     run = seqsim.RunDirectory(cli_run)
     assert run.descriptor_names == FAMILY_DESCRIPTORS
     frames = run.frames
-    assert len(frames) == 6 and frames[0]["status"] == "ok" and frames[0]["matrix_row"] == 0
+    assert len(frames) == 10 and frames[0]["status"] == "ok" and frames[0]["matrix_row"] == 0
     D = run.distances("d2")
-    assert isinstance(D, np.memmap) and D.shape == (6, 6)
-    assert run.features("d2").shape[0] == 6
+    assert isinstance(D, np.memmap) and D.shape == (10, 10)
+    assert run.features("d2").shape[0] == 10
     assert "transitions" in run.transitions
     assert run.eval is None or isinstance(run.eval, dict)
     with pytest.raises(seqsim.OptionError):
@@ -234,3 +243,47 @@ def test_the_documented_example_runs(tmp_path, monkeypatch):
     namespace = {"SEQSIM_CLI": CLI}
     for block in blocks:
         exec(compile(block, "docs/python.md", "exec"), namespace)
+
+
+def test_evaluation_equals_seqsim_eval(walk, cli_run, tmp_path):
+    # The CLI's eval.json on a copy of the run, then the same from Python, on the run and on arrays.
+    copy = tmp_path / "run"
+    subprocess.run(["cp", "-r", str(cli_run), str(copy)], check=True)
+    cli("eval", copy, "-q")
+    import json
+    expected = {d["name"]: d["roc"][0] for d in json.loads((copy / "eval.json").read_text())["descriptors"]}
+    got = seqsim.evaluate(str(cli_run), write=False)
+    assert not (cli_run / "eval.json").exists()
+    for name in ("d2", "volume-spherical-rotation"):
+        for key in ("auc", "average_precision", "tpr_at_fpr_5", "equal_error_rate"):
+            assert got[name][key] == expected[name][key], (name, key)
+        assert got[name]["fpr"][0] == 0.0 and got[name]["tpr"][-1] == 1.0
+    truth = seqsim.ground_truth([seqsim.read_mesh(p) for p in walk])
+    assert truth["hausdorff"].shape == (10, 10) and truth["truly_similar"].dtype == bool
+    assert truth["truly_similar"].any()
+    from_arrays = seqsim.roc(np.load(cli_run / "d2.npy"), truth["truly_similar"])
+    assert from_arrays["auc"] == expected["d2"]["auc"]
+    assert from_arrays["average_precision"] == expected["d2"]["average_precision"]
+    with pytest.raises(seqsim.OptionError):
+        seqsim.roc(np.zeros((3, 3)), np.zeros((2, 2), dtype=bool))
+
+
+def test_transitions_and_playlists_equal_the_cli(tmp_path):
+    frames = tmp_path / "walk"
+    cli("generate", "--motion", "walk", "--frames", 60, "--vertices", 1500, "-q", "-o", frames)
+    out = tmp_path / "out"
+    cli(frames, "-o", out, "-d", "template-frame-shepard", "-q")
+    import json
+    expected = json.loads((out / "transitions.json").read_text())["transitions"]
+    result = seqsim.run(sorted(str(p) for p in frames.glob("*.obj")), descriptors=["template-frame-shepard"])
+    got = seqsim.transitions(result)
+    assert len(got) == len(expected) > 0
+    for g, e in zip(got, expected):
+        assert (g["from"]["frame"], g["to"]["frame"], g["in_graph"]) == (e["from_frame"], e["to_frame"], e["in_graph"])
+        assert abs(g["cost"] - e["cost"]) <= 1e-12 * max(1.0, abs(e["cost"]))
+    cli("path", out, "--walk", 120, "--seed", 3, "-q")
+    walk = json.loads((out / "playlist.json").read_text())["frames"]
+    mine = seqsim.playlist(result, walk=120, seed=3)
+    assert [(p["frame"], p["via_transition"]) for p in mine] == [(w["frame"], w["via_transition"]) for w in walk]
+    with pytest.raises(seqsim.OptionError):
+        seqsim.transitions(result, descriptors="d2")
