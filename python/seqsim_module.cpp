@@ -281,7 +281,7 @@ py::list frame_table(const RunResult& result) {
 std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clips, const std::vector<std::string>& names,
                                   const py::dict& parameters, const py::dict& metrics, int threads, std::uint64_t seed,
                                   const std::string& up, const std::string& on_error, const std::string& output,
-                                  bool transitions) {
+                                  bool transitions, const py::object& progress) {
   auto run = std::make_shared<PyRun>();
   RunConfig& config = run->config;
   if (threads < 0 || threads > 1024) throw OptionError("threads must be in [0, 1024], not " + std::to_string(threads));
@@ -325,6 +325,23 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
 
   std::atomic<bool> stop{false};
   config.stop_requested = &stop;
+  // Frames described so far, counted on the workers; the progress callback is called from this
+  // thread (with the GIL) whenever the count has moved, and once at the end.
+  std::atomic<std::size_t> described{0};
+  if (!progress.is_none()) config.frame_hook = [&described](const FrameContext&) { ++described; };
+  std::size_t reported = 0;
+  py::object callback_error;  // an exception the callback raised: the run stops, then it is re-raised
+  bool interrupted_by_user = false;
+  auto report = [&](std::size_t done) {
+    if (progress.is_none() || done == reported || callback_error) return;
+    reported = done;
+    try {
+      progress(done, config.frame_paths.size());
+    } catch (py::error_already_set& error) {
+      callback_error = py::reinterpret_borrow<py::object>(error.value());
+      stop = true;
+    }
+  };
   {
     py::gil_scoped_release release;
     auto future = std::async(std::launch::async, [&] { return run_sequence(config); });
@@ -333,11 +350,15 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
       if (PyErr_CheckSignals() != 0) {
         PyErr_Clear();  // raised again below, once the run has stopped and its outputs are written
         stop = true;
+        interrupted_by_user = true;
       }
+      report(described.load());
     }
     run->result = future.get();
   }
   config.stop_requested = nullptr;
+  config.frame_hook = nullptr;
+  report(described.load());
   if (!output.empty()) {
     write_run_tables(output, run->result);
     const std::size_t rows = run->result.distances.empty() ? 0 : static_cast<std::size_t>(run->result.distances.front().rows());
@@ -356,7 +377,11 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
     provenance.frame_source = "python";
     write_run_json(output, config, run->result, provenance);
   }
-  if (run->result.interrupted) {
+  if (callback_error) {
+    PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(callback_error.ptr())), callback_error.ptr());
+    throw py::error_already_set();
+  }
+  if (run->result.interrupted && interrupted_by_user) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
     throw py::error_already_set();
   }
@@ -621,6 +646,18 @@ PYBIND11_MODULE(_seqsim, m) {
       .def_property_readonly("interrupted", [](const PyRun& r) { return r.result.interrupted; })
       .def_property_readonly("stopped_on_error", [](const PyRun& r) { return r.result.stopped_on_error; })
       .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.result.wall_seconds; })
+      .def_property_readonly(
+          "reference",
+          [](const PyRun& r) {
+            py::dict d;
+            d["length"] = r.result.reference.length;
+            const Eigen::Vector3d& e = r.result.reference.first_frame_extent;
+            d["first_frame_extent"] = py::make_tuple(e.x(), e.y(), e.z());
+            d["up"] = axis_name(r.result.reference.up_axis);
+            return d;
+          },
+          "The run's units, fixed by its first frame that read: the length unit (twice the largest "
+          "vertex distance from the surface centroid), the first frame's bounding box, the up axis.")
       .def(
           "distances",
           [](py::object self, const std::string& name) {
@@ -722,5 +759,5 @@ PYBIND11_MODULE(_seqsim, m) {
       "{row, clip, frame, via_transition, blend_from_row, blend_weight}.");
   m.def("_run", &run_frames, py::arg("frames"), py::arg("clips"), py::arg("descriptors"), py::arg("parameters"),
         py::arg("metrics"), py::arg("threads"), py::arg("seed"), py::arg("up"), py::arg("on_error"), py::arg("output"),
-        py::arg("transitions"));
+        py::arg("transitions"), py::arg("progress") = py::none());
 }

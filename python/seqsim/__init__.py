@@ -64,7 +64,7 @@ def descriptors():
 
 
 def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, threads=0, seed=1, up="y",
-        on_error="fail", output=None, transitions=True):
+        on_error="fail", output=None, transitions=True, progress=None):
     """Runs seqsim on ``frames`` and returns a :class:`Result`.
 
     frames: paths (str or os.PathLike) of mesh files and/or ``(V, F)`` pairs of arrays, in order.
@@ -73,12 +73,14 @@ def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, thr
     (default: each path's directory; "arrays" for arrays). threads: 0 = all cores; results do not
     depend on it. on_error: "fail" or "skip" for frames that cannot be read. output: a directory
     to write what the CLI writes (frames.csv, matrices, features, transitions with the default
-    search, run.json). The GIL is released while the run computes; Ctrl-C stops it cleanly
-    (the outputs keep the finished frames) and raises KeyboardInterrupt.
+    search, run.json). progress: a callable ``progress(described, total)``, called on this thread
+    as frames are described (an exception it raises stops the run and propagates). The GIL is
+    released while the run computes; Ctrl-C stops it cleanly (the outputs keep the finished
+    frames) and raises KeyboardInterrupt.
     """
     return _seqsim._run(list(frames), clips, list(descriptors or []), dict(parameters or {}), dict(metrics or {}),
                         int(threads), int(seed), str(up), str(on_error), os.fspath(output) if output is not None else "",
-                        bool(transitions))
+                        bool(transitions), progress)
 
 
 class Run:

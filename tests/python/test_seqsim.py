@@ -199,6 +199,19 @@ def test_run_directory_reads_a_cli_run(cli_run):
         seqsim.RunDirectory(cli_run / "not-there")
 
 
+def test_progress_callback_and_reference(walk):
+    seen = []
+    result = seqsim.run(walk, descriptors=["d2"], parameters=params(["d2"]), progress=lambda done, total: seen.append((done, total)))
+    assert seen and seen[-1] == (len(walk), len(walk))
+    assert [d for d, _ in seen] == sorted(set(d for d, _ in seen))
+    assert result.reference["length"] > 0 and result.reference["up"] == "y"
+
+    def give_up(done, total):
+        raise RuntimeError("enough")
+    with pytest.raises(RuntimeError, match="enough"):
+        seqsim.run(walk, descriptors=["d2"], parameters=params(["d2"]), progress=give_up)
+
+
 def test_run_assembled_frame_by_frame_equals_run(walk):
     builder = seqsim.Run(descriptors=["d2"], parameters=params(["d2"]))
     for path in walk:
