@@ -41,12 +41,14 @@ export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$supp/tsan.supp"
 
 # -O2 with line tables (-g1) and NDEBUG: close to the Release code paths; line tables are enough
-# for stack traces with file and line.
+# for stack traces with file and line. No Python package: an interpreter that is not built with
+# the sanitizer cannot load a sanitized module without LD_PRELOAD tricks; its C++ is the
+# library's, which the other tests cover.
 configure() {
   local dir=$1 sanitize=$2
   [ -f "$dir/CMakeCache.txt" ] || cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DSEQSIM_SANITIZE="$sanitize" \
-    -DSEQSIM_BUILD_BENCH=OFF > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; return 1; }
+    -DSEQSIM_BUILD_BENCH=OFF -DSEQSIM_BUILD_PYTHON=OFF > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; return 1; }
 }
 
 timed() {
