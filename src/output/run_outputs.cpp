@@ -1,8 +1,10 @@
 #include "seqsim/output/run_outputs.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include <sstream>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/registry.hpp"
 #include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/csv_table.hpp"
 #include "seqsim/version.hpp"
@@ -139,14 +142,44 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
 
 namespace {
 
+/// The temporary files (".NAME.tmp.PID", AtomicFile's and the write probe's) of processes that
+/// no longer run: what a killed run leaves. A live process's are its own, in use.
+std::size_t remove_dead_temporaries(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> dead;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto mark = name.rfind(".tmp.");
+    if (name.empty() || name[0] != '.' || mark == std::string::npos || mark + 5 >= name.size()) continue;
+    const std::string digits = name.substr(mark + 5);
+    if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
+      continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH && it->is_regular_file(ec)) dead.push_back(it->path());
+  }
+  std::size_t removed = 0;
+  for (const fs::path& path : dead) removed += fs::remove(path, ec) ? 1 : 0;
+  return removed;
+}
+
 /// Removes what an earlier run (and eval, transitions, plot) wrote into \p directory: its
 /// run.json first, so the directory never looks like a finished run while it mixes two, then
 /// frames.csv, the matrices and feature tables run.json names, and the known derived outputs.
-/// Other files are left alone. \return the number of files and folders removed.
+/// Other files are left alone, except that when neither run.json nor frames.csv is there, files
+/// under a descriptor's output names (NAME.npy, NAME.features.npy) are removed: what a run
+/// killed part way through this removal leaves. \return the number of files and folders removed.
 std::size_t remove_earlier_run(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::exists(dir / "run.json", ec) && !fs::exists(dir / "frames.csv", ec)) return 0;
+  if (!fs::exists(dir / "run.json", ec) && !fs::exists(dir / "frames.csv", ec)) {
+    // A run killed while it removed an earlier run's outputs (run.json and frames.csv go first)
+    // leaves matrices no run.json names: files under a descriptor's output names are seqsim's.
+    std::size_t removed = 0;
+    for (const std::string& name : descriptor_names())
+      for (const char* suffix : {".npy", ".features.npy"}) removed += fs::remove(dir / (name + suffix), ec) ? 1 : 0;
+    return removed;
+  }
   std::vector<std::string> names = {"run.json", "frames.csv", "transitions.json", "transitions.csv",
                                     "motion_graph.dot", "eval.json", "groundtruth.npy"};
   std::ifstream in(dir / "run.json", std::ios::binary);
@@ -191,7 +224,8 @@ std::size_t prepare_output_directory(const std::string& directory) {
     }
   }
   fs::remove(probe, ec);
-  return remove_earlier_run(directory);
+  const std::size_t temporaries = remove_dead_temporaries(directory);
+  return temporaries + remove_earlier_run(directory);
 }
 
 void write_run_tables(const std::string& directory, const RunResult& result) {

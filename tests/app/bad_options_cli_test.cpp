@@ -2,6 +2,8 @@
 // must end in a clear error before the first frame is read (or be accepted), never a crash.
 
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -303,4 +305,30 @@ TEST_CASE("a run into another run's directory never leaves the two mixed") {
   REQUIRE(fs::exists(out + "/run.json"));
   CHECK(nlohmann::json::parse(test::read_text(out + "/run.json"))["frames_total"] == 1);
   CHECK_THAT(test::read_text(out + "/d2.npy"), Contains("(0, 0)"));
+}
+
+TEST_CASE("a run removes what killed runs left: their temporary files and matrices no run.json names") {
+  const std::string frames = test::fresh_directory("leftover-frames");
+  test::write_breathing_sequence(frames, 4);
+  const std::string out = test::fresh_directory("leftover-out");
+  // A process that has exited: its pid names the temporaries of a "killed" run.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  REQUIRE(child > 0);
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  const std::string dead = std::to_string(child), alive = std::to_string(::getpid());
+  for (const std::string& name : std::vector<std::string>{".d2.npy.tmp." + dead, ".seqsim-write-probe.tmp." + dead, ".frames.csv.tmp." + alive,
+                                  "d1.npy", "d1.features.npy", "notes.txt", ".notes.tmp.x"})
+    test::write_text(out + "/" + name, "left\n");
+  std::string log;
+  REQUIRE(cli(frames + " -o " + out + " -q -d d2 --param d2.samples=20000", log) == 0);
+  CHECK_FALSE(fs::exists(out + "/.d2.npy.tmp." + dead));
+  CHECK_FALSE(fs::exists(out + "/.seqsim-write-probe.tmp." + dead));
+  CHECK_FALSE(fs::exists(out + "/d1.npy"));  // a descriptor's output name, and no run.json names it
+  CHECK_FALSE(fs::exists(out + "/d1.features.npy"));
+  CHECK(fs::exists(out + "/.frames.csv.tmp." + alive));  // a live process's: in use, kept
+  CHECK(test::read_text(out + "/notes.txt") == "left\n");  // not seqsim's: kept
+  CHECK(fs::exists(out + "/.notes.tmp.x"));
+  CHECK_THAT(log, Contains("removed the outputs of an earlier run"));
 }

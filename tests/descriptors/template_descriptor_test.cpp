@@ -370,3 +370,25 @@ TEST_CASE("template nearest-point mapping: the closest point of a box, the templ
   CHECK((a - moved).norm() < 1e-6 * a.norm());
   CHECK((a - unit_vector(20)).norm() > 0.05);
 }
+
+TEST_CASE("template curvature and normal features do not depend on the winding of a closed frame") {
+  // A closed frame wound inwards (every face reversed) is the same surface: the curvature
+  // estimate orients it outwards, so H, K and the normal components, and so the descriptor,
+  // must be those of the frame as wound outwards.
+  const TriangleSoup blob = test::template_blob();
+  TriangleSoup inside_out = blob;
+  inside_out.F.col(1).swap(inside_out.F.col(2));
+  for (const char* feature : {"mean-curvature", "gaussian-curvature", "normal-x", "normal-y", "normal-z"}) {
+    for (const char* name : {"template-sphere-mvc", "template-sphere-projection"}) {
+      INFO(name << " feature " << feature);
+      const auto d = make_descriptor(name);
+      d->set_parameter("feature", feature);
+      if (std::string(feature).rfind("normal", 0) == 0) d->set_parameter("divide", "false");
+      const Eigen::VectorXd outward = test::describe_frame(*d, blob);
+      const Eigen::VectorXd inward = test::describe_frame(*d, inside_out);
+      // Equal up to the rounding of sums taken in another face order; a winding that leaked
+      // through would flip the sign of H and of the normals.
+      CHECK((outward - inward).cwiseAbs().maxCoeff() <= 1e-7 * std::max(1.0, outward.cwiseAbs().maxCoeff()));
+    }
+  }
+}

@@ -21,7 +21,9 @@ struct RunProvenance {
 /// Checks, before any work, that \p directory can hold a run's outputs: creates it if needed and
 /// writes and removes a probe file. Then removes an earlier run's outputs there (its run.json
 /// first; frames.csv, the files its run.json names, transitions, eval and plot outputs; nothing
-/// else), so that a run that fails part way never leaves a directory that mixes two runs.
+/// else), so that a run that fails part way never leaves a directory that mixes two runs; and
+/// the temporary files of killed runs (".NAME.tmp.PID" of a process that no longer runs) and,
+/// when no run.json or frames.csv is left, files under a descriptor's output names.
 /// \return how many files and folders of an earlier run were removed.
 /// \throw OutputError naming the path when it is a file, cannot be created, or cannot be written.
 std::size_t prepare_output_directory(const std::string& directory);
