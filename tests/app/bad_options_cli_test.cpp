@@ -238,8 +238,9 @@ namespace {
 struct SmallFileSystem {
   std::string path;
   bool mounted = false;
-  explicit SmallFileSystem(const std::string& where, const char* size) : path(where) {
-    const std::string command = "mount -t tmpfs -o size=" + std::string(size) + " tmpfs " + path + " 2>/dev/null";
+  SmallFileSystem(const std::string& where, const char* size, bool read_only = false) : path(where) {
+    const std::string command = "mount -t tmpfs -o " + std::string(read_only ? "ro," : "") + "size=" + size + " tmpfs " +
+                                path + " 2>/dev/null";
     mounted = std::system(command.c_str()) == 0;
   }
   ~SmallFileSystem() {
@@ -276,6 +277,24 @@ TEST_CASE("a full disk gives a clear error and leaves no torn file under a final
       CHECK((text.find("(30, 30)") != std::string::npos || text.find("(30, 64)") != std::string::npos));
     }
   }
+}
+
+TEST_CASE("a read-only output place is refused before any frame is read, naming it") {
+  // Permissions do not stop root (the tests run as root here), a read-only file system does.
+  const std::string frames = test::fresh_directory("read-only-frames");
+  test::write_breathing_sequence(frames, 4);
+  const std::string mount_point = test::fresh_directory("read-only");
+  const SmallFileSystem disk(mount_point, "64k", true);
+  if (!disk.mounted) {
+    WARN("cannot mount a tmpfs here (not root?): read-only case not run");
+    return;
+  }
+  std::string log;
+  CHECK(cli(frames + " -o " + mount_point + " -d d2", log) == 1);
+  CHECK_THAT(log, Contains("cannot write into output directory " + mount_point) && Contains("Read-only file system"));
+  CHECK_THAT(log, !Contains("frames,"));  // refused before the run: no summary line
+  CHECK(cli(frames + " -o " + mount_point + "/out -d d2", log) == 1);
+  CHECK_THAT(log, Contains("cannot create output directory " + mount_point + "/out") && Contains("Read-only file system"));
 }
 
 TEST_CASE("a run into another run's directory never leaves the two mixed") {
