@@ -537,20 +537,20 @@ PYBIND11_MODULE(_seqsim, m) {
   m.attr("__version__") = version_string;
 
   error_type = new_exception(m, "Error", PyExc_Exception, "Base of every error seqsim raises.");
-  PyObject* input_bases = PyTuple_Pack(2, error_type, PyExc_ValueError);
-  input_error_type = new_exception(m, "InputError", input_bases,
-                                   "A bad input file or array: .path names it, .line is the 1-based line or None.");
-  Py_DECREF(input_bases);
-  PyObject* option_bases = PyTuple_Pack(2, error_type, PyExc_ValueError);
-  option_error_type = new_exception(m, "OptionError", option_bases, "A bad option, parameter, name or value.");
-  Py_DECREF(option_bases);
-  PyObject* numerical_bases = PyTuple_Pack(2, error_type, PyExc_ArithmeticError);
-  numerical_error_type = new_exception(m, "NumericalError", numerical_bases,
-                                       "A frame that admits no meaningful value of a descriptor.");
-  Py_DECREF(numerical_bases);
-  PyObject* output_bases = PyTuple_Pack(2, error_type, PyExc_OSError);
-  output_error_type = new_exception(m, "OutputError", output_bases, "An output that cannot be written (the reason is in the message).");
-  Py_DECREF(output_bases);
+  // Each subclass is also the builtin exception a Python caller would catch for it.
+  const auto subclass = [&m](const char* name, PyObject* builtin, const char* doc) {
+    PyObject* bases = PyTuple_Pack(2, error_type, builtin);
+    PyObject* type = new_exception(m, name, bases, doc);
+    Py_DECREF(bases);
+    return type;
+  };
+  input_error_type = subclass("InputError", PyExc_ValueError,
+                              "A bad input file or array: .path names it, .line is the 1-based line or None.");
+  option_error_type = subclass("OptionError", PyExc_ValueError, "A bad option, parameter, name or value.");
+  numerical_error_type =
+      subclass("NumericalError", PyExc_ArithmeticError, "A frame that admits no meaningful value of a descriptor.");
+  output_error_type =
+      subclass("OutputError", PyExc_OSError, "An output that cannot be written (the reason is in the message).");
   py::register_exception_translator(translate);
 
   m.def(
