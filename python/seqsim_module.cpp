@@ -709,8 +709,7 @@ PYBIND11_MODULE(_seqsim, m) {
         }
         py::dict out;
         for (const DescriptorEvaluation& d : evaluation.descriptors) {
-          const GroupRoc& all = d.groups.front();
-          out[py::str(d.name)] = d.curve ? roc_dict(*d.curve, all.missing_pairs) : py::dict();
+          out[py::str(d.name)] = d.curve && !d.groups.empty() ? roc_dict(*d.curve, d.groups.front().missing_pairs) : py::dict();
         }
         return out;
       },

@@ -28,7 +28,8 @@ std::string usage_text(const po::options_description& options) {
          "With --classes, retrieval statistics (NN, first/second tier, E-measure, DCG, mAP) too.\n\n"
       << options
       << "\nWrites into OUTDIR: groundtruth.npy (N x N float32 Hausdorff distances), roc/<descriptor>.csv\n"
-         "(threshold,tpr,fpr), eval.json. See docs/evaluation.md.\n"
+         "(threshold,tpr,fpr), eval.json, and with --rerank emr <descriptor>.emr.npy (N x N float32).\n"
+         "See docs/evaluation.md.\n"
          "Exit status: 0 success, 1 ground truth impossible (and no --classes), or bad run or\n"
          "class files, 2 bad options.\n";
   return out.str();
@@ -38,8 +39,9 @@ std::string usage_text(const po::options_description& options) {
 
 int eval_command(const std::vector<std::string>& args) {
   po::options_description options("Options");
-  std::string up, classes;
+  std::string up, classes, rerank;
   double threshold = 0.0, threshold_ratio = default_similarity_ratio;
+  ManifoldRankingOptions emr;
   std::vector<std::string> directories;
   // clang-format off
   options.add_options()
@@ -50,6 +52,12 @@ int eval_command(const std::vector<std::string>& args) {
       ("threshold-ratio", po::value(&threshold_ratio)->default_value(default_similarity_ratio, "10/170"),
        "truly similar below this fraction of the first frame's height")
       ("classes", po::value(&classes), "PSB .cla class file (model ids = matrix rows): adds retrieval statistics")
+      ("rerank", po::value(&rerank),
+       "emr: also evaluate every descriptor re-ranked by efficient manifold ranking (Xu et al. 2011, as the "
+       "KLBO-IWKS paper), as NAME+emr, its matrix written as NAME.emr.npy")
+      ("emr-anchors", po::value(&emr.anchors)->default_value(emr.anchors), "EMR: anchor frames (k-medoids++), at most the frames")
+      ("emr-nearest", po::value(&emr.nearest_anchors)->default_value(emr.nearest_anchors), "EMR: nearest anchors per frame")
+      ("emr-alpha", po::value(&emr.alpha)->default_value(emr.alpha), "EMR: ranking propagation alpha in (0, 1)")
       ("quiet,q", "print no table");
   // clang-format on
   po::options_description hidden;
@@ -71,6 +79,16 @@ int eval_command(const std::vector<std::string>& args) {
   if (vm.count("threshold")) config.threshold = threshold;
   config.threshold_ratio = threshold_ratio;
   config.classes_path = classes;
+  if (!rerank.empty()) {
+    if (rerank != "emr") throw OptionError("eval: --rerank must be emr, not '" + rerank + "'");
+    if (emr.anchors < 1 || emr.anchors > 100000) throw OptionError("eval: --emr-anchors must be in [1, 100000]");
+    if (emr.nearest_anchors < 1 || emr.nearest_anchors > emr.anchors)
+      throw OptionError("eval: --emr-nearest must be in [1, --emr-anchors]");
+    if (!(emr.alpha > 0.0 && emr.alpha < 1.0)) throw OptionError("eval: --emr-alpha must be in (0, 1)");
+    config.rerank = emr;
+  } else if (!vm["emr-anchors"].defaulted() || !vm["emr-nearest"].defaulted() || !vm["emr-alpha"].defaulted()) {
+    throw OptionError("eval: the --emr-* options need --rerank emr");
+  }
 
   const RunEvaluation evaluation = evaluate_run(directories.front(), config);
   write_evaluation_outputs(evaluation);

@@ -151,6 +151,31 @@ RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions
   if (!options.classes_path.empty()) evaluation.classification = read_cla(options.classes_path);
   evaluation.timings.read_seconds = seconds_since(start);
 
+  if (options.rerank) {
+    // Each descriptor's EMR dissimilarity, evaluated beside it. EMR ranks every frame against
+    // all others, so a matrix with NaN (a frame the descriptor could not describe) has none.
+    const auto rerank_start = Clock::now();
+    const std::size_t descriptors = matrices.size();
+    for (std::size_t d = 0; d < descriptors; ++d) {
+      DescriptorEvaluation entry;
+      entry.name = evaluation.descriptors[d].name + "+emr";
+      entry.matrix_file = evaluation.descriptors[d].name + ".emr.npy";
+      if (!matrices[d].allFinite()) {
+        entry.note = "not re-ranked: the matrix has NaN (frames the descriptor could not describe)";
+      } else if (n < 2) {
+        entry.note = "not re-ranked: fewer than two frames";
+      } else {
+        entry.derived_matrix = ranking_dissimilarity(manifold_ranking_scores_from_distances(matrices[d], *options.rerank));
+        matrices.push_back(entry.derived_matrix);
+        evaluation.descriptors.push_back(std::move(entry));
+        continue;
+      }
+      matrices.emplace_back();  // nothing to evaluate: the entry carries its note
+      evaluation.descriptors.push_back(std::move(entry));
+    }
+    evaluation.timings.rerank_seconds = seconds_since(rerank_start);
+  }
+
   try {
     compute_groundtruth(frames_csv_path, evaluation.frames, evaluation.options, evaluation);
   } catch (const Error& error) {
@@ -164,6 +189,7 @@ RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions
     const auto clips = rows_by_clip(evaluation.frames);
     const SimilarityMask& truth = evaluation.groundtruth.truly_similar;
     for (std::size_t d = 0; d < matrices.size(); ++d) {
+      if (matrices[d].size() == 0) continue;
       DescriptorEvaluation& entry = evaluation.descriptors[d];
       entry.groups.push_back(group_roc(matrices[d], truth, {}, std::nullopt, &entry.curve));
       if (clips.size() > 1)
@@ -176,7 +202,8 @@ RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions
   if (evaluation.classification) {
     const auto retrieval_start = Clock::now();
     for (std::size_t d = 0; d < matrices.size(); ++d)
-      evaluation.descriptors[d].retrieval = retrieval_statistics(matrices[d], *evaluation.classification);
+      if (matrices[d].size() != 0)
+        evaluation.descriptors[d].retrieval = retrieval_statistics(matrices[d], *evaluation.classification);
     evaluation.timings.retrieval_seconds = seconds_since(retrieval_start);
   }
   evaluation.timings.total_seconds = seconds_since(start);

@@ -100,6 +100,7 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
                    {"mean_average_precision", r->mean_average_precision}};
     descriptors.push_back({{"name", descriptor.name},
                            {"matrix", descriptor.matrix_file},
+                           {"note", descriptor.note.empty() ? json(nullptr) : json(descriptor.note)},
                            {"roc_curve", descriptor.curve ? json(roc_file(descriptor)) : json(nullptr)},
                            {"roc", groups},
                            {"retrieval", retrieval}});
@@ -115,7 +116,13 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
            {{"up", axis_name(*options.up)},
             {"threshold", number_or_null(options.threshold)},
             {"threshold_ratio", options.threshold_ratio},
-            {"classes", options.classes_path.empty() ? json(nullptr) : json(options.classes_path)}}},
+            {"classes", options.classes_path.empty() ? json(nullptr) : json(options.classes_path)},
+            {"rerank", options.rerank ? json{{"method", "emr"},
+                                             {"anchors", options.rerank->anchors},
+                                             {"nearest_anchors", options.rerank->nearest_anchors},
+                                             {"alpha", options.rerank->alpha},
+                                             {"seed", options.rerank->seed}}
+                                      : json(nullptr)}}},
           {"groundtruth", groundtruth},
           {"classification", classification},
           {"descriptors", descriptors},
@@ -124,6 +131,7 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
             {"groundtruth_seconds", t.groundtruth_seconds},
             {"roc_seconds", t.roc_seconds},
             {"retrieval_seconds", t.retrieval_seconds},
+            {"rerank_seconds", t.rerank_seconds},
             {"total_seconds", t.total_seconds}}}};
 }
 
@@ -133,6 +141,9 @@ void write_evaluation_outputs(const RunEvaluation& evaluation) {
   const std::string& directory = evaluation.directory;
   if (evaluation.groundtruth.available)
     write_npy(in_directory(directory, "groundtruth.npy"), evaluation.groundtruth.hausdorff.cast<float>());
+  for (const DescriptorEvaluation& descriptor : evaluation.descriptors)
+    if (descriptor.derived_matrix.size() > 0)
+      write_npy(in_directory(directory, descriptor.matrix_file), descriptor.derived_matrix.cast<float>());
   for (const DescriptorEvaluation& descriptor : evaluation.descriptors) {
     if (!descriptor.curve) continue;
     std::error_code ec;
@@ -166,7 +177,9 @@ std::string evaluation_table(const RunEvaluation& evaluation) {
     out << formatted("; %.2f s\n", evaluation.timings.groundtruth_seconds);
     out << formatted("%-*s %-*s %8s %8s %7s %7s %7s %7s %7s\n", name_width, "descriptor", clip_width, "clip", "pairs",
                      "similar", "AUC", "AP", "TPR@5%", "TPR@10%", "EER");
-    for (const DescriptorEvaluation& descriptor : evaluation.descriptors)
+    for (const DescriptorEvaluation& descriptor : evaluation.descriptors) {
+      if (!descriptor.note.empty())
+        out << formatted("%-*s %-*s  (%s)\n", name_width, descriptor.name.c_str(), clip_width, "all", descriptor.note.c_str());
       for (const GroupRoc& group : descriptor.groups) {
         const std::string clip = group.clip ? *group.clip : "all";
         out << formatted("%-*s %-*s %8zu %8zu", name_width, descriptor.name.c_str(), clip_width, clip.c_str(),
@@ -179,6 +192,7 @@ std::string evaluation_table(const RunEvaluation& evaluation) {
         if (group.missing_pairs > 0) out << formatted("  (%zu pairs left out: NaN)", group.missing_pairs);
         out << "\n";
       }
+    }
   } else {
     out << "ground truth: not available: " << truth.unavailable_reason << "\n";
   }

@@ -191,6 +191,13 @@ std::size_t remove_earlier_run(const std::filesystem::path& dir) {
           const std::string name = d[key].get<std::string>();
           if (name.find('/') == std::string::npos && !name.empty() && name[0] != '.') names.push_back(name);
         }
+  // seqsim eval --rerank: NAME.emr.npy beside each descriptor's matrix.
+  if (earlier.is_object() && earlier.contains("descriptors") && earlier["descriptors"].is_array())
+    for (const auto& d : earlier["descriptors"])
+      if (d.is_object() && d.contains("name") && d["name"].is_string()) {
+        const std::string name = d["name"].get<std::string>();
+        if (name.find('/') == std::string::npos && !name.empty() && name[0] != '.') names.push_back(name + ".emr.npy");
+      }
   std::size_t removed = 0;
   for (const std::string& name : names) removed += fs::remove(dir / name, ec) ? 1 : 0;
   for (const char* folder : {"roc", "plots", "per_vertex"}) {

@@ -215,3 +215,39 @@ TEST_CASE("seqsim eval gives per-clip rows and ground truth across clips") {
   }
   CHECK(output.find(root + "/b") != std::string::npos);
 }
+
+TEST_CASE("seqsim eval --rerank emr scores every descriptor re-ranked beside itself") {
+  const std::string frames = write_posed_frames();
+  const std::string out = run_and_eval_dir(frames, "eval-emr");
+  std::string output;
+  REQUIRE(test::run_cli("eval " + out + " --rerank emr --emr-anchors 4 --emr-nearest 2 --emr-alpha 0.9", &output) == 0);
+  INFO(output);
+  CHECK(output.find("d2+emr") != std::string::npos);
+  const auto eval = read_json(out + "/eval.json");
+  CHECK(eval["options"]["rerank"]["method"] == "emr");
+  CHECK(eval["options"]["rerank"]["anchors"] == 4);
+  std::vector<std::string> names;
+  for (const auto& d : eval["descriptors"]) names.push_back(d["name"]);
+  CHECK(names == std::vector<std::string>{"d2", "d1", "surface-shell", "d2+emr", "d1+emr", "surface-shell+emr"});
+  for (const char* name : {"d2", "d1", "surface-shell"}) {
+    INFO(name);
+    // The re-ranked matrix: symmetric, zero diagonal, dissimilarities in [0, 1].
+    const MatrixXfRowMajor m = read_npy(out + "/" + name + ".emr.npy");
+    REQUIRE(m.rows() == 6);
+    REQUIRE(m.cols() == 6);
+    CHECK((m - m.transpose()).cwiseAbs().maxCoeff() < 1e-6f);
+    CHECK(m.diagonal().cwiseAbs().maxCoeff() < 1e-6f);
+    CHECK(m.minCoeff() >= -1e-6f);
+    CHECK(m.maxCoeff() <= 1.0f + 1e-6f);
+  }
+  // A run into the directory later removes the re-ranked matrices with the rest of the evaluation.
+  REQUIRE(test::run_cli(frames + " -o " + out + " -q -d d2 --param d2.samples=20000", &output) == 0);
+  CHECK_FALSE(fs::exists(out + "/d1.emr.npy"));
+  CHECK_FALSE(fs::exists(out + "/d2.emr.npy"));
+
+  CHECK(test::run_cli("eval " + out + " --rerank pagerank", &output) == 2);
+  CHECK(output.find("--rerank must be emr") != std::string::npos);
+  CHECK(test::run_cli("eval " + out + " --rerank emr --emr-alpha 1.5", &output) == 2);
+  CHECK(test::run_cli("eval " + out + " --emr-anchors 10", &output) == 2);
+  CHECK(output.find("need --rerank emr") != std::string::npos);
+}

@@ -13,6 +13,7 @@
 #include "seqsim/evaluation/retrieval.hpp"
 #include "seqsim/evaluation/roc.hpp"
 #include "seqsim/io/run_directory.hpp"
+#include "seqsim/similarity/manifold_ranking.hpp"
 
 namespace seqsim {
 
@@ -26,6 +27,10 @@ struct EvaluationOptions {
   double threshold_ratio = default_similarity_ratio;
   /// A PSB .cla file whose model ids are matrix rows: adds retrieval statistics when set.
   std::string classes_path;
+  /// When set, every descriptor is also evaluated on its efficient-manifold-ranking dissimilarity
+  /// (similarity/manifold_ranking.hpp, computed from its distance matrix): entries "NAME+emr",
+  /// their matrices written as NAME.emr.npy.
+  std::optional<ManifoldRankingOptions> rerank;
 };
 
 /// The run's frames that have a matrix row, in row order.
@@ -62,6 +67,10 @@ struct GroupRoc {
 struct DescriptorEvaluation {
   std::string name;
   std::string matrix_file;        ///< relative to the run directory
+  /// A matrix the evaluation made (a re-ranked one) and writes as matrix_file; empty otherwise.
+  Eigen::MatrixXd derived_matrix;
+  /// Why the descriptor has no numbers (e.g. a re-ranking that cannot be computed); empty otherwise.
+  std::string note;
   std::optional<RocCurve> curve;  ///< over all pairs, when defined
   std::vector<GroupRoc> groups;   ///< all pairs first, then one per clip when there are several
   std::optional<RetrievalStatistics> retrieval;
@@ -72,6 +81,7 @@ struct EvaluationTimings {
   double groundtruth_seconds = 0.0;  ///< the registered Hausdorff matrix alone
   double roc_seconds = 0.0;
   double retrieval_seconds = 0.0;
+  double rerank_seconds = 0.0;       ///< the EMR re-ranking of every matrix
   double total_seconds = 0.0;
 };
 
