@@ -275,6 +275,15 @@ py::list frame_table(const RunResult& result) {
   return frames;
 }
 
+/// The clips of a result's matrix rows.
+ClipLayout layout_of(const RunResult& result) {
+  std::vector<std::string> clips;
+  std::vector<int> numbers;
+  for (const FrameRecord& frame : result.frames)
+    if (frame.matrix_row >= 0) clips.push_back(frame.clip), numbers.push_back(static_cast<int>(frame.frame_in_clip));
+  return ClipLayout::from_rows(clips, numbers);
+}
+
 /// Runs the pipeline on \p frames (paths, or (V, F) pairs) with the GIL released. A Ctrl-C
 /// (SIGINT seen by Python) stops it cleanly: what finished is kept, and KeyboardInterrupt is
 /// raised after the outputs (when \p output is given) are written.
@@ -363,11 +372,7 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
     write_run_tables(output, run->result);
     const std::size_t rows = run->result.distances.empty() ? 0 : static_cast<std::size_t>(run->result.distances.front().rows());
     if (transitions && rows >= 2) {
-      std::vector<std::string> clip_names;
-      std::vector<int> numbers;
-      for (const FrameRecord& frame : run->result.frames)
-        if (frame.matrix_row >= 0) clip_names.push_back(frame.clip), numbers.push_back(static_cast<int>(frame.frame_in_clip));
-      const ClipLayout layout = ClipLayout::from_rows(clip_names, numbers);
+      const ClipLayout layout = layout_of(run->result);
       const auto chosen = default_transition_descriptors(run->result.descriptor_names);
       write_transition_outputs(output, compute_run_transitions(run->result.descriptor_names, run->result.distances, layout, chosen, {}),
                                layout);
@@ -390,13 +395,6 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
 
 // ---- transitions and playlists ----------------------------------------------------------
 
-ClipLayout layout_of(const RunResult& result) {
-  std::vector<std::string> clips;
-  std::vector<int> numbers;
-  for (const FrameRecord& frame : result.frames)
-    if (frame.matrix_row >= 0) clips.push_back(frame.clip), numbers.push_back(static_cast<int>(frame.frame_in_clip));
-  return ClipLayout::from_rows(clips, numbers);
-}
 
 RunTransitions run_transitions(const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap,
                                double threshold, double factor) {

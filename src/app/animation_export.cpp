@@ -9,13 +9,6 @@
 #include "seqsim/pipeline/progress.hpp"
 
 namespace seqsim::app {
-namespace {
-
-bool same_topology(const TriangleSoup& a, const TriangleSoup& b) {
-  return a.V.rows() == b.V.rows() && a.F.rows() == b.F.rows() && a.F == b.F;
-}
-
-}  // namespace
 
 PlaylistAlignment parse_alignment(const std::string& name) {
   if (name == "floor") return PlaylistAlignment::floor;
@@ -46,7 +39,7 @@ std::vector<Eigen::Vector3d> write_playlist_frames(AnimationWriter& writer, cons
     if (blend && e.blend_from_row >= 0) {
       const std::string& old_path = run.row_paths[static_cast<std::size_t>(e.blend_from_row)];
       const TriangleSoup old = read_mesh(old_path).mesh;
-      if (!same_topology(old, frame))
+      if (!shares_vertices_and_faces(old, frame))
         throw Error("cannot blend " + old_path + " into " + path +
                     ": the frames do not share vertices and faces (use --no-blend to copy frames instead)");
       Vertices from = old.V;

@@ -21,6 +21,10 @@ Eigen::Vector3d floor_part(Eigen::Vector3d v, Axis up) {
 
 }  // namespace
 
+bool shares_vertices_and_faces(const TriangleSoup& a, const TriangleSoup& b) {
+  return a.V.rows() == b.V.rows() && a.F.rows() == b.F.rows() && a.F == b.F;
+}
+
 Eigen::Matrix3d FloorTransform::rotation() const {
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();
   axis[axis_index(up)] = 1.0;
@@ -109,16 +113,13 @@ std::vector<PlaylistPlacement> accumulate_floor_placements(
 FloorTransform transition_floor_alignment(const Transition& transition, const ClipLayout& layout, Axis up,
                                           const std::function<TriangleSoup(int row)>& frame) {
   const TriangleSoup onto = frame(transition.from), moving = frame(transition.to);
-  const auto shares = [](const TriangleSoup& a, const TriangleSoup& b) {
-    return a.V.rows() == b.V.rows() && a.F.rows() == b.F.rows() && a.F == b.F;
-  };
-  if (!shares(onto, moving)) return floor_centroid_alignment(onto, moving, up);
+  if (!shares_vertices_and_faces(onto, moving)) return floor_centroid_alignment(onto, moving, up);
   std::vector<Vertices> onto_window{onto.V}, moving_window{moving.V};
   for (int m = 1; m <= transition.blend_frames; ++m) {
     const int a = layout.row_at_offset(transition.from, m), b = layout.row_at_offset(transition.to, m);
     if (a < 0 || b < 0) break;
     TriangleSoup fa = frame(a), fb = frame(b);
-    if (!shares(fa, onto) || !shares(fb, onto)) break;
+    if (!shares_vertices_and_faces(fa, onto) || !shares_vertices_and_faces(fb, onto)) break;
     onto_window.push_back(std::move(fa.V));
     moving_window.push_back(std::move(fb.V));
   }

@@ -35,6 +35,10 @@ struct FloorTransform {
   FloorTransform after(const FloorTransform& other) const;
 };
 
+/// Whether two frames have the same vertices and faces, so that vertex i is one surface point in
+/// both (the frames of one animated mesh).
+bool shares_vertices_and_faces(const TriangleSoup& a, const TriangleSoup& b);
+
 /// The floor transform T minimising sum_i |T(moving_i) - onto_i|^2 over turns about \p up and
 /// floor shifts, for two frames with the same vertices (row i of each is the same surface
 /// point): the two-dimensional Procrustes problem of the vertices projected on the floor,
