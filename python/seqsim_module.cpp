@@ -169,7 +169,12 @@ std::vector<std::shared_ptr<Descriptor>> make_descriptors(const std::vector<std:
       throw OptionError("parameter '" + k + "': write NAME.FIELD, or give NAME a dict of fields");
     find(k.substr(0, dot)).set_parameter(k.substr(dot + 1), parameter_text(value));
   }
-  for (const auto& [key, value] : metrics) find(py::str(key).cast<std::string>()).set_metric(parse_metric(py::str(value).cast<std::string>()));
+  for (const auto& [key, value] : metrics) {
+    Descriptor& d = find(py::str(key).cast<std::string>());
+    if (!d.uses_metric())
+      throw OptionError("metric for " + std::string(d.name()) + ": it combines its components' own distances; it takes no metric");
+    d.set_metric(parse_metric(py::str(value).cast<std::string>()));
+  }
   return descriptors;
 }
 
@@ -207,7 +212,7 @@ py::dict descriptor_info(const std::string& name) {
   info["family"] = std::string(family_of(name).name());
   info["summary"] = std::string(d->summary());
   info["citation"] = std::string(d->citation());
-  info["metric"] = std::string(metric_name(d->metric()));
+  info["metric"] = d->uses_metric() ? py::object(py::str(std::string(metric_name(d->metric())))) : py::object(py::none());
   info["invariance"] = invariance;
   info["parameters"] = parameters;
   return info;

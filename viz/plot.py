@@ -63,6 +63,8 @@ def clip_boundaries(rows):
 
 
 def metric_label(descriptor):
+    if descriptor.get("metric") is None:  # fused: a weighted sum of scaled component distances
+        return f"{descriptor['name']} distance (weighted sum of scaled distances)"
     return f"{descriptor['metric']} distance ({descriptor['name']} units)"
 
 

@@ -40,7 +40,8 @@ std::string usage_text(const po::options_description& options) {
   out << "Usage: seqsim [run] FRAME... [options]\n"
          "       seqsim generate --motion NAME -o DIR [options]   (see seqsim generate --help)\n"
          "       seqsim eval|transitions|path|export|plot RUN_DIR [options]   (on a finished run; see\n"
-         "       seqsim COMMAND --help)\n\n"
+         "       seqsim COMMAND --help)\n"
+         "       seqsim learn-fusion RUN_DIR... -o WEIGHTS.json   (weights of the fused distance)\n\n"
          "Computes shape descriptors for every frame of a mesh sequence (OBJ, OFF, PLY; one file\n"
          "per frame) in a streaming pipeline and writes frame-to-frame distance matrices.\n"
          "FRAME is a mesh file, a directory (all mesh files in it) or '-' (paths one per line on\n"
@@ -75,10 +76,14 @@ void apply_metrics(const std::vector<std::string>& specs, std::vector<std::share
       const auto eq = spec.find('=');
       if (eq == std::string::npos) {
         const Metric metric = parse_metric(spec);
-        for (auto& d : descriptors) d->set_metric(metric);
+        for (auto& d : descriptors)
+          if (d->uses_metric()) d->set_metric(metric);
         continue;
       }
-      const std::string name = make_descriptor(spec.substr(0, eq))->name().data();
+      const auto probe = make_descriptor(spec.substr(0, eq));
+      const std::string name(probe->name());
+      if (!probe->uses_metric())
+        throw OptionError("--metric " + spec + ": " + name + " combines its components' own distances; it takes no metric");
       const Metric metric = parse_metric(spec.substr(eq + 1));
       // A known descriptor that is not selected is let be, so one option set serves many -d lists.
       for (auto& d : descriptors)

@@ -12,6 +12,7 @@ target_sources(seqsim PRIVATE
   family.cpp
   frame_context.cpp
   frame_volume.cpp
+  fused_descriptor.cpp
   gaussian_mixture.cpp
   parameters.cpp
   pose_oblivious_values.cpp

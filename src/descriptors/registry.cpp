@@ -4,6 +4,7 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/families.hpp"
+#include "seqsim/descriptors/fused_descriptor.hpp"
 #include "seqsim/descriptors/spectral_descriptors.hpp"
 #include "seqsim/descriptors/template_descriptors.hpp"
 
@@ -18,6 +19,7 @@ const std::vector<const DescriptorFamily*>& descriptor_families() {
   static const std::vector<const DescriptorFamily*> families = {
       &shape_distribution_family(), &shape_histogram_family(), &surface_signature_family(),
       &pose_oblivious_family(),     &spectral_family(),        &template_family(),
+      &fusion_family(),
   };
   return families;
 }

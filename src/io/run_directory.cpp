@@ -32,6 +32,18 @@ nlohmann::json read_json_object(const std::string& path) {
   return document;
 }
 
+/// A parameter's value as --param takes it: numbers and booleans as JSON writes them, a list
+/// joined by commas, a string as it is.
+std::string parameter_text(const nlohmann::json& value) {
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_array()) {
+    std::string joined;
+    for (const auto& item : value) joined += (joined.empty() ? "" : ",") + parameter_text(item);
+    return joined;
+  }
+  return value.dump();
+}
+
 /// A file name inside the run directory: no absolute path, no way out of it.
 bool is_plain_relative(const std::string& name) {
   if (name.empty()) return false;
@@ -63,11 +75,16 @@ void read_run_json(RunIndex& run) {
     if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string() || !entry.contains("matrix") ||
         !entry["matrix"].is_string())
       throw InputError(path, 0, "a descriptor entry lacks a \"name\" or \"matrix\" string");
-    RunDescriptorFiles files{entry["name"].get<std::string>(), entry["matrix"].get<std::string>(), {}};
+    RunDescriptorFiles files;
+    files.name = entry["name"].get<std::string>();
+    files.matrix = entry["matrix"].get<std::string>();
     if (entry.contains("features")) {
       if (!entry["features"].is_string()) throw InputError(path, 0, "descriptor " + files.name + ": \"features\" is not a string");
       files.features = entry["features"].get<std::string>();
     }
+    if (entry.contains("metric") && entry["metric"].is_string()) files.metric = entry["metric"].get<std::string>();
+    if (entry.contains("parameters") && entry["parameters"].is_object())
+      for (const auto& [name, value] : entry["parameters"].items()) files.parameters.emplace_back(name, parameter_text(value));
     // The name becomes a file name (roc/<name>.csv, plots).
     if (files.name.empty() || files.name.find_first_of("/\\") != std::string::npos)
       throw InputError(path, 0, "descriptor name '" + files.name + "' is not a plain name");

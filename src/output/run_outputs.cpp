@@ -80,7 +80,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
     for (const FrameRecord& frame : result.frames)
       if (d < frame.descriptor_milliseconds.size()) total_ms += frame.descriptor_milliseconds[d];
     descriptors.push_back({{"name", descriptor.name()},
-                           {"metric", metric_name(descriptor.metric())},
+                           {"metric", descriptor.uses_metric() ? json(metric_name(descriptor.metric())) : json(nullptr)},
                            {"parameters", parameters},
                            {"citation", descriptor.citation()},
                            {"matrix", std::string(descriptor.name()) + ".npy"},

@@ -132,11 +132,12 @@ def test_result_arrays_share_memory_and_are_read_only(walk):
 def test_catalogue_lists_every_descriptor_with_its_parameters():
     names = seqsim.descriptor_names()
     listed = re.findall(r"^([a-z0-9-]+)", cli("--list-descriptors").stdout, re.M)
-    assert names == [n for n in listed if n in names] and len(names) == 49
+    assert names == [n for n in listed if n in names] and len(names) == 50 and names[-1] == "fused"
     d2 = seqsim.descriptor_info("d2")
     assert d2["family"] and d2["citation"] and d2["metric"]
     assert "samples" in [p["name"] for p in d2["parameters"]]
     assert d2["invariance"]["rotation"] == "any"
+    assert seqsim.descriptor_info("fused")["metric"] is None  # it combines its components' metrics
     assert [d["name"] for d in seqsim.descriptors()] == names
 
 

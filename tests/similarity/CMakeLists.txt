@@ -1,3 +1,4 @@
 seqsim_module_tests(similarity
+  fusion_test.cpp
   manifold_ranking_test.cpp
 )

@@ -63,6 +63,9 @@ class Descriptor {
   /// (rotation-search descriptors compare up to rotation).
   virtual double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
 
+  /// Whether distance() measures with the selected metric; false for a descriptor that combines
+  /// its components' own distances (fused), to which --metric does not apply.
+  virtual bool uses_metric() const { return true; }
   Metric metric() const { return metric_; }
   void set_metric(Metric metric) { metric_ = metric; }
 

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seqsim/core/axis.hpp"
@@ -30,6 +31,9 @@ struct RunDescriptorFiles {
   std::string name;      ///< a plain name (no path separator)
   std::string matrix;    ///< file name relative to the run directory
   std::string features;  ///< likewise; empty when run.json names none
+  std::string metric;    ///< as recorded ("l2", ...); empty when run.json names none
+  /// Parameter values in their --param text form (a list joined by commas), in run.json order.
+  std::vector<std::pair<std::string, std::string>> parameters;
 };
 
 /// What run.json and frames.csv say about a finished run.

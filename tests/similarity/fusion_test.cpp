@@ -1,0 +1,104 @@
+#include "seqsim/similarity/fusion.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "seqsim/core/error.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+using Catch::Matchers::Contains;
+
+namespace {
+
+FusionWeights two_components() {
+  FusionWeights weights;
+  weights.components.push_back({"d2", Metric::L2, {{"bins", "32"}}, 0.5, 0.25});
+  weights.components.push_back({"spin-image", Metric::L1, {}, 4.0, 0.75});
+  weights.training_runs = {"a", "b"};
+  weights.training_mean_average_precision = 0.9;
+  FusionRunScore score;
+  score.run = "a", score.fused_average_precision = 0.91;
+  score.best_single_descriptor = "d2", score.best_single_average_precision = 0.88;
+  weights.training_scores.push_back(score);
+  score.run = "b", score.fused_average_precision = 0.8;
+  score.best_single_descriptor = "spin-image", score.best_single_average_precision = 0.7;
+  score.weights = {{"d2", 1.0}};
+  score.training_choice_descriptor = "d1", score.training_choice_average_precision = 0.6;
+  weights.leave_one_run_out.push_back(score);
+  return weights;
+}
+
+}  // namespace
+
+TEST_CASE("the fused distance is the weighted sum of the scaled component distances") {
+  const FusionWeights weights = two_components();
+  CHECK(fused_distance(weights, {1.0, 8.0}) == Approx(0.25 * 1.0 / 0.5 + 0.75 * 8.0 / 4.0));
+  CHECK(fused_distance(weights, {0.0, 0.0}) == 0.0);
+}
+
+TEST_CASE("a weights file round-trips through its JSON form") {
+  const FusionWeights weights = two_components();
+  const FusionWeights back = parse_fusion_weights(fusion_weights_json(weights), "test");
+  REQUIRE(back.components.size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CHECK(back.components[k].descriptor == weights.components[k].descriptor);
+    CHECK(back.components[k].metric == weights.components[k].metric);
+    CHECK(back.components[k].parameters == weights.components[k].parameters);
+    CHECK(back.components[k].scale == weights.components[k].scale);
+    CHECK(back.components[k].weight == weights.components[k].weight);
+  }
+  CHECK(back.training_runs == weights.training_runs);
+  CHECK(back.training_mean_average_precision == weights.training_mean_average_precision);
+  REQUIRE(back.leave_one_run_out.size() == 1);
+  CHECK(back.leave_one_run_out[0].best_single_descriptor == "spin-image");
+  CHECK(back.leave_one_run_out[0].weights == weights.leave_one_run_out[0].weights);
+  CHECK(back.leave_one_run_out[0].training_choice_descriptor == "d1");
+  CHECK(back.leave_one_run_out[0].training_choice_average_precision == 0.6);
+
+  const std::string path = test::fresh_directory("fusion-weights") + "/w.json";
+  write_fusion_weights(path, weights);
+  CHECK(read_fusion_weights(path).components.size() == 2);
+}
+
+TEST_CASE("a malformed weights file is refused with its name and the reason") {
+  const auto refuses = [](FusionWeights weights, const std::string& reason) {
+    INFO(reason);
+    CHECK_THROWS_WITH(parse_fusion_weights(fusion_weights_json(weights), "w.json"), Contains("w.json") && Contains(reason));
+  };
+  FusionWeights weights = two_components();
+  weights.components[0].weight = 0.5;
+  refuses(weights, "sum to 1.25");
+  weights = two_components();
+  weights.components[1].scale = 0.0;
+  refuses(weights, "scale must be positive");
+  weights = two_components();
+  weights.components[0].weight = -0.25, weights.components[1].weight = 1.25;
+  refuses(weights, "non-negative");
+  weights = two_components();
+  weights.components[1].descriptor = "d2";
+  refuses(weights, "listed twice");
+  weights = two_components();
+  weights.components[1].descriptor = "fused";
+  refuses(weights, "component of itself");
+  weights.components.clear();
+  refuses(weights, "no components");
+
+  CHECK_THROWS_WITH(parse_fusion_weights("{\"format\": \"other\"}", "w.json"), Contains("not a fusion weights file"));
+  CHECK_THROWS_WITH(parse_fusion_weights("[1, 2", "w.json"), Contains("not valid JSON"));
+  CHECK_THROWS_WITH(parse_fusion_weights(R"({"format": "seqsim-fusion-weights", "version": 2, "components": []})", "w.json"),
+                    Contains("version 2"));
+  CHECK_THROWS_WITH(read_fusion_weights("/nonexistent/w.json"), Contains("/nonexistent/w.json") && Contains("cannot open"));
+}
+
+TEST_CASE("the built-in weights are valid and name registered-looking components") {
+  const FusionWeights& weights = default_fusion_weights();
+  REQUIRE_FALSE(weights.components.empty());
+  double total = 0.0;
+  for (const FusionComponent& c : weights.components) {
+    CHECK(c.scale > 0.0);
+    CHECK(c.weight >= 0.0);
+    total += c.weight;
+  }
+  CHECK(total == Approx(1.0));
+  CHECK_FALSE(weights.training_runs.empty());
+}
