@@ -5,6 +5,7 @@ add_executable(seqsim_cli
   eval_command.cpp
   export_command.cpp
   generate_command.cpp
+  learn_fusion_command.cpp
   main.cpp
   plot_command.cpp
   run_command.cpp

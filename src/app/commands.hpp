@@ -23,6 +23,9 @@ int path_command(const std::vector<std::string>& args);
 
 /// `seqsim export OUTDIR -o FILE`: a run's frames as a point cache, glTF or OBJ sequence.
 int export_command(const std::vector<std::string>& args);
+/// `seqsim learn-fusion RUN_DIR... -o WEIGHTS`: weights of the fused distance from runs with ground truth.
+int learn_fusion_command(const std::vector<std::string>& args);
+
 /// `seqsim plot OUTDIR`: similarity curves, matrices and ROC curves as PNG files (viz/plot.py).
 int plot_command(const std::vector<std::string>& args);
 

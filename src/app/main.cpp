@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
       args.erase(args.begin());
       return seqsim::app::export_command(args);
     }
+    if (!args.empty() && args.front() == "learn-fusion") {
+      args.erase(args.begin());
+      return seqsim::app::learn_fusion_command(args);
+    }
     if (!args.empty() && args.front() == "run") args.erase(args.begin());
     return seqsim::app::run_command(args, argc, argv);
   } catch (const seqsim::OptionError& error) {

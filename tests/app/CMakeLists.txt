@@ -7,4 +7,5 @@ seqsim_module_tests(app
   template_cli_test.cpp
   bad_options_cli_test.cpp
   sigkill_cli_test.cpp
+  fusion_cli_test.cpp
 )

@@ -222,7 +222,8 @@ TEST_CASE("a killed run leaves no partial file under a final name, an interrupte
 TEST_CASE("docs/cli.md holds the current --help texts") {
   const std::string doc = test::read_text(std::string(SEQSIM_SOURCE_DIR) + "/docs/cli.md");
   for (const char* command :
-       {"--help", "generate --help", "eval --help", "transitions --help", "path --help", "export --help", "plot --help"}) {
+       {"--help", "generate --help", "eval --help", "transitions --help", "path --help", "export --help", "plot --help",
+        "learn-fusion --help"}) {
     INFO(command << ": run bash docs/update-cli-md.sh to refresh docs/cli.md");
     std::string help;
     REQUIRE(test::run_cli(command, &help) == 0);

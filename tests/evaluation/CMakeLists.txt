@@ -3,6 +3,7 @@ seqsim_module_tests(evaluation
   hausdorff_test.cpp
   groundtruth_test.cpp
   roc_test.cpp
+  fusion_learning_test.cpp
   retrieval_test.cpp
   eval_command_test.cpp
 )
