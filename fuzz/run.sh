@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses in fuzz/ with clang and runs each for a while, two at a time.
 #   bash fuzz/run.sh [SECONDS_PER_HARNESS] [WORK_DIR] [HARNESS...]
-# Defaults: 60 s, build-fuzz, every harness (obj off ply run_directory). The corpus grows in
+# Defaults: 60 s, build-fuzz, every harness (obj off ply run_directory motion body). The corpus grows in
 # WORK_DIR/corpus/<harness> (fuzz/seeds/<harness> is read as well); a finding is written to
 # WORK_DIR/artifacts/<harness>-crash-... (or -leak-, -timeout-, -oom-) and makes the script exit 1.
 # Needs clang++ (14 or later) and its runtime libraries: Debian's clang-14 and libclang-rt-14-dev.
@@ -12,22 +12,28 @@ seconds=${1:-60}
 work=${2:-build-fuzz}
 shift $(($# < 2 ? $# : 2))
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(obj off ply run_directory)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(obj off ply run_directory motion body)
 cxx=${CXX_FUZZ:-$(command -v clang++ || command -v clang++-14)}
 
 mesh_sources=(src/io/mesh_reader.cpp src/io/ply_reader.cpp src/core/error.cpp)
 run_directory_sources=(src/io/run_directory.cpp src/io/csv_table.cpp src/io/npy.cpp src/io/atomic_file.cpp
   src/core/axis.cpp src/core/error.cpp)
+motion_sources=(src/sequences/motion_file.cpp src/sequences/definition_lines.cpp src/sequences/expression.cpp
+  src/core/error.cpp)
+body_sources=(src/sequences/body_file.cpp src/sequences/definition_lines.cpp src/sequences/expression.cpp
+  src/core/error.cpp)
 
 build() {
   local harness=$1 sources
   case $harness in
     obj | off | ply) sources=("${mesh_sources[@]}") ;;
     run_directory) sources=("${run_directory_sources[@]}") ;;
+    motion) sources=("${motion_sources[@]}") ;;
+    body) sources=("${body_sources[@]}") ;;
     *) echo "fuzz/run.sh: unknown harness '$harness'" >&2; return 2 ;;
   esac
   "$cxx" -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-    -Iinclude -I/usr/include/eigen3 "fuzz/fuzz_$harness.cpp" "${sources[@]}" -o "$work/fuzz_$harness"
+    -Iinclude -Isrc -I/usr/include/eigen3 "fuzz/fuzz_$harness.cpp" "${sources[@]}" -o "$work/fuzz_$harness"
 }
 
 run() {
