@@ -7,6 +7,7 @@ add_executable(seqsim_cli
   generate_command.cpp
   learn_fusion_command.cpp
   main.cpp
+  perturb_command.cpp
   plot_command.cpp
   run_command.cpp
   transition_options.cpp

@@ -26,6 +26,9 @@ int export_command(const std::vector<std::string>& args);
 /// `seqsim learn-fusion RUN_DIR... -o WEIGHTS`: weights of the fused distance from runs with ground truth.
 int learn_fusion_command(const std::vector<std::string>& args);
 
+/// `seqsim perturb SRC DST`: a 3D-video-like copy of a sequence (own topology, holes, noise per frame).
+int perturb_command(const std::vector<std::string>& args);
+
 /// `seqsim plot OUTDIR`: similarity curves, matrices and ROC curves as PNG files (viz/plot.py).
 int plot_command(const std::vector<std::string>& args);
 

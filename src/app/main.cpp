@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
       args.erase(args.begin());
       return seqsim::app::export_command(args);
     }
+    if (!args.empty() && args.front() == "perturb") {
+      args.erase(args.begin());
+      return seqsim::app::perturb_command(args);
+    }
     if (!args.empty() && args.front() == "learn-fusion") {
       args.erase(args.begin());
       return seqsim::app::learn_fusion_command(args);

@@ -8,6 +8,7 @@ target_sources(seqsim PRIVATE
   level_set_mesher.cpp
   mesh_topology.cpp
   motion_file.cpp
+  perturbation.cpp
   motions.cpp
   sequence_files.cpp
   skeleton.cpp

@@ -8,4 +8,5 @@ seqsim_module_tests(app
   bad_options_cli_test.cpp
   sigkill_cli_test.cpp
   fusion_cli_test.cpp
+  perturb_cli_test.cpp
 )

@@ -11,4 +11,5 @@ seqsim_module_tests(sequences
   motions_test.cpp
   synthetic_sequence_test.cpp
   generate_command_test.cpp
+  perturbation_test.cpp
 )
