@@ -39,7 +39,7 @@ std::string usage_text(const po::options_description& options) {
 
 int eval_command(const std::vector<std::string>& args) {
   po::options_description options("Options");
-  std::string up, classes, rerank;
+  std::string up, classes, rerank, reference;
   double threshold = 0.0, threshold_ratio = default_similarity_ratio;
   ManifoldRankingOptions emr;
   std::vector<std::string> directories;
@@ -52,6 +52,9 @@ int eval_command(const std::vector<std::string>& args) {
       ("threshold-ratio", po::value(&threshold_ratio)->default_value(default_similarity_ratio, "10/170"),
        "truly similar below this fraction of the first frame's height")
       ("classes", po::value(&classes), "PSB .cla class file (model ids = matrix rows): adds retrieval statistics")
+      ("reference", po::value(&reference)->value_name("SRC_DIR"),
+       "ground truth from these frames instead of the run's (the source of a seqsim perturb copy): frames.csv "
+       "row k from its k-th frame in natural order; the counts must agree")
       ("rerank", po::value(&rerank),
        "emr: also evaluate every descriptor re-ranked by efficient manifold ranking (Xu et al. 2011, as the "
        "KLBO-IWKS paper), as NAME+emr, its matrix written as NAME.emr.npy")
@@ -79,6 +82,7 @@ int eval_command(const std::vector<std::string>& args) {
   if (vm.count("threshold")) config.threshold = threshold;
   config.threshold_ratio = threshold_ratio;
   config.classes_path = classes;
+  config.reference_directory = reference;
   if (!rerank.empty()) {
     if (rerank != "emr") throw OptionError("eval: --rerank must be emr, not '" + rerank + "'");
     if (emr.anchors < 1 || emr.anchors > 100000) throw OptionError("eval: --emr-anchors must be in [1, 100000]");

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/io/frame_list.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/run_directory.hpp"
 
@@ -50,9 +51,10 @@ void compute_groundtruth(const std::string& frames_csv_path, const EvaluatedFram
         frames_csv_path, 0,
         "only one frame (" + frames.paths.front() + ") has a matrix row: ground truth needs pairs of frames");
   const auto read_start = Clock::now();
-  std::vector<TriangleSoup> meshes = read_meshes(frames.paths);
+  const std::vector<std::string>& paths = frames.groundtruth_paths;
+  std::vector<TriangleSoup> meshes = read_meshes(paths);
   evaluation.timings.read_seconds += seconds_since(read_start);
-  require_shared_topology(meshes, frames.paths);
+  require_shared_topology(meshes, paths);
 
   GroundTruthResult& truth = evaluation.groundtruth;
   truth.height = height_along(meshes.front().V, *options.up);
@@ -62,7 +64,7 @@ void compute_groundtruth(const std::string& frames_csv_path, const EvaluatedFram
     truth.threshold = *options.threshold;
   } else {
     if (!(truth.height > 0.0))
-      throw NumericalError("the first frame (" + frames.paths.front() + ") has no extent along " +
+      throw NumericalError("the first frame (" + paths.front() + ") has no extent along " +
                            axis_name(*options.up) + ": choose another --up or give --threshold");
     truth.threshold = options.threshold_ratio * truth.height;
   }
@@ -121,6 +123,7 @@ EvaluatedFrames evaluated_frames(const RunIndex& run) {
     frames.paths.push_back(run.frame_path(frame));
     frames.clips.push_back(frame.clip);
   }
+  frames.groundtruth_paths = frames.paths;
   return frames;
 }
 
@@ -137,6 +140,15 @@ RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions
   const RunIndex run = read_run_index(directory);
   const std::string& frames_csv_path = run.frames_csv_path;
   evaluation.frames = evaluated_frames(run);
+  if (!options.reference_directory.empty()) {
+    const std::vector<std::string> reference = collect_frame_paths({options.reference_directory}, false);
+    if (reference.size() != run.frames.size())
+      throw InputError(options.reference_directory, 0,
+                       "the reference has " + std::to_string(reference.size()) + " frames, the run " +
+                           std::to_string(run.frames.size()) + " (" + frames_csv_path +
+                           "): a reference must be the source of every frame, in the same order");
+    for (std::size_t row = 0; row < run.rows(); ++row) evaluation.frames.groundtruth_paths[row] = reference[run.row_frames[row]];
+  }
   const std::size_t n = evaluation.frames.paths.size();
   if (n == 0) throw InputError(frames_csv_path, 0, "no frame has status ok and a matrix row");
   if (!evaluation.options.up) evaluation.options.up = run.up.value_or(Axis::Y);

@@ -63,6 +63,7 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
         {"method",
          "rigid registration through the vertex correspondence (Kabsch, proper rotation), then the "
          "symmetric Hausdorff distance of the vertex sets"},
+        {"reference", options.reference_directory.empty() ? json(nullptr) : json(options.reference_directory)},
         {"up", axis_name(*options.up)},
         {"height", truth.height},
         {"largest_extent", truth.largest_extent},
@@ -117,6 +118,7 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
             {"threshold", number_or_null(options.threshold)},
             {"threshold_ratio", options.threshold_ratio},
             {"classes", options.classes_path.empty() ? json(nullptr) : json(options.classes_path)},
+            {"reference", options.reference_directory.empty() ? json(nullptr) : json(options.reference_directory)},
             {"rerank", options.rerank ? json{{"method", "emr"},
                                              {"anchors", options.rerank->anchors},
                                              {"nearest_anchors", options.rerank->nearest_anchors},

@@ -25,6 +25,10 @@ struct EvaluationOptions {
   std::optional<double> threshold;
   /// Otherwise the threshold is this fraction of the height (paper: 10 cm of 170 cm).
   double threshold_ratio = default_similarity_ratio;
+  /// The source frames of a perturbed copy (`seqsim perturb SRC DST`): the ground truth comes
+  /// from them instead of the run's own frames, frames.csv row k from the k-th frame of this
+  /// directory in natural order. Empty: the run's frames.
+  std::string reference_directory;
   /// A PSB .cla file whose model ids are matrix rows: adds retrieval statistics when set.
   std::string classes_path;
   /// When set, every descriptor is also evaluated on its efficient-manifold-ranking dissimilarity
@@ -36,6 +40,9 @@ struct EvaluationOptions {
 /// The run's frames that have a matrix row, in row order.
 struct EvaluatedFrames {
   std::vector<std::string> paths;
+  /// The meshes the ground truth is computed from, per row: the frames themselves (= paths), or
+  /// with a reference directory its frames.
+  std::vector<std::string> groundtruth_paths;
   std::vector<std::string> clips;  ///< per row; empty when frames.csv has no clip column
 };
 
