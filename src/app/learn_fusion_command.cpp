@@ -31,7 +31,8 @@ std::string usage_text(const po::options_description& options) {
       << options
       << "\nThe runs must share the candidate descriptors with the same metric and parameters.\n"
          "See docs/evaluation.md, \"Fused distance\".\n"
-         "Exit status: 0 success, 1 a run without ground truth or unreadable, 2 bad options.\n";
+         "Exit status: 0 success, 1 a run without ground truth or unreadable, 2 bad options or runs\n"
+         "that cannot be learned from (no truly similar pair, settings that differ between runs).\n";
   return out.str();
 }
 
@@ -93,7 +94,13 @@ int learn_fusion_command(const std::vector<std::string>& args) {
   EvaluationOptions evaluation;
   evaluation.threshold_ratio = threshold_ratio;
   std::vector<FusionTrainingRun> runs;
-  for (const std::string& directory : directories) runs.push_back(read_fusion_training_run(directory, evaluation));
+  for (const std::string& directory : directories) {
+    runs.push_back(read_fusion_training_run(directory, evaluation));
+    for (std::size_t r = 0; r + 1 < runs.size(); ++r)
+      if (runs[r].name == runs.back().name)
+        throw OptionError("learn-fusion: two runs are named " + runs.back().name + " (" + directory +
+                          "): the weights file tells runs apart by their directory names");
+  }
   FusionWeights weights = learn_fusion(runs, learning);
   if (vm.count("leave-one-out")) weights.leave_one_run_out = leave_one_run_out(runs, learning);
   write_fusion_weights(output, weights);

@@ -113,6 +113,15 @@ Problem make_problem(const std::vector<const FusionTrainingRun*>& runs, const Fu
 /// A combination: candidate index -> weight (not normalised).
 using Combination = std::vector<std::pair<std::size_t, double>>;
 
+/// AP of a fused distance over all pairs of a run. A pair some component could not measure (NaN)
+/// counts as maximally distant, so that every combination and every single candidate is scored
+/// on the same pairs and a component cannot gain by failing on the hard frames.
+double scored_average_precision(std::vector<double> fused, const std::vector<char>& truly_similar) {
+  for (double& d : fused)
+    if (std::isnan(d)) d = std::numeric_limits<double>::infinity();
+  return pair_average_precision(fused, truly_similar);
+}
+
 std::vector<double> run_scores(const Problem& problem, const Combination& combination) {
   std::vector<double> scores;
   for (std::size_t r = 0; r < problem.labels.size(); ++r) {
@@ -121,7 +130,7 @@ std::vector<double> run_scores(const Problem& problem, const Combination& combin
       const std::vector<double>& x = problem.scaled[c][r];
       for (std::size_t p = 0; p < fused.size(); ++p) fused[p] += weight * x[p];
     }
-    scores.push_back(pair_average_precision(fused, *problem.labels[r]));
+    scores.push_back(scored_average_precision(std::move(fused), *problem.labels[r]));
   }
   return scores;
 }
@@ -247,19 +256,14 @@ FusionRunScore score_run(const FusionTrainingRun& run, const FusionWeights& weig
     const std::vector<double>& d = run.pair_distances[static_cast<std::size_t>(it - run.candidates.begin())];
     for (std::size_t p = 0; p < fused.size(); ++p) fused[p] += component.weight * d[p] / component.scale;
   }
-  score.fused_average_precision = pair_average_precision(fused, run.truly_similar);
+  score.fused_average_precision = scored_average_precision(std::move(fused), run.truly_similar);
   score.best_single_average_precision = -1.0;
   for (std::size_t c = 0; c < run.candidates.size(); ++c) {
     const std::string& name = run.candidates[c].descriptor;
     if (name == "fused") continue;
     if (!options.candidates.empty() && std::find(options.candidates.begin(), options.candidates.end(), name) == options.candidates.end())
       continue;
-    double ap = 0.0;
-    try {
-      ap = pair_average_precision(run.pair_distances[c], run.truly_similar);
-    } catch (const NumericalError&) {
-      continue;  // no finite pair of both kinds
-    }
+    const double ap = scored_average_precision(run.pair_distances[c], run.truly_similar);
     if (ap > score.best_single_average_precision) {
       score.best_single_average_precision = ap;
       score.best_single_descriptor = name;
@@ -292,9 +296,8 @@ FusionTrainingRun read_fusion_training_run(const std::string& directory, const E
     throw InputError(directory, 0, "no ground truth: " + evaluation.groundtruth.unavailable_reason);
   const RunIndex run = read_run_index(directory);
   FusionTrainingRun training;
-  training.name = std::filesystem::path(directory).lexically_normal().filename().string();
-  if (training.name.empty() || training.name == ".")
-    training.name = std::filesystem::path(directory).lexically_normal().parent_path().filename().string();
+  const std::filesystem::path path = std::filesystem::absolute(directory).lexically_normal();
+  training.name = (path.has_filename() ? path : path.parent_path()).filename().string();
   const auto n = static_cast<Eigen::Index>(run.rows());
   const SimilarityMask& similar = evaluation.groundtruth.truly_similar;
   for (Eigen::Index i = 0; i < n; ++i)
@@ -335,14 +338,28 @@ FusionWeights learn_fusion(const std::vector<FusionTrainingRun>& runs, const Fus
 std::vector<FusionRunScore> leave_one_run_out(const std::vector<FusionTrainingRun>& runs,
                                              const FusionLearningOptions& options) {
   if (runs.size() < 2) throw OptionError("learn-fusion: leave-one-run-out needs at least two runs");
+  // Every fold chooses among the candidates all runs share, so that the held-out run has them.
+  FusionLearningOptions fold_options = options;
+  if (fold_options.candidates.empty()) {
+    for (const FusionComponent& candidate : runs.front().candidates) {
+      if (candidate.descriptor == "fused") continue;
+      bool everywhere = true;
+      for (const FusionTrainingRun& run : runs)
+        everywhere = everywhere && std::any_of(run.candidates.begin(), run.candidates.end(), [&](const FusionComponent& c) {
+                       return c.descriptor == candidate.descriptor;
+                     });
+      if (everywhere) fold_options.candidates.push_back(candidate.descriptor);
+    }
+    if (fold_options.candidates.empty()) throw OptionError("learn-fusion: the runs share no descriptor");
+  }
   std::vector<FusionRunScore> scores;
   for (std::size_t held = 0; held < runs.size(); ++held) {
     std::vector<const FusionTrainingRun*> training;
     for (std::size_t r = 0; r < runs.size(); ++r)
       if (r != held) training.push_back(&runs[r]);
-    const Problem problem = make_problem(training, options);
-    const FusionWeights weights = weights_of(problem, learn(problem, options));
-    FusionRunScore score = score_run(runs[held], weights, options);
+    const Problem problem = make_problem(training, fold_options);
+    const FusionWeights weights = weights_of(problem, learn(problem, fold_options));
+    FusionRunScore score = score_run(runs[held], weights, fold_options);
     for (const FusionComponent& component : weights.components) score.weights.emplace_back(component.descriptor, component.weight);
     // The single candidate of best mean AP on the training runs, scored on the held-out run.
     double chosen_mean = -1.0;
@@ -352,7 +369,7 @@ std::vector<FusionRunScore> leave_one_run_out(const std::vector<FusionTrainingRu
     }
     FusionWeights chosen;
     chosen.components.push_back({score.training_choice_descriptor, Metric::L2, {}, 1.0, 1.0});
-    score.training_choice_average_precision = score_run(runs[held], chosen, options).fused_average_precision;
+    score.training_choice_average_precision = score_run(runs[held], chosen, fold_options).fused_average_precision;
     scores.push_back(std::move(score));
   }
   return scores;

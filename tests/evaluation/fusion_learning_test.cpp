@@ -110,3 +110,21 @@ TEST_CASE("fusion refuses runs that disagree on a candidate's settings or cannot
   std::fill(runs[1].truly_similar.begin(), runs[1].truly_similar.end(), 0);
   CHECK_THROWS_WITH(learn_fusion(runs, FusionLearningOptions{}), Contains("r2") && Contains("no truly similar"));
 }
+
+TEST_CASE("fusion counts pairs a candidate could not measure as distant, and leave-one-out keeps to shared candidates") {
+  std::vector<FusionTrainingRun> runs = {synthetic_run("r1", 11, 1500), synthetic_run("r2", 12, 1500),
+                                         synthetic_run("r3", 13, 1500)};
+  // "noise" cannot measure the similar pairs of r1: scored as distant, not left out, so it does
+  // not look perfect there.
+  for (std::size_t p = 0; p < runs[0].truly_similar.size(); ++p)
+    if (runs[0].truly_similar[p]) runs[0].pair_distances[2][p] = std::nan("");
+  FusionWeights weights = learn_fusion(runs, FusionLearningOptions{});
+  CHECK(weight_of(weights, "noise") == 0.0);
+  // r3 lacks "b": every fold learns from a and noise only, and scores its held-out run.
+  runs[2].candidates.erase(runs[2].candidates.begin() + 1);
+  runs[2].pair_distances.erase(runs[2].pair_distances.begin() + 1);
+  const std::vector<FusionRunScore> scores = leave_one_run_out(runs, FusionLearningOptions{});
+  REQUIRE(scores.size() == 3);
+  for (const FusionRunScore& score : scores)
+    for (const auto& [name, weight] : score.weights) CHECK(name != "b");
+}

@@ -34,7 +34,8 @@ struct FusionTrainingRun {
 
 struct FusionLearningOptions {
   std::size_t max_components = 4;
-  /// Only the descriptors of best mean AP alone may be components, this many; 0 = all candidates.
+  /// Only the descriptors that score best alone under the objective may be components, this
+  /// many; 0 = all candidates.
   std::size_t top_candidates = 5;
   double min_gain = 1e-3;  ///< stop adding when the objective rises by less
   /// Descriptors that may be components; empty = every descriptor all training runs share.
@@ -55,7 +56,8 @@ FusionWeights learn_fusion(const std::vector<FusionTrainingRun>& runs, const Fus
 std::vector<FusionRunScore> leave_one_run_out(const std::vector<FusionTrainingRun>& runs,
                                              const FusionLearningOptions& options);
 
-/// Average precision of \p distances against \p truly_similar, leaving out NaN distances.
+/// Average precision of \p distances against \p truly_similar, leaving out NaN distances (the
+/// learner itself counts a NaN as maximally distant instead: every candidate on the same pairs).
 /// \throw NumericalError when no similar or no dissimilar pair remains.
 double pair_average_precision(const std::vector<double>& distances, const std::vector<char>& truly_similar);
 
