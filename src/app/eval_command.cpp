@@ -53,8 +53,8 @@ int eval_command(const std::vector<std::string>& args) {
        "truly similar below this fraction of the first frame's height")
       ("classes", po::value(&classes), "PSB .cla class file (model ids = matrix rows): adds retrieval statistics")
       ("reference", po::value(&reference)->value_name("SRC_DIR"),
-       "ground truth from these frames instead of the run's (the source of a seqsim perturb copy): frames.csv "
-       "row k from its k-th frame in natural order; the counts must agree")
+       "ground truth from these frames instead of the run's (the source of a seqsim perturb copy): each frame "
+       "from the one of the same name without extension; the counts must agree")
       ("rerank", po::value(&rerank),
        "emr: also evaluate every descriptor re-ranked by efficient manifold ranking (Xu et al. 2011, as the "
        "KLBO-IWKS paper), as NAME+emr, its matrix written as NAME.emr.npy")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <map>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/io/frame_list.hpp"
@@ -141,13 +142,28 @@ RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions
   const std::string& frames_csv_path = run.frames_csv_path;
   evaluation.frames = evaluated_frames(run);
   if (!options.reference_directory.empty()) {
-    const std::vector<std::string> reference = collect_frame_paths({options.reference_directory}, false);
+    const std::string& directory_ref = options.reference_directory;
+    if (!std::filesystem::is_directory(directory_ref))
+      throw InputError(directory_ref, 0, "the reference is not a directory of frames");
+    const std::vector<std::string> reference = collect_frame_paths({directory_ref}, false);
     if (reference.size() != run.frames.size())
-      throw InputError(options.reference_directory, 0,
+      throw InputError(directory_ref, 0,
                        "the reference has " + std::to_string(reference.size()) + " frames, the run " +
                            std::to_string(run.frames.size()) + " (" + frames_csv_path +
-                           "): a reference must be the source of every frame, in the same order");
-    for (std::size_t row = 0; row < run.rows(); ++row) evaluation.frames.groundtruth_paths[row] = reference[run.row_frames[row]];
+                           "): a reference must hold the source of every frame of the run");
+    // Frames pair by file name without extension (seqsim perturb keeps them), so a run in
+    // another order (--keep-order, --clip) still gets each frame's own source.
+    std::map<std::string, std::string> by_stem;
+    for (const std::string& path : reference)
+      if (!by_stem.emplace(std::filesystem::path(path).stem().string(), path).second)
+        throw InputError(path, 0, "two reference frames share the name " + std::filesystem::path(path).stem().string());
+    for (std::size_t row = 0; row < run.rows(); ++row) {
+      const std::string& frame = run.frame_of_row(row).path;
+      const auto it = by_stem.find(std::filesystem::path(frame).stem().string());
+      if (it == by_stem.end())
+        throw InputError(directory_ref, 0, "no reference frame is named like " + frame + " (frames pair by file name)");
+      evaluation.frames.groundtruth_paths[row] = it->second;
+    }
   }
   const std::size_t n = evaluation.frames.paths.size();
   if (n == 0) throw InputError(frames_csv_path, 0, "no frame has status ok and a matrix row");

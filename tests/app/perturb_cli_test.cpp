@@ -69,6 +69,26 @@ TEST_CASE("seqsim eval --reference takes the ground truth from the source frames
   const auto eval = nlohmann::json::parse(test::read_text(perturbed + "/eval.json"));
   CHECK(eval["groundtruth"]["reference"] == source);
 
+  // Another order (--keep-order, reversed): each frame still gets its own source, by name.
+  std::string reversed;
+  const std::vector<std::string> copies = collect_frame_paths({copy}, false);
+  for (auto it = copies.rbegin(); it != copies.rend(); ++it) reversed += " " + *it;
+  const std::string backwards = test::fresh_directory("reference-reversed-run");
+  REQUIRE(test::run_cli(reversed + " --keep-order -o " + backwards + descriptors) == 0);
+  REQUIRE(test::run_cli("eval -q " + backwards + " --reference " + source) == 0);
+  const MatrixXfRowMajor forward = read_npy(plain + "/groundtruth.npy"), back = read_npy(backwards + "/groundtruth.npy");
+  const Eigen::Index n = forward.rows();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) CHECK(back(i, j) == forward(n - 1 - i, n - 1 - j));
+  // Frames that are not the reference's by name are refused.
+  const std::string renamed = test::fresh_directory("reference-renamed");
+  for (const std::string& path : collect_frame_paths({source}, false))
+    fs::copy_file(path, renamed + "/other_" + fs::path(path).filename().string());
+  CHECK(test::run_cli("eval -q " + perturbed + " --reference " + renamed, &output) == 1);
+  CHECK_THAT(output, Contains("no reference frame is named like"));
+  CHECK(test::run_cli("eval -q " + perturbed + " --reference /nonexistent/frames", &output) == 1);
+  CHECK_THAT(output, Contains("not a directory"));
+
   const std::string shorter = test::fresh_directory("reference-shorter");
   test::write_breathing_sequence(shorter, 9);
   CHECK(test::run_cli("eval -q " + perturbed + " --reference " + shorter, &output) == 1);

@@ -26,8 +26,9 @@ struct EvaluationOptions {
   /// Otherwise the threshold is this fraction of the height (paper: 10 cm of 170 cm).
   double threshold_ratio = default_similarity_ratio;
   /// The source frames of a perturbed copy (`seqsim perturb SRC DST`): the ground truth comes
-  /// from them instead of the run's own frames, frames.csv row k from the k-th frame of this
-  /// directory in natural order. Empty: the run's frames.
+  /// from them instead of the run's own frames, each frame from the reference frame of the same
+  /// file name without extension; the reference must hold as many frames as frames.csv lists.
+  /// Empty: the run's frames.
   std::string reference_directory;
   /// A PSB .cla file whose model ids are matrix rows: adds retrieval statistics when set.
   std::string classes_path;
