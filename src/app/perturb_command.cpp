@@ -39,8 +39,8 @@ std::string usage_text(const po::options_description& options) {
       << "\nSteps in this order: remesh, holes, noise, shuffle; each frame's draws come from --seed and\n"
          "the frame's position, so the same command writes the same files. See docs/evaluation.md,\n"
          "\"3D-video frames\".\n"
-         "Exit status: 0 success, 1 a frame could not be read or written (the frames before it are\n"
-         "written), 2 bad options.\n";
+         "Exit status: 0 success, 1 a frame could not be read or written (the frames that were\n"
+         "written are kept; frames are perturbed in parallel), 2 bad options.\n";
   return out.str();
 }
 
@@ -95,7 +95,7 @@ int perturb_command(const std::vector<std::string>& args) {
   fs::create_directories(destination, ec);
   if (ec) throw OutputError(destination + ": cannot create the directory: " + ec.message());
   for (const std::string& frame : frames)
-    if (fs::equivalent(fs::path(frame).parent_path(), destination, ec))
+    if (fs::equivalent(fs::absolute(frame).parent_path(), destination, ec))
       throw OptionError("perturb: DST is the source directory; the copy would overwrite its frames");
 
   const double extent = bounding_box_extent(read_mesh(frames.front()).mesh).maxCoeff();

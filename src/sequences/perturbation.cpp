@@ -112,19 +112,20 @@ TriangleSoup with_holes(const TriangleSoup& mesh, double fraction, Rng& rng) {
     for (std::size_t f = 0; f < faces && seed == faces; ++f)
       if (!removed[f] && (sum += areas(static_cast<Eigen::Index>(f))) >= pick) seed = f;
     if (seed == faces) break;
+    // Breadth-first from the seed; a face is removed when taken, so the hole stops at its area.
     double area = 0.0;
     std::queue<std::size_t> frontier;
+    std::vector<char> queued(faces, 0);
     frontier.push(seed);
-    removed[seed] = 1;
+    queued[seed] = 1;
     while (!frontier.empty() && area < per_hole) {
       const std::size_t f = frontier.front();
       frontier.pop();
+      removed[f] = 1;
       area += areas(static_cast<Eigen::Index>(f));
       for (std::size_t g : neighbours[f])
-        if (!removed[g]) removed[g] = 1, frontier.push(g);
+        if (!removed[g] && !queued[g]) queued[g] = 1, frontier.push(g);
     }
-    // Faces queued but not reached stay: the hole is what was taken, plus its frontier ring,
-    // which is at most one ring of faces more.
   }
   TriangleSoup out;
   out.V = mesh.V;

@@ -49,7 +49,11 @@ TEST_CASE("holes remove about the asked fraction of the area and open the surfac
   const double before = face_areas(sphere).sum(), after = face_areas(holed).sum();
   const double removed = 1.0 - after / before;
   CHECK(removed >= 0.05);
-  CHECK(removed < 0.09);  // at most a ring of faces more per hole
+  CHECK(removed < 0.055);  // each hole stops within one face of its area
+  // Half of the surface, the most allowed: still a mesh.
+  options.holes = 0.5;
+  const TriangleSoup half = perturbed(sphere, options, 2.0, 4);
+  CHECK(1.0 - face_areas(half).sum() / before == Approx(0.5).margin(0.03));
   CHECK(count_boundary_edges(holed.F) > 0);
   CHECK(holed.V.rows() < sphere.V.rows());  // vertices of removed faces are dropped
   for (Eigen::Index f = 0; f < holed.F.rows(); ++f) CHECK(holed.F.row(f).maxCoeff() < holed.V.rows());
