@@ -34,9 +34,14 @@ void FusedDescriptor::set_weights(FusionWeights weights) {
   std::vector<std::shared_ptr<const Descriptor>> components;
   for (const FusionComponent& component : weights.components) {
     if (component.descriptor == "fused") throw OptionError("fused: the fused distance cannot be its own component");
-    std::shared_ptr<Descriptor> descriptor = make_descriptor(component.descriptor);
-    descriptor->set_metric(component.metric);
-    for (const auto& [name, value] : component.parameters) descriptor->set_parameter(name, value);
+    std::shared_ptr<Descriptor> descriptor;
+    try {
+      descriptor = make_descriptor(component.descriptor);
+      descriptor->set_metric(component.metric);
+      for (const auto& [name, value] : component.parameters) descriptor->set_parameter(name, value);
+    } catch (const OptionError& e) {
+      throw OptionError("component " + component.descriptor + ": " + e.what());
+    }
     components.push_back(std::move(descriptor));
   }
   weights_ = std::move(weights);
@@ -55,9 +60,9 @@ void FusedDescriptor::assign_parameter(const Parameter& field, const std::string
   DescriptorWithParameters<FusedParameters>::assign_parameter(field, value);
   try {
     set_weights(std::move(weights));
-  } catch (...) {
+  } catch (const Error& e) {
     params_ = previous;
-    throw;
+    throw OptionError(std::string("parameter fused.weights=") + value + ": " + e.what());
   }
 }
 

@@ -131,8 +131,9 @@ FusionWeights parse_fusion_weights(const std::string& text, const std::string& s
   if (!document.is_object()) throw InputError(source, 0, "not a JSON object");
   if (!document.contains("format") || document["format"] != format_name)
     throw InputError(source, 0, std::string("not a fusion weights file (\"format\" is not \"") + format_name + "\")");
-  if (field<int>(document, "version", "the file", source) != format_version)
-    throw InputError(source, 0, "version " + document["version"].dump() + " is not the supported version 1");
+  if (!document.contains("version") || !document["version"].is_number_integer() || document["version"] != format_version)
+    throw InputError(source, 0, "version " + (document.contains("version") ? document["version"].dump() : std::string("(none)")) +
+                                    " is not the supported version 1");
   if (!document.contains("components") || !document["components"].is_array())
     throw InputError(source, 0, "no \"components\" array");
   FusionWeights weights;

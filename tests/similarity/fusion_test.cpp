@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/fused_descriptor.hpp"
 #include "test_support.hpp"
 
 using namespace seqsim;
@@ -90,15 +91,16 @@ TEST_CASE("a malformed weights file is refused with its name and the reason") {
   CHECK_THROWS_WITH(read_fusion_weights("/nonexistent/w.json"), Contains("/nonexistent/w.json") && Contains("cannot open"));
 }
 
-TEST_CASE("the built-in weights are valid and name registered-looking components") {
+TEST_CASE("the built-in weights make a fused descriptor of registered components and keep their training record") {
   const FusionWeights& weights = default_fusion_weights();
-  REQUIRE_FALSE(weights.components.empty());
-  double total = 0.0;
-  for (const FusionComponent& c : weights.components) {
-    CHECK(c.scale > 0.0);
-    CHECK(c.weight >= 0.0);
-    total += c.weight;
+  const FusedDescriptor fused;  // throws if a component is unknown or rejects its parameters
+  REQUIRE(fused.components().size() == weights.components.size());
+  for (std::size_t k = 0; k < weights.components.size(); ++k) {
+    CHECK(fused.components()[k]->name() == weights.components[k].descriptor);
+    CHECK(fused.components()[k]->metric() == weights.components[k].metric);
   }
-  CHECK(total == Approx(1.0));
-  CHECK_FALSE(weights.training_runs.empty());
+  // Learned on the four shared captures, validated leaving each out (docs/evaluation.md).
+  CHECK(weights.training_runs.size() == 4);
+  CHECK(weights.leave_one_run_out.size() == 4);
+  CHECK(fused.parameters().front().value == "built-in");
 }
