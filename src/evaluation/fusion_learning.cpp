@@ -11,6 +11,7 @@
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/evaluation/roc.hpp"
+#include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/run_directory.hpp"
 
 namespace seqsim {
@@ -273,6 +274,10 @@ FusionRunScore score_run(const FusionTrainingRun& run, const FusionWeights& weig
 }
 
 }  // namespace
+
+void write_fusion_weights(const std::string& path, const FusionWeights& weights) {
+  write_file_atomically(path, fusion_weights_json(weights));
+}
 
 double pair_average_precision(const std::vector<double>& distances, const std::vector<char>& truly_similar) {
   if (distances.size() != truly_similar.size())

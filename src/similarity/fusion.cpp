@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "seqsim/core/error.hpp"
-#include "seqsim/io/atomic_file.hpp"
 
 namespace seqsim {
 namespace embedded_text {
@@ -181,10 +180,6 @@ FusionWeights read_fusion_weights(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_fusion_weights(text.str(), path);
-}
-
-void write_fusion_weights(const std::string& path, const FusionWeights& weights) {
-  write_file_atomically(path, fusion_weights_json(weights));
 }
 
 const FusionWeights& default_fusion_weights() {

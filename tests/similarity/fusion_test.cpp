@@ -57,7 +57,7 @@ TEST_CASE("a weights file round-trips through its JSON form") {
   CHECK(back.leave_one_run_out[0].training_choice_average_precision == 0.6);
 
   const std::string path = test::fresh_directory("fusion-weights") + "/w.json";
-  write_fusion_weights(path, weights);
+  test::write_text(path, fusion_weights_json(weights));
   CHECK(read_fusion_weights(path).components.size() == 2);
 }
 

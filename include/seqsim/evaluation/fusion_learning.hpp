@@ -56,6 +56,9 @@ FusionWeights learn_fusion(const std::vector<FusionTrainingRun>& runs, const Fus
 std::vector<FusionRunScore> leave_one_run_out(const std::vector<FusionTrainingRun>& runs,
                                              const FusionLearningOptions& options);
 
+/// Writes \p weights as a weights file (fusion_weights_json), atomically. \throw OutputError.
+void write_fusion_weights(const std::string& path, const FusionWeights& weights);
+
 /// Average precision of \p distances against \p truly_similar, leaving out NaN distances (the
 /// learner itself counts a NaN as maximally distant instead: every candidate on the same pairs).
 /// \throw NumericalError when no similar or no dissimilar pair remains.

@@ -57,7 +57,7 @@ double fused_distance(const FusionWeights& weights, const std::vector<double>& c
 /// \throw InputError naming \p source.
 void validate_fusion_weights(const FusionWeights& weights, const std::string& source);
 
-/// Reads a weights file written by write_fusion_weights (or by hand, same format).
+/// Reads a weights file (`seqsim learn-fusion` writes them; evaluation/fusion_learning.hpp).
 /// \throw InputError naming the file and what is wrong.
 FusionWeights read_fusion_weights(const std::string& path);
 /// Parses the text of a weights file; \p source names it in errors. \throw InputError.
@@ -65,8 +65,6 @@ FusionWeights parse_fusion_weights(const std::string& text, const std::string& s
 
 /// The JSON text of a weights file (components, then the training record).
 std::string fusion_weights_json(const FusionWeights& weights);
-/// Writes the weights file atomically. \throw OutputError.
-void write_fusion_weights(const std::string& path, const FusionWeights& weights);
 
 /// The weights seqsim ships (learned on the shared captures; see docs/evaluation.md).
 const FusionWeights& default_fusion_weights();
