@@ -11,6 +11,7 @@
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
 #include "seqsim/geometry/decimation.hpp"
+#include "seqsim/io/mesh_reader.hpp"
 
 namespace seqsim {
 namespace {
@@ -24,23 +25,12 @@ std::size_t uniform_index(Rng& rng, std::size_t n) {
   return std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
 }
 
-/// Keeps only the vertices faces use, in their order (so a mesh without such vertices keeps
-/// its vertex correspondence).
-TriangleSoup without_unreferenced_vertices(const TriangleSoup& mesh) {
-  std::vector<int> index(static_cast<std::size_t>(mesh.V.rows()), -1);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) index[static_cast<std::size_t>(mesh.F(f, k))] = 0;
-  int next = 0;
-  for (int& slot : index)
-    if (slot == 0) slot = next++;
-  TriangleSoup out;
-  out.V.resize(next, 3);
-  for (std::size_t v = 0; v < index.size(); ++v)
-    if (index[v] >= 0) out.V.row(index[v]) = mesh.V.row(static_cast<Eigen::Index>(v));
-  out.F.resize(mesh.F.rows(), 3);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) out.F(f, k) = index[static_cast<std::size_t>(mesh.F(f, k))];
-  return out;
+/// Only the vertices faces use, in their order (the readers' rule, so a mesh without such
+/// vertices keeps its vertex correspondence).
+TriangleSoup without_unreferenced_vertices(TriangleSoup mesh) {
+  MeshReadStats stats;
+  drop_unreferenced_vertices(mesh, stats);
+  return mesh;
 }
 
 /// Each of \p splits random faces (distinct, uniform) gets a new vertex at a uniform random
