@@ -160,6 +160,8 @@ struct Learned {
   Combination combination;
   std::vector<double> scores;
   double value = -std::numeric_limits<double>::infinity();
+  /// The candidate of best mean AP alone: the single descriptor one would pick from these runs.
+  std::size_t best_mean_single = 0;
 };
 
 Learned learn(const Problem& problem, const FusionLearningOptions& options) {
@@ -182,6 +184,9 @@ Learned learn(const Problem& problem, const FusionLearningOptions& options) {
   for (std::size_t k = 0; k < kept; ++k) allowed[order[k]] = 1;
   const std::size_t best = order.front();
   Learned current{{{best, 1.0}}, single[best], single_value[best]};
+  std::size_t best_mean_single = 0;
+  for (std::size_t c = 1; c < n; ++c)
+    if (mean(single[c]) > mean(single[best_mean_single])) best_mean_single = c;
   const std::vector<double> grid = weight_grid();
   while (current.combination.size() < std::max<std::size_t>(1, options.max_components)) {
     double mean_weight = 0.0;
@@ -224,6 +229,7 @@ Learned learn(const Problem& problem, const FusionLearningOptions& options) {
       }
     if (!improved) break;
   }
+  current.best_mean_single = best_mean_single;
   return current;
 }
 
@@ -363,18 +369,18 @@ std::vector<FusionRunScore> leave_one_run_out(const std::vector<FusionTrainingRu
     for (std::size_t r = 0; r < runs.size(); ++r)
       if (r != held) training.push_back(&runs[r]);
     const Problem problem = make_problem(training, fold_options);
-    const FusionWeights weights = weights_of(problem, learn(problem, fold_options));
+    const Learned learned = learn(problem, fold_options);
+    const FusionWeights weights = weights_of(problem, learned);
     FusionRunScore score = score_run(runs[held], weights, fold_options);
     for (const FusionComponent& component : weights.components) score.weights.emplace_back(component.descriptor, component.weight);
     // The single candidate of best mean AP on the training runs, scored on the held-out run.
-    double chosen_mean = -1.0;
-    for (std::size_t c = 0; c < problem.candidates.size(); ++c) {
-      const double m = mean(run_scores(problem, {{c, 1.0}}));
-      if (m > chosen_mean) chosen_mean = m, score.training_choice_descriptor = problem.candidates[c].descriptor;
-    }
-    FusionWeights chosen;
-    chosen.components.push_back({score.training_choice_descriptor, Metric::L2, {}, 1.0, 1.0});
-    score.training_choice_average_precision = score_run(runs[held], chosen, fold_options).fused_average_precision;
+    const FusionTrainingRun& run = runs[held];
+    score.training_choice_descriptor = problem.candidates[learned.best_mean_single].descriptor;
+    const auto it = std::find_if(run.candidates.begin(), run.candidates.end(), [&](const FusionComponent& c) {
+      return c.descriptor == score.training_choice_descriptor;
+    });
+    score.training_choice_average_precision =
+        scored_average_precision(run.pair_distances[static_cast<std::size_t>(it - run.candidates.begin())], run.truly_similar);
     scores.push_back(std::move(score));
   }
   return scores;

@@ -72,6 +72,8 @@ TEST_CASE("leave-one-run-out scores each run with weights learned without it") {
     CHECK(scores[r].run == runs[r].name);
     CHECK(scores[r].fused_average_precision > scores[r].best_single_average_precision);
     CHECK(scores[r].weights.size() == 2);
+    CHECK(scores[r].training_choice_descriptor == "a");  // the best alone on the other runs
+    CHECK(scores[r].training_choice_average_precision == Approx(pair_average_precision(runs[r].pair_distances[0], runs[r].truly_similar)));
   }
   CHECK_THROWS_AS(leave_one_run_out({runs[0]}, FusionLearningOptions{}), OptionError);
 }
