@@ -12,9 +12,13 @@
 
 namespace seqsim {
 
-void write_npy(const std::string& path, const MatrixXfRowMajor& matrix) {
-  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(matrix.rows()) +
-                       ", " + std::to_string(matrix.cols()) + "), }";
+namespace {
+
+/// Writes a 2-D C-order array of \p item-byte elements described by \p descr.
+void write_array(const std::string& path, const char* descr, Eigen::Index rows, Eigen::Index cols, const void* data,
+                 std::size_t item) {
+  std::string header = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
+                       std::to_string(rows) + ", " + std::to_string(cols) + "), }";
   // Magic (6) + version (2) + length (2) + header + '\n' is padded to a multiple of 64.
   const std::size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
@@ -26,18 +30,27 @@ void write_npy(const std::string& path, const MatrixXfRowMajor& matrix) {
   const char length_bytes[2] = {static_cast<char>(length & 0xff), static_cast<char>(length >> 8)};
   out.write(length_bytes, 2);
   out.write(header.data(), static_cast<std::streamsize>(header.size()));
-  static_assert(sizeof(float) == 4, "float32 expected");
-  out.write(reinterpret_cast<const char*>(matrix.data()),
-            static_cast<std::streamsize>(matrix.size() * sizeof(float)));
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(static_cast<std::size_t>(rows * cols) * item));
   file.commit();
 }
 
-MatrixXfRowMajor read_npy(const std::string& path) {
+/// An opened NPY file positioned at its data: the element type and shape from its header.
+struct NpyArray {
+  std::ifstream in;
+  std::string descr;  ///< "<f4", "<f8", "<i4"
+  Eigen::Index rows = 0, cols = 0;
+};
+
+/// Opens \p path and checks that its header describes a 2-D C-order array of one of \p accepted
+/// types whose shape matches the file's size exactly (before anything is allocated).
+NpyArray open_npy(const std::string& path, std::initializer_list<const char*> accepted, const char* expected) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "cannot open NPY file (missing or not a file)");
   const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path, 0, "cannot read the size of the NPY file");
-  std::ifstream in(path, std::ios::binary);
+  NpyArray array;
+  array.in.open(path, std::ios::binary);
+  std::ifstream& in = array.in;
   if (!in) throw InputError(path, 0, "cannot open NPY file");
   char magic[10];
   in.read(magic, 10);
@@ -49,12 +62,12 @@ MatrixXfRowMajor read_npy(const std::string& path) {
   std::string header(header_length, '\0');
   in.read(header.data(), static_cast<std::streamsize>(header_length));
   if (!in) throw InputError(path, 0, "NPY header is truncated");
+  for (const char* type : accepted)
+    if (header.find(std::string("'") + type + "'") != std::string::npos) array.descr = type;
   std::smatch m;
-  const bool is_f4 = header.find("'<f4'") != std::string::npos;
-  const bool is_f8 = header.find("'<f8'") != std::string::npos;
-  if ((!is_f4 && !is_f8) || header.find("'fortran_order': False") == std::string::npos ||
+  if (array.descr.empty() || header.find("'fortran_order': False") == std::string::npos ||
       !std::regex_search(header, m, std::regex("'shape': \\((\\d{1,18}), (\\d{1,18})\\)")))
-    throw InputError(path, 0, "expected a 2-D little-endian float array in C order");
+    throw InputError(path, 0, std::string("expected a 2-D ") + expected + " array in C order");
   const auto dimension = [&](const std::string& text) {
     std::uint64_t value = 0;
     const auto [ptr, error] = std::from_chars(text.data(), text.data() + text.size(), value);
@@ -62,7 +75,7 @@ MatrixXfRowMajor read_npy(const std::string& path) {
     return value;
   };
   const std::uint64_t rows = dimension(m[1]), cols = dimension(m[2]);
-  const std::uint64_t item = is_f4 ? 4 : 8;
+  const std::uint64_t item = array.descr == "<f8" ? 8 : 4;
   // The shape must describe exactly the bytes that follow: checked before allocating, so a
   // header that promises terabytes is an error, not an allocation attempt.
   const std::uint64_t data_bytes = file_size - 10 - header_length;
@@ -70,16 +83,41 @@ MatrixXfRowMajor read_npy(const std::string& path) {
     throw InputError(path, 0,
                      "NPY shape (" + std::to_string(rows) + ", " + std::to_string(cols) + ") does not match the " +
                          std::to_string(data_bytes) + " bytes of data in the file");
-  const auto r = static_cast<Eigen::Index>(rows), c = static_cast<Eigen::Index>(cols);
-  MatrixXfRowMajor matrix(r, c);
-  if (is_f4) {
-    in.read(reinterpret_cast<char*>(matrix.data()), static_cast<std::streamsize>(matrix.size() * 4));
+  array.rows = static_cast<Eigen::Index>(rows);
+  array.cols = static_cast<Eigen::Index>(cols);
+  return array;
+}
+
+}  // namespace
+
+void write_npy(const std::string& path, const MatrixXfRowMajor& matrix) {
+  static_assert(sizeof(float) == 4, "float32 expected");
+  write_array(path, "<f4", matrix.rows(), matrix.cols(), matrix.data(), sizeof(float));
+}
+
+void write_npy_int32(const std::string& path, const MatrixXiRowMajor& matrix) {
+  write_array(path, "<i4", matrix.rows(), matrix.cols(), matrix.data(), sizeof(std::int32_t));
+}
+
+MatrixXfRowMajor read_npy(const std::string& path) {
+  NpyArray array = open_npy(path, {"<f4", "<f8"}, "little-endian float");
+  MatrixXfRowMajor matrix(array.rows, array.cols);
+  if (array.descr == "<f4") {
+    array.in.read(reinterpret_cast<char*>(matrix.data()), static_cast<std::streamsize>(matrix.size() * 4));
   } else {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> wide(r, c);
-    in.read(reinterpret_cast<char*>(wide.data()), static_cast<std::streamsize>(wide.size() * 8));
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> wide(array.rows, array.cols);
+    array.in.read(reinterpret_cast<char*>(wide.data()), static_cast<std::streamsize>(wide.size() * 8));
     matrix = wide.cast<float>();
   }
-  if (!in) throw InputError(path, 0, "NPY file is truncated");
+  if (!array.in) throw InputError(path, 0, "NPY file is truncated");
+  return matrix;
+}
+
+MatrixXiRowMajor read_npy_int32(const std::string& path) {
+  NpyArray array = open_npy(path, {"<i4"}, "little-endian int32");
+  MatrixXiRowMajor matrix(array.rows, array.cols);
+  array.in.read(reinterpret_cast<char*>(matrix.data()), static_cast<std::streamsize>(matrix.size() * 4));
+  if (!array.in) throw InputError(path, 0, "NPY file is truncated");
   return matrix;
 }
 
