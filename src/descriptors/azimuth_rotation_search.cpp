@@ -59,9 +59,18 @@ AzimuthRotationSearch::AzimuthRotationSearch(int rings, int coarse_bins, int fin
       coarse_(coarse_bins),
       per_(fine_per_coarse),
       fine_(coarse_bins * fine_per_coarse),
-      half_(coarse_bins * fine_per_coarse / 2 + 1) {
+      half_(coarse_bins * fine_per_coarse / 2 + 1),
+      low_(std::min(4, coarse_bins / 2)) {
   if (rings < 1 || coarse_bins < 1 || fine_per_coarse < 1)
     throw NumericalError("azimuth rotation search: rings, coarse bins and fine bins per coarse bin must be positive");
+  shift_cos_.resize(coarse_bins, low_);
+  shift_sin_.resize(coarse_bins, low_);
+  for (int m = 0; m < coarse_bins; ++m)
+    for (int k = 1; k <= low_; ++k) {
+      const double angle = 2.0 * M_PI * static_cast<double>((static_cast<long>(k) * m) % coarse_bins) / coarse_bins;
+      shift_cos_(m, k - 1) = std::cos(angle);
+      shift_sin_(m, k - 1) = std::sin(angle);
+    }
   box_re_.resize(half_);
   box_im_.resize(half_);
   for (int k = 0; k < half_; ++k) {
@@ -268,6 +277,142 @@ void AzimuthRotationSearch::coarse_from_query(const double* query, double* coars
     fftw_execute_dft_c2r(static_cast<fftw_plan>(c2r_coarse_), s.spectrum_data(), out);
     for (int m = 0; m < coarse_; ++m) out[m] /= coarse_;
   }
+}
+
+namespace {
+
+/// sqrt(w_k / M): the weight that turns a sum over k <= M/2 of squared coefficients into the
+/// squared norm of the ring (Parseval, the mirrored frequencies counted twice).
+double frequency_weight(int k, int coarse) {
+  const bool single = k == 0 || 2 * k == coarse;  // its own mirror
+  return std::sqrt((single ? 1.0 : 2.0) / coarse);
+}
+
+}  // namespace
+
+// Bound key layout, in doubles (every coefficient times frequency_weight):
+//   magnitude intervals of the frequencies whose phases are not kept (k = 0 and k > low_), each
+//   block rings x (bins - low_), ring-major: query lo, query hi, target lo, target hi;
+//   then per query: ||kept part||^2, and for k = 1 .. low_ the real parts over rings, then the
+//   imaginary parts over rings; then the same per sub-bin shift of the target.
+// Runs over rings per frequency, so that the pair loop is a few dot products that vectorise.
+
+Eigen::Index AzimuthRotationSearch::bound_key_size(int query_count) const {
+  const Eigen::Index magnitudes = static_cast<Eigen::Index>(rings_) * (coarse_ / 2 + 1 - low_);
+  const Eigen::Index spectrum = 1 + 2 * static_cast<Eigen::Index>(low_) * rings_;
+  return 4 * magnitudes + (query_count + per_) * spectrum;
+}
+
+void AzimuthRotationSearch::make_bound_key(const double* target, const double* const* queries, int query_count,
+                                           double* key) const {
+  if (query_count < 1) throw NumericalError("azimuth rotation search: a bound key needs at least one query");
+  const int bins = coarse_ / 2 + 1;
+  const int unkept = bins - low_;
+  const std::ptrdiff_t block = static_cast<std::ptrdiff_t>(rings_) * unkept;
+  const std::ptrdiff_t spectrum = 1 + 2 * static_cast<std::ptrdiff_t>(low_) * rings_;
+  double* query_lo = key;
+  double* query_hi = key + block;
+  double* target_lo = key + 2 * block;
+  double* target_hi = key + 3 * block;
+  double* query_kept = key + 4 * block;
+  double* target_kept = query_kept + query_count * spectrum;
+  std::fill(query_lo, query_lo + block, std::numeric_limits<double>::infinity());
+  std::fill(query_hi, query_hi + block, 0.0);
+  std::fill(target_lo, target_lo + block, std::numeric_limits<double>::infinity());
+  std::fill(target_hi, target_hi + block, 0.0);
+  // Adds coefficient k (weighted) of ring r to the intervals or the kept spectrum at `kept`.
+  const auto add = [&](int r, int k, std::complex<double> c, double* lo, double* hi, double* kept) {
+    c *= frequency_weight(k, coarse_);
+    if (k >= 1 && k <= low_) {
+      double* re = kept + 1 + static_cast<std::ptrdiff_t>(2 * (k - 1)) * rings_;
+      re[r] = c.real();
+      re[rings_ + r] = c.imag();
+      kept[0] += std::norm(c);
+      return;
+    }
+    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(r) * unkept + (k == 0 ? 0 : k - low_);
+    lo[at] = std::min(lo[at], std::abs(c));
+    hi[at] = std::max(hi[at], std::abs(c));
+  };
+  for (int t = 0; t < query_count; ++t) {
+    double* kept = query_kept + t * spectrum;
+    kept[0] = 0.0;
+    for (int r = 0; r < rings_; ++r) {
+      const double* re = queries[t] + static_cast<std::ptrdiff_t>(r) * 2 * coarse_;
+      const double* im = re + coarse_;
+      for (int k = 0; k < bins; ++k) add(r, k, {re[k], im[k]}, query_lo, query_hi, kept);
+    }
+  }
+  // The target's coarse rings at each sub-bin shift, from its fine histogram.
+  std::vector<double> fine(static_cast<std::size_t>(rings_) * static_cast<std::size_t>(fine_));
+  std::vector<double> coarse(static_cast<std::size_t>(rings_) * static_cast<std::size_t>(coarse_));
+  fine_from_target(target, fine.data());
+  Scratch& s = scratch();
+  for (int shift = 0; shift < per_; ++shift) {
+    double* kept = target_kept + shift * spectrum;
+    kept[0] = 0.0;
+    shifted_coarse(fine.data(), shift, coarse.data());
+    s.spectrum.resize(static_cast<std::size_t>(bins));
+    s.a.resize(static_cast<std::size_t>(coarse_));
+    for (int r = 0; r < rings_; ++r) {
+      const double* ring = coarse.data() + static_cast<std::ptrdiff_t>(r) * coarse_;
+      std::copy(ring, ring + coarse_, s.a.begin());
+      fftw_execute_dft_r2c(static_cast<fftw_plan>(r2c_coarse_), s.a.data(), s.spectrum_data());
+      for (int k = 0; k < bins; ++k) add(r, k, s.spectrum[static_cast<std::size_t>(k)], target_lo, target_hi, kept);
+    }
+  }
+}
+
+double AzimuthRotationSearch::squared_distance_lower_bound(const double* key_a, int queries_a, const double* key_b,
+                                                           int queries_b) const {
+  const std::ptrdiff_t block = static_cast<std::ptrdiff_t>(rings_) * (coarse_ / 2 + 1 - low_);
+  const std::ptrdiff_t spectrum = 1 + 2 * static_cast<std::ptrdiff_t>(low_) * rings_;
+  const int rings = rings_;
+  // The frequencies whose phases are not kept: the squared gap between the query's interval
+  // [lo1, hi1] and the target's [lo2, hi2], max(0, lo2 - hi1, lo1 - hi2).
+  // (Eigen's reductions, which use several accumulators: a plain loop adding into one double
+  // cannot be vectorised without reordering the sum, and is several times slower.)
+  using Run = Eigen::Map<const Eigen::ArrayXd>;
+  const auto magnitude_part = [block](const double* query, const double* target) {
+    const Run q_lo(query, block), q_hi(query + block, block);
+    const Run t_lo(target + 2 * block, block), t_hi(target + 3 * block, block);
+    return (t_lo - q_hi).max(q_lo - t_hi).max(0.0).square().sum();
+  };
+  const auto dot = [rings](const double* x, const double* y) {
+    return Eigen::Map<const Eigen::VectorXd>(x, rings).dot(Eigen::Map<const Eigen::VectorXd>(y, rings));
+  };
+  // Frequencies 1 .. low_, exactly: the minimum over queries, sub-bin shifts s' and coarse shifts
+  // m of ||C_kept||^2 + ||G_kept||^2 - 2 sum_k Re(X_k e^{2 pi i k m / M}),
+  // X_k = sum_rings C^[k] conj(G^[k]).
+  const auto kept_part = [&](const double* queries, int query_count, const double* shifts) {
+    double x_re[8], x_im[8];  // low_ <= 4
+    double best = std::numeric_limits<double>::infinity();
+    for (int t = 0; t < query_count; ++t) {
+      const double* c = queries + t * spectrum;
+      for (int shift = 0; shift < per_; ++shift) {
+        const double* g = shifts + shift * spectrum;
+        for (int k = 0; k < low_; ++k) {
+          const double* c_re = c + 1 + static_cast<std::ptrdiff_t>(2 * k) * rings;
+          const double* c_im = c_re + rings;
+          const double* g_re = g + 1 + static_cast<std::ptrdiff_t>(2 * k) * rings;
+          const double* g_im = g_re + rings;
+          x_re[k] = dot(c_re, g_re) + dot(c_im, g_im);
+          x_im[k] = dot(c_im, g_re) - dot(c_re, g_im);
+        }
+        for (int m = 0; m < coarse_; ++m) {
+          double correlation = 0.0;
+          for (int k = 0; k < low_; ++k) correlation += x_re[k] * shift_cos_(m, k) - x_im[k] * shift_sin_(m, k);
+          best = std::min(best, c[0] + g[0] - 2.0 * correlation);
+        }
+      }
+    }
+    return std::max(0.0, best);
+  };
+  const double* kept_a = key_a + 4 * block;
+  const double* kept_b = key_b + 4 * block;
+  const double ab = magnitude_part(key_a, key_b) + kept_part(kept_a, queries_a, kept_b + queries_b * spectrum);
+  const double ba = magnitude_part(key_b, key_a) + kept_part(kept_b, queries_b, kept_a + queries_a * spectrum);
+  return std::min(ab, ba);
 }
 
 const AzimuthRotationSearch& azimuth_rotation_search(int rings, int coarse_bins, int fine_per_coarse) {

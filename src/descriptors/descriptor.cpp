@@ -8,6 +8,14 @@ double Descriptor::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) 
   return metric_distance(metric_, a, b);
 }
 
+Eigen::VectorXd Descriptor::distance_bound_key(const Eigen::VectorXd&) const {
+  throw std::logic_error(std::string(name()) + ": no distance bound");
+}
+
+double Descriptor::distance_lower_bound(const Eigen::VectorXd&, const Eigen::VectorXd&) const {
+  throw std::logic_error(std::string(name()) + ": no distance bound");
+}
+
 std::vector<ParameterValue> Descriptor::parameters() const {
   const ParameterList current = parameter_list(false), defaults = parameter_list(true);
   std::vector<ParameterValue> values;

@@ -141,6 +141,52 @@ double FusedDescriptor::distance(const Eigen::VectorXd& a, const Eigen::VectorXd
   return fused_distance(weights_, component_distances);
 }
 
+bool FusedDescriptor::has_distance_bound() const {
+  for (const auto& component : components_)
+    if (component->has_distance_bound()) return true;
+  return false;
+}
+
+Eigen::VectorXd FusedDescriptor::distance_bound_key(const Eigen::VectorXd& vector) const {
+  const std::vector<Eigen::Index> lengths = component_lengths(vector, components_.size());
+  std::vector<Eigen::VectorXd> parts;
+  Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
+  for (std::size_t k = 0; k < components_.size(); ++k) {
+    const Eigen::VectorXd part = vector.segment(offset, lengths[k]);
+    parts.push_back(components_[k]->has_distance_bound() ? components_[k]->distance_bound_key(part) : part);
+    offset += lengths[k];
+  }
+  // The same [K, lengths, parts] layout as the vector, so component_lengths() reads it.
+  Eigen::Index total = 1 + static_cast<Eigen::Index>(parts.size());
+  for (const Eigen::VectorXd& part : parts) total += part.size();
+  Eigen::VectorXd key(total);
+  key(0) = static_cast<double>(parts.size());
+  offset = 1 + static_cast<Eigen::Index>(parts.size());
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    key(1 + static_cast<Eigen::Index>(k)) = static_cast<double>(parts[k].size());
+    key.segment(offset, parts[k].size()) = parts[k];
+    offset += parts[k].size();
+  }
+  return key;
+}
+
+double FusedDescriptor::distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const {
+  const std::vector<Eigen::Index> lengths = component_lengths(key_a, components_.size());
+  if (component_lengths(key_b, components_.size()) != lengths)
+    throw NumericalError("fused: the two bound keys' components differ in length");
+  std::vector<double> bounds(components_.size());
+  Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
+  for (std::size_t k = 0; k < components_.size(); ++k) {
+    const Eigen::VectorXd part_a = key_a.segment(offset, lengths[k]), part_b = key_b.segment(offset, lengths[k]);
+    const Descriptor& component = *components_[k];
+    bounds[k] = component.has_distance_bound() ? component.distance_lower_bound(part_a, part_b)
+                                               : component.distance(part_a, part_b);
+    offset += lengths[k];
+  }
+  // The weights and scales are positive, so a sum of lower bounds bounds the sum.
+  return fused_distance(weights_, bounds);
+}
+
 namespace {
 
 std::unique_ptr<Descriptor> make_fused() { return std::make_unique<FusedDescriptor>(); }

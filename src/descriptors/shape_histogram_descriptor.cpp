@@ -89,4 +89,18 @@ double ShapeHistogram::distance(const Eigen::VectorXd& a, const Eigen::VectorXd&
   return Descriptor::distance(a, b);
 }
 
+bool ShapeHistogram::has_distance_bound() const {
+  return partition_ == HistogramPartition::spherical_rotation && metric() == Metric::L2;
+}
+
+Eigen::VectorXd ShapeHistogram::distance_bound_key(const Eigen::VectorXd& vector) const {
+  if (!has_distance_bound()) return Descriptor::distance_bound_key(vector);
+  return rotation_histogram_bound_key(vector, params_.bins, params_.search);
+}
+
+double ShapeHistogram::distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const {
+  if (!has_distance_bound()) return Descriptor::distance_lower_bound(key_a, key_b);
+  return rotation_histogram_lower_bound(key_a, key_b, params_.bins, params_.search);
+}
+
 }  // namespace seqsim

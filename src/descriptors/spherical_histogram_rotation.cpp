@@ -145,6 +145,31 @@ double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::Vector
   return metric == Metric::L2 ? std::sqrt(std::max(0.0, best)) : best;
 }
 
+Eigen::VectorXd rotation_histogram_bound_key(const Eigen::VectorXd& vector, const SphericalBinParameters& bins,
+                                             const RotationSearchParameters& search) {
+  const RotationHistogramLayout layout = rotation_layout(bins, search);
+  if (vector.size() != layout.total_size())
+    throw NumericalError("rotation-searched histogram: a descriptor vector of size " + std::to_string(vector.size()) +
+                         " does not match the parameters (size " + std::to_string(layout.total_size()) + ")");
+  const AzimuthRotationSearch& fft = search_for(layout);
+  std::vector<const double*> queries;
+  for (int t = 0; t < layout.tilts; ++t)
+    queries.push_back(vector.data() + layout.query_offset + static_cast<Eigen::Index>(t) * layout.query_size);
+  Eigen::VectorXd key(fft.bound_key_size(layout.tilts));
+  fft.make_bound_key(vector.data() + layout.target_offset, queries.data(), layout.tilts, key.data());
+  return key;
+}
+
+double rotation_histogram_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b,
+                                      const SphericalBinParameters& bins, const RotationSearchParameters& search) {
+  const RotationHistogramLayout layout = rotation_layout(bins, search);
+  const AzimuthRotationSearch& fft = search_for(layout);
+  const Eigen::Index size = fft.bound_key_size(layout.tilts);
+  if (key_a.size() != size || key_b.size() != size)
+    throw NumericalError("rotation-searched histogram: bound keys do not match the parameters");
+  return std::sqrt(fft.squared_distance_lower_bound(key_a.data(), layout.tilts, key_b.data(), layout.tilts));
+}
+
 void describe(ParameterList& list, RotationSearchParameters& search) {
   list.real("step", search.step, Range::positive(),
             "rotation search step in degrees: fine azimuth bin width; a coarse bin (180 / polar_bins degrees) must be a "

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "seqsim/core/random.hpp"
@@ -96,4 +98,106 @@ TEST_CASE("a thread's search objects for several layouts live side by side") {
   std::vector<double> back(fine.size());
   first.fine_from_target(target.data(), back.data());
   for (std::size_t k = 0; k < fine.size(); ++k) CHECK(back[k] == Approx(fine[k]).margin(1e-12));
+}
+
+namespace {
+
+/// One frame as the rotation descriptors store it: a fine histogram, its re-binned coarse one as
+/// the first query and \p extra_queries other coarse histograms (tilts), with target, queries
+/// and bound key.
+struct SearchFrame {
+  std::vector<double> fine;
+  std::vector<std::vector<double>> coarse;  // one per query
+  std::vector<double> target;
+  std::vector<std::vector<double>> queries;
+  std::vector<double> key;
+};
+
+SearchFrame search_frame(const AzimuthRotationSearch& search, std::vector<double> fine, Rng& rng, int extra_queries) {
+  SearchFrame frame;
+  frame.fine = std::move(fine);
+  const std::size_t coarse_size = static_cast<std::size_t>(search.rings()) * search.coarse_bins();
+  frame.coarse.emplace_back(coarse_size);
+  search.shifted_coarse(frame.fine.data(), 0, frame.coarse.front().data());
+  for (int t = 0; t < extra_queries; ++t) frame.coarse.push_back(random_histogram(rng, coarse_size));
+  frame.target.resize(static_cast<std::size_t>(search.target_size()));
+  search.make_target(frame.fine.data(), frame.target.data());
+  std::vector<const double*> pointers;
+  for (const auto& coarse : frame.coarse) {
+    frame.queries.emplace_back(static_cast<std::size_t>(search.query_size()));
+    search.make_query(coarse.data(), frame.queries.back().data());
+  }
+  for (const auto& query : frame.queries) pointers.push_back(query.data());
+  const int count = static_cast<int>(frame.queries.size());
+  frame.key.resize(static_cast<std::size_t>(search.bound_key_size(count)));
+  search.make_bound_key(frame.target.data(), pointers.data(), count, frame.key.data());
+  return frame;
+}
+
+/// The symmetric search by trying every shift: every query of each against the other's target.
+double brute_force_symmetric(const AzimuthRotationSearch& search, const SearchFrame& a, const SearchFrame& b) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& coarse : a.coarse) best = std::min(best, search.min_squared_distance_brute_force(coarse.data(), b.fine.data()));
+  for (const auto& coarse : b.coarse) best = std::min(best, search.min_squared_distance_brute_force(coarse.data(), a.fine.data()));
+  return best;
+}
+
+double bound(const AzimuthRotationSearch& search, const SearchFrame& a, const SearchFrame& b) {
+  return search.squared_distance_lower_bound(a.key.data(), static_cast<int>(a.queries.size()), b.key.data(),
+                                             static_cast<int>(b.queries.size()));
+}
+
+}  // namespace
+
+TEST_CASE("the rotation search's lower bound never exceeds the searched distance, on random histograms") {
+  for (const Layout layout :
+       {Layout{200, 40, 9}, Layout{3, 8, 5}, Layout{5, 7, 3}, Layout{1, 1, 12}, Layout{4, 6, 1}, Layout{6, 4, 2}}) {
+    INFO(layout.rings << " rings, " << layout.coarse << " coarse bins x " << layout.per);
+    const AzimuthRotationSearch search(layout.rings, layout.coarse, layout.per);
+    const std::size_t fine_size = static_cast<std::size_t>(layout.rings) * search.fine_bins();
+    Rng rng(static_cast<std::uint64_t>(layout.rings * 7919 + layout.coarse * 31 + layout.per));
+    std::vector<double> ratios;
+    for (int trial = 0; trial < 12; ++trial) {
+      const int extra_a = trial % 3, extra_b = (trial / 3) % 2;  // tilted queries on either side
+      const SearchFrame a = search_frame(search, random_histogram(rng, fine_size), rng, extra_a);
+      // b: a shifted by a random number of fine bins plus noise, or unrelated.
+      std::vector<double> fine_b = random_histogram(rng, fine_size);
+      if (trial % 2 == 0) {
+        const int shift = static_cast<int>(rng.uniform() * search.fine_bins());
+        for (int r = 0; r < layout.rings; ++r)
+          for (int n = 0; n < search.fine_bins(); ++n)
+            fine_b[static_cast<std::size_t>(r * search.fine_bins() + (n + shift) % search.fine_bins())] =
+                a.fine[static_cast<std::size_t>(r * search.fine_bins() + n)] * (0.8 + 0.4 * rng.uniform());
+      }
+      const SearchFrame b = search_frame(search, std::move(fine_b), rng, extra_b);
+      const double exact = brute_force_symmetric(search, a, b);
+      const double lower = bound(search, a, b);
+      INFO("trial " << trial << ": bound " << lower << ", searched " << exact);
+      CHECK(lower >= 0.0);
+      CHECK(lower <= exact * (1 + 1e-9) + 1e-15);
+      CHECK(bound(search, b, a) == Approx(lower).epsilon(1e-12).margin(1e-18));  // symmetric
+      if (exact > 0.0) ratios.push_back(std::sqrt(lower / exact));
+    }
+    // Not a trivial bound: on the paper's layout it keeps a good part of the distance (on crane
+    // frames, measured offline, the median bound is 0.86 of the distance with three kept
+    // frequencies and 0.90 with five; four are kept. Random histograms are harder).
+    std::sort(ratios.begin(), ratios.end());
+    if (layout.rings == 200) CHECK(ratios[ratios.size() / 2] > 0.4);
+  }
+}
+
+TEST_CASE("the lower bound is zero for a frame and its rotation by whole coarse bins") {
+  const AzimuthRotationSearch search(12, 10, 3);
+  Rng rng(5);
+  const std::size_t fine_size = static_cast<std::size_t>(12) * search.fine_bins();
+  const SearchFrame a = search_frame(search, random_histogram(rng, fine_size), rng, 0);
+  std::vector<double> rotated(fine_size);
+  for (int r = 0; r < 12; ++r)
+    for (int n = 0; n < search.fine_bins(); ++n)
+      rotated[static_cast<std::size_t>(r * search.fine_bins() + (n + 6) % search.fine_bins())] =
+          a.fine[static_cast<std::size_t>(r * search.fine_bins() + n)];
+  const SearchFrame b = search_frame(search, rotated, rng, 0);
+  CHECK(brute_force_symmetric(search, a, b) == Approx(0.0).margin(1e-15));
+  CHECK(bound(search, a, b) == Approx(0.0).margin(1e-15));
+  CHECK(bound(search, a, a) == Approx(0.0).margin(1e-15));
 }

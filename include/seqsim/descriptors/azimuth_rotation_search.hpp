@@ -56,6 +56,38 @@ class AzimuthRotationSearch {
   /// paper's loop; re-binning through cyclic window sums): the reference for tests and benchmarks.
   double min_squared_distance_brute_force(const double* coarse, const double* fine, int* best_shift = nullptr) const;
 
+  /// Frequencies 1 .. low_frequencies() whose phases the lower bound keeps (the rest only by
+  /// magnitude): 4, or fewer when M/2 is smaller.
+  int low_frequencies() const { return low_; }
+  /// Doubles of a frame's bound key with \p query_count queries (its tilts).
+  Eigen::Index bound_key_size(int query_count) const;
+  /// A frame's bound key from its target data and \p query_count query data:
+  /// - for k = 0 and k = low_frequencies() + 1 .. M/2, per ring, the interval of the coarse
+  ///   magnitude |DFT_M(C)[k]| over the queries, and of |DFT_M(R F_s)[k]| over the f sub-bin
+  ///   shifts s = 0 .. f-1;
+  /// - for k = 1 .. low_frequencies(), the complex DFT_M(C)[k] of each query and DFT_M(R F_s)[k]
+  ///   of each sub-bin shift, per ring (with their squared norms);
+  /// every coefficient times sqrt(w_k / M) (w_k = 1 for k = 0 and M/2, else 2: the frequencies
+  /// above M/2 mirror those below). Layout in the source.
+  void make_bound_key(const double* target, const double* const* queries, int query_count, double* key) const;
+  /// A lower bound of the smaller of min_squared_distance(query of A, target of B) and
+  /// min_squared_distance(query of B, target of A), over every query of each, from their keys
+  /// (made with \p queries_a and \p queries_b queries).
+  ///
+  /// Why it holds: write a shift as s = s' + f m (0 <= s' < f). Shifting by f m fine bins shifts
+  /// each coarse ring of R F_s' cyclically by m bins, which multiplies its DFT coefficient k by
+  /// e^{-2 pi i k m / M}. By Parseval, summed over rings,
+  ///     || C - R F_s ||^2 = sum_k (w_k / M) |C^[k] - (R F_s')^[k] e^{-2 pi i k m / M}|^2.
+  /// For k in 1 .. low_frequencies() the term is evaluated exactly, minimised over s' and m
+  /// together (a cross-spectrum over rings per s', then M shifts); for the other k the triangle
+  /// inequality bounds it below by (|C^[k]| - |(R F_s')^[k]|)^2, and a magnitude lies in its
+  /// interval, so by the squared gap between the two intervals, whatever s. The minimum of a sum
+  /// is at least the sum of the minima. Costs rings x (M/2 + 1) + f x rings x low_frequencies()
+  /// multiply-adds per direction and query, against rings x (Nf/2 + 1) complex multiply-adds and
+  /// an inverse FFT of Nf points for the search itself. See docs/output-formats.md, "Nearest
+  /// neighbours".
+  double squared_distance_lower_bound(const double* key_a, int queries_a, const double* key_b, int queries_b) const;
+
   /// R F_s: the coarse histogram of \p fine shifted by \p shift fine bins (rings x M).
   void shifted_coarse(const double* fine, int shift, double* coarse) const;
   /// The fine histogram (rings x Nf) back from target data, by inverse FFT.
@@ -65,6 +97,8 @@ class AzimuthRotationSearch {
 
  private:
   int rings_, coarse_, per_, fine_, half_;  // half_ = Nf/2 + 1 stored frequencies
+  int low_;                                 // frequencies the bound keeps phases of
+  Eigen::MatrixXd shift_cos_, shift_sin_;   // M x low_: cos and sin of 2 pi k m / M, k = 1 .. low_
   Eigen::VectorXd box_re_, box_im_;         // B[k], k < half_
   void* r2c_fine_;
   void* c2r_fine_;

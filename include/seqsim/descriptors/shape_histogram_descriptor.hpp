@@ -66,6 +66,10 @@ class ShapeHistogram final : public DescriptorWithParameters<ShapeHistogramParam
   Eigen::VectorXd compute(const FrameContext& frame) const override;
   /// The rotation partition compares up to rotation about the up axis; the others by the metric.
   double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override;
+  /// The rotation partition under L2: the DFT-magnitude bound (azimuth_rotation_search.hpp).
+  bool has_distance_bound() const override;
+  Eigen::VectorXd distance_bound_key(const Eigen::VectorXd& vector) const override;
+  double distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const override;
 
  protected:
   /// Only the fields this variant uses: samples or volume, polar_bins and search where they apply.

@@ -69,6 +69,14 @@ double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::Vector
                                    const SphericalBinParameters& bins, const RotationSearchParameters& search,
                                    Metric metric);
 
+/// The bound key of such a vector (AzimuthRotationSearch::make_bound_key over its queries).
+/// \throw NumericalError when the vector does not have the layout's size.
+Eigen::VectorXd rotation_histogram_bound_key(const Eigen::VectorXd& vector, const SphericalBinParameters& bins,
+                                             const RotationSearchParameters& search);
+/// A lower bound of the L2 rotation_histogram_distance() of two vectors, from their bound keys.
+double rotation_histogram_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b,
+                                      const SphericalBinParameters& bins, const RotationSearchParameters& search);
+
 /// The search's declared fields (each with its own range).
 void describe(ParameterList& list, RotationSearchParameters& search);
 /// Rules between the search and the bins: a coarse azimuth bin is a whole number of steps; at
