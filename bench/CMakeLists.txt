@@ -16,6 +16,11 @@ else()
   message(STATUS "Google Benchmark not found: seqsim_bench is not built")
 endif()
 
+# The nearest-neighbour search against all pairs, on the features of finished runs.
+add_executable(seqsim_neighbors_bench neighbors_bench.cpp)
+target_link_libraries(seqsim_neighbors_bench PRIVATE seqsim TBB::tbb)
+seqsim_target_defaults(seqsim_neighbors_bench)
+
 # Shape diameter against CGAL's (Surface_mesh_segmentation sdf_values; Debian libcgal-dev,
 # header-only): built only when CGAL is found, never required.
 if(CGAL_FOUND)

@@ -8,8 +8,11 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "command_line.hpp"
 #include "commands.hpp"
@@ -31,6 +34,34 @@ namespace {
 /// memory holds, is a typo, and TBB would try to honour it.
 constexpr int max_threads = 1024;
 constexpr int max_frames_in_flight = 100'000;
+constexpr int max_neighbors = 10'000;
+
+/// What the machine (or the cgroup the process runs in, when it sets a lower limit) can hold,
+/// in bytes; 0 when unknown.
+double available_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  double bytes = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+  std::ifstream cgroup("/sys/fs/cgroup/memory.max");
+  double limit = 0.0;
+  if (cgroup >> limit && limit > 0.0 && (bytes == 0.0 || limit < bytes)) bytes = limit;
+  return bytes;
+}
+
+/// Refuses, before the first frame, a dense run whose matrices cannot fit in \p limit_bytes: the
+/// growing lower triangles and the assembled matrices (1.5 x 4 N^2 bytes per descriptor) and the
+/// transition search's double matrices (3 x 8 N^2).
+void check_dense_fits(std::size_t frames, std::size_t descriptors, double limit_bytes) {
+  if (limit_bytes <= 0.0 || frames < 2) return;
+  const double n2 = static_cast<double>(frames) * static_cast<double>(frames);
+  const double needed = 6.0 * n2 * static_cast<double>(descriptors) + 24.0 * n2;
+  if (needed <= limit_bytes) return;
+  std::ostringstream message;
+  message << std::setprecision(3) << frames << " frames x " << descriptors
+          << " descriptors: the dense N x N distance matrices need about " << needed / (1 << 30) << " GiB, more than the "
+          << limit_bytes / (1 << 30) << " GiB available; use --neighbors K (each frame's K nearest frames, exact, in "
+          << "O(N K) memory), fewer descriptors (-d), or --max-memory to set the limit";
+  throw OptionError(message.str());
+}
 
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested.store(true); }
@@ -50,7 +81,8 @@ std::string usage_text(const po::options_description& options) {
          "natural, numeric-aware file name order (2.obj before 10.obj) unless --keep-order.\n\n"
       << options
       << "\nOutputs in the output directory: frames.csv, <descriptor>.npy (N x N float32\n"
-         "distances), <descriptor>.features.npy (N x D), run.json. See docs/output-formats.md.\n"
+         "distances; with --neighbors K, <descriptor>.neighbors.npy and .neighbor_distances.npy,\n"
+         "N x K), <descriptor>.features.npy (N x D), run.json. See docs/output-formats.md.\n"
          "Exit status: 0 success, 1 a frame failed (with --on-error=fail) or no frame could be\n"
          "used, 2 bad options, 130 interrupted (finished frames are still written). A descriptor\n"
          "that could not describe some frames is reported on stderr, exit status 0.\n";
@@ -145,7 +177,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   std::string output_directory, descriptor_list, on_error, up;
   std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, clip_manifests;
   std::vector<FamilyOptionValues> family_values = family_options();
-  int threads = 0, max_in_flight = 0;
+  int threads = 0, max_in_flight = 0, neighbors = 0;
+  double max_memory_gib = 0.0;
   std::uint64_t seed = 1;
   options.add_options()
       ("help,h", "print this help and exit")
@@ -172,6 +205,13 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
        "(see sequences/README.md); repeatable. Same as a --clip for each line; --clip clips come after them")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
+      ("neighbors", po::value(&neighbors)->default_value(0)->value_name("K"),
+       "K > 0: per descriptor, each frame's K nearest frames (<descriptor>.neighbors.npy and "
+       ".neighbor_distances.npy, exact) instead of the dense N x N matrices, in O(N K) memory; transitions are "
+       "searched among each frame's K nearest outside its playback band; 0 = dense; at most 10000")
+      ("max-memory", po::value(&max_memory_gib)->default_value(0.0)->value_name("GIB"),
+       "memory the dense matrices may take, GiB; a dense run that needs more is refused before it starts "
+       "(0 = the machine's memory, or the cgroup's limit when lower)")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2, at most 100000")
       ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)");
@@ -213,7 +253,13 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     throw OptionError("--max-in-flight must be in [0, " + std::to_string(max_frames_in_flight) + "], not " +
                       std::to_string(max_in_flight));
 
+  if (neighbors < 0 || neighbors > max_neighbors)
+    throw OptionError("--neighbors must be in [0, " + std::to_string(max_neighbors) + "], not " + std::to_string(neighbors));
+  if (!(max_memory_gib >= 0.0 && max_memory_gib < 1e9))
+    throw OptionError("--max-memory must be in [0, 1e9) GiB, not " + std::to_string(max_memory_gib));
+
   RunConfig config;
+  config.neighbors = neighbors;
   config.threads = threads;
   config.seed = seed;
   config.max_frames_in_flight = max_in_flight;
@@ -253,9 +299,20 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
 
   // Everything that can be checked without a frame is checked before the first one is read.
   if (!vm.count("no-transitions")) check_transition_options(transition_options, config.descriptors);
-  if (const std::size_t removed = prepare_output_directory(output_directory); removed > 0)
-    std::fprintf(stderr, "seqsim: removed the outputs of an earlier run in %s (%zu files)\n", output_directory.c_str(),
-                 removed);
+  std::string neighbor_transition_name;
+  if (!vm.count("no-transitions") && neighbors > 0) {
+    // With neighbour lists the run collects the transition candidates as it goes, for one descriptor.
+    std::vector<std::string> names;
+    for (const auto& d : config.descriptors) names.emplace_back(d->name());
+    const auto chosen = transition_descriptors(transition_options, names);
+    if (chosen.size() != 1)
+      throw OptionError("--neighbors: transitions are searched with one descriptor, and --transition-descriptor names " +
+                        std::to_string(chosen.size()) + "; name one, or add --no-transitions");
+    neighbor_transition_name = chosen.front().name;
+    config.transition_descriptor =
+        static_cast<int>(std::find(names.begin(), names.end(), neighbor_transition_name) - names.begin());
+    config.transition_min_gap_frames = transition_options.parameters.min_gap_frames();
+  }
 
   RunProvenance provenance;
   provenance.keep_order = vm.count("keep-order") > 0;
@@ -281,7 +338,13 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       }
     }
     provenance.frame_source = "arguments";
+    if (neighbors == 0)
+      check_dense_fits(config.frame_paths.size(), config.descriptors.size(),
+                       max_memory_gib > 0.0 ? max_memory_gib * (1 << 30) : available_memory_bytes());
   }
+  if (const std::size_t removed = prepare_output_directory(output_directory); removed > 0)
+    std::fprintf(stderr, "seqsim: removed the outputs of an earlier run in %s (%zu files)\n", output_directory.c_str(),
+                 removed);
   config.show_progress = show_progress(vm.count("quiet") > 0);
   config.stop_requested = &stop_requested;
   std::signal(SIGINT, request_stop);
@@ -290,8 +353,18 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   const RunResult result = run_sequence(config);
   write_run_tables(output_directory, result);
   std::string transition_summary;
-  const std::size_t rows = result.distances.empty() ? 0 : static_cast<std::size_t>(result.distances.front().rows());
-  if (!vm.count("no-transitions") && rows >= 2) {
+  std::size_t rows = 0;
+  for (const FrameRecord& frame : result.frames) rows += frame.matrix_row >= 0;
+  if (!vm.count("no-transitions") && rows >= 2 && neighbors > 0) {
+    std::vector<std::string> clips;
+    std::vector<int> frames;
+    for (const FrameRecord& frame : result.frames)
+      if (frame.matrix_row >= 0) clips.push_back(frame.clip), frames.push_back(static_cast<int>(frame.frame_in_clip));
+    transition_summary = find_and_write_neighbor_transitions(
+        output_directory, neighbor_transition_name,
+        *config.descriptors[static_cast<std::size_t>(config.transition_descriptor)], result,
+        ClipLayout::from_rows(clips, frames), transition_options);
+  } else if (!vm.count("no-transitions") && rows >= 2) {
     std::vector<std::string> clips;
     std::vector<int> frames;
     for (const FrameRecord& frame : result.frames)

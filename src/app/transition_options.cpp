@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/registry.hpp"
@@ -53,14 +54,9 @@ void check_transition_options(const TransitionOptions& options,
   transition_descriptors(options, names);
 }
 
-std::string find_and_write_transitions(const std::string& directory, const std::vector<std::string>& names,
-                                       const std::vector<MatrixXfRowMajor>& matrices, const ClipLayout& layout,
-                                       const TransitionOptions& options) {
-  const auto descriptors = transition_descriptors(options, names);
-  const RunTransitions transitions = compute_run_transitions(names, matrices, layout, descriptors, options.parameters);
-  write_transition_outputs(directory, transitions, layout);
-  std::string driver;
-  for (const auto& d : descriptors) driver += (driver.empty() ? "" : "+") + d.name;
+namespace {
+
+std::string transition_summary(const RunTransitions& transitions, const std::string& driver) {
   char line[256];
   std::snprintf(line, sizeof line, "%zu transitions by %s (threshold %.4g); motion graph %zu of %zu frames, %zu edges",
                 transitions.search.transitions.size(), driver.c_str(), transitions.search.threshold,
@@ -70,6 +66,46 @@ std::string find_and_write_transitions(const std::string& directory, const std::
     summary += "; " + std::to_string(transitions.search.missing_pairs) +
                " pairs left out (NaN: a descriptor could not describe a frame)";
   return summary;
+}
+
+}  // namespace
+
+std::string find_and_write_transitions(const std::string& directory, const std::vector<std::string>& names,
+                                       const std::vector<MatrixXfRowMajor>& matrices, const ClipLayout& layout,
+                                       const TransitionOptions& options) {
+  const auto descriptors = transition_descriptors(options, names);
+  const RunTransitions transitions = compute_run_transitions(names, matrices, layout, descriptors, options.parameters);
+  write_transition_outputs(directory, transitions, layout);
+  std::string driver;
+  for (const auto& d : descriptors) driver += (driver.empty() ? "" : "+") + d.name;
+  return transition_summary(transitions, driver);
+}
+
+std::string find_and_write_neighbor_transitions(const std::string& directory, const std::string& name,
+                                                const Descriptor& descriptor, const RunResult& result,
+                                                const ClipLayout& layout, const TransitionOptions& options) {
+  const MatrixXiRowMajor& rows = result.transition_candidates.rows;
+  std::vector<std::pair<int, int>> candidates;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i)
+    for (Eigen::Index c = 0; c < rows.cols(); ++c)
+      if (rows(i, c) >= 0) candidates.emplace_back(static_cast<int>(i), rows(i, c));
+  const auto& vectors = result.transition_vectors;
+  const PairDistance distance = [&](int i, int j) {
+    const Eigen::VectorXd& a = vectors[static_cast<std::size_t>(std::max(i, j))];
+    const Eigen::VectorXd& b = vectors[static_cast<std::size_t>(std::min(i, j))];
+    if (a.size() == 0 || b.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+    if (i == j) return 0.0;
+    // The later row first, as the run's matrices and lists measure it, rounded as they hold it.
+    return static_cast<double>(static_cast<float>(descriptor.distance(a, b)));
+  };
+  RunTransitions transitions;
+  transitions.descriptors = {{name, 1.0}};
+  transitions.parameters = options.parameters;
+  transitions.search = find_transitions_among(candidates, distance, layout, options.parameters);
+  transitions.graph = build_motion_graph(layout, transitions.search.transitions);
+  write_transition_outputs(directory, transitions, layout);
+  return transition_summary(transitions, name) + " (among each frame's " + std::to_string(rows.cols()) +
+         " nearest frames outside its playback band)";
 }
 
 }  // namespace seqsim::app

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "seqsim/descriptors/descriptor.hpp"
+#include "seqsim/pipeline/run.hpp"
 
 #include "seqsim/transitions/run_transitions.hpp"
 
@@ -37,5 +38,12 @@ void check_transition_options(const TransitionOptions& options,
 std::string find_and_write_transitions(const std::string& directory, const std::vector<std::string>& names,
                                        const std::vector<MatrixXfRowMajor>& matrices, const ClipLayout& layout,
                                        const TransitionOptions& options);
+
+/// The same from a --neighbors run: the transition search on the candidate pairs of
+/// result.transition_candidates, with distances evaluated on demand from \p descriptor and
+/// result.transition_vectors (rounded to float32, as the dense matrices hold them).
+std::string find_and_write_neighbor_transitions(const std::string& directory, const std::string& name,
+                                                const Descriptor& descriptor, const RunResult& result,
+                                                const ClipLayout& layout, const TransitionOptions& options);
 
 }  // namespace seqsim::app

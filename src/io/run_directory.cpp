@@ -72,12 +72,22 @@ void read_run_json(RunIndex& run) {
     run.working_directory = document["working_directory"].get<std::string>();
   }
   for (const auto& entry : document["descriptors"]) {
-    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string() || !entry.contains("matrix") ||
-        !entry["matrix"].is_string())
-      throw InputError(path, 0, "a descriptor entry lacks a \"name\" or \"matrix\" string");
+    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string())
+      throw InputError(path, 0, "a descriptor entry lacks a \"name\" string");
     RunDescriptorFiles files;
     files.name = entry["name"].get<std::string>();
-    files.matrix = entry["matrix"].get<std::string>();
+    // A dense run names a matrix; a --neighbors run has "matrix": null and names its lists.
+    const auto text = [&](const char* key) {
+      if (!entry.contains(key) || entry[key].is_null()) return std::string();
+      if (!entry[key].is_string()) throw InputError(path, 0, "descriptor " + files.name + ": \"" + key + "\" is not a string");
+      return entry[key].get<std::string>();
+    };
+    files.matrix = text("matrix");
+    files.neighbors = text("neighbors");
+    files.neighbor_distances = text("neighbor_distances");
+    if (files.matrix.empty() && (files.neighbors.empty() || files.neighbor_distances.empty()))
+      throw InputError(path, 0, "descriptor " + files.name +
+                                    " names neither a \"matrix\" nor \"neighbors\" and \"neighbor_distances\" files");
     if (entry.contains("features")) {
       if (!entry["features"].is_string()) throw InputError(path, 0, "descriptor " + files.name + ": \"features\" is not a string");
       files.features = entry["features"].get<std::string>();
@@ -88,7 +98,10 @@ void read_run_json(RunIndex& run) {
     // The name becomes a file name (roc/<name>.csv, plots).
     if (files.name.empty() || files.name.find_first_of("/\\") != std::string::npos)
       throw InputError(path, 0, "descriptor name '" + files.name + "' is not a plain name");
-    if (!is_plain_relative(files.matrix) || (!files.features.empty() && !is_plain_relative(files.features)))
+    bool inside = true;
+    for (const std::string* file : {&files.matrix, &files.features, &files.neighbors, &files.neighbor_distances})
+      inside = inside && (file->empty() || is_plain_relative(*file));
+    if (!inside)
       throw InputError(path, 0, "descriptor " + files.name + ": its files must lie inside the run directory");
     for (const auto& other : run.descriptors)
       if (other.name == files.name) throw InputError(path, 0, "descriptor " + files.name + " is listed twice");
@@ -166,6 +179,12 @@ RunIndex read_run_index(const std::string& directory) {
 }
 
 MatrixXfRowMajor read_run_matrix(const RunIndex& run, std::size_t d) {
+  const RunDescriptorFiles& files = run.descriptors.at(d);
+  if (files.matrix.empty())
+    throw InputError(run.run_json_path, 0,
+                     "descriptor " + files.name +
+                         " has nearest-neighbour lists (the run used --neighbors), not a dense distance matrix; "
+                         "this needs the dense matrices: run seqsim again without --neighbors");
   const std::string path = (fs::path(run.directory) / run.descriptors.at(d).matrix).string();
   const auto n = static_cast<Eigen::Index>(run.rows());
   // The expected size is known before reading: a wrong one is refused before any allocation.
@@ -189,6 +208,37 @@ MatrixXfRowMajor read_run_matrix(const RunIndex& run, std::size_t d) {
                              " is not a distance (negative or infinite)");
     }
   return matrix;
+}
+
+RunNeighbors read_run_neighbors(const RunIndex& run, std::size_t d) {
+  const RunDescriptorFiles& files = run.descriptors.at(d);
+  if (files.neighbors.empty())
+    throw InputError(run.run_json_path, 0, "descriptor " + files.name + " has a dense matrix, not neighbour lists");
+  const std::string rows_path = (fs::path(run.directory) / files.neighbors).string();
+  const std::string distances_path = (fs::path(run.directory) / files.neighbor_distances).string();
+  RunNeighbors lists;
+  lists.rows = read_npy_int32(rows_path);
+  lists.distances = read_npy(distances_path);
+  const auto n = static_cast<Eigen::Index>(run.rows());
+  if (lists.rows.rows() != n)
+    throw InputError(rows_path, 0,
+                     "has " + std::to_string(lists.rows.rows()) + " rows but " + run.frames_csv_path + " lists " +
+                         std::to_string(n) + " matrix rows");
+  if (lists.distances.rows() != lists.rows.rows() || lists.distances.cols() != lists.rows.cols())
+    throw InputError(distances_path, 0, "does not have the shape of " + rows_path);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index c = 0; c < lists.rows.cols(); ++c) {
+      const std::int32_t j = lists.rows(i, c);
+      const float value = lists.distances(i, c);
+      const std::string where = "row " + std::to_string(i) + ", column " + std::to_string(c);
+      if (j < -1 || j >= n || j == i)
+        throw InputError(rows_path, 0, where + ": " + std::to_string(j) + " is not another row of the run");
+      if (j == -1 ? !std::isnan(value) : !(value >= 0.0f && std::isfinite(value)))
+        throw InputError(distances_path, 0,
+                         where + ": " + std::to_string(value) +
+                             (j == -1 ? " beside a padding -1 (NaN expected)" : " is not a distance"));
+    }
+  return lists;
 }
 
 }  // namespace seqsim

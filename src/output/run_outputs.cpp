@@ -79,16 +79,25 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
     double total_ms = 0.0;
     for (const FrameRecord& frame : result.frames)
       if (d < frame.descriptor_milliseconds.size()) total_ms += frame.descriptor_milliseconds[d];
-    descriptors.push_back({{"name", descriptor.name()},
-                           {"metric", descriptor.uses_metric() ? json(metric_name(descriptor.metric())) : json(nullptr)},
-                           {"parameters", parameters},
-                           {"citation", descriptor.citation()},
-                           {"matrix", std::string(descriptor.name()) + ".npy"},
-                           {"features", std::string(descriptor.name()) + ".features.npy"},
-                           {"feature_dimension", d < result.features.size() ? result.features[d].cols() : 0},
-                           {"failed_frames",
-                            d < result.descriptor_failed_frames.size() ? result.descriptor_failed_frames[d] : 0},
-                           {"total_cpu_ms", total_ms}});
+    const bool sparse = !result.neighbors.empty();
+    json entry = {{"name", descriptor.name()},
+                  {"metric", descriptor.uses_metric() ? json(metric_name(descriptor.metric())) : json(nullptr)},
+                  {"parameters", parameters},
+                  {"citation", descriptor.citation()},
+                  {"matrix", sparse ? json(nullptr) : json(std::string(descriptor.name()) + ".npy")},
+                  {"features", std::string(descriptor.name()) + ".features.npy"},
+                  {"feature_dimension", d < result.features.size() ? result.features[d].cols() : 0},
+                  {"failed_frames", d < result.descriptor_failed_frames.size() ? result.descriptor_failed_frames[d] : 0},
+                  {"total_cpu_ms", total_ms}};
+    if (sparse && d < result.neighbors.size()) {
+      const NeighborLists& lists = result.neighbors[d];
+      entry["neighbors"] = std::string(descriptor.name()) + ".neighbors.npy";
+      entry["neighbor_distances"] = std::string(descriptor.name()) + ".neighbor_distances.npy";
+      entry["neighbor_search"] = {{"pairs", lists.pairs},
+                                  {"exact_pairs", lists.exact_pairs},
+                                  {"bound", descriptor.has_distance_bound()}};
+    }
+    descriptors.push_back(std::move(entry));
   }
   json failures = json::array();
   json descriptor_failures = json::array();
@@ -119,6 +128,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"working_directory", working_directory()},
           {"keep_order", provenance.keep_order},
           {"seed", config.seed},
+          {"neighbors", config.neighbors > 0 ? json(config.neighbors) : json(nullptr)},
           {"threads", result.threads},
           {"on_error", config.on_error == OnError::Fail ? "fail" : "skip"},
           {"reference_length", result.reference.length},
@@ -177,7 +187,7 @@ std::size_t remove_earlier_run(const std::filesystem::path& dir) {
     // leaves matrices no run.json names: files under a descriptor's output names are seqsim's.
     std::size_t removed = 0;
     for (const std::string& name : descriptor_names())
-      for (const char* suffix : {".npy", ".features.npy"}) removed += fs::remove(dir / (name + suffix), ec) ? 1 : 0;
+      for (const char* suffix : {".npy", ".features.npy", ".neighbors.npy", ".neighbor_distances.npy"}) removed += fs::remove(dir / (name + suffix), ec) ? 1 : 0;
     return removed;
   }
   std::vector<std::string> names = {"run.json", "frames.csv", "transitions.json", "transitions.csv",
@@ -186,7 +196,7 @@ std::size_t remove_earlier_run(const std::filesystem::path& dir) {
   const nlohmann::json earlier = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
   if (earlier.is_object() && earlier.contains("descriptors") && earlier["descriptors"].is_array())
     for (const auto& d : earlier["descriptors"])
-      for (const char* key : {"matrix", "features"})
+      for (const char* key : {"matrix", "features", "neighbors", "neighbor_distances"})
         if (d.is_object() && d.contains(key) && d[key].is_string()) {
           const std::string name = d[key].get<std::string>();
           if (name.find('/') == std::string::npos && !name.empty() && name[0] != '.') names.push_back(name);
@@ -241,8 +251,14 @@ void write_run_tables(const std::string& directory, const RunResult& result) {
   if (ec) throw OutputError("cannot create output directory " + directory + ": " + ec.message());
   const std::filesystem::path dir(directory);
   for (std::size_t d = 0; d < result.descriptor_names.size(); ++d) {
-    write_npy((dir / (result.descriptor_names[d] + ".npy")).string(), result.distances[d]);
-    write_npy((dir / (result.descriptor_names[d] + ".features.npy")).string(), result.features[d]);
+    const std::string& name = result.descriptor_names[d];
+    if (!result.neighbors.empty()) {
+      write_npy_int32((dir / (name + ".neighbors.npy")).string(), result.neighbors[d].rows);
+      write_npy((dir / (name + ".neighbor_distances.npy")).string(), result.neighbors[d].distances);
+    } else {
+      write_npy((dir / (name + ".npy")).string(), result.distances[d]);
+    }
+    write_npy((dir / (name + ".features.npy")).string(), result.features[d]);
   }
   write_file_atomically((dir / "frames.csv").string(), frames_csv(result));
 }

@@ -1,5 +1,6 @@
-# pipeline: the flow graph (run_sequence) and the progress line.
+# pipeline: the flow graph (run_sequence), the nearest-neighbour search and the progress line.
 target_sources(seqsim PRIVATE
+  nearest_neighbors.cpp
   progress.cpp
   run.cpp
 )

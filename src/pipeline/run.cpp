@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
@@ -30,6 +31,7 @@ struct FrameWork {
   std::unique_ptr<TriangleSoup> mesh;
   std::shared_ptr<const RunContext> run;
   std::vector<Eigen::VectorXd> features;
+  std::vector<Eigen::VectorXd> bound_keys;  ///< with --neighbors, for descriptors that have a bound
 };
 using FramePtr = std::shared_ptr<FrameWork>;
 
@@ -115,20 +117,23 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
       const auto start = Clock::now();
       // One descriptor that cannot describe a legal frame (a curvature scale that does not
       // exist, a frame its grid cannot hold) leaves an empty vector; the others go on.
-      Eigen::VectorXd feature;
+      Eigen::VectorXd feature, key;
       try {
         feature = descriptor.compute(frame);
         if (feature.size() == 0) throw NumericalError(std::string(descriptor.name()) + " gave an empty vector");
         if (!feature.allFinite()) throw NumericalError(std::string(descriptor.name()) + " gave a non-finite value");
+        if (config.neighbors > 0 && descriptor.has_distance_bound()) key = descriptor.distance_bound_key(feature);
       } catch (const std::exception& error) {
         const std::string name(descriptor.name());
         std::string message = error.what();
         if (message.rfind(name + ":", 0) != 0 && message.rfind(name + " ", 0) != 0) message = name + ": " + message;
         work.record.descriptor_failures.push_back({d, std::move(message)});
         feature.resize(0);
+        key.resize(0);
       }
       work.record.descriptor_milliseconds[d] = milliseconds_since(start);
       work.features.push_back(std::move(feature));
+      work.bound_keys.push_back(std::move(key));
     }
     if (config.frame_hook) config.frame_hook(frame);
   } catch (const std::exception& error) {
@@ -136,6 +141,7 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
     work.record.message = work.record.path + ": " + error.what();
     work.record.descriptor_failures.clear();
     work.features.clear();
+    work.bound_keys.clear();
   }
   work.mesh.reset();
 }
@@ -147,6 +153,16 @@ class SimilarityAccumulator {
       : config_(config), result_(result), progress_(progress), features_(config.descriptors.size()),
         rows_(config.descriptors.size()) {
     result_.descriptor_failed_frames.assign(config.descriptors.size(), 0);
+    if (config.neighbors > 0)
+      for (const auto& descriptor : config.descriptors) searches_.emplace_back(*descriptor, config.neighbors);
+    if (config.neighbors > 0 && config.transition_descriptor >= 0) {
+      transition_search_.emplace(*config.descriptors.at(static_cast<std::size_t>(config.transition_descriptor)),
+                                 config.neighbors);
+      transition_search_->exclude([this](std::size_t earlier, std::size_t row) {
+        return row_clips_[earlier] == row_clips_[row] &&
+               row_frames_[row] - row_frames_[earlier] < static_cast<std::size_t>(config_.transition_min_gap_frames);
+      });
+    }
   }
 
   void append(FrameWork& work) {
@@ -158,20 +174,28 @@ class SimilarityAccumulator {
         result_.stopped_on_error = true;
       }
     } else {
-      const std::size_t k = features_.empty() ? 0 : features_.front().size();
+      const std::size_t k = next_row_++;
       work.record.matrix_row = static_cast<long>(k);
+      row_clips_.push_back(work.record.clip);
+      row_frames_.push_back(work.record.frame_in_clip);
       for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
         const Descriptor& descriptor = *config_.descriptors[d];
         const auto& previous = features_[d];
         const Eigen::VectorXd& current = work.features[d];
+        if (current.size() == 0) ++result_.descriptor_failed_frames[d];
+        if (!searches_.empty()) {
+          // Neighbour lists: the search keeps the vectors (the feature table's too).
+          if (transition_search_ && static_cast<int>(d) == config_.transition_descriptor)
+            transition_search_->append(work.features[d], work.bound_keys[d]);
+          searches_[d].append(std::move(work.features[d]), std::move(work.bound_keys[d]));
+          continue;
+        }
         // An empty vector is a frame this descriptor could not describe: NaN against every frame.
         std::vector<float> row(k, std::numeric_limits<float>::quiet_NaN());
         if (current.size() > 0) {
           tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
             if (previous[j].size() > 0) row[j] = static_cast<float>(descriptor.distance(current, previous[j]));
           });
-        } else {
-          ++result_.descriptor_failed_frames[d];
         }
         rows_[d].push_back(std::move(row));
         features_[d].push_back(std::move(work.features[d]));
@@ -187,13 +211,22 @@ class SimilarityAccumulator {
   void finish() {
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
     for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
-      const auto& features = features_[d];
+      const auto& features = searches_.empty() ? features_[d] : searches_[d].vectors();
       const auto n = static_cast<Eigen::Index>(features.size());
-      MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        if (features[static_cast<std::size_t>(i)].size() == 0) distances(i, i) = nan;
-        for (Eigen::Index j = 0; j < i; ++j)
-          distances(i, j) = distances(j, i) = rows_[d][static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      if (!searches_.empty()) {
+        result_.neighbors.push_back(searches_[d].lists());
+        if (transition_search_ && static_cast<int>(d) == config_.transition_descriptor) {
+          result_.transition_candidates = transition_search_->lists();
+          result_.transition_vectors = transition_search_->take_vectors();
+        }
+      } else {
+        MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          if (features[static_cast<std::size_t>(i)].size() == 0) distances(i, i) = nan;
+          for (Eigen::Index j = 0; j < i; ++j)
+            distances(i, j) = distances(j, i) = rows_[d][static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        }
+        result_.distances.push_back(std::move(distances));
       }
       Eigen::Index dims = 0;
       for (const Eigen::VectorXd& feature : features)
@@ -207,7 +240,6 @@ class SimilarityAccumulator {
         if (feature.size() == 0) table.row(i).setConstant(nan);
         else table.row(i) = feature.cast<float>().transpose();
       }
-      result_.distances.push_back(std::move(distances));
       result_.features.push_back(std::move(table));
     }
   }
@@ -218,6 +250,11 @@ class SimilarityAccumulator {
   ProgressLine& progress_;
   std::vector<std::vector<Eigen::VectorXd>> features_;   // [descriptor][row]
   std::vector<std::vector<std::vector<float>>> rows_;    // [descriptor][row][column < row]
+  std::vector<NearestNeighborSearch> searches_;          // [descriptor], with neighbors > 0
+  std::size_t next_row_ = 0;
+  std::optional<NearestNeighborSearch> transition_search_;  // with a transition descriptor
+  std::vector<std::string> row_clips_;                      // clip and frame of each row
+  std::vector<std::size_t> row_frames_;
   bool closed_ = false;
 };
 
@@ -225,6 +262,7 @@ class SimilarityAccumulator {
 
 RunResult run_sequence(const RunConfig& config) {
   if (config.descriptors.empty()) throw OptionError("no descriptors selected");
+  if (config.neighbors < 0) throw OptionError("neighbors must be 0 (dense matrices) or positive");
   if (!config.frame_clips.empty() && config.frame_clips.size() != config.frame_paths.size())
     throw OptionError("frame_clips must name one clip per frame path");
   const int threads = config.threads > 0 ? config.threads : tbb::info::default_concurrency();

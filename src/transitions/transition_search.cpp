@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
 #include "seqsim/core/error.hpp"
 
@@ -20,6 +21,39 @@ void require_range(double value, double low, double high, bool low_open, const c
             << value;
     throw OptionError(message.str());
   }
+}
+
+/// Sorts the local minima (cost, i, j) and keeps the first of each neighbourhood of \p radius
+/// frames (plateaus give several equal minima side by side), both directions of each.
+void keep_separated_minima(std::vector<std::tuple<double, int, int>>& candidates, const ClipLayout& layout,
+                           long radius, TransitionSearchResult& result) {
+  std::sort(candidates.begin(), candidates.end());
+  // Plateaus give several equal minima side by side: keep the first of each neighbourhood.
+  std::vector<std::pair<int, int>> accepted;
+  auto near = [&](int a, int b) {
+    return layout.clip_of_row[static_cast<std::size_t>(a)] == layout.clip_of_row[static_cast<std::size_t>(b)] &&
+           std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) <= radius;
+  };
+  for (const auto& [cost, i, j] : candidates) {
+    const bool suppressed = std::any_of(accepted.begin(), accepted.end(),
+                                        [&](const auto& kept) { return near(kept.first, i) && near(kept.second, j); });
+    if (suppressed) continue;
+    accepted.emplace_back(i, j);
+    const int blend = 2 * result.half_window + 1;
+    result.transitions.push_back({i, j, cost, blend});
+    result.transitions.push_back({j, i, cost, blend});
+  }
+  std::stable_sort(result.transitions.begin(), result.transitions.end(), [](const Transition& a, const Transition& b) {
+    return std::tie(a.cost, a.from, a.to) < std::tie(b.cost, b.from, b.to);
+  });
+}
+
+/// Whether rows a and b may be joined: not the same row, not within one clip's playback band.
+bool allowed_pair(const ClipLayout& layout, int min_gap_frames, int a, int b) {
+  if (a == b) return false;
+  if (layout.clip_of_row[static_cast<std::size_t>(a)] != layout.clip_of_row[static_cast<std::size_t>(b)]) return true;
+  return std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) >=
+         min_gap_frames;
 }
 
 }  // namespace
@@ -125,12 +159,7 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
   const long radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2L * result.half_window + 1;
   // Offsets (positions in a clip) beyond n rows reach no row: the search loops need go no further.
   const int search_radius = static_cast<int>(std::min<long>(radius, n));
-  auto allowed = [&](int a, int b) {
-    if (a == b) return false;
-    if (layout.clip_of_row[static_cast<std::size_t>(a)] != layout.clip_of_row[static_cast<std::size_t>(b)]) return true;
-    return std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) >=
-           result.min_gap_frames;
-  };
+  auto allowed = [&](int a, int b) { return allowed_pair(layout, result.min_gap_frames, a, b); };
   // Candidates: allowed pairs i < j below the threshold that no allowed neighbour undercuts.
   std::vector<std::tuple<double, int, int>> candidates;
   for (int i = 0; i < n; ++i)
@@ -152,25 +181,107 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
       }
       if (minimum) candidates.emplace_back(cost, i, j);
     }
-  std::sort(candidates.begin(), candidates.end());
-  // Plateaus give several equal minima side by side: keep the first of each neighbourhood.
-  std::vector<std::pair<int, int>> accepted;
-  auto near = [&](int a, int b) {
-    return layout.clip_of_row[static_cast<std::size_t>(a)] == layout.clip_of_row[static_cast<std::size_t>(b)] &&
-           std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) <= radius;
+  keep_separated_minima(candidates, layout, radius, result);
+  return result;
+}
+
+TransitionSearchResult find_transitions_among(const std::vector<std::pair<int, int>>& candidate_pairs,
+                                              const PairDistance& distance, const ClipLayout& layout,
+                                              const TransitionParameters& params) {
+  validate(params);
+  TransitionSearchResult result;
+  result.half_window = params.half_window();
+  result.min_gap_frames = params.min_gap_frames();
+  const int n = layout.rows();
+  const int w = result.half_window;
+  const int reach = std::min(w, layout.longest_clip_span());
+  const auto key = [n](int a, int b) {
+    if (a > b) std::swap(a, b);
+    return static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(b);
   };
-  for (const auto& [cost, i, j] : candidates) {
-    const bool suppressed = std::any_of(accepted.begin(), accepted.end(),
-                                        [&](const auto& kept) { return near(kept.first, i) && near(kept.second, j); });
-    if (suppressed) continue;
-    accepted.emplace_back(i, j);
-    const int blend = 2 * result.half_window + 1;
-    result.transitions.push_back({i, j, cost, blend});
-    result.transitions.push_back({j, i, cost, blend});
+  std::unordered_map<std::uint64_t, double> d_memo, dw_memo;
+  const auto d = [&](int a, int b) {
+    const auto [it, fresh] = d_memo.try_emplace(key(a, b), 0.0);
+    if (fresh) it->second = distance(std::min(a, b), std::max(a, b));
+    return it->second;
+  };
+  // D_w(i, j) exactly as time_filtered_distance computes it.
+  const auto dw = [&](int i, int j) {
+    const auto [it, fresh] = dw_memo.try_emplace(key(i, j), 0.0);
+    if (!fresh) return it->second;
+    if (std::isnan(d(i, j))) return it->second = std::numeric_limits<double>::quiet_NaN();
+    if (w == 0) return it->second = d(i, j);
+    double sum = 0.0, weight = 0.0;
+    for (int k = -reach; k <= reach; ++k) {
+      const int a = layout.row_at_frame_offset(i, k), b = layout.row_at_frame_offset(j, k);
+      if (a < 0 || b < 0) continue;
+      const double value = d(a, b);
+      if (std::isnan(value)) continue;
+      const double c = w + 1 - std::abs(k);
+      sum += c * value;
+      weight += c;
+    }
+    return it->second = sum / weight;
+  };
+  // Rows the descriptor could not describe, and the pairs they leave out.
+  std::vector<bool> measurable(static_cast<std::size_t>(n));
+  std::size_t unmeasurable = 0;
+  for (int i = 0; i < n; ++i) {
+    measurable[static_cast<std::size_t>(i)] = !std::isnan(distance(i, i));
+    unmeasurable += measurable[static_cast<std::size_t>(i)] ? 0 : 1;
   }
-  std::stable_sort(result.transitions.begin(), result.transitions.end(), [](const Transition& a, const Transition& b) {
-    return std::tie(a.cost, a.from, a.to) < std::tie(b.cost, b.from, b.to);
-  });
+  result.missing_pairs = unmeasurable * (static_cast<std::size_t>(n) - unmeasurable) + unmeasurable * (unmeasurable - 1) / 2;
+  if (params.threshold > 0.0) {
+    result.threshold = params.threshold;
+  } else {
+    std::vector<double> steps;
+    for (int i = 0; i < n; ++i) {
+      const int next = layout.next_row(i);
+      if (next >= 0 && measurable[static_cast<std::size_t>(i)] && measurable[static_cast<std::size_t>(next)]) {
+        const double step = dw(i, next);
+        if (!std::isnan(step)) steps.push_back(step);
+      }
+    }
+    double median = 0.0;
+    if (!steps.empty()) {
+      auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+      std::nth_element(steps.begin(), middle, steps.end());
+      median = *middle;
+    }
+    result.threshold = params.threshold_factor * median;
+  }
+  const long radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2L * w + 1;
+  const int search_radius = static_cast<int>(std::min<long>(radius, n));
+  const auto allowed = [&](int a, int b) { return allowed_pair(layout, result.min_gap_frames, a, b); };
+  // Whether no allowed pair within `within` offsets undercuts (i, j).
+  const auto minimum_within = [&](int i, int j, double cost, int within) {
+    for (int a = -within; a <= within; ++a) {
+      const int p = layout.row_at_offset(i, a);
+      if (p < 0) continue;
+      for (int b = -within; b <= within; ++b) {
+        const int q = layout.row_at_offset(j, b);
+        if (q < 0 || !allowed(p, q)) continue;
+        if (dw(p, q) < cost) return false;
+      }
+    }
+    return true;
+  };
+  std::vector<std::pair<int, int>> pairs;
+  for (auto [i, j] : candidate_pairs) {
+    if (i > j) std::swap(i, j);
+    if (i >= 0 && j < n && allowed(i, j)) pairs.emplace_back(i, j);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  std::vector<std::tuple<double, int, int>> minima;
+  for (const auto& [i, j] : pairs) {
+    const double cost = dw(i, j);
+    if (!(cost < result.threshold)) continue;
+    // The adjacent pairs first: most candidates that are not minima fail there, cheaply.
+    if (!minimum_within(i, j, cost, std::min(1, search_radius)) || !minimum_within(i, j, cost, search_radius)) continue;
+    minima.emplace_back(cost, i, j);
+  }
+  keep_separated_minima(minima, layout, radius, result);
   return result;
 }
 

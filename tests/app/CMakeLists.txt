@@ -9,4 +9,5 @@ seqsim_module_tests(app
   sigkill_cli_test.cpp
   fusion_cli_test.cpp
   perturb_cli_test.cpp
+  neighbors_cli_test.cpp
 )

@@ -1,3 +1,4 @@
 seqsim_module_tests(pipeline
+  nearest_neighbors_test.cpp
   run_test.cpp
 )

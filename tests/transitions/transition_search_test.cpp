@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <tuple>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/transitions/transition_search.hpp"
@@ -160,4 +161,63 @@ TEST_CASE("the time filter compares frames the same time apart and leaves failed
   // Without the gap the same rows step by one frame everywhere.
   const ClipLayout dense = ClipLayout::single_clip(4);
   CHECK(time_filtered_distance(d, dense, 1)(1, 2) == Approx(4.0 / 4.0));
+}
+
+namespace {
+
+/// Both searches' transitions as (from, to, cost) triples.
+std::vector<std::tuple<int, int, double>> triples(const TransitionSearchResult& r) {
+  std::vector<std::tuple<int, int, double>> out;
+  for (const Transition& t : r.transitions) out.emplace_back(t.from, t.to, t.cost);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the transition search among candidate pairs equals the dense search when every pair is a candidate") {
+  // Two clips of a noisy periodic motion, a failed frame in the second (a missing time step),
+  // and a row the descriptor could not describe (NaN).
+  std::vector<double> poses;
+  std::vector<std::string> clips;
+  std::vector<int> frames;
+  for (int k = 0; k < 70; ++k) poses.push_back(std::sin(k * 0.21) + 0.03 * std::cos(k * 1.7)), clips.push_back("A"), frames.push_back(k);
+  for (int k = 0; k < 60; ++k)
+    if (k != 17) poses.push_back(std::sin(k * 0.19 + 1.0) + 0.02 * std::sin(k * 2.3)), clips.push_back("B"), frames.push_back(k);
+  Eigen::MatrixXd d = pose_distances(poses);
+  const int n = static_cast<int>(poses.size());
+  d.row(40).setConstant(std::nan(""));
+  d.col(40).setConstant(std::nan(""));
+  const ClipLayout layout = ClipLayout::from_rows(clips, frames);
+  std::vector<std::pair<int, int>> all;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) all.emplace_back(i, j);
+  long calls = 0;
+  const PairDistance on_demand = [&](int i, int j) {
+    ++calls;
+    return d(i, j);
+  };
+  for (const double factor : {1.5, 3.0}) {
+    INFO("threshold factor " << factor);
+    TransitionParameters params;
+    params.threshold_factor = factor;
+    const TransitionSearchResult dense = find_transitions(d, layout, params);
+    calls = 0;
+    const TransitionSearchResult sparse = find_transitions_among(all, on_demand, layout, params);
+    REQUIRE_FALSE(dense.transitions.empty());
+    CHECK(triples(sparse) == triples(dense));
+    CHECK(sparse.threshold == dense.threshold);
+    CHECK(sparse.missing_pairs == dense.missing_pairs);
+    CHECK(sparse.filtered.size() == 0);
+    CHECK(calls <= static_cast<long>(n) * (n + 1) / 2 + n);  // each pair at most once, and the diagonal
+  }
+  // Only the dense transitions themselves as candidates: still found, with fewer distances.
+  TransitionParameters params;
+  const TransitionSearchResult dense = find_transitions(d, layout, params);
+  std::vector<std::pair<int, int>> found;
+  for (const Transition& t : dense.transitions) found.emplace_back(t.from, t.to);
+  calls = 0;
+  CHECK(triples(find_transitions_among(found, on_demand, layout, params)) == triples(dense));
+  CHECK(calls < static_cast<long>(n) * (n + 1) / 2);  // fewer than every pair
+  // No candidates, no transitions.
+  CHECK(find_transitions_among({}, on_demand, layout, params).transitions.empty());
 }

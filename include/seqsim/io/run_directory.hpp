@@ -29,7 +29,9 @@ struct RunFrame {
 /// A descriptor's entry in run.json.
 struct RunDescriptorFiles {
   std::string name;      ///< a plain name (no path separator)
-  std::string matrix;    ///< file name relative to the run directory
+  std::string matrix;    ///< file name relative to the run directory; empty in a --neighbors run
+  std::string neighbors;           ///< a --neighbors run's N x K rows; empty in a dense run
+  std::string neighbor_distances;  ///< and their distances
   std::string features;  ///< likewise; empty when run.json names none
   std::string metric;    ///< as recorded ("l2", ...); empty when run.json names none
   /// Parameter values in their --param text form (a list joined by commas), in run.json order.
@@ -62,6 +64,16 @@ RunIndex read_run_index(const std::string& directory);
 /// The N x N distance matrix of descriptor \p d (N = run.rows()), checked: square, N rows,
 /// no negative or infinite entry (NaN marks a pair a descriptor could not measure).
 /// \throw InputError naming the file.
+/// \throw InputError also for a --neighbors run, saying that it has lists, not matrices.
 MatrixXfRowMajor read_run_matrix(const RunIndex& run, std::size_t d);
+
+/// A --neighbors run's lists of descriptor \p d.
+struct RunNeighbors {
+  MatrixXiRowMajor rows;        ///< N x K, -1 pads
+  MatrixXfRowMajor distances;   ///< N x K, NaN beside -1
+};
+/// Reads and checks them: N rows, entries other rows or -1, distances finite and not negative
+/// (NaN beside -1). \throw InputError naming the file.
+RunNeighbors read_run_neighbors(const RunIndex& run, std::size_t d);
 
 }  // namespace seqsim

@@ -15,6 +15,7 @@
 #include "seqsim/descriptors/descriptor.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/npy.hpp"
+#include "seqsim/pipeline/nearest_neighbors.hpp"
 
 namespace seqsim {
 
@@ -34,6 +35,14 @@ struct RunConfig {
   std::istream* path_stream = nullptr;
   /// The descriptors to compute, each with its parameters and metric already set.
   std::vector<std::shared_ptr<Descriptor>> descriptors;
+  /// 0: dense N x N distance matrices. K > 0: per descriptor only each frame's K nearest
+  /// frames (exact; see nearest_neighbors.hpp), in O(N K) memory.
+  int neighbors = 0;
+  /// With neighbors > 0: the descriptor (position in descriptors) whose transition candidates
+  /// the run collects, each frame's `neighbors` nearest frames outside its playback band
+  /// (frames of its clip fewer than transition_min_gap_frames apart); -1 = none.
+  int transition_descriptor = -1;
+  int transition_min_gap_frames = 1;
   /// Worker threads; 0 = all cores. Results do not depend on it.
   int threads = 0;
   /// Run seed: every random choice derives its seed from it and the frame index.
@@ -88,6 +97,14 @@ struct RunResult {
   /// Per descriptor: N x N symmetric distances between the N frames that succeeded; NaN in the
   /// row and column of a frame the descriptor could not describe (FrameRecord::descriptor_failures).
   std::vector<MatrixXfRowMajor> distances;
+  /// With RunConfig::neighbors = K > 0, instead of distances (which is then empty): per
+  /// descriptor, every frame's K nearest frames.
+  std::vector<NeighborLists> neighbors;
+  /// With RunConfig::transition_descriptor set: its transition candidates, and its vectors by
+  /// row (empty where it could not describe the frame), to evaluate the transition search's
+  /// distances on demand.
+  NeighborLists transition_candidates;
+  std::vector<Eigen::VectorXd> transition_vectors;
   /// Per descriptor: N x D descriptor vectors; a NaN row where the descriptor failed.
   std::vector<MatrixXfRowMajor> features;
   /// Per descriptor: how many frames it could not describe.
@@ -101,7 +118,8 @@ struct RunResult {
 };
 
 /// Runs the flow graph: serial reader -> limiter -> parallel descriptors -> sequencer ->
-/// serial similarity stage that appends each frame's distances to all earlier frames.
+/// serial similarity stage that appends each frame's distances to all earlier frames (or, with
+/// neighbors > 0, updates the nearest-neighbour lists).
 /// Frame failures are recorded, never thrown; only a broken configuration throws (OptionError).
 RunResult run_sequence(const RunConfig& config);
 

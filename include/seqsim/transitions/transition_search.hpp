@@ -7,6 +7,7 @@
 /// from 3D video", CVPR 2009 (surface motion graphs with shape-similarity matrices).
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -86,5 +87,20 @@ struct TransitionSearchResult {
 /// non-minimum suppression within the neighbourhood. Deterministic.
 TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const ClipLayout& layout,
                                         const TransitionParameters& params);
+
+/// The distance D(i, j) of two matrix rows, evaluated on demand (NaN: not measurable).
+using PairDistance = std::function<double(int, int)>;
+
+/// find_transitions without the matrix, for a run with neighbour lists: the same D_w,
+/// threshold, playback band, minimum test and suppression, with D evaluated on demand through
+/// \p distance (each pair once), for the candidate pairs \p candidates only (e.g. each frame's
+/// nearest frames outside its playback band). A pair that is a transition of the dense search
+/// and a candidate here is found here; one that is not a candidate is not, so the result is the
+/// dense one restricted to the candidates, except that a dense transition outside them no longer
+/// suppresses its neighbours. result.filtered stays empty; missing_pairs counts the pairs of
+/// rows of which one is not measurable (D(i, i) NaN).
+TransitionSearchResult find_transitions_among(const std::vector<std::pair<int, int>>& candidates,
+                                              const PairDistance& distance, const ClipLayout& layout,
+                                              const TransitionParameters& params);
 
 }  // namespace seqsim

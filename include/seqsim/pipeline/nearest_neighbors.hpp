@@ -1,0 +1,76 @@
+#pragma once
+/// \file
+/// Exact k-nearest-neighbour lists of a growing set of frames under one descriptor's distance,
+/// kept in O(N K) memory instead of the N x N matrix (`seqsim --neighbors K`).
+///
+/// Frames arrive one at a time (the run's serial last stage); each new frame is compared with
+/// every earlier one, and the pair enters the new frame's list and the earlier frame's list when
+/// it is among their K closest so far. Where the descriptor has a cheap lower bound of its
+/// distance (Descriptor::has_distance_bound: the rotation-searched histograms, and fused through
+/// them), the earlier frames are taken in order of the bound, and distance() is evaluated only
+/// for a pair whose bound does not exceed both frames' current K-th distance: a skipped pair
+/// can enter neither list, so the lists are those of the brute-force search. Ties are broken
+/// by the smaller row. Results do not depend on the thread count.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "seqsim/descriptors/descriptor.hpp"
+#include "seqsim/io/npy.hpp"
+
+namespace seqsim {
+
+/// The K nearest other rows of every row, nearest first.
+struct NeighborLists {
+  /// N x K rows; -1 pads a row with fewer than K measurable other rows (all -1 for a row the
+  /// descriptor could not describe).
+  MatrixXiRowMajor rows;
+  /// N x K distances, float32 as the dense matrices; NaN where rows is -1.
+  MatrixXfRowMajor distances;
+  std::uint64_t pairs = 0;        ///< pairs of described rows (i < j), excluded pairs not counted
+  std::uint64_t exact_pairs = 0;  ///< of them, pairs whose distance() was evaluated
+};
+
+class NearestNeighborSearch {
+ public:
+  /// \param descriptor compares the vectors (its bound, when it has one and \p use_bound).
+  /// \param k >= 1.
+  NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound = true);
+
+  /// Pairs (earlier row, new row) for which \p excluded is true are never listed (nor measured):
+  /// e.g. frames of one clip too close in time to be a transition.
+  void exclude(std::function<bool(std::size_t earlier, std::size_t row)> excluded) { excluded_ = std::move(excluded); }
+
+  /// Whether append() wants each vector's bound key.
+  bool uses_bound() const { return uses_bound_; }
+
+  /// Adds the next row: \p vector empty for a row the descriptor could not describe; \p key its
+  /// Descriptor::distance_bound_key when uses_bound(), else ignored. Runs parallel loops.
+  void append(Eigen::VectorXd vector, Eigen::VectorXd key = {});
+
+  std::size_t rows() const { return vectors_.size(); }
+  /// The vectors appended, by row (empty for a row the descriptor could not describe).
+  const std::vector<Eigen::VectorXd>& vectors() const { return vectors_; }
+  /// The vectors, moved out; nothing may be appended after.
+  std::vector<Eigen::VectorXd> take_vectors() { return std::move(vectors_); }
+  /// The lists of the rows so far.
+  NeighborLists lists() const;
+
+ private:
+  using Entry = std::pair<double, std::int32_t>;  // (distance, row), ordered lexicographically
+  void offer(std::size_t row, Entry entry);
+  double kth(std::size_t row) const;
+
+  const Descriptor& descriptor_;
+  int k_;
+  bool uses_bound_;
+  std::vector<Eigen::VectorXd> vectors_, keys_;
+  std::vector<std::vector<Entry>> best_;  // per row, sorted, at most k
+  std::function<bool(std::size_t, std::size_t)> excluded_;
+  std::uint64_t pairs_ = 0, exact_pairs_ = 0;
+};
+
+}  // namespace seqsim

@@ -1,0 +1,118 @@
+#include "seqsim/pipeline/nearest_neighbors.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+#include "seqsim/core/error.hpp"
+
+namespace seqsim {
+namespace {
+
+/// Candidates are taken in order of their bound, a block at a time; a block is judged by the
+/// K-th distances found before it, so a larger block evaluates a few more pairs and a smaller one
+/// parallelises less. The first block is the K smallest bounds (the new row has no K-th distance
+/// before it), then blocks grow to bound_block. A fixed schedule, so which pairs are evaluated
+/// does not depend on the thread count.
+constexpr std::size_t bound_block = 256;
+
+/// Room for rounding: distance() and its bound are computed along different paths.
+bool rules_out(double bound, double kth) { return bound > kth + 1e-9 * kth + 1e-12; }
+
+}  // namespace
+
+NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound)
+    : descriptor_(descriptor), k_(k), uses_bound_(use_bound && descriptor.has_distance_bound()) {
+  if (k < 1) throw OptionError("nearest-neighbour search: K must be at least 1");
+}
+
+double NearestNeighborSearch::kth(std::size_t row) const {
+  const auto& best = best_[row];
+  return best.size() < static_cast<std::size_t>(k_) ? std::numeric_limits<double>::infinity() : best.back().first;
+}
+
+void NearestNeighborSearch::offer(std::size_t row, Entry entry) {
+  auto& best = best_[row];
+  if (best.size() == static_cast<std::size_t>(k_) && !(entry < best.back())) return;
+  best.insert(std::upper_bound(best.begin(), best.end(), entry), entry);
+  if (best.size() > static_cast<std::size_t>(k_)) best.pop_back();
+}
+
+void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) {
+  const std::size_t row = vectors_.size();
+  best_.emplace_back();
+  if (vector.size() == 0) {
+    vectors_.emplace_back();
+    keys_.emplace_back();
+    return;
+  }
+  if (uses_bound_ && key.size() == 0) throw NumericalError(std::string(descriptor_.name()) + ": no bound key");
+  std::vector<std::size_t> others;
+  for (std::size_t j = 0; j < row; ++j)
+    if (vectors_[j].size() > 0 && !(excluded_ && excluded_(j, row))) others.push_back(j);
+  pairs_ += others.size();
+  const auto me = static_cast<std::int32_t>(row);
+  // The argument order of the dense matrices, so that a distance is the same number in both.
+  const auto measure = [&](std::size_t j) { return descriptor_.distance(vector, vectors_[j]); };
+  if (!uses_bound_) {
+    std::vector<double> distances(others.size());
+    tbb::parallel_for(std::size_t{0}, others.size(), [&](std::size_t n) { distances[n] = measure(others[n]); });
+    exact_pairs_ += others.size();
+    for (std::size_t n = 0; n < others.size(); ++n) {
+      offer(row, {distances[n], static_cast<std::int32_t>(others[n])});
+      offer(others[n], {distances[n], me});
+    }
+  } else {
+    std::vector<double> bounds(others.size());
+    tbb::parallel_for(std::size_t{0}, others.size(),
+                      [&](std::size_t n) { bounds[n] = descriptor_.distance_lower_bound(key, keys_[others[n]]); });
+    std::vector<std::size_t> order(others.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return bounds[a] < bounds[b] || (bounds[a] == bounds[b] && a < b);
+    });
+    std::vector<std::size_t> chosen;
+    std::vector<double> distances;
+    std::size_t block = static_cast<std::size_t>(k_);
+    for (std::size_t start = 0; start < order.size(); start += block, block = std::min(bound_block, 4 * block)) {
+      const std::size_t end = std::min(order.size(), start + block);
+      const double mine = kth(row);
+      chosen.clear();
+      for (std::size_t n = start; n < end; ++n) {
+        const std::size_t j = others[order[n]];
+        const double bound = bounds[order[n]];
+        if (!rules_out(bound, mine) || !rules_out(bound, kth(j))) chosen.push_back(j);
+      }
+      distances.assign(chosen.size(), 0.0);
+      tbb::parallel_for(std::size_t{0}, chosen.size(), [&](std::size_t n) { distances[n] = measure(chosen[n]); });
+      exact_pairs_ += chosen.size();
+      for (std::size_t n = 0; n < chosen.size(); ++n) {
+        offer(row, {distances[n], static_cast<std::int32_t>(chosen[n])});
+        offer(chosen[n], {distances[n], me});
+      }
+    }
+  }
+  vectors_.push_back(std::move(vector));
+  keys_.push_back(std::move(key));
+}
+
+NeighborLists NearestNeighborSearch::lists() const {
+  NeighborLists lists;
+  const auto n = static_cast<Eigen::Index>(best_.size());
+  lists.rows = MatrixXiRowMajor::Constant(n, k_, -1);
+  lists.distances = MatrixXfRowMajor::Constant(n, k_, std::numeric_limits<float>::quiet_NaN());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& best = best_[static_cast<std::size_t>(i)];
+    for (std::size_t c = 0; c < best.size(); ++c) {
+      lists.rows(i, static_cast<Eigen::Index>(c)) = best[c].second;
+      lists.distances(i, static_cast<Eigen::Index>(c)) = static_cast<float>(best[c].first);
+    }
+  }
+  lists.pairs = pairs_;
+  lists.exact_pairs = exact_pairs_;
+  return lists;
+}
+
+}  // namespace seqsim

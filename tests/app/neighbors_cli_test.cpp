@@ -1,0 +1,100 @@
+// `seqsim --neighbors K`: neighbour lists instead of dense matrices, end to end.
+
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "seqsim/io/npy.hpp"
+#include "seqsim/io/run_directory.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string descriptors =
+    " -q -d d2,surface-spherical-rotation -p d2.samples=20000,surface-spherical-rotation.samples=20000";
+
+}  // namespace
+
+TEST_CASE("seqsim --neighbors K writes N x K lists that agree with the dense run, and later commands say what they need") {
+  const std::string frames = test::fresh_directory("cli-neighbours-frames");
+  test::write_breathing_sequence(frames, 9);
+  const std::string dense = test::fresh_directory("cli-neighbours-dense");
+  const std::string sparse = test::fresh_directory("cli-neighbours-sparse");
+  // Breathing frames 4 apart look alike: with 4 frames a second and a 1 s gap there are transitions.
+  const std::string transitions = " --transition-descriptor surface-spherical-rotation --fps 4 --min-gap 1";
+  REQUIRE(test::run_cli(frames + " -o " + dense + descriptors + transitions) == 0);
+  std::string log;
+  REQUIRE(test::run_cli(frames + " -o " + sparse + descriptors + transitions + " --neighbors 3", &log) == 0);
+  // The transition search among each frame's 3 nearest frames outside its playback band finds
+  // the dense run's transitions here.
+  const std::string dense_transitions = test::read_text(dense + "/transitions.csv");
+  CHECK(std::count(dense_transitions.begin(), dense_transitions.end(), '\n') > 1);
+  CHECK(test::read_text(sparse + "/transitions.csv") == dense_transitions);
+  for (const char* name : {"d2", "surface-spherical-rotation"}) {
+    INFO(name);
+    CHECK_FALSE(fs::exists(sparse + "/" + name + ".npy"));
+    const MatrixXiRowMajor rows = read_npy_int32(sparse + "/" + name + ".neighbors.npy");
+    const MatrixXfRowMajor distances = read_npy(sparse + "/" + name + ".neighbor_distances.npy");
+    const MatrixXfRowMajor matrix = read_npy(dense + "/" + name + ".npy");
+    REQUIRE(rows.rows() == 9);
+    REQUIRE(rows.cols() == 3);
+    for (Eigen::Index i = 0; i < 9; ++i)
+      for (Eigen::Index c = 0; c < 3; ++c) {
+        CHECK(distances(i, c) == matrix(i, rows(i, c)));
+        // Nothing left out is nearer than the third listed.
+        for (Eigen::Index j = 0; j < 9; ++j)
+          if (j != i && (rows.row(i).array() != j).all()) CHECK(matrix(i, j) >= distances(i, 2));
+      }
+    CHECK(read_npy(sparse + "/" + name + ".features.npy") == read_npy(dense + "/" + name + ".features.npy"));
+  }
+  const auto run = nlohmann::json::parse(test::read_text(sparse + "/run.json"));
+  CHECK(run["neighbors"] == 3);
+  CHECK(run["descriptors"][1]["matrix"].is_null());
+  CHECK(run["descriptors"][1]["neighbors"] == "surface-spherical-rotation.neighbors.npy");
+  CHECK(run["descriptors"][1]["neighbor_search"]["pairs"] == 36);
+  CHECK(run["descriptors"][1]["neighbor_search"]["bound"] == true);
+  CHECK(run["descriptors"][0]["neighbor_search"]["exact_pairs"] == 36);
+  // The reader checks and returns the lists; commands that need dense matrices say so.
+  const RunIndex index = read_run_index(sparse);
+  const RunNeighbors lists = read_run_neighbors(index, 1);
+  CHECK(lists.rows == read_npy_int32(sparse + "/surface-spherical-rotation.neighbors.npy"));
+  CHECK_THROWS_WITH(read_run_matrix(index, 0), Contains("--neighbors"));
+  log.clear();
+  CHECK(test::run_cli("transitions " + sparse, &log) != 0);
+  CHECK_THAT(log, Contains("without --neighbors"));
+  // The run's own search takes one transition descriptor.
+  log.clear();
+  CHECK(test::run_cli(frames + " -o " + sparse + descriptors +
+                          " --neighbors 3 --transition-descriptor d2:1,surface-spherical-rotation:1",
+                      &log) == 2);
+  CHECK_THAT(log, Contains("one descriptor"));
+  // A dense run over the neighbour run removes its lists.
+  REQUIRE(test::run_cli(frames + " -o " + sparse + descriptors + " --no-transitions") == 0);
+  CHECK_FALSE(fs::exists(sparse + "/d2.neighbors.npy"));
+  CHECK(fs::exists(sparse + "/d2.npy"));
+}
+
+TEST_CASE("a dense run that would not fit in memory is refused before it starts, naming --neighbors") {
+  const std::string frames = test::fresh_directory("cli-neighbours-memory");
+  test::write_breathing_sequence(frames, 6);
+  const std::string out = test::fresh_directory("cli-neighbours-memory-out");
+  test::write_text(out + "/keep.txt", "an earlier file\n");
+  std::string log;
+  CHECK(test::run_cli(frames + " -o " + out + descriptors + " --max-memory 1e-9", &log) == 2);
+  CHECK_THAT(log, Contains("--neighbors"));
+  CHECK_THAT(log, Contains("6 frames x 2 descriptors"));
+  CHECK(fs::exists(out + "/keep.txt"));
+  CHECK_FALSE(fs::exists(out + "/run.json"));
+  // The same run with neighbour lists needs no such memory.
+  CHECK(test::run_cli(frames + " -o " + out + descriptors + " --max-memory 1e-9 --neighbors 2 --no-transitions") == 0);
+  for (const char* bad : {"--neighbors -1", "--neighbors 10001", "--max-memory -1"}) {
+    INFO(bad);
+    log.clear();
+    CHECK(test::run_cli(frames + " -o " + out + descriptors + " " + bad, &log) == 2);
+  }
+}

@@ -1,0 +1,172 @@
+#include <catch2/catch.hpp>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include "seqsim/core/random.hpp"
+#include "seqsim/descriptors/registry.hpp"
+#include "seqsim/pipeline/nearest_neighbors.hpp"
+#include "seqsim/pipeline/run.hpp"
+#include "test_support.hpp"
+
+using namespace seqsim;
+
+namespace {
+
+/// Points in the plane under L2, bounded below by the distance of their x coordinates; counts
+/// its distance() calls.
+struct PlaneParameters {};
+void describe(ParameterList&, PlaneParameters&) {}
+
+class PlanePoints : public DescriptorWithParameters<PlaneParameters> {
+ public:
+  PlanePoints() : DescriptorWithParameters(PlaneParameters{}, Metric::L2) {}
+  std::string_view name() const override { return "plane"; }
+  std::string_view summary() const override { return "a point in the plane"; }
+  std::string_view citation() const override { return "a test"; }
+  Metric default_metric() const override { return Metric::L2; }
+  Invariance invariance() const override { return {}; }
+  Eigen::VectorXd compute(const FrameContext&) const override { return {}; }
+  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override {
+    ++calls;
+    return (a - b).norm();
+  }
+  bool has_distance_bound() const override { return bounded; }
+  Eigen::VectorXd distance_bound_key(const Eigen::VectorXd& v) const override { return v.head(1); }
+  double distance_lower_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override {
+    return std::abs(a(0) - b(0));
+  }
+  bool bounded = true;
+  mutable std::atomic<long> calls{0};
+};
+
+/// Checks \p lists against the distances \p d (rows x rows, NaN = not measurable): each row's
+/// entries are other rows, nearest first, with their distances, and no row left out is nearer
+/// than the last one listed; fewer than K only when fewer others are measurable.
+template <class Distance>
+void check_exact(const NeighborLists& lists, std::size_t rows, Distance d) {
+  const Eigen::Index k = lists.rows.cols();
+  REQUIRE(static_cast<std::size_t>(lists.rows.rows()) == rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    INFO("row " << i);
+    std::vector<bool> listed(rows, false);
+    Eigen::Index count = 0;
+    double last = -1.0;
+    for (Eigen::Index c = 0; c < k; ++c) {
+      const int j = lists.rows(static_cast<Eigen::Index>(i), c);
+      if (j < 0) {
+        CHECK(std::isnan(lists.distances(static_cast<Eigen::Index>(i), c)));
+        continue;
+      }
+      REQUIRE(static_cast<std::size_t>(j) < rows);
+      CHECK(static_cast<std::size_t>(j) != i);
+      CHECK(count == c);  // padding only at the end
+      ++count;
+      listed[static_cast<std::size_t>(j)] = true;
+      const double value = d(i, static_cast<std::size_t>(j));
+      CHECK(lists.distances(static_cast<Eigen::Index>(i), c) == static_cast<float>(value));
+      CHECK(value >= last);
+      last = value;
+    }
+    std::size_t measurable = 0;
+    for (std::size_t j = 0; j < rows; ++j) {
+      if (j == i || std::isnan(d(i, j))) continue;
+      ++measurable;
+      if (!listed[j] && count == k) CHECK(d(i, j) >= last);
+    }
+    CHECK(static_cast<std::size_t>(count) == std::min<std::size_t>(measurable, static_cast<std::size_t>(k)));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the nearest-neighbour search with a bound gives the brute-force lists and skips most pairs") {
+  Rng rng(11);
+  std::vector<Eigen::VectorXd> points;
+  for (int n = 0; n < 400; ++n) points.push_back(Eigen::Vector2d(10.0 * rng.uniform(), 10.0 * rng.uniform()));
+  for (const int k : {1, 5, 20}) {
+    INFO("K = " << k);
+    PlanePoints plane;
+    NearestNeighborSearch search(plane, k);
+    REQUIRE(search.uses_bound());
+    for (const auto& p : points) search.append(p, plane.distance_bound_key(p));
+    const NeighborLists lists = search.lists();
+    check_exact(lists, points.size(), [&](std::size_t i, std::size_t j) { return (points[i] - points[j]).norm(); });
+    CHECK(lists.pairs == 400u * 399u / 2u);
+    CHECK(lists.exact_pairs == static_cast<std::uint64_t>(plane.calls.load()));
+    CHECK(lists.exact_pairs < lists.pairs / 2);  // x alone rules out most pairs of a 10 x 10 square
+  }
+  // Without the bound every pair is measured, with the same lists.
+  PlanePoints with, without;
+  without.bounded = false;
+  NearestNeighborSearch a(with, 7), b(without, 7);
+  for (const auto& p : points) a.append(p, with.distance_bound_key(p)), b.append(p);
+  CHECK(a.lists().rows == b.lists().rows);
+  CHECK(a.lists().distances == b.lists().distances);
+  CHECK(b.lists().exact_pairs == b.lists().pairs);
+}
+
+TEST_CASE("ties between neighbours go to the smaller row, and rows with fewer others are padded") {
+  PlanePoints plane;
+  NearestNeighborSearch search(plane, 4);
+  // Rows 0..3 on a unit square's corners around row 4 at its centre; row 5 is not described.
+  for (const auto& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 1),
+                        Eigen::Vector2d(0.5, 0.5)})
+    search.append(p, plane.distance_bound_key(p));
+  search.append({});
+  const NeighborLists lists = search.lists();
+  CHECK(lists.rows.row(4) == Eigen::RowVector4i(0, 1, 2, 3));  // four equal distances
+  CHECK(lists.rows.row(0) == Eigen::RowVector4i(4, 1, 2, 3));
+  CHECK(lists.rows.row(5) == Eigen::RowVector4i(-1, -1, -1, -1));
+  CHECK(std::isnan(lists.distances(5, 0)));
+  for (Eigen::Index i = 0; i < 5; ++i)
+    for (Eigen::Index c = 0; c < 4; ++c) CHECK(lists.rows(i, c) != 5);
+  NearestNeighborSearch big(plane, 10);  // K above the row count: padded with -1 and NaN
+  for (const auto& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(3, 0), Eigen::Vector2d(1, 0)})
+    big.append(p, plane.distance_bound_key(p));
+  const NeighborLists padded = big.lists();
+  CHECK(padded.rows.row(0).head(3) == Eigen::RowVector3i(2, 1, -1));
+  CHECK(padded.rows(0, 9) == -1);
+  CHECK(std::isnan(padded.distances(0, 2)));
+}
+
+namespace {
+
+RunConfig neighbour_config(const std::vector<std::string>& paths, int neighbors) {
+  RunConfig config;
+  config.frame_paths = paths;
+  config.neighbors = neighbors;
+  for (const std::string name : {"d2", "surface-spherical-rotation", "volume-spherical-rotation"}) {
+    std::shared_ptr<Descriptor> d = make_descriptor(name);
+    if (name != "volume-spherical-rotation") d->set_parameter("samples", "20000");
+    config.descriptors.push_back(d);
+  }
+  return config;
+}
+
+}  // namespace
+
+TEST_CASE("a run with neighbors K lists what the dense matrices rank first, on any thread count") {
+  const auto paths = test::write_breathing_sequence(test::fresh_directory("run-neighbours"), 11);
+  const RunResult dense = run_sequence(neighbour_config(paths, 0));
+  RunConfig one = neighbour_config(paths, 3), two = neighbour_config(paths, 3);
+  one.threads = 1;
+  two.threads = 2;
+  const RunResult a = run_sequence(one), b = run_sequence(two);
+  CHECK(a.distances.empty());
+  REQUIRE(a.neighbors.size() == 3);
+  for (std::size_t d = 0; d < 3; ++d) {
+    INFO(a.descriptor_names[d]);
+    const MatrixXfRowMajor& m = dense.distances[d];
+    // The dense matrix holds float32: compare as the lists store distances, and rank by it.
+    check_exact(a.neighbors[d], 11, [&](std::size_t i, std::size_t j) {
+      return static_cast<double>(m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)));
+    });
+    CHECK(a.neighbors[d].rows == b.neighbors[d].rows);
+    CHECK(a.neighbors[d].distances == b.neighbors[d].distances);
+    CHECK(a.neighbors[d].exact_pairs == b.neighbors[d].exact_pairs);
+    CHECK(a.features[d] == dense.features[d]);
+    CHECK(a.neighbors[d].pairs == 55u);
+  }
+  CHECK(a.neighbors[0].exact_pairs == 55u);  // d2 has no bound
+}
