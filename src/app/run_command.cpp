@@ -353,24 +353,20 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   const RunResult result = run_sequence(config);
   write_run_tables(output_directory, result);
   std::string transition_summary;
-  std::size_t rows = 0;
-  for (const FrameRecord& frame : result.frames) rows += frame.matrix_row >= 0;
-  if (!vm.count("no-transitions") && rows >= 2 && neighbors > 0) {
-    std::vector<std::string> clips;
-    std::vector<int> frames;
-    for (const FrameRecord& frame : result.frames)
-      if (frame.matrix_row >= 0) clips.push_back(frame.clip), frames.push_back(static_cast<int>(frame.frame_in_clip));
-    transition_summary = find_and_write_neighbor_transitions(
-        output_directory, neighbor_transition_name,
-        *config.descriptors[static_cast<std::size_t>(config.transition_descriptor)], result,
-        ClipLayout::from_rows(clips, frames), transition_options);
-  } else if (!vm.count("no-transitions") && rows >= 2) {
-    std::vector<std::string> clips;
-    std::vector<int> frames;
-    for (const FrameRecord& frame : result.frames)
-      if (frame.matrix_row >= 0) clips.push_back(frame.clip), frames.push_back(static_cast<int>(frame.frame_in_clip));
-    transition_summary = find_and_write_transitions(output_directory, result.descriptor_names, result.distances,
-                                                    ClipLayout::from_rows(clips, frames), transition_options);
+  std::vector<std::string> clips;  // of the matrix rows
+  std::vector<int> frames;
+  for (const FrameRecord& frame : result.frames)
+    if (frame.matrix_row >= 0) clips.push_back(frame.clip), frames.push_back(static_cast<int>(frame.frame_in_clip));
+  if (!vm.count("no-transitions") && clips.size() >= 2) {
+    const ClipLayout layout = ClipLayout::from_rows(clips, frames);
+    transition_summary =
+        neighbors > 0
+            ? find_and_write_neighbor_transitions(
+                  output_directory, neighbor_transition_name,
+                  *config.descriptors[static_cast<std::size_t>(config.transition_descriptor)], result, layout,
+                  transition_options)
+            : find_and_write_transitions(output_directory, result.descriptor_names, result.distances, layout,
+                                         transition_options);
   }
   write_run_json(output_directory, config, result, provenance);
 
