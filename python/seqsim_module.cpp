@@ -30,6 +30,7 @@
 #include "seqsim/pipeline/run.hpp"
 #include "seqsim/sequences/synthetic_sequence.hpp"
 #include "seqsim/transitions/run_transitions.hpp"
+#include "seqsim/transitions/transition_search.hpp"
 #include "seqsim/version.hpp"
 
 namespace py = pybind11;
@@ -247,13 +248,27 @@ struct PyRun {
       if (result.descriptor_names[d] == canonical) return d;
     throw OptionError("descriptor " + name + " is not in this run");
   }
+  std::size_t matrix_rows() const {
+    std::size_t rows = 0;
+    for (const FrameRecord& frame : result.frames) rows += frame.matrix_row >= 0;
+    return rows;
+  }
+  /// \throw OptionError for a run with neighbour lists.
+  void require_dense(const char* what) const {
+    if (config.neighbors > 0)
+      throw OptionError(std::string(what) + " needs the dense matrices; this run has neighbour lists (neighbors=" +
+                        std::to_string(config.neighbors) + "): use neighbors(name), or run without neighbors");
+  }
 };
 
 /// A float32 matrix of \p run as a numpy array that shares its memory (read-only; \p owner keeps
 /// the run alive).
-py::array matrix_view(const MatrixXfRowMajor& m, const py::object& owner) {
-  py::array_t<float> view({m.rows(), m.cols()}, {static_cast<py::ssize_t>(sizeof(float) * m.cols()), static_cast<py::ssize_t>(sizeof(float))},
-                          m.data(), owner);
+template <class Matrix>
+py::array matrix_view(const Matrix& m, const py::object& owner) {
+  using Scalar = typename Matrix::Scalar;
+  py::array_t<Scalar> view({m.rows(), m.cols()},
+                           {static_cast<py::ssize_t>(sizeof(Scalar) * m.cols()), static_cast<py::ssize_t>(sizeof(Scalar))},
+                           m.data(), owner);
   py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return std::move(view);
 }
@@ -295,9 +310,11 @@ ClipLayout layout_of(const RunResult& result) {
 std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clips, const std::vector<std::string>& names,
                                   const py::dict& parameters, const py::dict& metrics, int threads, std::uint64_t seed,
                                   const std::string& up, const std::string& on_error, const std::string& output,
-                                  bool transitions, const py::object& progress) {
+                                  bool transitions, int neighbors, const py::object& progress) {
   auto run = std::make_shared<PyRun>();
   RunConfig& config = run->config;
+  if (neighbors < 0 || neighbors > 10000) throw OptionError("neighbors must be in [0, 10000], not " + std::to_string(neighbors));
+  config.neighbors = neighbors;
   if (threads < 0 || threads > 1024) throw OptionError("threads must be in [0, 1024], not " + std::to_string(threads));
   config.threads = threads;
   config.seed = seed;
@@ -306,6 +323,15 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
   else if (on_error == "skip") config.on_error = OnError::Skip;
   else throw OptionError("on_error must be 'fail' or 'skip', not '" + on_error + "'");
   config.descriptors = make_descriptors(names.empty() ? descriptor_names() : names, parameters, metrics);
+  if (neighbors > 0 && transitions && !output.empty()) {
+    // The transition candidates are collected as the run goes, for the default transition descriptor.
+    std::vector<std::string> chosen_names;
+    for (const auto& d : config.descriptors) chosen_names.emplace_back(d->name());
+    const std::string chosen = default_transition_descriptors(chosen_names).front().name;
+    config.transition_descriptor =
+        static_cast<int>(std::find(chosen_names.begin(), chosen_names.end(), chosen) - chosen_names.begin());
+    config.transition_min_gap_frames = TransitionParameters{}.min_gap_frames();
+  }
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const py::handle frame = frames[k];
     if (py::isinstance<py::str>(frame) || py::hasattr(frame, "__fspath__")) {
@@ -375,12 +401,22 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
   report(described.load());
   if (!output.empty()) {
     write_run_tables(output, run->result);
-    const std::size_t rows = run->result.distances.empty() ? 0 : static_cast<std::size_t>(run->result.distances.front().rows());
-    if (transitions && rows >= 2) {
+    const std::size_t rows = run->matrix_rows();
+    if (transitions && rows >= 2 && neighbors == 0) {
       const ClipLayout layout = layout_of(run->result);
       const auto chosen = default_transition_descriptors(run->result.descriptor_names);
       write_transition_outputs(output, compute_run_transitions(run->result.descriptor_names, run->result.distances, layout, chosen, {}),
                                layout);
+    } else if (transitions && rows >= 2) {
+      // Among each frame's nearest frames outside its playback band, as the CLI's --neighbors.
+      const ClipLayout layout = layout_of(run->result);
+      const Descriptor& descriptor = *config.descriptors[static_cast<std::size_t>(config.transition_descriptor)];
+      RunTransitions t;
+      t.descriptors = {{std::string(descriptor.name()), 1.0}};
+      t.search = find_transitions_among(transition_candidate_pairs(run->result),
+                                        transition_pair_distance(descriptor, run->result), layout, t.parameters);
+      t.graph = build_motion_graph(layout, t.search.transitions);
+      write_transition_outputs(output, t, layout);
     }
     RunProvenance provenance;
     provenance.command_line = "python: seqsim.run(...)";
@@ -410,6 +446,7 @@ RunTransitions run_transitions(const PyRun& run, const std::string& descriptors,
   p.threshold = threshold;
   p.threshold_factor = factor;
   validate(p);
+  run.require_dense("transitions()");
   if (run.result.distances.empty() || run.result.distances.front().rows() < 2)
     throw OptionError("transitions need a run of at least two frames");
   const auto chosen = descriptors.empty() || descriptors == "auto" ? default_transition_descriptors(run.result.descriptor_names)
@@ -643,9 +680,8 @@ PYBIND11_MODULE(_seqsim, m) {
       .def_property_readonly("descriptor_names", [](const PyRun& r) { return r.result.descriptor_names; })
       .def_property_readonly("frames", [](const PyRun& r) { return frame_table(r.result); },
                              "One dict per input frame: path, clip, status, matrix_row, ...")
-      .def_property_readonly("rows", [](const PyRun& r) {
-        return r.result.distances.empty() ? 0 : static_cast<std::size_t>(r.result.distances.front().rows());
-      })
+      .def_property_readonly("rows", [](const PyRun& r) { return r.matrix_rows(); },
+                             "Frames described: the rows of the matrices, or of the neighbour lists")
       .def_property_readonly("interrupted", [](const PyRun& r) { return r.result.interrupted; })
       .def_property_readonly("stopped_on_error", [](const PyRun& r) { return r.result.stopped_on_error; })
       .def_property_readonly("wall_seconds", [](const PyRun& r) { return r.result.wall_seconds; })
@@ -665,9 +701,22 @@ PYBIND11_MODULE(_seqsim, m) {
           "distances",
           [](py::object self, const std::string& name) {
             const PyRun& r = self.cast<const PyRun&>();
+            r.require_dense("distances()");
             return matrix_view(r.result.distances[r.descriptor_index(name)], self);
           },
           py::arg("name"), "The N x N float32 distance matrix (read-only, shared with the result).")
+      .def(
+          "neighbors",
+          [](py::object self, const std::string& name) {
+            const PyRun& r = self.cast<const PyRun&>();
+            if (r.config.neighbors == 0)
+              throw OptionError("neighbors() needs a run with neighbors=K; this run has dense matrices: distances(name)");
+            const NeighborLists& lists = r.result.neighbors[r.descriptor_index(name)];
+            return py::make_tuple(matrix_view(lists.rows, self), matrix_view(lists.distances, self));
+          },
+          py::arg("name"),
+          "With neighbors=K: (rows, distances), N x K int32 and float32, each row's K nearest rows, nearest "
+          "first (-1 and NaN pad); read-only, shared with the result.")
       .def(
           "features",
           [](py::object self, const std::string& name) {
@@ -761,5 +810,5 @@ PYBIND11_MODULE(_seqsim, m) {
       "{row, clip, frame, via_transition, blend_from_row, blend_weight}.");
   m.def("_run", &run_frames, py::arg("frames"), py::arg("clips"), py::arg("descriptors"), py::arg("parameters"),
         py::arg("metrics"), py::arg("threads"), py::arg("seed"), py::arg("up"), py::arg("on_error"), py::arg("output"),
-        py::arg("transitions"), py::arg("progress") = py::none());
+        py::arg("transitions"), py::arg("neighbors") = 0, py::arg("progress") = py::none());
 }

@@ -64,7 +64,7 @@ def descriptors():
 
 
 def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, threads=0, seed=1, up="y",
-        on_error="fail", output=None, transitions=True, progress=None):
+        on_error="fail", output=None, transitions=True, progress=None, neighbors=0):
     """Runs seqsim on ``frames`` and returns a :class:`Result`.
 
     frames: paths (str or os.PathLike) of mesh files and/or ``(V, F)`` pairs of arrays, in order.
@@ -80,7 +80,7 @@ def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, thr
     """
     return _seqsim._run(list(frames), clips, list(descriptors or []), dict(parameters or {}), dict(metrics or {}),
                         int(threads), int(seed), str(up), str(on_error), os.fspath(output) if output is not None else "",
-                        bool(transitions), progress)
+                        bool(transitions), int(neighbors), progress)
 
 
 class Run:
@@ -116,7 +116,8 @@ class RunDirectory:
     """A finished run directory (written by ``seqsim`` or by ``run(output=...)``), read lazily.
 
     ``frames``: the rows of frames.csv as dicts (numbers as int/float). ``descriptor_names``,
-    ``distances(name)`` and ``features(name)``: the matrices, memory-mapped (read-only).
+    ``distances(name)`` and ``features(name)``: the matrices, memory-mapped (read-only);
+    ``neighbors(name)`` for a ``--neighbors K`` run.
     ``transitions``, ``eval``: transitions.json and eval.json as dicts (None when absent).
     """
 
@@ -163,7 +164,17 @@ class RunDirectory:
 
     def distances(self, name):
         """The N x N float32 distance matrix of descriptor ``name``, memory-mapped."""
+        if self.run_json.get("neighbors"):
+            raise OptionError(f"the run in {self.directory} has neighbour lists (--neighbors "
+                              f"{self.run_json['neighbors']}), not dense matrices: use neighbors(name)")
         return self._npy(name, "matrix")
+
+    def neighbors(self, name):
+        """A ``--neighbors K`` run's lists of ``name``: (rows, distances), N x K int32 and float32,
+        nearest first, -1 and NaN padding; memory-mapped."""
+        if not self.run_json.get("neighbors"):
+            raise OptionError(f"the run in {self.directory} has dense matrices, not neighbour lists: use distances(name)")
+        return self._npy(name, "neighbors"), self._npy(name, "neighbor_distances")
 
     def features(self, name):
         """The N x D float32 descriptor vectors of ``name``, memory-mapped."""

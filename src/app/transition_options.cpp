@@ -84,27 +84,15 @@ std::string find_and_write_transitions(const std::string& directory, const std::
 std::string find_and_write_neighbor_transitions(const std::string& directory, const std::string& name,
                                                 const Descriptor& descriptor, const RunResult& result,
                                                 const ClipLayout& layout, const TransitionOptions& options) {
-  const MatrixXiRowMajor& rows = result.transition_candidates.rows;
-  std::vector<std::pair<int, int>> candidates;
-  for (Eigen::Index i = 0; i < rows.rows(); ++i)
-    for (Eigen::Index c = 0; c < rows.cols(); ++c)
-      if (rows(i, c) >= 0) candidates.emplace_back(static_cast<int>(i), rows(i, c));
-  const auto& vectors = result.transition_vectors;
-  const PairDistance distance = [&](int i, int j) {
-    const Eigen::VectorXd& a = vectors[static_cast<std::size_t>(std::max(i, j))];
-    const Eigen::VectorXd& b = vectors[static_cast<std::size_t>(std::min(i, j))];
-    if (a.size() == 0 || b.size() == 0) return std::numeric_limits<double>::quiet_NaN();
-    if (i == j) return 0.0;
-    // The later row first, as the run's matrices and lists measure it, rounded as they hold it.
-    return static_cast<double>(static_cast<float>(descriptor.distance(a, b)));
-  };
   RunTransitions transitions;
   transitions.descriptors = {{name, 1.0}};
   transitions.parameters = options.parameters;
-  transitions.search = find_transitions_among(candidates, distance, layout, options.parameters);
+  transitions.search = find_transitions_among(transition_candidate_pairs(result),
+                                              transition_pair_distance(descriptor, result), layout, options.parameters);
   transitions.graph = build_motion_graph(layout, transitions.search.transitions);
   write_transition_outputs(directory, transitions, layout);
-  return transition_summary(transitions, name) + " (among each frame's " + std::to_string(rows.cols()) +
+  return transition_summary(transitions, name) + " (among each frame's " +
+         std::to_string(result.transition_candidates.rows.cols()) +
          " nearest frames outside its playback band)";
 }
 

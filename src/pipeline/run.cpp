@@ -317,4 +317,23 @@ RunResult run_sequence(const RunConfig& config) {
   return result;
 }
 
+std::vector<std::pair<int, int>> transition_candidate_pairs(const RunResult& result) {
+  const MatrixXiRowMajor& rows = result.transition_candidates.rows;
+  std::vector<std::pair<int, int>> pairs;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i)
+    for (Eigen::Index c = 0; c < rows.cols(); ++c)
+      if (rows(i, c) >= 0) pairs.emplace_back(static_cast<int>(i), rows(i, c));
+  return pairs;
+}
+
+std::function<double(int, int)> transition_pair_distance(const Descriptor& descriptor, const RunResult& result) {
+  return [&descriptor, &vectors = result.transition_vectors](int i, int j) {
+    const Eigen::VectorXd& a = vectors.at(static_cast<std::size_t>(std::max(i, j)));
+    const Eigen::VectorXd& b = vectors.at(static_cast<std::size_t>(std::min(i, j)));
+    if (a.size() == 0 || b.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+    if (i == j) return 0.0;
+    return static_cast<double>(static_cast<float>(descriptor.distance(a, b)));
+  };
+}
+
 }  // namespace seqsim

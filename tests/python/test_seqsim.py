@@ -301,3 +301,33 @@ def test_transitions_and_playlists_equal_the_cli(tmp_path):
     assert [(p["frame"], p["via_transition"]) for p in mine] == [(w["frame"], w["via_transition"]) for w in walk]
     with pytest.raises(seqsim.OptionError):
         seqsim.transitions(result, descriptors="d2")
+
+
+def test_neighbour_lists_equal_the_cli_and_the_dense_ranking(walk, tmp_path):
+    names = ["d2", "volume-spherical-rotation"]
+    out = tmp_path / "cli-neighbours"
+    cli(*walk, "-o", out, "-d", ",".join(names), "--param", "d2.samples=20000", "--neighbors", 3, "--fps", 4,
+        "--min-gap", 1, "--transition-descriptor", "volume-spherical-rotation", "-q")
+    directory = seqsim.RunDirectory(out)
+    dense = seqsim.run(walk, descriptors=names, parameters=params(names))
+    result = seqsim.run(walk, descriptors=names, parameters=params(names), neighbors=3)
+    assert result.rows == len(walk)
+    for name in names:
+        rows, distances = result.neighbors(name)
+        assert rows.dtype == np.int32 and rows.shape == (len(walk), 3)
+        assert not rows.flags.writeable
+        cli_rows, cli_distances = directory.neighbors(name)
+        np.testing.assert_array_equal(rows, cli_rows)
+        np.testing.assert_array_equal(distances, cli_distances)
+        matrix = dense.distances(name)
+        for i in range(len(walk)):
+            np.testing.assert_array_equal(distances[i], matrix[i, rows[i]])
+            others = [j for j in range(len(walk)) if j != i and j not in rows[i]]
+            assert all(matrix[i, j] >= distances[i, -1] for j in others)
+    with pytest.raises(seqsim.OptionError, match="neighbour lists"):
+        result.distances("d2")
+    with pytest.raises(seqsim.OptionError, match="neighbour lists"):
+        directory.distances("d2")
+    with pytest.raises(seqsim.OptionError, match="dense matrices"):
+        dense.neighbors("d2")
+    assert directory.run_json["neighbors"] == 3

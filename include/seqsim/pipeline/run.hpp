@@ -8,6 +8,7 @@
 #include <istream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seqsim/core/axis.hpp"
@@ -116,6 +117,14 @@ struct RunResult {
   bool interrupted = false;       ///< stop_requested was set
   std::size_t failed_frames = 0;
 };
+
+/// The transition candidates of a run with a transition descriptor, as pairs (row, listed row).
+std::vector<std::pair<int, int>> transition_candidate_pairs(const RunResult& result);
+
+/// D(i, j) of two matrix rows of such a run, from its transition vectors: what its dense matrix
+/// would hold (the later row first, rounded to float32), NaN where the descriptor could not
+/// describe a frame. The function refers to \p descriptor and \p result, which must outlive it.
+std::function<double(int, int)> transition_pair_distance(const Descriptor& descriptor, const RunResult& result);
 
 /// Runs the flow graph: serial reader -> limiter -> parallel descriptors -> sequencer ->
 /// serial similarity stage that appends each frame's distances to all earlier frames (or, with
