@@ -1,6 +1,10 @@
 // The nearest-neighbour search against all pairs, on descriptor vectors of finished runs.
 //
-//   seqsim_neighbors_bench [-j THREADS] DESCRIPTOR K RUN_DIR...
+//   seqsim_neighbors_bench [-j THREADS] [--repeat R] [--search-only] DESCRIPTOR K RUN_DIR...
+//
+// --repeat R: the library R times, every copy after the first with each value scaled by a random
+// factor in [0.995, 1.005] (seeded), for a large N; --search-only: only the search with the
+// bound (no all-pairs reference, which needs N^2 / 2 doubles), with the peak RSS.
 //
 // Reads DESCRIPTOR.features.npy of each run (rows concatenated: a small "motion library"), makes
 // the descriptor with its default parameters, and times, on all cores: every pair's distance (what
@@ -13,12 +17,15 @@
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/io/npy.hpp"
 #include "seqsim/pipeline/nearest_neighbors.hpp"
@@ -30,11 +37,15 @@ namespace {
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
+/// The search over copies of the vectors and keys made before the clock starts (the run moves
+/// its vectors into the search; copying 770 KB vectors would be timed otherwise).
 NeighborLists search(const Descriptor& descriptor, int k, const std::vector<Eigen::VectorXd>& vectors,
                      const std::vector<Eigen::VectorXd>& keys, bool bound, double& seconds) {
+  std::vector<Eigen::VectorXd> vector_copies = vectors, key_copies = bound ? keys : std::vector<Eigen::VectorXd>();
+  key_copies.resize(vectors.size());
   const auto start = Clock::now();
   NearestNeighborSearch search(descriptor, k, bound);
-  for (std::size_t i = 0; i < vectors.size(); ++i) search.append(vectors[i], bound ? keys[i] : Eigen::VectorXd());
+  for (std::size_t i = 0; i < vectors.size(); ++i) search.append(std::move(vector_copies[i]), std::move(key_copies[i]));
   seconds = seconds_since(start);
   return search.lists();
 }
@@ -42,14 +53,24 @@ NeighborLists search(const Descriptor& descriptor, int k, const std::vector<Eige
 }  // namespace
 
 int main(int argc, char** argv) {
-  int threads = tbb::info::default_concurrency();
-  if (argc > 2 && std::string(argv[1]) == "-j") {
-    threads = std::atoi(argv[2]);
-    argc -= 2;
-    argv += 2;
+  int threads = tbb::info::default_concurrency(), repeat = 1;
+  bool search_only = false;
+  for (;;) {
+    const std::string flag = argc > 1 ? argv[1] : "";
+    if ((flag == "-j" || flag == "--repeat") && argc > 2) {
+      (flag == "-j" ? threads : repeat) = std::atoi(argv[2]);
+      argc -= 2;
+      argv += 2;
+    } else if (flag == "--search-only") {
+      search_only = true;
+      argc -= 1;
+      argv += 1;
+    } else {
+      break;
+    }
   }
-  if (argc < 4 || threads < 1) {
-    std::fprintf(stderr, "usage: seqsim_neighbors_bench [-j THREADS] DESCRIPTOR K RUN_DIR...\n");
+  if (argc < 4 || threads < 1 || repeat < 1) {
+    std::fprintf(stderr, "usage: seqsim_neighbors_bench [-j THREADS] [--repeat R] [--search-only] DESCRIPTOR K RUN_DIR...\n");
     return 2;
   }
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
@@ -61,8 +82,30 @@ int main(int argc, char** argv) {
     const MatrixXfRowMajor features = read_npy(std::string(argv[a]) + "/" + name + ".features.npy");
     for (Eigen::Index i = 0; i < features.rows(); ++i) vectors.push_back(features.row(i).transpose().cast<double>());
   }
+  const std::size_t library = vectors.size();
+  Rng rng(7);
+  for (int r = 1; r < repeat; ++r)
+    for (std::size_t i = 0; i < library; ++i) {
+      Eigen::VectorXd v = vectors[i];
+      for (Eigen::Index e = 0; e < v.size(); ++e) v(e) *= 0.995 + 0.01 * rng.uniform();
+      vectors.push_back(std::move(v));
+    }
   const std::size_t n = vectors.size();
-  std::printf("%s, %zu frames from %d runs, K = %d, %d threads\n", name.c_str(), n, argc - 3, k, threads);
+  std::printf("%s, %zu frames from %d runs (x %d), K = %d, %d threads\n", name.c_str(), n, argc - 3, repeat, k, threads);
+  if (search_only) {
+    std::vector<Eigen::VectorXd> keys(n);
+    if (descriptor->has_distance_bound())
+      tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { keys[i] = descriptor->distance_bound_key(vectors[i]); });
+    double seconds = 0.0;
+    const NeighborLists lists = search(*descriptor, k, vectors, keys, true, seconds);
+    rusage usage{};
+    ::getrusage(RUSAGE_SELF, &usage);
+    std::printf("search: %.3f s, %llu of %llu pairs evaluated (%.1f%%), peak RSS %.0f MiB\n", seconds,
+                static_cast<unsigned long long>(lists.exact_pairs), static_cast<unsigned long long>(lists.pairs),
+                100.0 * static_cast<double>(lists.exact_pairs) / static_cast<double>(lists.pairs),
+                static_cast<double>(usage.ru_maxrss) / 1024.0);
+    return 0;
+  }
 
   auto start = Clock::now();
   std::vector<std::vector<double>> rows(n);
@@ -84,11 +127,14 @@ int main(int argc, char** argv) {
     start = Clock::now();
     std::vector<double> below(n, 0.0);
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-      for (std::size_t j = 0; j < i; ++j) below[i] += descriptor->distance_lower_bound(keys[i], keys[j]) / distance(i, j);
+      for (std::size_t j = 0; j < i; ++j) {
+        const double bound = descriptor->distance_lower_bound(keys[i], keys[j]);
+        if (distance(i, j) > 0.0) below[i] += bound / distance(i, j);
+      }
     });
     double mean = 0.0;
     for (double b : below) mean += b;
-    std::printf("bound of all pairs: %8.3f s, mean bound / distance %.3f\n", seconds_since(start),
+    std::printf("bound of all pairs: %8.3f s, mean bound / distance %.3f (pairs at distance 0 left out)\n", seconds_since(start),
                 mean / static_cast<double>(n * (n - 1) / 2));
   }
   for (const bool bound : {true, false}) {
