@@ -47,13 +47,10 @@ double available_memory_bytes() {
   return bytes;
 }
 
-/// Refuses, before the first frame, a dense run whose matrices cannot fit in \p limit_bytes: the
-/// growing lower triangles and the assembled matrices (1.5 x 4 N^2 bytes per descriptor) and the
-/// transition search's double matrices (3 x 8 N^2).
+/// Refuses, before the first frame, a dense run whose matrices cannot fit in \p limit_bytes.
 void check_dense_fits(std::size_t frames, std::size_t descriptors, double limit_bytes) {
   if (limit_bytes <= 0.0 || frames < 2) return;
-  const double n2 = static_cast<double>(frames) * static_cast<double>(frames);
-  const double needed = 6.0 * n2 * static_cast<double>(descriptors) + 24.0 * n2;
+  const double needed = dense_matrix_bytes(frames, descriptors);
   if (needed <= limit_bytes) return;
   std::ostringstream message;
   message << std::setprecision(3) << frames << " frames x " << descriptors
@@ -338,10 +335,11 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       }
     }
     provenance.frame_source = "arguments";
-    if (neighbors == 0)
-      check_dense_fits(config.frame_paths.size(), config.descriptors.size(),
-                       max_memory_gib > 0.0 ? max_memory_gib * (1 << 30) : available_memory_bytes());
   }
+  const double memory_limit = max_memory_gib > 0.0 ? max_memory_gib * (1 << 30) : available_memory_bytes();
+  if (neighbors == 0 && !from_stdin) check_dense_fits(config.frame_paths.size(), config.descriptors.size(), memory_limit);
+  // Streamed paths: the count is not known before the run, which stops at the limit instead.
+  if (neighbors == 0 && from_stdin) config.dense_memory_limit_bytes = memory_limit;
   if (const std::size_t removed = prepare_output_directory(output_directory); removed > 0)
     std::fprintf(stderr, "seqsim: removed the outputs of an earlier run in %s (%zu files)\n", output_directory.c_str(),
                  removed);
@@ -395,6 +393,13 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   if (result.interrupted) {
     std::fprintf(stderr, "seqsim: interrupted; the %zu finished frames were written\n", ok);
     return 130;
+  }
+  if (result.stopped_on_memory) {
+    std::fprintf(stderr,
+                 "seqsim: stopped after %zu frames: the dense matrices of one more would not fit in the %.3g GiB "
+                 "available; the frames before were written. Use --neighbors K for longer inputs (or --max-memory)\n",
+                 ok, memory_limit / (1 << 30));
+    return 1;
   }
   if (result.stopped_on_error) return 1;
   if (ok == 0) {

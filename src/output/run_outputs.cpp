@@ -140,6 +140,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"frames_ok", ok},
           {"frames_failed", result.failed_frames},
           {"stopped_on_error", result.stopped_on_error},
+          {"stopped_on_memory", result.stopped_on_memory},
           {"interrupted", result.interrupted},
           {"timings", {{"wall_seconds", result.wall_seconds}, {"read_ms_total", read_ms}}},
           {"clips", clips},

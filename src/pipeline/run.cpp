@@ -173,6 +173,12 @@ class SimilarityAccumulator {
         closed_ = true;
         result_.stopped_on_error = true;
       }
+    } else if (config_.neighbors == 0 && config_.dense_memory_limit_bytes > 0.0 &&
+               dense_matrix_bytes(next_row_ + 1, config_.descriptors.size()) > config_.dense_memory_limit_bytes) {
+      // One more frame's matrices would not fit: keep what is there, take nothing more.
+      closed_ = true;
+      result_.stopped_on_memory = true;
+      return;
     } else {
       const std::size_t k = next_row_++;
       work.record.matrix_row = static_cast<long>(k);
@@ -315,6 +321,11 @@ RunResult run_sequence(const RunConfig& config) {
   result.interrupted = config.stop_requested && config.stop_requested->load();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
+}
+
+double dense_matrix_bytes(std::size_t frames, std::size_t descriptors) {
+  const double n2 = static_cast<double>(frames) * static_cast<double>(frames);
+  return 6.0 * n2 * static_cast<double>(descriptors) + 24.0 * n2;
 }
 
 std::vector<std::pair<int, int>> transition_candidate_pairs(const RunResult& result) {

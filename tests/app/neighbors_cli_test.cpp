@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -97,4 +98,29 @@ TEST_CASE("a dense run that would not fit in memory is refused before it starts,
     log.clear();
     CHECK(test::run_cli(frames + " -o " + out + descriptors + " " + bad, &log) == 2);
   }
+}
+
+TEST_CASE("a dense run from standard input stops where one more frame would not fit, keeping the frames before") {
+  const std::string frames = test::fresh_directory("cli-neighbours-stdin");
+  const auto paths = test::write_breathing_sequence(frames, 6);
+  std::string list;
+  for (const std::string& path : paths) list += path + "\n";
+  test::write_text(frames + "/list.txt", list);
+  const std::string out = test::fresh_directory("cli-neighbours-stdin-out");
+  // Two descriptors need 36 N^2 bytes: 3 frames fit in 400 bytes, 4 do not.
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%.9g", 400.0 / (1 << 30));
+  std::string log;
+  CHECK(test::run_cli("- -o " + out + descriptors + " --no-transitions --max-memory " + limit +
+                          " < " + frames + "/list.txt",
+                      &log) == 1);
+  CHECK_THAT(log, Contains("stopped after 3 frames"));
+  CHECK_THAT(log, Contains("--neighbors"));
+  CHECK(read_npy(out + "/d2.npy").rows() == 3);
+  const auto run = nlohmann::json::parse(test::read_text(out + "/run.json"));
+  CHECK(run["stopped_on_memory"] == true);
+  // With neighbour lists the same input goes through.
+  CHECK(test::run_cli("- -o " + out + descriptors + " --no-transitions --neighbors 2 --max-memory " +
+                          std::string(limit) + " < " + frames + "/list.txt") == 0);
+  CHECK(read_npy_int32(out + "/d2.neighbors.npy").rows() == 6);
 }

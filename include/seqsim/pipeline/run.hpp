@@ -43,6 +43,11 @@ struct RunConfig {
   /// the run collects, each frame's `neighbors` nearest frames outside its playback band
   /// (frames of its clip fewer than transition_min_gap_frames apart); -1 = none.
   int transition_descriptor = -1;
+  /// Dense runs: when the matrices of one more frame would need more than this many bytes
+  /// (dense_matrix_bytes), the run stops taking frames, as under on_error = fail, and keeps
+  /// those it has (RunResult::stopped_on_memory); 0 = no limit. For streamed input, whose
+  /// length is not known before the run.
+  double dense_memory_limit_bytes = 0.0;
   int transition_min_gap_frames = 1;
   /// Worker threads; 0 = all cores. Results do not depend on it.
   int threads = 0;
@@ -114,9 +119,15 @@ struct RunResult {
   double wall_seconds = 0.0;
   int threads = 0;
   bool stopped_on_error = false;  ///< on_error = fail and a frame failed
+  bool stopped_on_memory = false;  ///< RunConfig::dense_memory_limit_bytes was reached
   bool interrupted = false;       ///< stop_requested was set
   std::size_t failed_frames = 0;
 };
+
+/// What a dense run of \p frames frames and \p descriptors descriptors needs for its matrices: the
+/// growing lower triangles and the assembled matrices (1.5 x 4 N^2 bytes per descriptor) and
+/// the transition search's double matrices (3 x 8 N^2).
+double dense_matrix_bytes(std::size_t frames, std::size_t descriptors);
 
 /// The transition candidates of a run with a transition descriptor, as pairs (row, listed row).
 std::vector<std::pair<int, int>> transition_candidate_pairs(const RunResult& result);
