@@ -152,8 +152,10 @@ int main(int argc, char** argv) {
         wrong += lists.distances(static_cast<Eigen::Index>(i), c) != static_cast<float>(distance(i, static_cast<std::size_t>(j)));
       }
       const double last = lists.distances(static_cast<Eigen::Index>(i), k - 1);
+      // Compared as the lists store distances (float32): a distance between the K-th in double and
+      // its float rounding is not nearer.
       for (std::size_t j = 0; j < n; ++j)
-        if (j != i && !listed[j] && distance(i, j) < last) ++wrong;
+        if (j != i && !listed[j] && static_cast<float>(distance(i, j)) < last) ++wrong;
     }
     std::printf("search, %s bound: %8.3f s, %llu of %llu pairs evaluated (%.1f%%), %zu disagreements with all pairs\n",
                 bound ? "with   " : "without", seconds, static_cast<unsigned long long>(lists.exact_pairs),

@@ -4,15 +4,15 @@
 
 namespace seqsim {
 
-double Descriptor::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+double Descriptor::distance(ConstVectorRef a, ConstVectorRef b) const {
   return metric_distance(metric_, a, b);
 }
 
-Eigen::VectorXd Descriptor::distance_bound_key(const Eigen::VectorXd&) const {
+Eigen::VectorXd Descriptor::distance_bound_key(ConstVectorRef) const {
   throw std::logic_error(std::string(name()) + ": no distance bound");
 }
 
-double Descriptor::distance_lower_bound(const Eigen::VectorXd&, const Eigen::VectorXd&) const {
+double Descriptor::distance_lower_bound(ConstVectorRef, ConstVectorRef) const {
   throw std::logic_error(std::string(name()) + ": no distance bound");
 }
 

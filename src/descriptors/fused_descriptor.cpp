@@ -106,7 +106,7 @@ Eigen::VectorXd FusedDescriptor::compute(const FrameContext& frame) const {
 namespace {
 
 /// The component lengths of a fused vector, checked against its size. \throw NumericalError.
-std::vector<Eigen::Index> component_lengths(const Eigen::VectorXd& v, std::size_t components) {
+std::vector<Eigen::Index> component_lengths(ConstVectorRef v, std::size_t components) {
   const auto count = static_cast<Eigen::Index>(components);
   if (v.size() < 1 + count || v(0) != static_cast<double>(count))
     throw NumericalError("fused: not a vector of this fused descriptor's " + std::to_string(components) + " components");
@@ -127,14 +127,14 @@ std::vector<Eigen::Index> component_lengths(const Eigen::VectorXd& v, std::size_
 
 }  // namespace
 
-double FusedDescriptor::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+double FusedDescriptor::distance(ConstVectorRef a, ConstVectorRef b) const {
   const std::vector<Eigen::Index> lengths = component_lengths(a, components_.size());
   if (component_lengths(b, components_.size()) != lengths)
     throw NumericalError("fused: the two vectors' components differ in length");
   std::vector<double> component_distances(components_.size());
   Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
   for (std::size_t k = 0; k < components_.size(); ++k) {
-    const Eigen::VectorXd part_a = a.segment(offset, lengths[k]), part_b = b.segment(offset, lengths[k]);
+    const auto part_a = a.segment(offset, lengths[k]), part_b = b.segment(offset, lengths[k]);
     component_distances[k] = components_[k]->distance(part_a, part_b);
     offset += lengths[k];
   }
@@ -147,13 +147,14 @@ bool FusedDescriptor::has_distance_bound() const {
   return false;
 }
 
-Eigen::VectorXd FusedDescriptor::distance_bound_key(const Eigen::VectorXd& vector) const {
+Eigen::VectorXd FusedDescriptor::distance_bound_key(ConstVectorRef vector) const {
   const std::vector<Eigen::Index> lengths = component_lengths(vector, components_.size());
   std::vector<Eigen::VectorXd> parts;
   Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
   for (std::size_t k = 0; k < components_.size(); ++k) {
-    const Eigen::VectorXd part = vector.segment(offset, lengths[k]);
-    parts.push_back(components_[k]->has_distance_bound() ? components_[k]->distance_bound_key(part) : part);
+    const auto part = vector.segment(offset, lengths[k]);
+    if (components_[k]->has_distance_bound()) parts.push_back(components_[k]->distance_bound_key(part));
+    else parts.emplace_back(part);
     offset += lengths[k];
   }
   // The same [K, lengths, parts] layout as the vector, so component_lengths() reads it.
@@ -170,14 +171,14 @@ Eigen::VectorXd FusedDescriptor::distance_bound_key(const Eigen::VectorXd& vecto
   return key;
 }
 
-double FusedDescriptor::distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const {
+double FusedDescriptor::distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const {
   const std::vector<Eigen::Index> lengths = component_lengths(key_a, components_.size());
   if (component_lengths(key_b, components_.size()) != lengths)
     throw NumericalError("fused: the two bound keys' components differ in length");
   std::vector<double> bounds(components_.size());
   Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
   for (std::size_t k = 0; k < components_.size(); ++k) {
-    const Eigen::VectorXd part_a = key_a.segment(offset, lengths[k]), part_b = key_b.segment(offset, lengths[k]);
+    const auto part_a = key_a.segment(offset, lengths[k]), part_b = key_b.segment(offset, lengths[k]);
     const Descriptor& component = *components_[k];
     bounds[k] = component.has_distance_bound() ? component.distance_lower_bound(part_a, part_b)
                                                : component.distance(part_a, part_b);

@@ -83,7 +83,7 @@ Eigen::VectorXd ShapeHistogram::compute(const FrameContext& frame) const {
   return {};
 }
 
-double ShapeHistogram::distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+double ShapeHistogram::distance(ConstVectorRef a, ConstVectorRef b) const {
   if (partition_ == HistogramPartition::spherical_rotation)
     return rotation_histogram_distance(a, b, params_.bins, params_.search, metric());
   return Descriptor::distance(a, b);
@@ -93,12 +93,12 @@ bool ShapeHistogram::has_distance_bound() const {
   return partition_ == HistogramPartition::spherical_rotation && metric() == Metric::L2;
 }
 
-Eigen::VectorXd ShapeHistogram::distance_bound_key(const Eigen::VectorXd& vector) const {
+Eigen::VectorXd ShapeHistogram::distance_bound_key(ConstVectorRef vector) const {
   if (!has_distance_bound()) return Descriptor::distance_bound_key(vector);
   return rotation_histogram_bound_key(vector, params_.bins, params_.search);
 }
 
-double ShapeHistogram::distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const {
+double ShapeHistogram::distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const {
   if (!has_distance_bound()) return Descriptor::distance_lower_bound(key_a, key_b);
   return rotation_histogram_lower_bound(key_a, key_b, params_.bins, params_.search);
 }

@@ -98,7 +98,7 @@ Eigen::VectorXd rotation_histogram_vector(const WeightedPoints& points, const Sp
   return out;
 }
 
-double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+double rotation_histogram_distance(ConstVectorRef a, ConstVectorRef b,
                                    const SphericalBinParameters& bins, const RotationSearchParameters& search,
                                    Metric metric) {
   const RotationHistogramLayout layout = rotation_layout(bins, search);
@@ -107,10 +107,10 @@ double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::Vector
                          " and " + std::to_string(b.size()) + " do not match the parameters (size " +
                          std::to_string(layout.total_size()) + ")");
   const AzimuthRotationSearch& fft = search_for(layout);
-  const auto query = [&](const Eigen::VectorXd& v, int t) {
+  const auto query = [&](const ConstVectorRef& v, int t) {
     return v.data() + layout.query_offset + static_cast<Eigen::Index>(t) * layout.query_size;
   };
-  const auto target = [&](const Eigen::VectorXd& v) { return v.data() + layout.target_offset; };
+  const auto target = [&](const ConstVectorRef& v) { return v.data() + layout.target_offset; };
 
   if (metric == Metric::L2 && !search.brute_force) {
     double best = std::numeric_limits<double>::infinity();
@@ -145,7 +145,7 @@ double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::Vector
   return metric == Metric::L2 ? std::sqrt(std::max(0.0, best)) : best;
 }
 
-Eigen::VectorXd rotation_histogram_bound_key(const Eigen::VectorXd& vector, const SphericalBinParameters& bins,
+Eigen::VectorXd rotation_histogram_bound_key(ConstVectorRef vector, const SphericalBinParameters& bins,
                                              const RotationSearchParameters& search) {
   const RotationHistogramLayout layout = rotation_layout(bins, search);
   if (vector.size() != layout.total_size())
@@ -160,7 +160,7 @@ Eigen::VectorXd rotation_histogram_bound_key(const Eigen::VectorXd& vector, cons
   return key;
 }
 
-double rotation_histogram_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b,
+double rotation_histogram_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b,
                                       const SphericalBinParameters& bins, const RotationSearchParameters& search) {
   const RotationHistogramLayout layout = rotation_layout(bins, search);
   const AzimuthRotationSearch& fft = search_for(layout);

@@ -27,7 +27,7 @@ Metric parse_metric(std::string_view name) {
 
 std::vector<Metric> all_metrics() { return {Metric::L1, Metric::L2, Metric::ChiSquare, Metric::Correlation}; }
 
-double metric_distance(Metric metric, const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+double metric_distance(Metric metric, ConstVectorRef a, ConstVectorRef b) {
   assert(a.size() == b.size());
   switch (metric) {
     case Metric::L1: return (a - b).cwiseAbs().sum();

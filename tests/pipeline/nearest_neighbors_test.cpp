@@ -27,13 +27,13 @@ class PlanePoints : public DescriptorWithParameters<PlaneParameters> {
   Metric default_metric() const override { return Metric::L2; }
   Invariance invariance() const override { return {}; }
   Eigen::VectorXd compute(const FrameContext&) const override { return {}; }
-  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override {
+  double distance(ConstVectorRef a, ConstVectorRef b) const override {
     ++calls;
     return (a - b).norm();
   }
   bool has_distance_bound() const override { return bounded; }
-  Eigen::VectorXd distance_bound_key(const Eigen::VectorXd& v) const override { return v.head(1); }
-  double distance_lower_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override {
+  Eigen::VectorXd distance_bound_key(ConstVectorRef v) const override { return v.head(1); }
+  double distance_lower_bound(ConstVectorRef a, ConstVectorRef b) const override {
     return std::abs(a(0) - b(0));
   }
   bool bounded = true;

@@ -61,17 +61,17 @@ class Descriptor {
 
   /// Distance between two descriptor vectors; the selected metric unless overridden
   /// (rotation-search descriptors compare up to rotation).
-  virtual double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+  virtual double distance(ConstVectorRef a, ConstVectorRef b) const;
 
   /// Whether distance_lower_bound() exists for the current parameters and metric: an exact
   /// nearest-neighbour search (--neighbors) then evaluates distance() only for pairs whose bound
   /// does not already rule them out. False unless overridden.
   virtual bool has_distance_bound() const { return false; }
   /// A frame's key for distance_lower_bound(), from its vector. \pre has_distance_bound().
-  virtual Eigen::VectorXd distance_bound_key(const Eigen::VectorXd& vector) const;
+  virtual Eigen::VectorXd distance_bound_key(ConstVectorRef vector) const;
   /// A lower bound of distance(a, b) from the keys of a and b: never above it but for rounding
   /// (the search allows a relative 1e-9), and much cheaper. \pre has_distance_bound().
-  virtual double distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const;
+  virtual double distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const;
 
   /// Whether distance() measures with the selected metric; false for a descriptor that combines
   /// its components' own distances (fused), to which --metric does not apply.

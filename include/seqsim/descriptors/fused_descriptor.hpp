@@ -39,12 +39,12 @@ class FusedDescriptor : public DescriptorWithParameters<FusedParameters> {
   bool uses_metric() const override { return false; }
 
   Eigen::VectorXd compute(const FrameContext& frame) const override;
-  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override;
+  double distance(ConstVectorRef a, ConstVectorRef b) const override;
   /// When some component has a bound: sum_k w_k b_k / s_k, b_k the component's bound where it
   /// has one, else its distance (the key then holds the component's vector itself).
   bool has_distance_bound() const override;
-  Eigen::VectorXd distance_bound_key(const Eigen::VectorXd& vector) const override;
-  double distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const override;
+  Eigen::VectorXd distance_bound_key(ConstVectorRef vector) const override;
+  double distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const override;
 
   const FusionWeights& weights() const { return weights_; }
   /// The component descriptors, in the weights file's order.

@@ -65,11 +65,11 @@ class ShapeHistogram final : public DescriptorWithParameters<ShapeHistogramParam
   /// \throw NumericalError on a zero-area surface (surface) or a frame with no interior (volume).
   Eigen::VectorXd compute(const FrameContext& frame) const override;
   /// The rotation partition compares up to rotation about the up axis; the others by the metric.
-  double distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const override;
+  double distance(ConstVectorRef a, ConstVectorRef b) const override;
   /// The rotation partition under L2: the DFT-magnitude bound (azimuth_rotation_search.hpp).
   bool has_distance_bound() const override;
-  Eigen::VectorXd distance_bound_key(const Eigen::VectorXd& vector) const override;
-  double distance_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b) const override;
+  Eigen::VectorXd distance_bound_key(ConstVectorRef vector) const override;
+  double distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const override;
 
  protected:
   /// Only the fields this variant uses: samples or volume, polar_bins and search where they apply.

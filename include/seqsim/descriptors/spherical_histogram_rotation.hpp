@@ -65,16 +65,16 @@ Eigen::VectorXd rotation_histogram_vector(const WeightedPoints& points, const Sp
 /// Distance up to rotation between two such vectors: L2 by FFT (or by trying every shift when
 /// search.brute_force); another \p metric is evaluated by trying every shift.
 /// \throw NumericalError when a vector does not have the layout's size.
-double rotation_histogram_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+double rotation_histogram_distance(ConstVectorRef a, ConstVectorRef b,
                                    const SphericalBinParameters& bins, const RotationSearchParameters& search,
                                    Metric metric);
 
 /// The bound key of such a vector (AzimuthRotationSearch::make_bound_key over its queries).
 /// \throw NumericalError when the vector does not have the layout's size.
-Eigen::VectorXd rotation_histogram_bound_key(const Eigen::VectorXd& vector, const SphericalBinParameters& bins,
+Eigen::VectorXd rotation_histogram_bound_key(ConstVectorRef vector, const SphericalBinParameters& bins,
                                              const RotationSearchParameters& search);
 /// A lower bound of the L2 rotation_histogram_distance() of two vectors, from their bound keys.
-double rotation_histogram_lower_bound(const Eigen::VectorXd& key_a, const Eigen::VectorXd& key_b,
+double rotation_histogram_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b,
                                       const SphericalBinParameters& bins, const RotationSearchParameters& search);
 
 /// The search's declared fields (each with its own range).

@@ -10,6 +10,10 @@
 
 namespace seqsim {
 
+/// A read-only view of a descriptor vector: a VectorXd or a contiguous segment of one, without a
+/// copy (fused passes its components' parts).
+using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
+
 enum class Metric {
   L1,           ///< sum |a - b|
   L2,           ///< sqrt(sum (a - b)^2); the temporal-sequence paper's metric for every descriptor
@@ -23,6 +27,6 @@ Metric parse_metric(std::string_view name);
 std::vector<Metric> all_metrics();
 
 /// \pre a and b have the same size. Chi-square expects non-negative entries (histograms).
-double metric_distance(Metric metric, const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+double metric_distance(Metric metric, ConstVectorRef a, ConstVectorRef b);
 
 }  // namespace seqsim
