@@ -170,3 +170,26 @@ TEST_CASE("a run with neighbors K lists what the dense matrices rank first, on a
   }
   CHECK(a.neighbors[0].exact_pairs == 55u);  // d2 has no bound
 }
+
+TEST_CASE("the bound holds in a run with a tilted rotation search and for fused") {
+  const auto paths = test::write_breathing_sequence(test::fresh_directory("run-neighbours-tilt"), 8);
+  const auto config = [&](int neighbors) {
+    RunConfig c;
+    c.frame_paths = paths;
+    c.neighbors = neighbors;
+    std::shared_ptr<Descriptor> tilted = make_descriptor("surface-spherical-rotation");
+    tilted->set_parameter("samples", "20000");
+    tilted->set_parameter("tilt_max", "10");  // several queries per frame
+    c.descriptors = {tilted, make_descriptor("fused")};
+    return c;
+  };
+  const RunResult dense = run_sequence(config(0)), sparse = run_sequence(config(2));
+  for (std::size_t d = 0; d < 2; ++d) {
+    INFO(sparse.descriptor_names[d]);
+    REQUIRE(config(2).descriptors[d]->has_distance_bound());
+    const MatrixXfRowMajor& m = dense.distances[d];
+    check_exact(sparse.neighbors[d], 8, [&](std::size_t i, std::size_t j) {
+      return static_cast<double>(m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)));
+    });
+  }
+}
