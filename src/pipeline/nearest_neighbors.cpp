@@ -28,13 +28,13 @@ NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k
   if (k < 1) throw OptionError("nearest-neighbour search: K must be at least 1");
 }
 
-double NearestNeighborSearch::kth(std::size_t row) const {
-  const auto& best = best_[row];
+double NearestNeighborSearch::kth(const std::vector<std::vector<Entry>>& lists, std::size_t row) const {
+  const auto& best = lists[row];
   return best.size() < static_cast<std::size_t>(k_) ? std::numeric_limits<double>::infinity() : best.back().first;
 }
 
-void NearestNeighborSearch::offer(std::size_t row, Entry entry) {
-  auto& best = best_[row];
+void NearestNeighborSearch::offer(std::vector<std::vector<Entry>>& lists, std::size_t row, Entry entry) const {
+  auto& best = lists[row];
   if (best.size() == static_cast<std::size_t>(k_) && !(entry < best.back())) return;
   best.insert(std::upper_bound(best.begin(), best.end(), entry), entry);
   if (best.size() > static_cast<std::size_t>(k_)) best.pop_back();
@@ -43,6 +43,7 @@ void NearestNeighborSearch::offer(std::size_t row, Entry entry) {
 void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) {
   const std::size_t row = vectors_.size();
   best_.emplace_back();
+  outside_best_.emplace_back();
   if (vector.size() == 0) {
     vectors_.emplace_back();
     keys_.emplace_back();
@@ -50,20 +51,32 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   }
   if (uses_bound_ && key.size() == 0) throw NumericalError(std::string(descriptor_.name()) + ": no bound key");
   std::vector<std::size_t> others;
+  std::vector<char> outside;  // whether the pair also counts for the second lists
   for (std::size_t j = 0; j < row; ++j)
-    if (vectors_[j].size() > 0 && !(excluded_ && excluded_(j, row))) others.push_back(j);
+    if (vectors_[j].size() > 0) {
+      others.push_back(j);
+      outside.push_back(inside_ && !inside_(j, row) ? 1 : 0);
+    }
   pairs_ += others.size();
+  for (char o : outside) outside_pairs_ += o;
   const auto me = static_cast<std::int32_t>(row);
   // The argument order of the dense matrices, so that a distance is the same number in both.
   const auto measure = [&](std::size_t j) { return descriptor_.distance(vector, vectors_[j]); };
+  const auto record = [&](std::size_t n, double distance) {
+    const std::size_t j = others[n];
+    offer(best_, row, {distance, static_cast<std::int32_t>(j)});
+    offer(best_, j, {distance, me});
+    if (outside[n]) {
+      offer(outside_best_, row, {distance, static_cast<std::int32_t>(j)});
+      offer(outside_best_, j, {distance, me});
+      ++outside_exact_pairs_;
+    }
+  };
   if (!uses_bound_) {
     std::vector<double> distances(others.size());
     tbb::parallel_for(std::size_t{0}, others.size(), [&](std::size_t n) { distances[n] = measure(others[n]); });
     exact_pairs_ += others.size();
-    for (std::size_t n = 0; n < others.size(); ++n) {
-      offer(row, {distances[n], static_cast<std::int32_t>(others[n])});
-      offer(others[n], {distances[n], me});
-    }
+    for (std::size_t n = 0; n < others.size(); ++n) record(n, distances[n]);
   } else {
     std::vector<double> bounds(others.size());
     tbb::parallel_for(std::size_t{0}, others.size(),
@@ -73,45 +86,58 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return bounds[a] < bounds[b] || (bounds[a] == bounds[b] && a < b);
     });
-    std::vector<std::size_t> chosen;
+    std::vector<std::size_t> chosen;  // positions in others
     std::vector<double> distances;
     std::size_t block = static_cast<std::size_t>(k_);
     for (std::size_t start = 0; start < order.size(); start += block, block = std::min(bound_block, 4 * block)) {
       const std::size_t end = std::min(order.size(), start + block);
-      const double mine = kth(row);
+      const double mine = kth(best_, row), mine_outside = kth(outside_best_, row);
       chosen.clear();
       for (std::size_t n = start; n < end; ++n) {
-        const std::size_t j = others[order[n]];
-        const double bound = bounds[order[n]];
-        if (!rules_out(bound, mine) || !rules_out(bound, kth(j))) chosen.push_back(j);
+        const std::size_t at = order[n], j = others[at];
+        const double bound = bounds[at];
+        // Needed when it could enter either frame's list, or, for a pair outside the band,
+        // either frame's second list (whose K-th is never nearer than the first's).
+        const bool needed = outside[at] ? !rules_out(bound, mine_outside) || !rules_out(bound, kth(outside_best_, j))
+                                        : !rules_out(bound, mine) || !rules_out(bound, kth(best_, j));
+        if (needed) chosen.push_back(at);
       }
       distances.assign(chosen.size(), 0.0);
-      tbb::parallel_for(std::size_t{0}, chosen.size(), [&](std::size_t n) { distances[n] = measure(chosen[n]); });
+      tbb::parallel_for(std::size_t{0}, chosen.size(), [&](std::size_t n) { distances[n] = measure(others[chosen[n]]); });
       exact_pairs_ += chosen.size();
-      for (std::size_t n = 0; n < chosen.size(); ++n) {
-        offer(row, {distances[n], static_cast<std::int32_t>(chosen[n])});
-        offer(chosen[n], {distances[n], me});
-      }
+      for (std::size_t n = 0; n < chosen.size(); ++n) record(chosen[n], distances[n]);
     }
   }
   vectors_.push_back(std::move(vector));
   keys_.push_back(std::move(key));
 }
 
-NeighborLists NearestNeighborSearch::lists() const {
+NeighborLists NearestNeighborSearch::to_lists(const std::vector<std::vector<Entry>>& best) const {
   NeighborLists lists;
-  const auto n = static_cast<Eigen::Index>(best_.size());
+  const auto n = static_cast<Eigen::Index>(best.size());
   lists.rows = MatrixXiRowMajor::Constant(n, k_, -1);
   lists.distances = MatrixXfRowMajor::Constant(n, k_, std::numeric_limits<float>::quiet_NaN());
   for (Eigen::Index i = 0; i < n; ++i) {
-    const auto& best = best_[static_cast<std::size_t>(i)];
-    for (std::size_t c = 0; c < best.size(); ++c) {
-      lists.rows(i, static_cast<Eigen::Index>(c)) = best[c].second;
-      lists.distances(i, static_cast<Eigen::Index>(c)) = static_cast<float>(best[c].first);
+    const auto& row = best[static_cast<std::size_t>(i)];
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      lists.rows(i, static_cast<Eigen::Index>(c)) = row[c].second;
+      lists.distances(i, static_cast<Eigen::Index>(c)) = static_cast<float>(row[c].first);
     }
   }
+  return lists;
+}
+
+NeighborLists NearestNeighborSearch::lists() const {
+  NeighborLists lists = to_lists(best_);
   lists.pairs = pairs_;
   lists.exact_pairs = exact_pairs_;
+  return lists;
+}
+
+NeighborLists NearestNeighborSearch::outside_lists() const {
+  NeighborLists lists = to_lists(outside_best_);
+  lists.pairs = outside_pairs_;
+  lists.exact_pairs = outside_exact_pairs_;
   return lists;
 }
 

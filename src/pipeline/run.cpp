@@ -9,7 +9,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <optional>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
@@ -155,14 +154,13 @@ class SimilarityAccumulator {
     result_.descriptor_failed_frames.assign(config.descriptors.size(), 0);
     if (config.neighbors > 0)
       for (const auto& descriptor : config.descriptors) searches_.emplace_back(*descriptor, config.neighbors);
-    if (config.neighbors > 0 && config.transition_descriptor >= 0) {
-      transition_search_.emplace(*config.descriptors.at(static_cast<std::size_t>(config.transition_descriptor)),
-                                 config.neighbors);
-      transition_search_->exclude([this](std::size_t earlier, std::size_t row) {
-        return row_clips_[earlier] == row_clips_[row] &&
-               row_frames_[row] - row_frames_[earlier] < static_cast<std::size_t>(config_.transition_min_gap_frames);
-      });
-    }
+    if (config.neighbors > 0 && config.transition_descriptor >= 0)
+      // The transition candidates: each frame's nearest frames outside its playback band.
+      searches_.at(static_cast<std::size_t>(config.transition_descriptor))
+          .also_list_outside([this](std::size_t earlier, std::size_t row) {
+            return row_clips_[earlier] == row_clips_[row] &&
+                   row_frames_[row] - row_frames_[earlier] < static_cast<std::size_t>(config_.transition_min_gap_frames);
+          });
   }
 
   void append(FrameWork& work) {
@@ -191,8 +189,6 @@ class SimilarityAccumulator {
         if (current.size() == 0) ++result_.descriptor_failed_frames[d];
         if (!searches_.empty()) {
           // Neighbour lists: the search keeps the vectors (the feature table's too).
-          if (transition_search_ && static_cast<int>(d) == config_.transition_descriptor)
-            transition_search_->append(work.features[d], work.bound_keys[d]);
           searches_[d].append(std::move(work.features[d]), std::move(work.bound_keys[d]));
           continue;
         }
@@ -221,10 +217,6 @@ class SimilarityAccumulator {
       const auto n = static_cast<Eigen::Index>(features.size());
       if (!searches_.empty()) {
         result_.neighbors.push_back(searches_[d].lists());
-        if (transition_search_ && static_cast<int>(d) == config_.transition_descriptor) {
-          result_.transition_candidates = transition_search_->lists();
-          result_.transition_vectors = transition_search_->take_vectors();
-        }
       } else {
         MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
         for (Eigen::Index i = 0; i < n; ++i) {
@@ -247,6 +239,10 @@ class SimilarityAccumulator {
         else table.row(i) = feature.cast<float>().transpose();
       }
       result_.features.push_back(std::move(table));
+      if (!searches_.empty() && static_cast<int>(d) == config_.transition_descriptor) {
+        result_.transition_candidates = searches_[d].outside_lists();
+        result_.transition_vectors = searches_[d].take_vectors();  // after the table, which reads them
+      }
     }
   }
 
@@ -258,7 +254,6 @@ class SimilarityAccumulator {
   std::vector<std::vector<std::vector<float>>> rows_;    // [descriptor][row][column < row]
   std::vector<NearestNeighborSearch> searches_;          // [descriptor], with neighbors > 0
   std::size_t next_row_ = 0;
-  std::optional<NearestNeighborSearch> transition_search_;  // with a transition descriptor
   std::vector<std::string> row_clips_;                      // clip and frame of each row
   std::vector<std::size_t> row_frames_;
   bool closed_ = false;

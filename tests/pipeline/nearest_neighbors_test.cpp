@@ -106,6 +106,30 @@ TEST_CASE("the nearest-neighbour search with a bound gives the brute-force lists
   CHECK(b.lists().exact_pairs == b.lists().pairs);
 }
 
+TEST_CASE("second lists outside a band are those of the brute-force search among the pairs outside") {
+  Rng rng(3);
+  std::vector<Eigen::VectorXd> points;
+  // A slow random walk: consecutive rows are near, as consecutive frames are.
+  Eigen::Vector2d p(5.0, 5.0);
+  for (int n = 0; n < 300; ++n) points.push_back(p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5));
+  const auto inside = [](std::size_t a, std::size_t b) { return (a > b ? a - b : b - a) < 12; };
+  for (const bool bounded : {true, false}) {
+    INFO("bound " << bounded);
+    PlanePoints plane;
+    plane.bounded = bounded;
+    NearestNeighborSearch search(plane, 6);
+    search.also_list_outside(inside);
+    for (const auto& q : points) search.append(q, plane.distance_bound_key(q));
+    const auto euclid = [&](std::size_t i, std::size_t j) { return (points[i] - points[j]).norm(); };
+    check_exact(search.lists(), points.size(), euclid);
+    check_exact(search.outside_lists(), points.size(), [&](std::size_t i, std::size_t j) {
+      return inside(i, j) ? std::numeric_limits<double>::quiet_NaN() : euclid(i, j);
+    });
+    CHECK(search.outside_lists().pairs == 300u * 299u / 2u - (11u * 300u - 11u * 12u / 2u));
+    CHECK(search.lists().exact_pairs == static_cast<std::uint64_t>(plane.calls.load()));
+  }
+}
+
 TEST_CASE("ties between neighbours go to the smaller row, and rows with fewer others are padded") {
   PlanePoints plane;
   NearestNeighborSearch search(plane, 4);

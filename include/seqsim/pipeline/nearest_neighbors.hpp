@@ -40,9 +40,10 @@ class NearestNeighborSearch {
   /// \param k >= 1.
   NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound = true);
 
-  /// Pairs (earlier row, new row) for which \p excluded is true are never listed (nor measured):
-  /// e.g. frames of one clip too close in time to be a transition.
-  void exclude(std::function<bool(std::size_t earlier, std::size_t row)> excluded) { excluded_ = std::move(excluded); }
+  /// Keeps, in the same pass, second lists of each row's K nearest rows among the pairs (earlier
+  /// row, new row) for which \p inside is false: e.g. outside one clip's playback band, for the
+  /// transition search. Call before the first append().
+  void also_list_outside(std::function<bool(std::size_t earlier, std::size_t row)> inside) { inside_ = std::move(inside); }
 
   /// Whether append() wants each vector's bound key.
   bool uses_bound() const { return uses_bound_; }
@@ -58,19 +59,23 @@ class NearestNeighborSearch {
   std::vector<Eigen::VectorXd> take_vectors() { return std::move(vectors_); }
   /// The lists of the rows so far.
   NeighborLists lists() const;
+  /// The second lists (also_list_outside); pairs and exact_pairs count the pairs outside.
+  NeighborLists outside_lists() const;
 
  private:
   using Entry = std::pair<double, std::int32_t>;  // (distance, row), ordered lexicographically
-  void offer(std::size_t row, Entry entry);
-  double kth(std::size_t row) const;
+  void offer(std::vector<std::vector<Entry>>& lists, std::size_t row, Entry entry) const;
+  double kth(const std::vector<std::vector<Entry>>& lists, std::size_t row) const;
+  NeighborLists to_lists(const std::vector<std::vector<Entry>>& best) const;
 
   const Descriptor& descriptor_;
   int k_;
   bool uses_bound_;
   std::vector<Eigen::VectorXd> vectors_, keys_;
-  std::vector<std::vector<Entry>> best_;  // per row, sorted, at most k
-  std::function<bool(std::size_t, std::size_t)> excluded_;
-  std::uint64_t pairs_ = 0, exact_pairs_ = 0;
+  std::vector<std::vector<Entry>> best_;          // per row, sorted, at most k
+  std::vector<std::vector<Entry>> outside_best_;  // the same among pairs outside (also_list_outside)
+  std::function<bool(std::size_t, std::size_t)> inside_;
+  std::uint64_t pairs_ = 0, exact_pairs_ = 0, outside_pairs_ = 0, outside_exact_pairs_ = 0;
 };
 
 }  // namespace seqsim
