@@ -1,5 +1,6 @@
 // `seqsim learn-fusion RUN_DIR... -o WEIGHTS`: options -> training runs -> learn_fusion -> weights file.
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <iostream>
@@ -54,7 +55,7 @@ int learn_fusion_command(const std::vector<std::string>& args) {
   std::string output, candidates;
   double threshold_ratio = default_similarity_ratio;
   FusionLearningOptions learning;
-  std::vector<std::string> directories;
+  std::vector<std::string> directories, references;
   // clang-format off
   options.add_options()
       ("help,h", "print this help and exit")
@@ -69,6 +70,9 @@ int learn_fusion_command(const std::vector<std::string>& args) {
        "add a component only when the objective (the worst run's AP margin) rises by at least this much")
       ("threshold-ratio", po::value(&threshold_ratio)->default_value(default_similarity_ratio, "10/170"),
        "truly similar below this fraction of the first frame's height (as seqsim eval)")
+      ("reference", po::value(&references)->composing()->value_name("RUN_DIR=SOURCE_DIR"),
+       "take RUN_DIR's ground truth from the frames of SOURCE_DIR, as seqsim eval --reference (a run "
+       "of a seqsim perturb copy, whose frames share no mesh); repeatable, one per run")
       ("leave-one-out", "also validate leave-one-run-out: learn on all runs but one, score that one, for each run")
       ("quiet,q", "print nothing but errors");
   // clang-format on
@@ -91,10 +95,26 @@ int learn_fusion_command(const std::vector<std::string>& args) {
     throw OptionError("learn-fusion: --leave-one-out needs at least two run directories");
   if (!candidates.empty()) learning.candidates = option_list_items("candidates", {candidates});
 
-  EvaluationOptions evaluation;
-  evaluation.threshold_ratio = threshold_ratio;
+  // RUN_DIR=SOURCE_DIR, RUN_DIR exactly as given among the run directories.
+  std::vector<std::string> sources(directories.size());
+  for (const std::string& reference : references) {
+    const auto eq = reference.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == reference.size())
+      throw OptionError("learn-fusion: --reference " + reference + ": expected RUN_DIR=SOURCE_DIR");
+    const std::string run = reference.substr(0, eq);
+    const auto it = std::find(directories.begin(), directories.end(), run);
+    if (it == directories.end())
+      throw OptionError("learn-fusion: --reference " + reference + ": " + run + " is not one of the run directories given");
+    std::string& source = sources[static_cast<std::size_t>(it - directories.begin())];
+    if (!source.empty()) throw OptionError("learn-fusion: --reference names " + run + " twice");
+    source = reference.substr(eq + 1);
+  }
   std::vector<FusionTrainingRun> runs;
-  for (const std::string& directory : directories) {
+  for (std::size_t r = 0; r < directories.size(); ++r) {
+    const std::string& directory = directories[r];
+    EvaluationOptions evaluation;
+    evaluation.threshold_ratio = threshold_ratio;
+    evaluation.reference_directory = sources[r];
     runs.push_back(read_fusion_training_run(directory, evaluation));
     for (std::size_t r = 0; r + 1 < runs.size(); ++r)
       if (runs[r].name == runs.back().name)

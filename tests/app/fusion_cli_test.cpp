@@ -71,3 +71,30 @@ TEST_CASE("bad fusion options are refused with the reason") {
   CHECK(test::run_cli("learn-fusion " + frames, &output) == 2);
   CHECK_THAT(output, Contains("-o WEIGHTS.json is required"));
 }
+
+TEST_CASE("seqsim learn-fusion --reference learns from a run of perturbed frames with the source's ground truth") {
+  const std::string source = test::fresh_directory("fusion-reference-source");
+  test::write_breathing_sequence(source, 12);
+  const std::string copy = test::fresh_directory("fusion-reference-copy");
+  REQUIRE(test::run_cli("perturb " + source + " " + copy + " -q --remesh --noise 0.001") == 0);
+  const std::string plain = test::fresh_directory("fusion-reference-plain"), perturbed = test::fresh_directory("fusion-reference-run");
+  REQUIRE(test::run_cli(source + " -o " + plain + " -q --no-transitions " + components) == 0);
+  REQUIRE(test::run_cli(copy + " -o " + perturbed + " -q --no-transitions " + components) == 0);
+  const std::string weights_path = test::fresh_directory("fusion-reference-weights") + "/weights.json";
+  std::string output;
+  // Without the reference the perturbed run has no ground truth: its frames share no mesh.
+  CHECK(test::run_cli("learn-fusion " + plain + " " + perturbed + " -o " + weights_path, &output) == 1);
+  CHECK_THAT(output, Contains("ground truth"));
+  REQUIRE(test::run_cli("learn-fusion " + plain + " " + perturbed + " -o " + weights_path + " --reference " + perturbed +
+                            "=" + source,
+                        &output) == 0);
+  INFO(output);
+  const FusionWeights weights = read_fusion_weights(weights_path);
+  CHECK(weights.training_runs.size() == 2);
+  REQUIRE_FALSE(weights.components.empty());
+  for (const std::string bad : {std::string(" --reference nowhere=x"), std::string(" --reference justone"),
+                                " --reference " + plain + "=x --reference " + plain + "=y"}) {
+    INFO(bad);
+    CHECK(test::run_cli("learn-fusion " + plain + " -o " + weights_path + bad, &output) == 2);
+  }
+}
