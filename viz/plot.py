@@ -15,6 +15,7 @@ import csv
 import json
 import os
 import sys
+import textwrap
 
 try:
     import numpy as np
@@ -30,6 +31,14 @@ except ImportError as error:  # a clear message, not a traceback
 
 FIGSIZE = (8, 6)
 DPI = 100
+# ROC curves labelled by name; the others are drawn thin and grey (49 labels cover the axes).
+ROC_LABELLED = 8
+ROC_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:cyan"]
+
+
+def title(ax, text):
+    """A title wrapped to the figure's width, so that long descriptor names are not cut off."""
+    ax.set_title(textwrap.fill(text, 72), fontsize=10)
 
 
 def load_run(directory):
@@ -103,8 +112,8 @@ def plot_similarity(directory, descriptor, matrix, rows, frame, transitions, out
     ax.set_xlabel("frame (matrix row; grey lines separate clips)")
     ax.set_ylabel(metric_label(descriptor))
     clip, in_clip = rows[frame][1], rows[frame][2]
-    ax.set_title(f"Similarity curve: {descriptor['name']}, query {os.path.basename(clip)} frame {in_clip}"
-                 + missing_note(matrix))
+    title(ax, f"Similarity curve: {descriptor['name']}, query {os.path.basename(clip)} frame {in_clip}"
+          + missing_note(matrix))
     ax.legend(loc="upper right")
     ax.set_xlim(0, len(curve) - 1)
     fig.tight_layout()
@@ -133,15 +142,14 @@ def plot_matrix(descriptor, matrix, rows, transitions, out):
     ax.set_xlabel("frame (matrix row)")
     ax.set_ylabel("frame (matrix row)")
     driver = ", ".join(d["name"] for d in transitions["descriptors"]) if transitions else "none"
-    ax.set_title(f"Distance matrix: {descriptor['name']} (transitions found with {driver})" + missing_note(matrix))
+    title(ax, f"Distance matrix: {descriptor['name']} (transitions found with {driver})" + missing_note(matrix))
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)
 
 
 def plot_roc(directory, run, out):
-    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
-    drawn = 0
+    curves = []
     for descriptor in run["descriptors"]:
         path = os.path.join(directory, "roc", descriptor["name"] + ".csv")
         if not os.path.exists(path):
@@ -154,18 +162,29 @@ def plot_roc(directory, run, out):
         fpr = np.array([p[0] for p in points])
         tpr = np.array([p[1] for p in points])
         auc = float(np.sum(np.diff(fpr) * (tpr[1:] + tpr[:-1]) / 2))
-        ax.plot(fpr, tpr, label=f"{descriptor['name']} (AUC {auc:.3f})")
-        drawn += 1
-    if drawn == 0:
-        plt.close(fig)
+        curves.append((auc, descriptor["name"], fpr, tpr))
+    if not curves:
         return False
+    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+    # Best first: the ROC_LABELLED best by AUC in colour with their names, the rest grey.
+    curves.sort(key=lambda c: (-c[0], c[1]))
+    others = curves[ROC_LABELLED:]
+    for k, (auc, name, fpr, tpr) in enumerate(reversed(others)):
+        ax.plot(fpr, tpr, color="0.75", linewidth=0.7,
+                label=f"{len(others)} others (AUC {others[-1][0]:.3f} to {others[0][0]:.3f})" if k == 0 else None)
+    for (auc, name, fpr, tpr), colour in zip(curves[:ROC_LABELLED], ROC_COLOURS):
+        ax.plot(fpr, tpr, linewidth=1.4, color=colour, label=f"{name} (AUC {auc:.3f})")
     ax.plot([0, 1], [0, 1], color="grey", linestyle=":", linewidth=1, label="chance")
     ax.set_xlabel("false positive rate FPR = fs / (fs + td)")
     ax.set_ylabel("true positive rate TPR = ts / (ts + fd)")
-    ax.set_title("ROC against the Hausdorff ground truth")
+    title(ax, "ROC against the Hausdorff ground truth" +
+          (f" (the {ROC_LABELLED} best of {len(curves)} descriptors by AUC named)" if others else ""))
     ax.set_xlim(0, 1)
     ax.set_ylim(0, 1.02)
-    ax.legend(loc="lower right", fontsize=8)
+    # Best first in the legend too.
+    handles, labels = ax.get_legend_handles_labels()
+    order = list(range(1 if others else 0, len(labels))) + ([0] if others else [])
+    ax.legend([handles[i] for i in order], [labels[i] for i in order], loc="lower right", fontsize=8)
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)
@@ -188,6 +207,11 @@ def main():
         return 1
     if not 0 <= args.frame < len(rows):
         sys.stderr.write(f"seqsim plot: --frame {args.frame} is outside 0..{len(rows) - 1}\n")
+        return 2
+    if run.get("neighbors"):
+        sys.stderr.write(f"seqsim plot: the run in {args.directory} has neighbour lists (--neighbors "
+                         f"{run['neighbors']}), not dense matrices: similarity curves and matrix plots need "
+                         "the dense matrices; run seqsim again without --neighbors\n")
         return 2
     descriptors = [d for d in run["descriptors"] if args.descriptor in (None, d["name"])]
     if not descriptors:

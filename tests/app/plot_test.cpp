@@ -62,3 +62,23 @@ TEST_CASE("seqsim plot says what to install when python or matplotlib is missing
   CHECK(WEXITSTATUS(::pclose(pipe)) == 3);
   CHECK_THAT(std::string(buffer, m), Contains("apt-get install python3-matplotlib"));
 }
+
+TEST_CASE("seqsim plot names the best ROC curves of many descriptors and refuses a neighbour run") {
+  const std::string frames = test::fresh_directory("plot-many-frames");
+  test::write_breathing_sequence(frames, 12);
+  const std::string out = test::fresh_directory("plot-many-out");
+  const std::string nine =
+      " -q -d d1,d2,surface-shell,surface-spherical-pca,surface-spherical-rotation,spin-image,volume-shell,"
+      "volume-spherical-pca,spherical-harmonics --param d1.samples=20000,d2.samples=20000,surface-shell.samples=20000,"
+      "surface-spherical-pca.samples=20000,surface-spherical-rotation.samples=20000,spin-image.samples=20000";
+  std::string log;
+  REQUIRE(test::run_cli(frames + " -o " + out + nine, &log) == 0);
+  REQUIRE(test::run_cli("eval -q " + out, &log) == 0);
+  REQUIRE(test::run_cli("plot " + out + " --descriptor d2", &log) == 0);
+  INFO(log);
+  CHECK(png_size(out + "/plots/roc.png") == std::make_pair(800, 600));
+  const std::string sparse = test::fresh_directory("plot-neighbours-out");
+  REQUIRE(test::run_cli(frames + " -o " + sparse + " -q -d d2 --param d2.samples=20000 --neighbors 3 --no-transitions") == 0);
+  CHECK(test::run_cli("plot " + sparse, &log) == 2);
+  CHECK_THAT(log, Contains("neighbour lists"));
+}
