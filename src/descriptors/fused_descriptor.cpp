@@ -77,30 +77,39 @@ Invariance FusedDescriptor::invariance() const {
   return all;
 }
 
+namespace {
+
+/// [K, dim_1 .. dim_K, part_1 .. part_K]: the lengths travel with the vector, so the distance of
+/// two vectors needs nothing else (a vector read back from features.npy included); bound keys
+/// have the same layout.
+Eigen::VectorXd pack_parts(const std::vector<Eigen::VectorXd>& parts) {
+  const auto count = static_cast<Eigen::Index>(parts.size());
+  Eigen::Index total = 1 + count;
+  for (const Eigen::VectorXd& part : parts) total += part.size();
+  Eigen::VectorXd packed(total);
+  packed(0) = static_cast<double>(count);
+  Eigen::Index offset = 1 + count;
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const Eigen::VectorXd& part = parts[static_cast<std::size_t>(k)];
+    packed(1 + k) = static_cast<double>(part.size());
+    packed.segment(offset, part.size()) = part;
+    offset += part.size();
+  }
+  return packed;
+}
+
+}  // namespace
+
 Eigen::VectorXd FusedDescriptor::compute(const FrameContext& frame) const {
   std::vector<Eigen::VectorXd> parts;
   parts.reserve(components_.size());
-  const auto count = static_cast<Eigen::Index>(components_.size());
-  Eigen::Index total = 1 + count;
   for (const auto& component : components_) {
     Eigen::VectorXd part = component->compute(frame);
     if (part.size() == 0 || !part.allFinite())
       throw NumericalError("component " + std::string(component->name()) + " gave no finite vector");
-    total += part.size();
     parts.push_back(std::move(part));
   }
-  // [K, dim_1 .. dim_K, vector_1 .. vector_K]: the lengths travel with the vector, so the
-  // distance of two vectors needs nothing else (a vector read back from features.npy included).
-  Eigen::VectorXd vector(total);
-  vector(0) = static_cast<double>(count);
-  Eigen::Index offset = 1 + count;
-  for (Eigen::Index k = 0; k < count; ++k) {
-    const Eigen::VectorXd& part = parts[static_cast<std::size_t>(k)];
-    vector(1 + k) = static_cast<double>(part.size());
-    vector.segment(offset, part.size()) = part;
-    offset += part.size();
-  }
-  return vector;
+  return pack_parts(parts);
 }
 
 namespace {
@@ -127,18 +136,25 @@ std::vector<Eigen::Index> component_lengths(ConstVectorRef v, std::size_t compon
 
 }  // namespace
 
-double FusedDescriptor::distance(ConstVectorRef a, ConstVectorRef b) const {
+/// f(k, part of a, part of b) for each component k of two packed vectors (or keys) \p a and \p b.
+template <class PerComponent>
+std::vector<double> FusedDescriptor::per_component(ConstVectorRef a, ConstVectorRef b, PerComponent f) const {
   const std::vector<Eigen::Index> lengths = component_lengths(a, components_.size());
   if (component_lengths(b, components_.size()) != lengths)
     throw NumericalError("fused: the two vectors' components differ in length");
-  std::vector<double> component_distances(components_.size());
+  std::vector<double> values(components_.size());
   Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
   for (std::size_t k = 0; k < components_.size(); ++k) {
-    const auto part_a = a.segment(offset, lengths[k]), part_b = b.segment(offset, lengths[k]);
-    component_distances[k] = components_[k]->distance(part_a, part_b);
+    values[k] = f(*components_[k], a.segment(offset, lengths[k]), b.segment(offset, lengths[k]));
     offset += lengths[k];
   }
-  return fused_distance(weights_, component_distances);
+  return values;
+}
+
+double FusedDescriptor::distance(ConstVectorRef a, ConstVectorRef b) const {
+  return fused_distance(weights_, per_component(a, b, [](const Descriptor& component, ConstVectorRef x, ConstVectorRef y) {
+                          return component.distance(x, y);
+                        }));
 }
 
 bool FusedDescriptor::has_distance_bound() const {
@@ -157,35 +173,16 @@ Eigen::VectorXd FusedDescriptor::distance_bound_key(ConstVectorRef vector) const
     else parts.emplace_back(part);
     offset += lengths[k];
   }
-  // The same [K, lengths, parts] layout as the vector, so component_lengths() reads it.
-  Eigen::Index total = 1 + static_cast<Eigen::Index>(parts.size());
-  for (const Eigen::VectorXd& part : parts) total += part.size();
-  Eigen::VectorXd key(total);
-  key(0) = static_cast<double>(parts.size());
-  offset = 1 + static_cast<Eigen::Index>(parts.size());
-  for (std::size_t k = 0; k < parts.size(); ++k) {
-    key(1 + static_cast<Eigen::Index>(k)) = static_cast<double>(parts[k].size());
-    key.segment(offset, parts[k].size()) = parts[k];
-    offset += parts[k].size();
-  }
-  return key;
+  return pack_parts(parts);  // the vector's layout, so component_lengths() reads it
 }
 
 double FusedDescriptor::distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const {
-  const std::vector<Eigen::Index> lengths = component_lengths(key_a, components_.size());
-  if (component_lengths(key_b, components_.size()) != lengths)
-    throw NumericalError("fused: the two bound keys' components differ in length");
-  std::vector<double> bounds(components_.size());
-  Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
-  for (std::size_t k = 0; k < components_.size(); ++k) {
-    const auto part_a = key_a.segment(offset, lengths[k]), part_b = key_b.segment(offset, lengths[k]);
-    const Descriptor& component = *components_[k];
-    bounds[k] = component.has_distance_bound() ? component.distance_lower_bound(part_a, part_b)
-                                               : component.distance(part_a, part_b);
-    offset += lengths[k];
-  }
-  // The weights and scales are positive, so a sum of lower bounds bounds the sum.
-  return fused_distance(weights_, bounds);
+  // The weights are not negative and the scales positive, so a sum of lower bounds bounds the sum.
+  return fused_distance(weights_, per_component(key_a, key_b, [](const Descriptor& component, ConstVectorRef x,
+                                                                 ConstVectorRef y) {
+                          return component.has_distance_bound() ? component.distance_lower_bound(x, y)
+                                                                : component.distance(x, y);
+                        }));
 }
 
 namespace {

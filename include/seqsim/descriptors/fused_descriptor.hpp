@@ -56,6 +56,8 @@ class FusedDescriptor : public DescriptorWithParameters<FusedParameters> {
 
  private:
   void set_weights(FusionWeights weights);
+  template <class PerComponent>
+  std::vector<double> per_component(ConstVectorRef a, ConstVectorRef b, PerComponent f) const;
 
   FusionWeights weights_;
   std::vector<std::shared_ptr<const Descriptor>> components_;
