@@ -1,12 +1,16 @@
-// libFuzzer harness for the run-directory reader (read_run_index, read_run_matrix, parse_csv):
+// libFuzzer harness for the run-directory reader (read_run_index, read_run_matrix,
+// read_run_neighbors, parse_csv):
 // any bytes give a consistent RunIndex or an InputError, nothing else.
 // Build and run: see fuzz/README.md.
 //
 // The input is up to three parts separated by NUL bytes: run.json, frames.csv and the bytes of
-// every matrix file run.json names (the last part may hold NULs itself). frames.csv is parsed in
+// every matrix file run.json names (the last part may hold NULs itself; a --neighbors run's row
+// list gets these bytes, and its distance list the same with the header's '<i4' read as '<f4',
+// where int32 -1 is a float NaN, so valid lists can pass). frames.csv is parsed in
 // memory by parse_csv first; then both files are written into one temporary directory per
 // process and read back through read_run_index, as eval, transitions and path read them.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -98,6 +102,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       } catch (const seqsim::InputError&) {
       }
       if (plain) fs::remove(directory / name);
+      const std::string& rows_name = run.descriptors[d].neighbors;
+      const std::string& distances_name = run.descriptors[d].neighbor_distances;
+      const auto placeable = [](const std::string& file) {
+        return !file.empty() && file.find('/') == std::string::npos && file != "." && file != "run.json" &&
+               file != "frames.csv";
+      };
+      if (!placeable(rows_name) || !placeable(distances_name)) continue;
+      std::string as_float(matrix);
+      if (const auto at = as_float.find("'<i4'"); at != std::string::npos) as_float.replace(at, 5, "'<f4'");
+      write_file(directory / rows_name, matrix);
+      write_file(directory / distances_name, as_float);
+      try {
+        const seqsim::RunNeighbors lists = seqsim::read_run_neighbors(run, d);
+        const auto n = static_cast<Eigen::Index>(run.rows());
+        if (lists.rows.rows() != n || lists.distances.rows() != n || lists.distances.cols() != lists.rows.cols())
+          __builtin_trap();
+        for (Eigen::Index i = 0; i < n; ++i)
+          for (Eigen::Index c = 0; c < lists.rows.cols(); ++c) {
+            const int j = lists.rows(i, c);
+            if (j < -1 || j >= n || j == i || (j == -1) != std::isnan(lists.distances(i, c))) __builtin_trap();
+          }
+      } catch (const seqsim::InputError&) {
+      }
+      fs::remove(directory / rows_name);
+      fs::remove(directory / distances_name);
     }
   } catch (const seqsim::InputError&) {
   }
