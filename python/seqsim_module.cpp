@@ -30,7 +30,6 @@
 #include "seqsim/pipeline/run.hpp"
 #include "seqsim/sequences/synthetic_sequence.hpp"
 #include "seqsim/transitions/run_transitions.hpp"
-#include "seqsim/transitions/transition_search.hpp"
 #include "seqsim/version.hpp"
 
 namespace py = pybind11;
@@ -411,12 +410,12 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
       // Among each frame's nearest frames outside its playback band, as the CLI's --neighbors.
       const ClipLayout layout = layout_of(run->result);
       const Descriptor& descriptor = *config.descriptors[static_cast<std::size_t>(config.transition_descriptor)];
-      RunTransitions t;
-      t.descriptors = {{std::string(descriptor.name()), 1.0}};
-      t.search = find_transitions_among(transition_candidate_pairs(run->result),
-                                        transition_pair_distance(descriptor, run->result), layout, t.parameters);
-      t.graph = build_motion_graph(layout, t.search.transitions);
-      write_transition_outputs(output, t, layout);
+      write_transition_outputs(output,
+                               compute_run_transitions_among(std::string(descriptor.name()),
+                                                             transition_candidate_pairs(run->result),
+                                                             transition_pair_distance(descriptor, run->result), layout,
+                                                             {}),
+                               layout);
     }
     RunProvenance provenance;
     provenance.command_line = "python: seqsim.run(...)";

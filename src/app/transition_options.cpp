@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <limits>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/registry.hpp"
@@ -84,12 +83,9 @@ std::string find_and_write_transitions(const std::string& directory, const std::
 std::string find_and_write_neighbor_transitions(const std::string& directory, const std::string& name,
                                                 const Descriptor& descriptor, const RunResult& result,
                                                 const ClipLayout& layout, const TransitionOptions& options) {
-  RunTransitions transitions;
-  transitions.descriptors = {{name, 1.0}};
-  transitions.parameters = options.parameters;
-  transitions.search = find_transitions_among(transition_candidate_pairs(result),
-                                              transition_pair_distance(descriptor, result), layout, options.parameters);
-  transitions.graph = build_motion_graph(layout, transitions.search.transitions);
+  const RunTransitions transitions =
+      compute_run_transitions_among(name, transition_candidate_pairs(result), transition_pair_distance(descriptor, result),
+                                    layout, options.parameters);
   write_transition_outputs(directory, transitions, layout);
   return transition_summary(transitions, name) + " (among each frame's " +
          std::to_string(result.transition_candidates.rows.cols()) +

@@ -68,6 +68,17 @@ RunTransitions compute_run_transitions(const std::vector<std::string>& names,
   return result;
 }
 
+RunTransitions compute_run_transitions_among(const std::string& name, const std::vector<std::pair<int, int>>& candidates,
+                                             const PairDistance& distance, const ClipLayout& layout,
+                                             const TransitionParameters& parameters) {
+  RunTransitions result;
+  result.descriptors = {{name, 1.0}};
+  result.parameters = parameters;
+  result.search = find_transitions_among(candidates, distance, layout, parameters);
+  result.graph = build_motion_graph(layout, result.search.transitions);
+  return result;
+}
+
 void write_transition_outputs(const std::string& directory, const RunTransitions& t, const ClipLayout& layout) {
   using nlohmann::json;
   const std::filesystem::path dir(directory);

@@ -5,11 +5,13 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seqsim/core/axis.hpp"
 #include "seqsim/io/npy.hpp"
 #include "seqsim/transitions/motion_graph.hpp"
+#include "seqsim/transitions/transition_search.hpp"
 
 namespace seqsim {
 
@@ -40,6 +42,12 @@ RunTransitions compute_run_transitions(const std::vector<std::string>& names,
                                        const std::vector<MatrixXfRowMajor>& matrices, const ClipLayout& layout,
                                        const std::vector<WeightedDescriptor>& descriptors,
                                        const TransitionParameters& parameters);
+
+/// The same for a run with neighbour lists: one descriptor, \p name, whose distances come on
+/// demand through \p distance, searched among \p candidates (find_transitions_among).
+RunTransitions compute_run_transitions_among(const std::string& name, const std::vector<std::pair<int, int>>& candidates,
+                                             const PairDistance& distance, const ClipLayout& layout,
+                                             const TransitionParameters& parameters);
 
 /// Writes transitions.json, transitions.csv and motion_graph.dot into \p directory, atomically.
 void write_transition_outputs(const std::string& directory, const RunTransitions& transitions,
