@@ -180,8 +180,10 @@ class SimilarityAccumulator {
     } else {
       const std::size_t k = next_row_++;
       work.record.matrix_row = static_cast<long>(k);
-      row_clips_.push_back(work.record.clip);
-      row_frames_.push_back(work.record.frame_in_clip);
+      if (config_.neighbors > 0 && config_.transition_descriptor >= 0) {  // for the playback band
+        row_clips_.push_back(work.record.clip);
+        row_frames_.push_back(work.record.frame_in_clip);
+      }
       for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
         const Descriptor& descriptor = *config_.descriptors[d];
         const auto& previous = features_[d];
@@ -254,7 +256,8 @@ class SimilarityAccumulator {
   std::vector<std::vector<std::vector<float>>> rows_;    // [descriptor][row][column < row]
   std::vector<NearestNeighborSearch> searches_;          // [descriptor], with neighbors > 0
   std::size_t next_row_ = 0;
-  std::vector<std::string> row_clips_;                      // clip and frame of each row
+  std::vector<std::string> row_clips_;                   // clip and frame of each row, when the
+                                                         // transition candidates need them
   std::vector<std::size_t> row_frames_;
   bool closed_ = false;
 };
