@@ -348,7 +348,16 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
+  // The feature tables are written while the run goes, not held in memory until the end.
+  std::vector<std::string> descriptor_names_in_order;
+  for (const auto& d : config.descriptors) descriptor_names_in_order.emplace_back(d->name());
+  FeatureTableFiles feature_tables(output_directory, descriptor_names_in_order);
+  config.feature_rows = [&feature_tables](std::size_t d, const Eigen::VectorXd& vector) {
+    feature_tables.add_row(d, vector);
+  };
+
   const RunResult result = run_sequence(config);
+  feature_tables.commit();
   write_run_tables(output_directory, result);
   std::string transition_summary;
   std::vector<std::string> clips;  // of the matrix rows

@@ -6,6 +6,7 @@
 #include <array>
 #include <cerrno>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <streambuf>
@@ -55,6 +56,24 @@ class AtomicFile::Buffer : public std::streambuf {
   }
   int sync() override { return drain() ? 0 : -1; }
 
+ public:
+  /// Writes what is buffered, then \p n bytes at \p offset (inside what is written).
+  bool write_at(std::uint64_t offset, const char* s, std::size_t n) {
+    if (!drain()) return false;
+    while (n > 0) {
+      const ssize_t written = ::pwrite(fd_, s, n, static_cast<off_t>(offset));
+      if (written < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+        return false;
+      }
+      s += written;
+      n -= static_cast<std::size_t>(written);
+      offset += static_cast<std::uint64_t>(written);
+    }
+    return true;
+  }
+
  private:
   bool drain() {
     const auto pending = static_cast<std::size_t>(pptr() - pbase());
@@ -101,6 +120,11 @@ AtomicFile::~AtomicFile() {
     buffer_->close();
     std::remove(temporary_path_.c_str());
   }
+}
+
+void AtomicFile::overwrite(std::uint64_t offset, const char* data, std::size_t size) {
+  if (!stream_.flush() || !buffer_->write_at(offset, data, size))
+    throw OutputError("error while writing " + temporary_path_ + reason(buffer_->error()));
 }
 
 void AtomicFile::commit() {

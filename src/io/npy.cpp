@@ -1,5 +1,6 @@
 #include "seqsim/io/npy.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -14,25 +15,37 @@ namespace seqsim {
 
 namespace {
 
-/// Writes a 2-D C-order array of \p item-byte elements described by \p descr.
-void write_array(const std::string& path, const char* descr, Eigen::Index rows, Eigen::Index cols, const void* data,
-                 std::size_t item) {
+/// The magic, version, length and header of a 2-D C-order array of \p descr, padded with spaces
+/// to a multiple of 64 bytes and to at least \p at_least bytes.
+std::string npy_preamble(const char* descr, Eigen::Index rows, Eigen::Index cols, std::size_t at_least = 0) {
   std::string header = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
                        std::to_string(rows) + ", " + std::to_string(cols) + "), }";
   // Magic (6) + version (2) + length (2) + header + '\n' is padded to a multiple of 64.
-  const std::size_t unpadded = 10 + header.size() + 1;
-  header.append((64 - unpadded % 64) % 64, ' ');
+  std::size_t total = 10 + header.size() + 1;
+  total = std::max(total + (64 - total % 64) % 64, at_least);
+  header.append(total - 10 - header.size() - 1, ' ');
   header.push_back('\n');
+  const std::uint16_t length = static_cast<std::uint16_t>(header.size());
+  std::string preamble("\x93NUMPY\x01\x00", 8);
+  preamble.push_back(static_cast<char>(length & 0xff));
+  preamble.push_back(static_cast<char>(length >> 8));
+  return preamble + header;
+}
+
+/// Writes a 2-D C-order array of \p item-byte elements described by \p descr.
+void write_array(const std::string& path, const char* descr, Eigen::Index rows, Eigen::Index cols, const void* data,
+                 std::size_t item) {
   AtomicFile file(path);
   auto& out = file.stream();
-  out.write("\x93NUMPY\x01\x00", 8);
-  const std::uint16_t length = static_cast<std::uint16_t>(header.size());
-  const char length_bytes[2] = {static_cast<char>(length & 0xff), static_cast<char>(length >> 8)};
-  out.write(length_bytes, 2);
-  out.write(header.data(), static_cast<std::streamsize>(header.size()));
+  const std::string preamble = npy_preamble(descr, rows, cols);
+  out.write(preamble.data(), static_cast<std::streamsize>(preamble.size()));
   out.write(static_cast<const char*>(data), static_cast<std::streamsize>(static_cast<std::size_t>(rows * cols) * item));
   file.commit();
 }
+
+/// Room for any shape of up to 18 digits a side (what open_npy reads), so the final shape fits
+/// where the first was written.
+constexpr std::size_t row_writer_preamble = 128;
 
 /// An opened NPY file positioned at its data: the element type and shape from its header.
 struct NpyArray {
@@ -119,6 +132,25 @@ MatrixXiRowMajor read_npy_int32(const std::string& path) {
   array.in.read(reinterpret_cast<char*>(matrix.data()), static_cast<std::streamsize>(matrix.size() * 4));
   if (!array.in) throw InputError(path, 0, "NPY file is truncated");
   return matrix;
+}
+
+NpyRowWriter::NpyRowWriter(std::string path, Eigen::Index cols)
+    : file_(std::make_unique<AtomicFile>(std::move(path))), cols_(cols) {
+  const std::string preamble = npy_preamble("<f4", 0, cols_, row_writer_preamble);
+  file_->stream().write(preamble.data(), static_cast<std::streamsize>(preamble.size()));
+}
+
+NpyRowWriter::~NpyRowWriter() = default;
+
+void NpyRowWriter::append(const float* row) {
+  file_->stream().write(reinterpret_cast<const char*>(row), static_cast<std::streamsize>(cols_ * sizeof(float)));
+  ++rows_;
+}
+
+void NpyRowWriter::commit() {
+  const std::string preamble = npy_preamble("<f4", rows_, cols_, row_writer_preamble);
+  file_->overwrite(0, preamble.data(), preamble.size());
+  file_->commit();
 }
 
 }  // namespace seqsim

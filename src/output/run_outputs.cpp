@@ -10,6 +10,8 @@
 #include <fstream>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <vector>
 #include <sstream>
@@ -86,7 +88,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
                   {"citation", descriptor.citation()},
                   {"matrix", sparse ? json(nullptr) : json(std::string(descriptor.name()) + ".npy")},
                   {"features", std::string(descriptor.name()) + ".features.npy"},
-                  {"feature_dimension", d < result.features.size() ? result.features[d].cols() : 0},
+                  {"feature_dimension", d < result.feature_dimensions.size() ? result.feature_dimensions[d] : 0},
                   {"failed_frames", d < result.descriptor_failed_frames.size() ? result.descriptor_failed_frames[d] : 0},
                   {"total_cpu_ms", total_ms}};
     if (sparse && d < result.neighbors.size()) {
@@ -259,9 +261,52 @@ void write_run_tables(const std::string& directory, const RunResult& result) {
     } else {
       write_npy((dir / (name + ".npy")).string(), result.distances[d]);
     }
-    write_npy((dir / (name + ".features.npy")).string(), result.features[d]);
+    if (d < result.features.size()) write_npy((dir / (name + ".features.npy")).string(), result.features[d]);
   }
   write_file_atomically((dir / "frames.csv").string(), frames_csv(result));
+}
+
+/// One table: its writer once the first vector gives the width, and the NaN rows before it.
+struct FeatureTableFiles::Table {
+  std::unique_ptr<NpyRowWriter> writer;
+  Eigen::Index rows_before = 0;
+};
+
+FeatureTableFiles::FeatureTableFiles(std::string directory, std::vector<std::string> descriptor_names)
+    : directory_(std::move(directory)), names_(std::move(descriptor_names)) {
+  for (std::size_t d = 0; d < names_.size(); ++d) tables_.push_back(std::make_unique<Table>());
+}
+
+FeatureTableFiles::~FeatureTableFiles() = default;
+
+void FeatureTableFiles::add_row(std::size_t d, const Eigen::VectorXd& vector) {
+  Table& table = *tables_.at(d);
+  if (!table.writer && vector.size() == 0) {
+    ++table.rows_before;
+    return;
+  }
+  const std::string path = (std::filesystem::path(directory_) / (names_[d] + ".features.npy")).string();
+  if (!table.writer) {
+    table.writer = std::make_unique<NpyRowWriter>(path, vector.size());
+    const std::vector<float> nan_row(static_cast<std::size_t>(vector.size()), std::numeric_limits<float>::quiet_NaN());
+    for (; table.rows_before > 0; --table.rows_before) table.writer->append(nan_row.data());
+  }
+  const Eigen::Index cols = table.writer->cols();
+  if (vector.size() != 0 && vector.size() != cols)
+    throw std::logic_error(names_[d] + ": a descriptor vector of " + std::to_string(vector.size()) +
+                           " values after vectors of " + std::to_string(cols));
+  Eigen::VectorXf row = vector.size() == 0 ? Eigen::VectorXf::Constant(cols, std::numeric_limits<float>::quiet_NaN())
+                                           : Eigen::VectorXf(vector.cast<float>());
+  table.writer->append(row.data());
+}
+
+void FeatureTableFiles::commit() {
+  for (std::size_t d = 0; d < names_.size(); ++d) {
+    Table& table = *tables_[d];
+    const std::string path = (std::filesystem::path(directory_) / (names_[d] + ".features.npy")).string();
+    if (table.writer) table.writer->commit();
+    else write_npy(path, MatrixXfRowMajor(table.rows_before, 0));  // no frame described: N x 0
+  }
 }
 
 void write_run_json(const std::string& directory, const RunConfig& config, const RunResult& result,

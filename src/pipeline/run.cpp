@@ -118,7 +118,9 @@ void compute_descriptors(FrameWork& work, const RunConfig& config) {
       // exist, a frame its grid cannot hold) leaves an empty vector; the others go on.
       Eigen::VectorXd feature, key;
       try {
-        feature = descriptor.compute(frame);
+        // Rounded to float32, as features.npy stores it: the table then holds exactly the vectors
+        // the distances are computed from, so a run can be continued from its files (--append).
+        feature = descriptor.compute(frame).cast<float>().cast<double>();
         if (feature.size() == 0) throw NumericalError(std::string(descriptor.name()) + " gave an empty vector");
         if (!feature.allFinite()) throw NumericalError(std::string(descriptor.name()) + " gave a non-finite value");
         if (config.neighbors > 0 && descriptor.has_distance_bound()) key = descriptor.distance_bound_key(feature);
@@ -152,6 +154,7 @@ class SimilarityAccumulator {
       : config_(config), result_(result), progress_(progress), features_(config.descriptors.size()),
         rows_(config.descriptors.size()) {
     result_.descriptor_failed_frames.assign(config.descriptors.size(), 0);
+    result_.feature_dimensions.assign(config.descriptors.size(), 0);
     if (config.neighbors > 0)
       for (const auto& descriptor : config.descriptors) searches_.emplace_back(*descriptor, config.neighbors);
     if (config.neighbors > 0 && config.transition_descriptor >= 0)
@@ -189,6 +192,8 @@ class SimilarityAccumulator {
         const auto& previous = features_[d];
         const Eigen::VectorXd& current = work.features[d];
         if (current.size() == 0) ++result_.descriptor_failed_frames[d];
+        else if (result_.feature_dimensions[d] == 0) result_.feature_dimensions[d] = current.size();
+        if (config_.feature_rows) config_.feature_rows(d, current);
         if (!searches_.empty()) {
           // Neighbour lists: the search keeps the vectors (the feature table's too).
           searches_[d].append(std::move(work.features[d]), std::move(work.bound_keys[d]));
@@ -228,19 +233,15 @@ class SimilarityAccumulator {
         }
         result_.distances.push_back(std::move(distances));
       }
-      Eigen::Index dims = 0;
-      for (const Eigen::VectorXd& feature : features)
-        if (feature.size() > 0) {
-          dims = feature.size();
-          break;
+      if (!config_.feature_rows) {
+        MatrixXfRowMajor table(n, result_.feature_dimensions[d]);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const Eigen::VectorXd& feature = features[static_cast<std::size_t>(i)];
+          if (feature.size() == 0) table.row(i).setConstant(nan);
+          else table.row(i) = feature.cast<float>().transpose();
         }
-      MatrixXfRowMajor table(n, dims);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const Eigen::VectorXd& feature = features[static_cast<std::size_t>(i)];
-        if (feature.size() == 0) table.row(i).setConstant(nan);
-        else table.row(i) = feature.cast<float>().transpose();
+        result_.features.push_back(std::move(table));
       }
-      result_.features.push_back(std::move(table));
       if (!searches_.empty() && static_cast<int>(d) == config_.transition_descriptor) {
         result_.transition_candidates = searches_[d].outside_lists();
         result_.transition_vectors = searches_[d].take_vectors();  // after the table, which reads them

@@ -92,7 +92,7 @@ TEST_CASE("seqsim learn-fusion --reference learns from a run of perturbed frames
   const FusionWeights weights = read_fusion_weights(weights_path);
   CHECK(weights.training_runs.size() == 2);
   REQUIRE_FALSE(weights.components.empty());
-  for (const std::string bad : {std::string(" --reference nowhere=x"), std::string(" --reference justone"),
+  for (const std::string& bad : {std::string(" --reference nowhere=x"), std::string(" --reference justone"),
                                 " --reference " + plain + "=x --reference " + plain + "=y"}) {
     INFO(bad);
     CHECK(test::run_cli("learn-fusion " + plain + " -o " + weights_path + bad, &output) == 2);

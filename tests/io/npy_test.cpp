@@ -34,3 +34,38 @@ TEST_CASE("an atomic file that is not committed leaves nothing behind") {
   CHECK(test::read_text(dir + "/out.csv") == "complete\n");
   CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
 }
+
+TEST_CASE("an NPY row writer completes the shape at commit and shows nothing before") {
+  const std::string dir = test::fresh_directory("npy_rows");
+  MatrixXfRowMajor m(4, 3);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = static_cast<float>(i) - 0.5f * static_cast<float>(j);
+  {
+    NpyRowWriter writer(dir + "/rows.npy", 3);
+    for (int i = 0; i < 4; ++i) writer.append(m.row(i).data());
+    CHECK(writer.rows() == 4);
+    CHECK_FALSE(std::filesystem::exists(dir + "/rows.npy"));  // only the temporary so far
+    writer.commit();
+  }
+  CHECK(read_npy(dir + "/rows.npy") == m);
+  const std::string bytes = test::read_text(dir + "/rows.npy");
+  const std::size_t header = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+  CHECK((10 + header) % 64 == 0);
+  CHECK(bytes.find("'shape': (4, 3)") != std::string::npos);
+  CHECK(bytes.size() == 10 + header + 12 * 4);
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
+
+  // No row: a 0 x D array; a writer never committed (a failed run) leaves nothing behind.
+  {
+    NpyRowWriter writer(dir + "/empty.npy", 7);
+    writer.commit();
+  }
+  CHECK(read_npy(dir + "/empty.npy").rows() == 0);
+  CHECK(read_npy(dir + "/empty.npy").cols() == 7);
+  {
+    NpyRowWriter writer(dir + "/lost.npy", 3);
+    writer.append(m.row(0).data());
+  }
+  CHECK_FALSE(std::filesystem::exists(dir + "/lost.npy"));
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 2);
+}

@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/registry.hpp"
+#include "seqsim/output/run_outputs.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "test_support.hpp"
 
@@ -179,4 +181,48 @@ TEST_CASE("a descriptor that cannot describe a frame leaves NaN in that row and 
     CHECK(result.distances[d].allFinite());
     CHECK(result.distances[d](2, 3) > 0.0f);
   }
+}
+
+TEST_CASE("feature rows streamed while the run goes make the same tables, NaN rows included") {
+  const std::string dir = test::fresh_directory("run-feature-rows");
+  auto paths = test::write_breathing_sequence(dir, 5);
+  test::write_text(paths[2], "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  RunConfig config = small_config(paths);
+  config.descriptors.insert(config.descriptors.begin() + 1, std::make_shared<PickyDescriptor>(4));
+  const RunResult held = run_sequence(config);
+  CHECK(held.feature_dimensions == std::vector<Eigen::Index>{64, 2, 64, 10});
+
+  const std::string out = test::fresh_directory("run-feature-rows-out");
+  FeatureTableFiles tables(out, held.descriptor_names);
+  std::vector<std::pair<std::size_t, Eigen::Index>> calls;  // (descriptor, vector size)
+  config.feature_rows = [&](std::size_t d, const Eigen::VectorXd& vector) {
+    calls.emplace_back(d, vector.size());
+    tables.add_row(d, vector);
+  };
+  const RunResult streamed = run_sequence(config);
+  CHECK(streamed.features.empty());
+  CHECK(streamed.feature_dimensions == held.feature_dimensions);
+  REQUIRE(calls.size() == 5 * 4);
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    CHECK(calls[k].first == k % 4);  // row by row, descriptors in order
+    CHECK(calls[k].second == (calls[k].first == 1 && k / 4 != 2 ? 0 : held.feature_dimensions[k % 4]));
+  }
+  CHECK_FALSE(std::filesystem::exists(out + "/picky.features.npy"));  // not before commit
+  tables.commit();
+  for (std::size_t d = 0; d < 4; ++d) {
+    INFO(held.descriptor_names[d]);
+    const MatrixXfRowMajor file = read_npy(out + "/" + held.descriptor_names[d] + ".features.npy");
+    REQUIRE(file.rows() == 5);
+    REQUIRE(file.cols() == held.features[d].cols());
+    // NaN where the descriptor failed (rows 0, 1 before the first vector, 3, 4 after), equal elsewhere.
+    CHECK((file.array().isNaN() == held.features[d].array().isNaN()).all());
+    CHECK((file.array().isNaN() || file.array() == held.features[d].array()).all());
+  }
+  // The vectors are float32 values, so the table holds exactly what the distances were computed from.
+  for (Eigen::Index i = 0; i < 5; ++i)
+    for (Eigen::Index j = 0; j < i; ++j) {
+      const Eigen::VectorXd a = held.features[0].row(i).transpose().cast<double>();
+      const Eigen::VectorXd b = held.features[0].row(j).transpose().cast<double>();
+      CHECK(static_cast<float>(config.descriptors[0]->distance(a, b)) == held.distances[0](i, j));
+    }
 }

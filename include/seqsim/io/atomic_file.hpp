@@ -3,6 +3,7 @@
 /// Output files that appear complete or not at all: written to a temporary name beside the
 /// target, flushed, then renamed over it (rename is atomic within a file system).
 
+#include <cstdint>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -19,6 +20,9 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ostream& stream() { return stream_; }
+  /// Replaces \p size bytes already written at \p offset (a header completed at the end), after
+  /// flushing the stream. \throw OutputError with the system's reason.
+  void overwrite(std::uint64_t offset, const char* data, std::size_t size);
   /// Flushes, closes and renames onto the final path. \throw OutputError on any failure, with
   /// the system's reason (a full disk: "No space left on device").
   void commit();

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace seqsim {
@@ -16,6 +17,33 @@ using MatrixXiRowMajor = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dyna
 void write_npy(const std::string& path, const MatrixXfRowMajor& matrix);
 /// Writes \p matrix as '<i4' with shape (rows, cols), atomically. \throw OutputError.
 void write_npy_int32(const std::string& path, const MatrixXiRowMajor& matrix);
+
+class AtomicFile;
+
+/// A '<f4' N x D array written a row at a time, N known only at the end (a run's feature table,
+/// written while frames finish). Nothing appears at the path before commit(): the rows go to
+/// AtomicFile's temporary beside it, and commit() completes the shape in the header (written
+/// at the start with room for any shape) and renames it into place. A writer destroyed without
+/// commit() removes its temporary.
+class NpyRowWriter {
+ public:
+  /// \throw OutputError when the temporary file cannot be created.
+  NpyRowWriter(std::string path, Eigen::Index cols);
+  ~NpyRowWriter();
+  NpyRowWriter(const NpyRowWriter&) = delete;
+  NpyRowWriter& operator=(const NpyRowWriter&) = delete;
+
+  /// Appends one row of cols() values. A write error is reported by commit().
+  void append(const float* row);
+  Eigen::Index rows() const { return rows_; }
+  Eigen::Index cols() const { return cols_; }
+  /// \throw OutputError with the system's reason (a full disk: "No space left on device").
+  void commit();
+
+ private:
+  std::unique_ptr<AtomicFile> file_;
+  Eigen::Index cols_ = 0, rows_ = 0;
+};
 
 /// Reads a 2-D '<f4' or '<f8' NPY file in C order (the files seqsim writes, and numpy's defaults).
 /// \throw InputError when the file is missing or not such an array.

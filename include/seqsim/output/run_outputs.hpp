@@ -5,7 +5,9 @@
 /// frames.csv, <descriptor>.npy (N x N float32 distances), <descriptor>.features.npy
 /// (N x D float32), run.json. See docs/output-formats.md.
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "seqsim/pipeline/run.hpp"
 
@@ -28,12 +30,34 @@ struct RunProvenance {
 /// \throw OutputError naming the path when it is a file, cannot be created, or cannot be written.
 std::size_t prepare_output_directory(const std::string& directory);
 
+/// The feature tables <descriptor>.features.npy of a run, written a row at a time while it goes
+/// (RunConfig::feature_rows), so that memory does not hold N x D per descriptor. Each file
+/// appears, complete, at commit(); until then its rows are in a temporary file beside it, which a
+/// killed run leaves for the next run to remove (prepare_output_directory).
+class FeatureTableFiles {
+ public:
+  FeatureTableFiles(std::string directory, std::vector<std::string> descriptor_names);
+  ~FeatureTableFiles();
+  /// The next row of descriptor \p d: \p vector, or NaN where it is empty (a frame the
+  /// descriptor could not describe). \throw OutputError when the file cannot be created.
+  void add_row(std::size_t d, const Eigen::VectorXd& vector);
+  /// Writes every table into place. \throw OutputError.
+  void commit();
+
+ private:
+  struct Table;
+  std::string directory_;
+  std::vector<std::string> names_;
+  std::vector<std::unique_ptr<Table>> tables_;
+};
+
 /// Creates \p directory if needed and writes all outputs: write_run_tables, then write_run_json.
 /// \throw OutputError.
 void write_run_outputs(const std::string& directory, const RunConfig& config, const RunResult& result,
                        const RunProvenance& provenance);
 
-/// The matrices, feature tables and frames.csv. Creates \p directory. \throw OutputError.
+/// The matrices, feature tables (unless RunConfig::feature_rows took them: result.features is
+/// empty) and frames.csv. Creates \p directory. \throw OutputError.
 void write_run_tables(const std::string& directory, const RunResult& result);
 
 /// run.json; written last, after anything else a command adds, as the mark of a complete run.

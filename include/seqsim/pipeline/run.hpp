@@ -70,6 +70,11 @@ struct RunConfig {
   /// context and its shared intermediates are alive (e.g. --per-vertex writes per-vertex values).
   /// An exception fails the frame as a descriptor's would.
   std::function<void(const FrameContext&)> frame_hook;
+  /// When set, each matrix row's descriptor vectors are handed here as the row is taken, in row
+  /// order, on the serial last stage (\p vector empty where the descriptor could not describe
+  /// the frame), and RunResult::features stays empty: the feature tables are written while the
+  /// run goes (see FeatureTableFiles) instead of held until the end.
+  std::function<void(std::size_t descriptor, const Eigen::VectorXd& vector)> feature_rows;
 };
 
 /// A descriptor that could not describe a frame that read well: its matrices hold NaN in the
@@ -111,8 +116,11 @@ struct RunResult {
   /// distances on demand.
   NeighborLists transition_candidates;
   std::vector<Eigen::VectorXd> transition_vectors;
-  /// Per descriptor: N x D descriptor vectors; a NaN row where the descriptor failed.
+  /// Per descriptor: N x D descriptor vectors; a NaN row where the descriptor failed. Empty
+  /// when RunConfig::feature_rows took them.
   std::vector<MatrixXfRowMajor> features;
+  /// Per descriptor: D, the length of its vectors (0 when it described no frame).
+  std::vector<Eigen::Index> feature_dimensions;
   /// Per descriptor: how many frames it could not describe.
   std::vector<std::size_t> descriptor_failed_frames;
   RunReference reference;  ///< the run's units, from its first good frame
