@@ -11,7 +11,9 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "command_line.hpp"
@@ -21,6 +23,7 @@
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/output/run_continuation.hpp"
 #include "seqsim/output/run_outputs.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "seqsim/version.hpp"
@@ -58,6 +61,31 @@ void check_dense_fits(std::size_t frames, std::size_t descriptors, double limit_
           << limit_bytes / (1 << 30) << " GiB available; use --neighbors K (each frame's K nearest frames, exact, in "
           << "O(N K) memory), fewer descriptors (-d), or --max-memory to set the limit";
   throw OptionError(message.str());
+}
+
+/// Leaves out of \p config the frame paths that \p earlier already took (the same file, however
+/// named), saying how many. \return how many were left out.
+std::size_t skip_frames_in_run(const RunContinuation& earlier, RunConfig& config) {
+  namespace fs = std::filesystem;
+  const auto key = [](const std::string& path) {
+    std::error_code ec;
+    return fs::absolute(path, ec).lexically_normal().string();
+  };
+  std::set<std::string> taken;
+  for (const FrameRecord& frame : earlier.frames) taken.insert(key(frame.path));
+  std::vector<std::string> paths, clips;
+  for (std::size_t k = 0; k < config.frame_paths.size(); ++k)
+    if (!taken.count(key(config.frame_paths[k]))) {
+      paths.push_back(config.frame_paths[k]);
+      clips.push_back(config.frame_clips[k]);
+    }
+  const std::size_t skipped = config.frame_paths.size() - paths.size();
+  if (skipped > 0)
+    std::fprintf(stderr, "seqsim: %zu of the frames given are already in %s and are skipped\n", skipped,
+                 earlier.source.c_str());
+  config.frame_paths = std::move(paths);
+  config.frame_clips = std::move(clips);
+  return skipped;
 }
 
 std::atomic<bool> stop_requested{false};
@@ -202,6 +230,10 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
        "(see sequences/README.md); repeatable. Same as a --clip for each line; --clip clips come after them")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
+      ("append", "continue the finished run in --output with these further frames, computing only theirs and the "
+       "new rows: the result is that of one run over all the frames in that order. Its settings (descriptors, "
+       "metrics, parameters, --seed, --up, --neighbors) must be the run's; frames it already has are skipped, so "
+       "the same command resumes an interrupted run")
       ("neighbors", po::value(&neighbors)->default_value(0)->value_name("K"),
        "K > 0: per descriptor, each frame's K nearest frames (<descriptor>.neighbors.npy and "
        ".neighbor_distances.npy, exact) instead of the dense N x N matrices, in O(N K) memory; transitions are "
@@ -336,11 +368,27 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     }
     provenance.frame_source = "arguments";
   }
+  const bool append = vm.count("append") > 0;
+  std::shared_ptr<const RunContinuation> earlier;
+  std::size_t earlier_rows = 0;
+  if (append) {
+    earlier = read_run_continuation(output_directory, config);
+    for (const FrameRecord& frame : earlier->frames) earlier_rows += frame.matrix_row >= 0;
+    if (!from_stdin) {
+      skip_frames_in_run(*earlier, config);
+      if (config.frame_paths.empty()) {
+        std::fprintf(stderr, "seqsim: every frame given is already in %s; nothing to add\n", output_directory.c_str());
+        return 0;
+      }
+    }
+    config.continuation = earlier;
+  }
   const double memory_limit = max_memory_gib > 0.0 ? max_memory_gib * (1 << 30) : available_memory_bytes();
-  if (neighbors == 0 && !from_stdin) check_dense_fits(config.frame_paths.size(), config.descriptors.size(), memory_limit);
+  if (neighbors == 0 && !from_stdin)
+    check_dense_fits(earlier_rows + config.frame_paths.size(), config.descriptors.size(), memory_limit);
   // Streamed paths: the count is not known before the run, which stops at the limit instead.
   if (neighbors == 0 && from_stdin) config.dense_memory_limit_bytes = memory_limit;
-  if (const std::size_t removed = prepare_output_directory(output_directory); removed > 0)
+  if (const std::size_t removed = prepare_output_directory(output_directory, append); removed > 0)
     std::fprintf(stderr, "seqsim: removed the outputs of an earlier run in %s (%zu files)\n", output_directory.c_str(),
                  removed);
   config.show_progress = show_progress(vm.count("quiet") > 0);
@@ -352,11 +400,16 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   std::vector<std::string> descriptor_names_in_order;
   for (const auto& d : config.descriptors) descriptor_names_in_order.emplace_back(d->name());
   FeatureTableFiles feature_tables(output_directory, descriptor_names_in_order);
+  if (earlier)
+    for (std::size_t d = 0; d < earlier->vectors.size(); ++d)
+      for (const Eigen::VectorXd& vector : earlier->vectors[d]) feature_tables.add_row(d, vector);
   config.feature_rows = [&feature_tables](std::size_t d, const Eigen::VectorXd& vector) {
     feature_tables.add_row(d, vector);
   };
 
   const RunResult result = run_sequence(config);
+  // A continued run replaces the earlier one's files: without run.json until its own is written.
+  if (append) remove_derived_outputs(output_directory);
   feature_tables.commit();
   write_run_tables(output_directory, result);
   std::string transition_summary;
@@ -383,9 +436,13 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     std::fprintf(stderr, "seqsim: %zu frames, %zu failed, %zu descriptors, %.2f s -> %s\n", result.frames.size(),
                  result.failed_frames, result.descriptor_names.size(), result.wall_seconds,
                  output_directory.c_str());
+  if (!vm.count("quiet") && earlier)
+    std::fprintf(stderr, "seqsim: %zu frames added to the %zu of the earlier run\n",
+                 result.frames.size() - earlier->frames.size(), earlier->frames.size());
   if (!vm.count("quiet") && !transition_summary.empty()) std::fprintf(stderr, "seqsim: %s\n", transition_summary.c_str());
   for (const auto& frame : result.frames)
-    if (frame.status != FrameStatus::Ok) std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
+    if (frame.status != FrameStatus::Ok && (!earlier || frame.index >= earlier->frames.size()))
+      std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
   // Descriptors that could not describe some frames: one line each, with the first reason.
   for (std::size_t d = 0; d < result.descriptor_names.size(); ++d) {
     if (result.descriptor_failed_frames[d] == 0) continue;

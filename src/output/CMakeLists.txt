@@ -2,5 +2,6 @@
 target_sources(seqsim PRIVATE
   animation_export.cpp
   eval_outputs.cpp
+  run_continuation.cpp
   run_outputs.cpp
 )

@@ -21,6 +21,7 @@
 #include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/csv_table.hpp"
 #include "seqsim/version.hpp"
+#include "run_json.hpp"
 
 namespace seqsim {
 
@@ -62,22 +63,32 @@ std::string working_directory() {
   return ec ? std::string() : here.string();
 }
 
+}  // namespace
+
+nlohmann::json descriptor_parameters_json(const Descriptor& descriptor) {
+  using nlohmann::json;
+  json parameters = json::object();
+  for (const ParameterValue& p : descriptor.parameters()) {
+    switch (p.kind) {
+      case ParameterKind::integer:
+      case ParameterKind::real: parameters[p.name] = json::parse(p.value); break;
+      case ParameterKind::boolean: parameters[p.name] = p.value == "true"; break;
+      case ParameterKind::list: parameters[p.name] = p.value.empty() ? json::array() : json(split_commas(p.value)); break;
+      case ParameterKind::choice:
+      case ParameterKind::text: parameters[p.name] = p.value; break;
+    }
+  }
+  return parameters;
+}
+
+namespace {
+
 nlohmann::json run_json(const RunConfig& config, const RunResult& result, const RunProvenance& provenance) {
   using nlohmann::json;
   json descriptors = json::array();
   for (std::size_t d = 0; d < config.descriptors.size(); ++d) {
     const Descriptor& descriptor = *config.descriptors[d];
-    json parameters = json::object();
-    for (const ParameterValue& p : descriptor.parameters()) {
-      switch (p.kind) {
-        case ParameterKind::integer:
-        case ParameterKind::real: parameters[p.name] = json::parse(p.value); break;
-        case ParameterKind::boolean: parameters[p.name] = p.value == "true"; break;
-        case ParameterKind::list: parameters[p.name] = p.value.empty() ? json::array() : json(split_commas(p.value)); break;
-        case ParameterKind::choice:
-        case ParameterKind::text: parameters[p.name] = p.value; break;
-      }
-    }
+    const json parameters = descriptor_parameters_json(descriptor);
     double total_ms = 0.0;
     for (const FrameRecord& frame : result.frames)
       if (d < frame.descriptor_milliseconds.size()) total_ms += frame.descriptor_milliseconds[d];
@@ -98,6 +109,10 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
       entry["neighbor_search"] = {{"pairs", lists.pairs},
                                   {"exact_pairs", lists.exact_pairs},
                                   {"bound", descriptor.has_distance_bound()}};
+    }
+    if (sparse && static_cast<int>(d) == result.transition_descriptor) {
+      entry["transition_candidates"] = std::string(descriptor.name()) + ".transition_candidates.npy";
+      entry["transition_min_gap_frames"] = config.transition_min_gap_frames;
     }
     descriptors.push_back(std::move(entry));
   }
@@ -190,7 +205,7 @@ std::size_t remove_earlier_run(const std::filesystem::path& dir) {
     // leaves matrices no run.json names: files under a descriptor's output names are seqsim's.
     std::size_t removed = 0;
     for (const std::string& name : descriptor_names())
-      for (const char* suffix : {".npy", ".features.npy", ".neighbors.npy", ".neighbor_distances.npy"}) removed += fs::remove(dir / (name + suffix), ec) ? 1 : 0;
+      for (const char* suffix : {".npy", ".features.npy", ".neighbors.npy", ".neighbor_distances.npy", ".transition_candidates.npy"}) removed += fs::remove(dir / (name + suffix), ec) ? 1 : 0;
     return removed;
   }
   std::vector<std::string> names = {"run.json", "frames.csv", "transitions.json", "transitions.csv",
@@ -199,7 +214,7 @@ std::size_t remove_earlier_run(const std::filesystem::path& dir) {
   const nlohmann::json earlier = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
   if (earlier.is_object() && earlier.contains("descriptors") && earlier["descriptors"].is_array())
     for (const auto& d : earlier["descriptors"])
-      for (const char* key : {"matrix", "features", "neighbors", "neighbor_distances"})
+      for (const char* key : {"matrix", "features", "neighbors", "neighbor_distances", "transition_candidates"})
         if (d.is_object() && d.contains(key) && d[key].is_string()) {
           const std::string name = d[key].get<std::string>();
           if (name.find('/') == std::string::npos && !name.empty() && name[0] != '.') names.push_back(name);
@@ -222,7 +237,26 @@ std::size_t remove_earlier_run(const std::filesystem::path& dir) {
 
 }  // namespace
 
-std::size_t prepare_output_directory(const std::string& directory) {
+std::size_t remove_derived_outputs(const std::string& directory) {
+  namespace fs = std::filesystem;
+  const fs::path dir(directory);
+  std::error_code ec;
+  std::size_t removed = fs::remove(dir / "run.json", ec) ? 1 : 0;  // first: no longer a finished run
+  for (const char* name : {"transitions.json", "transitions.csv", "motion_graph.dot", "eval.json", "groundtruth.npy"})
+    removed += fs::remove(dir / name, ec) ? 1 : 0;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() > 8 && name.compare(name.size() - 8, 8, ".emr.npy") == 0 && name[0] != '.')
+      removed += fs::remove(it->path(), ec) ? 1 : 0;
+  }
+  for (const char* folder : {"roc", "plots"}) {
+    const auto count = fs::remove_all(dir / folder, ec);
+    if (!ec && count != static_cast<std::uintmax_t>(-1)) removed += static_cast<std::size_t>(count);
+  }
+  return removed;
+}
+
+std::size_t prepare_output_directory(const std::string& directory, bool keep_earlier_run) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(directory, ec) && !fs::is_directory(directory, ec))
@@ -245,7 +279,7 @@ std::size_t prepare_output_directory(const std::string& directory) {
   }
   fs::remove(probe, ec);
   const std::size_t temporaries = remove_dead_temporaries(directory);
-  return temporaries + remove_earlier_run(directory);
+  return keep_earlier_run ? temporaries : temporaries + remove_earlier_run(directory);
 }
 
 void write_run_tables(const std::string& directory, const RunResult& result) {
@@ -258,6 +292,8 @@ void write_run_tables(const std::string& directory, const RunResult& result) {
     if (!result.neighbors.empty()) {
       write_npy_int32((dir / (name + ".neighbors.npy")).string(), result.neighbors[d].rows);
       write_npy((dir / (name + ".neighbor_distances.npy")).string(), result.neighbors[d].distances);
+      if (static_cast<int>(d) == result.transition_descriptor)
+        write_npy_int32((dir / (name + ".transition_candidates.npy")).string(), result.transition_candidates.rows);
     } else {
       write_npy((dir / (name + ".npy")).string(), result.distances[d]);
     }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 #include "seqsim/core/error.hpp"
 
@@ -110,6 +111,49 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   }
   vectors_.push_back(std::move(vector));
   keys_.push_back(std::move(key));
+}
+
+void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::vector<Eigen::VectorXd> keys,
+                                    const MatrixXiRowMajor& rows, const MatrixXiRowMajor* outside_rows,
+                                    std::uint64_t pairs, std::uint64_t exact_pairs, const std::string& source) {
+  if (!vectors_.empty()) throw std::logic_error("NearestNeighborSearch::restore after append");
+  const std::size_t n = vectors.size();
+  if (uses_bound_ && keys.size() != n) throw std::logic_error("NearestNeighborSearch::restore: one key per vector");
+  if (!uses_bound_) keys.assign(n, Eigen::VectorXd());
+  const auto lists_of = [&](const MatrixXiRowMajor& listed, const char* what) {
+    if (static_cast<std::size_t>(listed.rows()) != n || listed.cols() != k_)
+      throw InputError(source, 0, std::string(what) + " are " + std::to_string(listed.rows()) + " x " +
+                                      std::to_string(listed.cols()) + ", not " + std::to_string(n) + " x " +
+                                      std::to_string(k_));
+    for (std::size_t i = 0; i < n; ++i)
+      for (Eigen::Index c = 0; c < k_; ++c) {
+        const std::int32_t j = listed(static_cast<Eigen::Index>(i), c);
+        if (j == -1) continue;
+        if (j < 0 || static_cast<std::size_t>(j) >= n || static_cast<std::size_t>(j) == i || vectors[i].size() == 0 ||
+            vectors[static_cast<std::size_t>(j)].size() == 0)
+          throw InputError(source, 0, std::string(what) + ": row " + std::to_string(i) + " lists row " +
+                                          std::to_string(j) + ", which it cannot");
+      }
+    std::vector<std::vector<Entry>> best(n);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+      for (Eigen::Index c = 0; c < k_; ++c) {
+        const std::int32_t j = listed(static_cast<Eigen::Index>(i), c);
+        if (j < 0) continue;
+        // The later row first, as append() measured it.
+        const std::size_t a = std::max(i, static_cast<std::size_t>(j)), b = std::min(i, static_cast<std::size_t>(j));
+        best[i].emplace_back(descriptor_.distance(vectors[a], vectors[b]), j);
+      }
+      std::sort(best[i].begin(), best[i].end());
+    });
+    return best;
+  };
+  best_ = lists_of(rows, "neighbour lists");
+  outside_best_ = outside_rows ? lists_of(*outside_rows, "transition candidates")
+                               : std::vector<std::vector<Entry>>(n);
+  vectors_ = std::move(vectors);
+  keys_ = std::move(keys);
+  pairs_ = pairs;
+  exact_pairs_ = exact_pairs;
 }
 
 NeighborLists NearestNeighborSearch::to_lists(const std::vector<std::vector<Entry>>& best) const {

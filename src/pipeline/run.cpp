@@ -7,8 +7,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
@@ -37,7 +39,23 @@ using FramePtr = std::shared_ptr<FrameWork>;
 /// Serial reader state: where paths come from and the run's reference length.
 class FrameSource {
  public:
-  explicit FrameSource(const RunConfig& config) : config_(config) {}
+  explicit FrameSource(const RunConfig& config) : config_(config) {
+    if (!config.continuation) return;
+    // A continued run goes on numbering each clip's frames, in the units its first frame fixed.
+    const RunContinuation& earlier = *config.continuation;
+    for (const FrameRecord& frame : earlier.frames) frames_in_clip_[frame.clip] = frame.frame_in_clip + 1;
+    if (earlier.first_frame_path.empty()) return;  // no frame of it read
+    LoadedMesh loaded =
+        config.read_frame ? config.read_frame(earlier.first_frame_path) : read_mesh(earlier.first_frame_path);
+    run_ = RunContext::from_first_frame(loaded.mesh, config.up_axis);
+    const RunReference& now = run_->reference();
+    if (now.length != earlier.reference.length || now.first_frame_extent != earlier.reference.first_frame_extent) {
+      std::ostringstream message;
+      message << std::setprecision(17) << "the run's first frame has changed since " << earlier.source
+              << " was run: its reference length is " << now.length << ", the run recorded " << earlier.reference.length;
+      throw InputError(earlier.first_frame_path, 0, message.str());
+    }
+  }
 
   /// The next path and its clip, or false at the end of the input.
   bool next_path(std::string& path, std::string& clip) {
@@ -164,6 +182,7 @@ class SimilarityAccumulator {
             return row_clips_[earlier] == row_clips_[row] &&
                    row_frames_[row] - row_frames_[earlier] < static_cast<std::size_t>(config_.transition_min_gap_frames);
           });
+    if (config.continuation) take_earlier(*config.continuation);
   }
 
   void append(FrameWork& work) {
@@ -211,10 +230,57 @@ class SimilarityAccumulator {
       }
     }
     result_.frames.push_back(std::move(work.record));
-    progress_.update(result_.frames.size(), result_.failed_frames);
+    progress_.update(result_.frames.size() - earlier_frames_, result_.failed_frames - earlier_failed_);
   }
 
   bool closed() const { return closed_; }
+
+  /// The state after a finished run's frames, as if they had just been appended.
+  void take_earlier(const RunContinuation& earlier) {
+    const std::size_t count = config_.descriptors.size();
+    if (earlier.vectors.size() != count || (searches_.empty() ? earlier.distances.size() : earlier.neighbors.size()) != count)
+      throw std::logic_error("RunContinuation: one entry per descriptor");
+    result_.frames = earlier.frames;
+    result_.failed_frames = earlier.failed_frames;
+    earlier_frames_ = earlier.frames.size();
+    earlier_failed_ = earlier.failed_frames;
+    for (const FrameRecord& frame : earlier.frames) {
+      if (frame.matrix_row < 0) continue;
+      ++next_row_;
+      row_clips_.push_back(frame.clip);
+      row_frames_.push_back(frame.frame_in_clip);
+      for (const DescriptorFailure& failure : frame.descriptor_failures) ++result_.descriptor_failed_frames[failure.descriptor];
+    }
+    for (std::size_t d = 0; d < count; ++d) {
+      const std::vector<Eigen::VectorXd>& vectors = earlier.vectors[d];
+      if (vectors.size() != next_row_) throw std::logic_error("RunContinuation: one vector per matrix row");
+      for (const Eigen::VectorXd& v : vectors)
+        if (v.size() > 0) {
+          result_.feature_dimensions[d] = v.size();
+          break;
+        }
+      const Descriptor& descriptor = *config_.descriptors[d];
+      if (!searches_.empty()) {
+        std::vector<Eigen::VectorXd> keys;
+        if (searches_[d].uses_bound())
+          for (const Eigen::VectorXd& v : vectors)
+            keys.push_back(v.size() > 0 ? descriptor.distance_bound_key(v) : Eigen::VectorXd());
+        const bool outside = static_cast<int>(d) == config_.transition_descriptor;
+        searches_[d].restore(vectors, std::move(keys), earlier.neighbors[d].rows,
+                             outside ? &earlier.transition_candidates : nullptr, earlier.neighbors[d].pairs,
+                             earlier.neighbors[d].exact_pairs, earlier.source);
+        continue;
+      }
+      const MatrixXfRowMajor& matrix = earlier.distances[d];
+      if (static_cast<std::size_t>(matrix.rows()) != next_row_ || matrix.cols() != matrix.rows())
+        throw std::logic_error("RunContinuation: an N x N matrix per descriptor");
+      for (std::size_t i = 0; i < next_row_; ++i) {
+        const auto row = static_cast<Eigen::Index>(i);
+        rows_[d].emplace_back(matrix.row(row).data(), matrix.row(row).data() + i);
+      }
+      features_[d] = vectors;
+    }
+  }
 
   /// Assembles the symmetric matrices and feature tables.
   void finish() {
@@ -257,6 +323,7 @@ class SimilarityAccumulator {
   std::vector<std::vector<std::vector<float>>> rows_;    // [descriptor][row][column < row]
   std::vector<NearestNeighborSearch> searches_;          // [descriptor], with neighbors > 0
   std::size_t next_row_ = 0;
+  std::size_t earlier_frames_ = 0, earlier_failed_ = 0;  // of a continued run (the progress line counts this run's)
   std::vector<std::string> row_clips_;                   // clip and frame of each row, when the
                                                          // transition candidates need them
   std::vector<std::size_t> row_frames_;
@@ -276,13 +343,15 @@ RunResult run_sequence(const RunConfig& config) {
                                                                  : static_cast<std::size_t>(2 * threads + 2);
   RunResult result;
   result.threads = threads;
+  if (config.neighbors > 0) result.transition_descriptor = config.transition_descriptor;
   for (const auto& descriptor : config.descriptors) result.descriptor_names.emplace_back(descriptor->name());
   const auto start = Clock::now();
   ProgressLine progress(config.show_progress, config.path_stream ? 0 : config.frame_paths.size());
   FrameSource source(config);
   SimilarityAccumulator accumulator(config, result, progress);
+  const std::size_t earlier_frames = config.continuation ? config.continuation->frames.size() : 0;
   std::atomic<bool> closed{false};
-  std::size_t next_index = 0;
+  std::size_t next_index = config.continuation ? config.continuation->frames.size() : 0;
 
   tbb::flow::graph graph;
   tbb::flow::input_node<FramePtr> reader(graph, [&](tbb::flow_control& control) -> FramePtr {
@@ -299,7 +368,9 @@ RunResult run_sequence(const RunConfig& config) {
     compute_descriptors(*work, config);
     return work;
   });
-  tbb::flow::sequencer_node<FramePtr> reorder(graph, [](const FramePtr& work) { return work->record.index; });
+  // The sequencer counts from 0: a continued run's frames are numbered after the earlier ones.
+  tbb::flow::sequencer_node<FramePtr> reorder(
+      graph, [earlier_frames](const FramePtr& work) { return work->record.index - earlier_frames; });
   tbb::flow::function_node<FramePtr, tbb::flow::continue_msg> similarity(
       graph, tbb::flow::serial, [&](FramePtr work) {
         accumulator.append(*work);

@@ -10,4 +10,5 @@ seqsim_module_tests(app
   fusion_cli_test.cpp
   perturb_cli_test.cpp
   neighbors_cli_test.cpp
+  append_cli_test.cpp
 )

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/pipeline/nearest_neighbors.hpp"
@@ -215,5 +216,43 @@ TEST_CASE("the bound holds in a run with a tilted rotation search and for fused"
     check_exact(sparse.neighbors[d], 8, [&](std::size_t i, std::size_t j) {
       return static_cast<double>(m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)));
     });
+  }
+}
+
+TEST_CASE("a search restored from another's first rows goes on to the same lists and counts") {
+  Rng rng(5);
+  std::vector<Eigen::VectorXd> points;
+  for (int n = 0; n < 120; ++n) points.push_back(Eigen::Vector2d(10.0 * rng.uniform(), 10.0 * rng.uniform()));
+  points[30].resize(0);  // a row the descriptor could not describe
+  PlanePoints plane;
+  const auto key = [&](const Eigen::VectorXd& p) { return p.size() > 0 ? plane.distance_bound_key(p) : Eigen::VectorXd(); };
+  const auto inside = [](std::size_t earlier, std::size_t row) { return row - earlier < 10; };
+  NearestNeighborSearch whole(plane, 4), first(plane, 4);
+  whole.also_list_outside(inside);
+  first.also_list_outside(inside);
+  for (const auto& p : points) whole.append(p, key(p));
+  for (std::size_t n = 0; n < 70; ++n) first.append(points[n], key(points[n]));
+
+  NearestNeighborSearch continued(plane, 4);
+  continued.also_list_outside(inside);
+  std::vector<Eigen::VectorXd> vectors(points.begin(), points.begin() + 70), keys;
+  for (const auto& p : vectors) keys.push_back(key(p));
+  const MatrixXiRowMajor outside = first.outside_lists().rows;
+  continued.restore(vectors, keys, first.lists().rows, &outside, first.lists().pairs, first.lists().exact_pairs, "test");
+  for (std::size_t n = 70; n < points.size(); ++n) continued.append(points[n], key(points[n]));
+  CHECK(continued.lists().rows == whole.lists().rows);
+  const MatrixXfRowMajor a = continued.lists().distances, b = whole.lists().distances;
+  CHECK(((a.array().isNaN() && b.array().isNaN()) || a.array() == b.array()).all());  // row 30: NaN
+  CHECK(continued.outside_lists().rows == whole.outside_lists().rows);
+  CHECK(continued.lists().pairs == whole.lists().pairs);
+  CHECK(continued.lists().exact_pairs == whole.lists().exact_pairs);
+
+  // Lists that name the row itself, a row out of range or a row without a vector are refused.
+  for (const std::int32_t bad : {0, 70, 30}) {
+    INFO("row 0 lists " << bad);
+    MatrixXiRowMajor rows = first.lists().rows;
+    rows(0, 0) = bad;
+    NearestNeighborSearch broken(plane, 4);
+    CHECK_THROWS_AS(broken.restore(vectors, keys, rows, nullptr, 0, 0, "test"), InputError);
   }
 }

@@ -26,9 +26,16 @@ struct RunProvenance {
 /// else), so that a run that fails part way never leaves a directory that mixes two runs; and
 /// the temporary files of killed runs (".NAME.tmp.PID" of a process that no longer runs) and,
 /// when no run.json or frames.csv is left, files under a descriptor's output names.
+/// With \p keep_earlier_run (a run continued with --append), only the temporaries are removed.
 /// \return how many files and folders of an earlier run were removed.
 /// \throw OutputError naming the path when it is a file, cannot be created, or cannot be written.
-std::size_t prepare_output_directory(const std::string& directory);
+std::size_t prepare_output_directory(const std::string& directory, bool keep_earlier_run = false);
+
+/// Before a continued run replaces its files: removes run.json first (until the new one is
+/// written the directory is not a finished run), then what eval, transitions and plot derived
+/// from the earlier frames (transitions, eval.json, groundtruth.npy, NAME.emr.npy, roc/,
+/// plots/). \return how many files and folders were removed.
+std::size_t remove_derived_outputs(const std::string& directory);
 
 /// The feature tables <descriptor>.features.npy of a run, written a row at a time while it goes
 /// (RunConfig::feature_rows), so that memory does not hold N x D per descriptor. Each file

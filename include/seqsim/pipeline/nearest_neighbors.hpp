@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -44,6 +45,17 @@ class NearestNeighborSearch {
   /// row, new row) for which \p inside is false: e.g. outside one clip's playback band, for the
   /// transition search. Call before the first append().
   void also_list_outside(std::function<bool(std::size_t earlier, std::size_t row)> inside) { inside_ = std::move(inside); }
+
+  /// Continues from the rows of a finished search (`seqsim --append`): their \p vectors, \p keys
+  /// (when uses_bound()), lists \p rows (N x K, -1 pads) and, with also_list_outside(), the second
+  /// lists \p outside_rows. The listed pairs' distances are measured again from the vectors, so
+  /// the search goes on exactly as if it had appended those rows itself; \p pairs and
+  /// \p exact_pairs carry its counts on. Call before the first append().
+  /// \throw InputError (naming \p source) when a list names a row out of range, itself, or a row
+  /// without a vector.
+  void restore(std::vector<Eigen::VectorXd> vectors, std::vector<Eigen::VectorXd> keys, const MatrixXiRowMajor& rows,
+               const MatrixXiRowMajor* outside_rows, std::uint64_t pairs, std::uint64_t exact_pairs,
+               const std::string& source);
 
   /// Whether append() wants each vector's bound key.
   bool uses_bound() const { return uses_bound_; }

@@ -25,6 +25,8 @@ enum class OnError {
   Skip,  ///< record the failure and leave the frame out of the matrices
 };
 
+struct RunContinuation;
+
 struct RunConfig {
   /// Frame files in the order to use (see collect_frame_paths).
   std::vector<std::string> frame_paths;
@@ -75,6 +77,11 @@ struct RunConfig {
   /// the frame), and RunResult::features stays empty: the feature tables are written while the
   /// run goes (see FeatureTableFiles) instead of held until the end.
   std::function<void(std::size_t descriptor, const Eigen::VectorXd& vector)> feature_rows;
+  /// When set, the run continues this finished one (`seqsim --append`): frames_paths are its
+  /// further frames, numbered after its frames, and the result covers both, as one run over all
+  /// of them in that order would (the same seeds, units, matrices and lists). The caller checks
+  /// that the settings are the ones it ran with.
+  std::shared_ptr<const RunContinuation> continuation;
 };
 
 /// A descriptor that could not describe a frame that read well: its matrices hold NaN in the
@@ -102,6 +109,26 @@ struct FrameRecord {
   std::vector<DescriptorFailure> descriptor_failures;  ///< of a frame with status ok
 };
 
+/// A finished run to continue (RunConfig::continuation), as read back from its directory.
+struct RunContinuation {
+  std::vector<FrameRecord> frames;  ///< every frame it took, in order
+  /// The frame that fixed the run's units (its first frame that read), to be read again, and the
+  /// units it gave, to check that it is unchanged.
+  std::string first_frame_path;
+  RunReference reference;
+  /// Per descriptor, in RunConfig::descriptors order: the vectors of its matrix rows (empty
+  /// where the descriptor could not describe the frame).
+  std::vector<std::vector<Eigen::VectorXd>> vectors;
+  /// A dense run: per descriptor, its N x N matrix.
+  std::vector<MatrixXfRowMajor> distances;
+  /// A --neighbors run: per descriptor, its lists (the pair counts included).
+  std::vector<NeighborLists> neighbors;
+  /// With RunConfig::transition_descriptor: the rows of its transition candidates.
+  MatrixXiRowMajor transition_candidates;
+  std::size_t failed_frames = 0;
+  std::string source;  ///< the run directory, for messages
+};
+
 struct RunResult {
   std::vector<std::string> descriptor_names;
   std::vector<FrameRecord> frames;
@@ -115,6 +142,7 @@ struct RunResult {
   /// row (empty where it could not describe the frame), to evaluate the transition search's
   /// distances on demand.
   NeighborLists transition_candidates;
+  int transition_descriptor = -1;  ///< RunConfig::transition_descriptor
   std::vector<Eigen::VectorXd> transition_vectors;
   /// Per descriptor: N x D descriptor vectors; a NaN row where the descriptor failed. Empty
   /// when RunConfig::feature_rows took them.
