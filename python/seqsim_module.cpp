@@ -26,6 +26,7 @@
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/output/eval_outputs.hpp"
+#include "seqsim/output/run_features.hpp"
 #include "seqsim/output/run_outputs.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "seqsim/sequences/synthetic_sequence.hpp"
@@ -752,6 +753,7 @@ PYBIND11_MODULE(_seqsim, m) {
         EvaluationOptions options;
         if (!up.empty()) options.up = parse_axis(up);
         if (!threshold.is_none()) options.threshold = threshold.cast<double>();
+        options.pair_distances = feature_pair_distances(directory);  // a --neighbors run's sampled pairs
         RunEvaluation evaluation;
         {
           py::gil_scoped_release release;
@@ -766,7 +768,9 @@ PYBIND11_MODULE(_seqsim, m) {
       },
       py::arg("directory"), py::arg("up") = "", py::arg("threshold") = py::none(), py::arg("write") = true,
       "`seqsim eval` on a finished run directory: per descriptor, the ROC numbers and curve over all "
-      "pairs (an empty dict where they are undefined); with write, eval.json and roc/ as the CLI writes.");
+      "pairs (an empty dict where they are undefined); with write, eval.json and roc/ as the CLI writes. "
+      "A --neighbors run is evaluated on a uniform sample of 100,000 pairs (every pair when it has no "
+      "more), as `seqsim eval` does; eval.json then holds the intervals and the lists' scores.");
   m.def(
       "transitions",
       [](const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap, double threshold,

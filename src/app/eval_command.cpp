@@ -10,6 +10,7 @@
 #include "seqsim/core/error.hpp"
 #include "seqsim/evaluation/run_evaluation.hpp"
 #include "seqsim/output/eval_outputs.hpp"
+#include "seqsim/output/run_features.hpp"
 
 namespace po = boost::program_options;
 
@@ -27,7 +28,10 @@ std::string usage_text(const po::options_description& options) {
          "over all frame pairs: AUC, average precision, TPR at FPR 5% and 10%, equal-error rate.\n"
          "With --classes, retrieval statistics (NN, first/second tier, E-measure, DCG, mAP) too.\n\n"
       << options
-      << "\nWrites into OUTDIR: groundtruth.npy (N x N float32 Hausdorff distances), roc/<descriptor>.csv\n"
+      << "\nA --neighbors run has no matrices: it is evaluated on a seeded uniform sample of pairs\n"
+         "(--sample-pairs), with 95% bootstrap intervals for AUC and AP, and its lists by the\n"
+         "fraction of listed neighbours that are truly similar; no groundtruth.npy is written.\n"
+         "\nWrites into OUTDIR: groundtruth.npy (N x N float32 Hausdorff distances), roc/<descriptor>.csv\n"
          "(threshold,tpr,fpr), eval.json, and with --rerank emr <descriptor>.emr.npy (N x N float32).\n"
          "See docs/evaluation.md.\n"
          "Exit status: 0 success, 1 ground truth impossible (and no --classes), or bad run or\n"
@@ -39,6 +43,7 @@ std::string usage_text(const po::options_description& options) {
 
 int eval_command(const std::vector<std::string>& args) {
   po::options_description options("Options");
+  EvaluationOptions config;
   std::string up, classes, rerank, reference;
   double threshold = 0.0, threshold_ratio = default_similarity_ratio;
   ManifoldRankingOptions emr;
@@ -61,6 +66,13 @@ int eval_command(const std::vector<std::string>& args) {
       ("emr-anchors", po::value(&emr.anchors)->default_value(emr.anchors), "EMR: anchor frames (k-medoids++), at most the frames")
       ("emr-nearest", po::value(&emr.nearest_anchors)->default_value(emr.nearest_anchors), "EMR: nearest anchors per frame")
       ("emr-alpha", po::value(&emr.alpha)->default_value(emr.alpha), "EMR: ranking propagation alpha in (0, 1)")
+      ("sample-pairs", po::value(&config.sample_pairs)->default_value(config.sample_pairs)->value_name("S"),
+       "a --neighbors run: ground truth of S distinct pairs drawn uniformly (all pairs when there are no more), "
+       "on which the ROC numbers are estimated with bootstrap intervals, and of every listed pair, on which the "
+       "lists are scored")
+      ("sample-seed", po::value(&config.sample_seed)->default_value(config.sample_seed), "seed of that sample")
+      ("bootstrap", po::value(&config.bootstrap_resamples)->default_value(config.bootstrap_resamples)->value_name("R"),
+       "bootstrap resamples of the sampled pairs for the 95% intervals")
       ("quiet,q", "print no table");
   // clang-format on
   po::options_description hidden;
@@ -77,7 +89,6 @@ int eval_command(const std::vector<std::string>& args) {
   if (vm.count("threshold") && !vm["threshold-ratio"].defaulted())
     throw OptionError("eval: give --threshold or --threshold-ratio, not both");
 
-  EvaluationOptions config;
   if (vm.count("up")) config.up = parse_axis(up);
   if (vm.count("threshold")) config.threshold = threshold;
   config.threshold_ratio = threshold_ratio;
@@ -94,6 +105,7 @@ int eval_command(const std::vector<std::string>& args) {
     throw OptionError("eval: the --emr-* options need --rerank emr");
   }
 
+  config.pair_distances = feature_pair_distances(directories.front());
   const RunEvaluation evaluation = evaluate_run(directories.front(), config);
   write_evaluation_outputs(evaluation);
   if (!evaluation.groundtruth.available)

@@ -1,5 +1,6 @@
 #include "seqsim/evaluation/groundtruth.hpp"
 
+#include <stdexcept>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -67,11 +68,14 @@ void require_shared_topology(const std::vector<TriangleSoup>& frames, const std:
   }
 }
 
-Eigen::MatrixXd registered_hausdorff_matrix(const std::vector<Vertices>& frames) {
+std::vector<double> registered_hausdorff_pairs(const std::vector<Vertices>& frames,
+                                               const std::vector<std::pair<std::size_t, std::size_t>>& pairs) {
   const std::size_t n = frames.size();
   for (const Vertices& V : frames)
     if (V.rows() == 0 || V.rows() != frames.front().rows())
       throw NumericalError("registered Hausdorff distances need frames with the same, non-zero vertex count");
+  for (const auto& [i, j] : pairs)
+    if (i >= n || j >= n) throw std::out_of_range("registered_hausdorff_pairs: a pair names a frame out of range");
 
   // Per frame once: the KD-tree and clusters, and the centred points for the cross-covariances.
   const CorrespondingPointSets sets(frames);
@@ -82,24 +86,33 @@ Eigen::MatrixXd registered_hausdorff_matrix(const std::vector<Vertices>& frames)
     centred[k] = frames[k].rowwise() - centroids[k];
   });
 
-  std::vector<std::pair<std::size_t, std::size_t>> pairs;
-  pairs.reserve(n * (n - 1) / 2);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
-
-  Eigen::MatrixXd distances = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  std::vector<double> distances(pairs.size(), 0.0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size()),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t p = range.begin(); p != range.end(); ++p) {
                         const auto [i, j] = pairs[p];
+                        if (i == j) continue;
                         RigidTransform i_to_j;
                         i_to_j.rotation = nearest_rotation(cross_covariance(centred[i], centred[j]));
                         i_to_j.translation = centroids[j].transpose() - i_to_j.rotation * centroids[i].transpose();
-                        const double d = sets.hausdorff_distance(i, j, i_to_j);
-                        const auto a = static_cast<Eigen::Index>(i), b = static_cast<Eigen::Index>(j);
-                        distances(a, b) = distances(b, a) = d;
+                        distances[p] = sets.hausdorff_distance(i, j, i_to_j);
                       }
                     });
+  return distances;
+}
+
+Eigen::MatrixXd registered_hausdorff_matrix(const std::vector<Vertices>& frames) {
+  const std::size_t n = frames.size();
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  pairs.reserve(n * (n - 1) / 2);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  const std::vector<double> values = registered_hausdorff_pairs(frames, pairs);
+  Eigen::MatrixXd distances = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto a = static_cast<Eigen::Index>(pairs[p].first), b = static_cast<Eigen::Index>(pairs[p].second);
+    distances(a, b) = distances(b, a) = values[p];
+  }
   return distances;
 }
 

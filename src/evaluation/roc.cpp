@@ -6,6 +6,7 @@
 #include <string>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
 
 namespace seqsim {
 
@@ -123,6 +124,78 @@ RocSummary summarize(const RocCurve& curve) {
   summary.tpr_at_fpr_10 = tpr_at_fpr(curve, 0.10);
   summary.equal_error_rate = equal_error_rate(curve);
   return summary;
+}
+
+namespace {
+
+/// AUC (ties count 1/2) and AP (tied pairs share their group's precision) of pairs sorted by
+/// distance in tie groups, each pair counted \p weight[k] times: the same numbers as
+/// area_under_curve and average_precision of the pairs repeated that often.
+std::pair<double, double> weighted_auc_ap(const std::vector<std::size_t>& group_ends, const std::vector<char>& similar,
+                                          const std::vector<std::uint32_t>& weight) {
+  double positives = 0.0, negatives = 0.0;
+  for (std::size_t k = 0; k < similar.size(); ++k) (similar[k] ? positives : negatives) += weight[k];
+  if (positives == 0.0 || negatives == 0.0) return {std::nan(""), std::nan("")};
+  double negatives_below = 0.0, true_similar = 0.0, auc = 0.0, ap = 0.0;
+  std::size_t begin = 0;
+  for (const std::size_t end : group_ends) {
+    double p = 0.0, n = 0.0;
+    for (std::size_t k = begin; k < end; ++k) (similar[k] ? p : n) += weight[k];
+    // A similar pair ranks before every dissimilar one at a larger distance, half of the tied ones.
+    auc += p * (negatives - negatives_below - n) + 0.5 * p * n;
+    negatives_below += n;
+    true_similar += p;
+    if (p > 0.0) ap += (p / positives) * true_similar / (true_similar + negatives_below);
+    begin = end;
+  }
+  return {auc / (positives * negatives), ap};
+}
+
+}  // namespace
+
+RocConfidence bootstrap_confidence(const LabelledPairs& pairs, int resamples, std::uint64_t seed, double level) {
+  if (resamples < 1) throw NumericalError("bootstrap: at least one resample");
+  if (!(level > 0.0 && level < 1.0)) throw NumericalError("bootstrap: the level must be in (0, 1)");
+  roc_curve(pairs);  // the same checks
+  const std::size_t m = pairs.distances.size();
+  std::vector<std::size_t> order(m);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return pairs.distances[a] < pairs.distances[b]; });
+  std::vector<char> similar(m);
+  std::vector<std::size_t> group_ends;
+  for (std::size_t k = 0; k < m; ++k) {
+    similar[k] = pairs.truly_similar[order[k]];
+    if (k + 1 == m || pairs.distances[order[k + 1]] != pairs.distances[order[k]]) group_ends.push_back(k + 1);
+  }
+  Rng rng(seed);
+  std::vector<double> aucs, aps;
+  std::vector<std::uint32_t> weight(m);
+  for (int r = 0; r < resamples; ++r) {
+    std::fill(weight.begin(), weight.end(), 0u);
+    for (std::size_t k = 0; k < m; ++k) ++weight[std::min(m - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(m)))];
+    const auto [auc, ap] = weighted_auc_ap(group_ends, similar, weight);
+    if (std::isnan(auc)) continue;
+    aucs.push_back(auc);
+    aps.push_back(ap);
+  }
+  RocConfidence confidence;
+  confidence.level = level;
+  confidence.resamples = static_cast<int>(aucs.size());
+  if (aucs.empty()) throw NumericalError("bootstrap: no resample had both similar and dissimilar pairs");
+  const auto quantile = [](std::vector<double>& values, double q) {
+    std::sort(values.begin(), values.end());
+    const double at = q * static_cast<double>(values.size() - 1);
+    const auto below = static_cast<std::size_t>(std::floor(at));
+    const std::size_t above = std::min(values.size() - 1, below + 1);
+    return values[below] + (at - static_cast<double>(below)) * (values[above] - values[below]);
+  };
+  const double tail = (1.0 - level) / 2.0;
+  confidence.auc_low = quantile(aucs, tail);
+  confidence.auc_high = quantile(aucs, 1.0 - tail);
+  confidence.average_precision_low = quantile(aps, tail);
+  confidence.average_precision_high = quantile(aps, 1.0 - tail);
+  return confidence;
 }
 
 }  // namespace seqsim

@@ -7,9 +7,13 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <iterator>
 #include <map>
+#include <numeric>
+#include <unordered_set>
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/run_directory.hpp"
@@ -45,8 +49,13 @@ std::size_t count_pairs_below(const Eigen::MatrixXd& distances, double threshold
   return count;
 }
 
+using FramePairs = std::vector<std::pair<std::size_t, std::size_t>>;
+
+/// The ground truth of every pair (the matrix), or with \p pairs of those pairs only, into
+/// \p pair_hausdorff.
 void compute_groundtruth(const std::string& frames_csv_path, const EvaluatedFrames& frames,
-                         const EvaluationOptions& options, RunEvaluation& evaluation) {
+                         const EvaluationOptions& options, RunEvaluation& evaluation, const FramePairs* pairs = nullptr,
+                         std::vector<double>* pair_hausdorff = nullptr) {
   if (frames.paths.size() < 2)
     throw InputError(
         frames_csv_path, 0,
@@ -75,6 +84,12 @@ void compute_groundtruth(const std::string& frames_csv_path, const EvaluatedFram
   for (TriangleSoup& mesh : meshes) vertices.push_back(std::move(mesh.V));
   meshes.clear();
   const auto start = Clock::now();
+  if (pairs) {  // a --neighbors run: the sampled and listed pairs only
+    *pair_hausdorff = registered_hausdorff_pairs(vertices, *pairs);
+    evaluation.timings.groundtruth_seconds = seconds_since(start);
+    truth.available = true;
+    return;
+  }
   truth.hausdorff = registered_hausdorff_matrix(vertices);
   evaluation.timings.groundtruth_seconds = seconds_since(start);
 
@@ -113,6 +128,161 @@ GroupRoc group_roc(const Eigen::MatrixXd& distances, const SimilarityMask& truth
     if (curve_out) *curve_out = std::move(curve);
   }
   return group;
+}
+
+/// Pair (i, j), i < j, of the index k = j (j - 1) / 2 + i, and back.
+std::uint64_t pair_key(std::size_t i, std::size_t j) {
+  if (i > j) std::swap(i, j);
+  return static_cast<std::uint64_t>(j) * (j - 1) / 2 + i;
+}
+std::pair<std::size_t, std::size_t> pair_of_key(std::uint64_t k) {
+  auto j = static_cast<std::uint64_t>(std::floor((1.0 + std::sqrt(1.0 + 8.0 * static_cast<double>(k))) / 2.0));
+  while (j * (j - 1) / 2 > k) --j;
+  while ((j + 1) * j / 2 <= k) ++j;
+  return {static_cast<std::size_t>(k - j * (j - 1) / 2), static_cast<std::size_t>(j)};
+}
+
+/// A --neighbors run: ground truth on a uniform sample of pairs and on the listed pairs.
+void evaluate_neighbor_run(const RunIndex& run, RunEvaluation& evaluation) {
+  const EvaluationOptions& options = evaluation.options;
+  if (!options.classes_path.empty() || options.rerank)
+    throw OptionError("eval: --classes and --rerank need the dense N x N matrices, and " + run.directory +
+                      " is a --neighbors run");
+  if (!options.pair_distances)
+    throw OptionError("eval: " + run.directory + " is a --neighbors run; its sampled pairs' distances come from its "
+                      "feature tables (seqsim eval computes them)");
+  if (options.sample_pairs < 1) throw OptionError("eval: --sample-pairs must be at least 1");
+  if (options.bootstrap_resamples < 1) throw OptionError("eval: --bootstrap must be at least 1");
+  const std::size_t n = evaluation.frames.paths.size();
+  if (n < 2)
+    throw InputError(run.frames_csv_path, 0, "only one frame has a matrix row: ground truth needs pairs of frames");
+  const auto start = Clock::now();
+  std::vector<RunNeighbors> lists;
+  for (std::size_t d = 0; d < run.descriptors.size(); ++d) {
+    lists.push_back(read_run_neighbors(run, d));
+    DescriptorEvaluation entry;
+    entry.name = run.descriptors[d].name;
+    entry.matrix_file = run.descriptors[d].neighbors;
+    evaluation.descriptors.push_back(std::move(entry));
+  }
+
+  // The uniform sample: distinct pair indices, drawn from the seed; every pair when no more.
+  const std::uint64_t total = static_cast<std::uint64_t>(n) * (n - 1) / 2;
+  std::vector<std::uint64_t> sample;
+  GroundTruthResult& truth = evaluation.groundtruth;
+  truth.exhaustive = options.sample_pairs >= total;
+  if (truth.exhaustive) {
+    sample.resize(total);
+    std::iota(sample.begin(), sample.end(), std::uint64_t{0});
+  } else {
+    Rng rng(options.sample_seed);
+    std::unordered_set<std::uint64_t> chosen;
+    while (chosen.size() < options.sample_pairs) chosen.insert(rng.next() % total);
+    sample.assign(chosen.begin(), chosen.end());
+    std::sort(sample.begin(), sample.end());
+  }
+  std::vector<std::uint64_t> listed;
+  for (const RunNeighbors& l : lists)
+    for (Eigen::Index i = 0; i < l.rows.rows(); ++i)
+      for (Eigen::Index c = 0; c < l.rows.cols(); ++c)
+        if (l.rows(i, c) >= 0) listed.push_back(pair_key(static_cast<std::size_t>(i), static_cast<std::size_t>(l.rows(i, c))));
+  std::sort(listed.begin(), listed.end());
+  listed.erase(std::unique(listed.begin(), listed.end()), listed.end());
+  std::vector<std::uint64_t> evaluated;
+  std::set_union(sample.begin(), sample.end(), listed.begin(), listed.end(), std::back_inserter(evaluated));
+  FramePairs pairs;
+  pairs.reserve(evaluated.size());
+  for (std::uint64_t k : evaluated) pairs.push_back(pair_of_key(k));
+  evaluation.timings.read_seconds = seconds_since(start);
+
+  std::vector<double> hausdorff;
+  compute_groundtruth(run.frames_csv_path, evaluation.frames, options, evaluation, &pairs, &hausdorff);
+  const auto truth_of = [&](std::uint64_t key) {
+    const auto at = std::lower_bound(evaluated.begin(), evaluated.end(), key) - evaluated.begin();
+    return hausdorff[static_cast<std::size_t>(at)];
+  };
+  truth.sampled = true;
+  truth.pairs = total;
+  truth.sampled_pairs = sample.size();
+  truth.listed_pairs = listed.size();
+  truth.evaluated_pairs = evaluated.size();
+  std::size_t below_extent = 0;
+  for (std::uint64_t k : sample) {
+    const double h = truth_of(k);
+    truth.truly_similar_pairs += h < truth.threshold;
+    below_extent += h < options.threshold_ratio * truth.largest_extent;
+  }
+  truth.truly_similar_fraction_largest_extent = static_cast<double>(below_extent) / static_cast<double>(sample.size());
+
+  const auto roc_start = Clock::now();
+  FramePairs sample_pairs;
+  sample_pairs.reserve(sample.size());
+  for (std::uint64_t k : sample) sample_pairs.push_back(pair_of_key(k));
+  const auto clips = rows_by_clip(evaluation.frames);
+  for (std::size_t d = 0; d < lists.size(); ++d) {
+    DescriptorEvaluation& entry = evaluation.descriptors[d];
+    const std::vector<double> distances = options.pair_distances(d, sample_pairs);
+    if (distances.size() != sample_pairs.size()) throw std::logic_error("pair_distances: one distance per pair");
+    // All pairs first, then the pairs within each clip, as for a dense run.
+    const auto group = [&](std::optional<std::string> clip, bool keep_curve) {
+      GroupRoc roc;
+      roc.clip = clip;
+      LabelledPairs labelled;
+      for (std::size_t p = 0; p < sample.size(); ++p) {
+        const auto [i, j] = sample_pairs[p];
+        if (clip && (evaluation.frames.clips[i] != *clip || evaluation.frames.clips[j] != *clip)) continue;
+        if (std::isnan(distances[p])) {
+          ++labelled.missing;
+          continue;
+        }
+        labelled.distances.push_back(distances[p]);
+        labelled.truly_similar.push_back(truth_of(sample[p]) < truth.threshold ? 1 : 0);
+      }
+      roc.pairs = labelled.distances.size();
+      roc.missing_pairs = labelled.missing;
+      for (char similar : labelled.truly_similar) roc.truly_similar_pairs += similar ? 1 : 0;
+      if (roc.truly_similar_pairs > 0 && roc.truly_similar_pairs < roc.pairs) {
+        RocCurve curve = roc_curve(labelled);
+        roc.summary = summarize(curve);
+        if (keep_curve) {
+          entry.curve = std::move(curve);
+          if (!truth.exhaustive)
+            entry.confidence =
+                bootstrap_confidence(labelled, options.bootstrap_resamples, derive_seed(options.sample_seed, d, 1));
+        }
+      }
+      entry.groups.push_back(std::move(roc));
+    };
+    group(std::nullopt, true);
+    if (clips.size() > 1)
+      for (const auto& clip : clips) group(clip.first, false);
+    NeighborListScore score;
+    score.k = static_cast<int>(lists[d].rows.cols());
+    for (Eigen::Index i = 0; i < lists[d].rows.rows(); ++i)
+      for (Eigen::Index c = 0; c < lists[d].rows.cols(); ++c) {
+        const std::int32_t j = lists[d].rows(i, c);
+        if (j < 0) continue;
+        ++score.listed;
+        score.truly_similar += truth_of(pair_key(static_cast<std::size_t>(i), static_cast<std::size_t>(j))) < truth.threshold;
+      }
+    score.precision = score.listed > 0 ? static_cast<double>(score.truly_similar) / static_cast<double>(score.listed) : 0.0;
+    std::vector<std::uint64_t> mine;  // this descriptor's listed pairs
+    for (Eigen::Index i = 0; i < lists[d].rows.rows(); ++i)
+      for (Eigen::Index c = 0; c < lists[d].rows.cols(); ++c)
+        if (lists[d].rows(i, c) >= 0)
+          mine.push_back(pair_key(static_cast<std::size_t>(i), static_cast<std::size_t>(lists[d].rows(i, c))));
+    std::sort(mine.begin(), mine.end());
+    std::size_t similar = 0, kept = 0;
+    for (std::uint64_t k : sample)
+      if (truth_of(k) < truth.threshold) {
+        ++similar;
+        kept += std::binary_search(mine.begin(), mine.end(), k);
+      }
+    score.recall = similar > 0 ? static_cast<double>(kept) / static_cast<double>(similar) : 0.0;
+    entry.neighbor_lists = score;
+  }
+  evaluation.timings.roc_seconds = seconds_since(roc_start);
+  evaluation.timings.total_seconds = seconds_since(start);
 }
 
 }  // namespace
@@ -168,6 +338,11 @@ RunEvaluation evaluate_run(const std::string& directory, const EvaluationOptions
   const std::size_t n = evaluation.frames.paths.size();
   if (n == 0) throw InputError(frames_csv_path, 0, "no frame has status ok and a matrix row");
   if (!evaluation.options.up) evaluation.options.up = run.up.value_or(Axis::Y);
+  if (!run.descriptors.empty() && run.descriptors.front().matrix.empty()) {
+    evaluate_neighbor_run(run, evaluation);
+    evaluation.timings.total_seconds = seconds_since(start);
+    return evaluation;
+  }
   std::vector<Eigen::MatrixXd> matrices;
   for (std::size_t d = 0; d < run.descriptors.size(); ++d) {
     matrices.push_back(read_run_matrix(run, d).cast<double>());

@@ -3,5 +3,6 @@ target_sources(seqsim PRIVATE
   animation_export.cpp
   eval_outputs.cpp
   run_continuation.cpp
+  run_features.cpp
   run_outputs.cpp
 )

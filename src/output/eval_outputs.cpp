@@ -58,8 +58,9 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
   if (!truth.available) {
     groundtruth["reason"] = truth.unavailable_reason;
   } else {
+    const double sampled = static_cast<double>(truth.sampled ? truth.sampled_pairs : truth.pairs);
     groundtruth.update({
-        {"matrix", "groundtruth.npy"},
+        {"matrix", truth.sampled ? json(nullptr) : json("groundtruth.npy")},
         {"method",
          "rigid registration through the vertex correspondence (Kabsch, proper rotation), then the "
          "symmetric Hausdorff distance of the vertex sets"},
@@ -71,9 +72,20 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
         {"threshold_source", truth.threshold_absolute ? "absolute" : "ratio of height"},
         {"pairs", truth.pairs},
         {"truly_similar_pairs", truth.truly_similar_pairs},
-        {"truly_similar_fraction", static_cast<double>(truth.truly_similar_pairs) / static_cast<double>(truth.pairs)},
+        {"truly_similar_fraction", static_cast<double>(truth.truly_similar_pairs) / sampled},
         {"truly_similar_fraction_largest_extent", truth.truly_similar_fraction_largest_extent},
     });
+    if (truth.sampled)
+      // A --neighbors run: the pairs and fractions above are the sample's (all pairs when exhaustive).
+      groundtruth["sample"] = {{"pairs_in_run", truth.pairs},
+                               {"sampled_pairs", truth.sampled_pairs},
+                               {"exhaustive", truth.exhaustive},
+                               {"seed", options.sample_seed},
+                               {"listed_pairs", truth.listed_pairs},
+                               {"evaluated_pairs", truth.evaluated_pairs},
+                               {"bootstrap_resamples", options.bootstrap_resamples},
+                               {"method", truth.exhaustive ? "every pair" : "uniform sample of distinct pairs"}};
+    if (truth.sampled) groundtruth["pairs"] = truth.sampled_pairs;
   }
   json descriptors = json::array();
   for (const DescriptorEvaluation& descriptor : evaluation.descriptors) {
@@ -99,12 +111,28 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
                    {"e_measure", r->e_measure},
                    {"dcg", r->dcg},
                    {"mean_average_precision", r->mean_average_precision}};
-    descriptors.push_back({{"name", descriptor.name},
-                           {"matrix", descriptor.matrix_file},
-                           {"note", descriptor.note.empty() ? json(nullptr) : json(descriptor.note)},
-                           {"roc_curve", descriptor.curve ? json(roc_file(descriptor)) : json(nullptr)},
-                           {"roc", groups},
-                           {"retrieval", retrieval}});
+    json entry = {{"name", descriptor.name},
+                  {"matrix", descriptor.matrix_file},
+                  {"note", descriptor.note.empty() ? json(nullptr) : json(descriptor.note)},
+                  {"roc_curve", descriptor.curve ? json(roc_file(descriptor)) : json(nullptr)},
+                  {"roc", groups},
+                  {"retrieval", retrieval}};
+    if (truth.sampled) {
+      const auto& c = descriptor.confidence;
+      entry["confidence"] = c ? json{{"level", c->level},
+                                     {"method", "percentile bootstrap over the sampled pairs"},
+                                     {"resamples", c->resamples},
+                                     {"auc", {c->auc_low, c->auc_high}},
+                                     {"average_precision", {c->average_precision_low, c->average_precision_high}}}
+                              : json(nullptr);
+      if (const auto& l = descriptor.neighbor_lists)
+        entry["neighbor_lists"] = {{"k", l->k},
+                                   {"listed", l->listed},
+                                   {"truly_similar", l->truly_similar},
+                                   {"precision", l->precision},
+                                   {"recall", l->recall}};
+    }
+    descriptors.push_back(std::move(entry));
   }
   json classification = nullptr;
   if (const auto& c = evaluation.classification)
@@ -141,7 +169,7 @@ nlohmann::json eval_json(const RunEvaluation& evaluation) {
 
 void write_evaluation_outputs(const RunEvaluation& evaluation) {
   const std::string& directory = evaluation.directory;
-  if (evaluation.groundtruth.available)
+  if (evaluation.groundtruth.available && !evaluation.groundtruth.sampled)
     write_npy(in_directory(directory, "groundtruth.npy"), evaluation.groundtruth.hausdorff.cast<float>());
   for (const DescriptorEvaluation& descriptor : evaluation.descriptors)
     if (descriptor.derived_matrix.size() > 0)
@@ -167,10 +195,20 @@ std::string evaluation_table(const RunEvaluation& evaluation) {
       if (group.clip) clip_width = std::max(clip_width, static_cast<int>(group.clip->size()));
   }
   if (truth.available) {
-    out << formatted("ground truth: %zu frames, %zu pairs, %zu truly similar (%.2f%%): Hausdorff < %.6g",
-                     evaluation.frames.paths.size(), truth.pairs, truth.truly_similar_pairs,
-                     100.0 * static_cast<double>(truth.truly_similar_pairs) / static_cast<double>(truth.pairs),
-                     truth.threshold);
+    const std::size_t pairs = truth.sampled ? truth.sampled_pairs : truth.pairs;
+    if (truth.sampled && !truth.exhaustive)
+      out << formatted("ground truth: %zu frames, %zu of the %zu pairs sampled (seed %llu) and %zu listed; in the sample "
+                       "%zu truly similar (%.2f%%): Hausdorff < %.6g",
+                       evaluation.frames.paths.size(), truth.sampled_pairs, truth.pairs,
+                       static_cast<unsigned long long>(evaluation.options.sample_seed), truth.listed_pairs,
+                       truth.truly_similar_pairs,
+                       100.0 * static_cast<double>(truth.truly_similar_pairs) / static_cast<double>(pairs),
+                       truth.threshold);
+    else
+      out << formatted("ground truth: %zu frames, %zu pairs, %zu truly similar (%.2f%%): Hausdorff < %.6g",
+                       evaluation.frames.paths.size(), pairs, truth.truly_similar_pairs,
+                       100.0 * static_cast<double>(truth.truly_similar_pairs) / static_cast<double>(pairs),
+                       truth.threshold);
     if (truth.threshold_absolute)
       out << " (absolute)";
     else
@@ -192,8 +230,16 @@ std::string evaluation_table(const RunEvaluation& evaluation) {
         else
           out << "  (no ROC: needs similar and dissimilar pairs)";
         if (group.missing_pairs > 0) out << formatted("  (%zu pairs left out: NaN)", group.missing_pairs);
+        if (const auto& c = descriptor.confidence; c && !group.clip)
+          out << formatted("  [%.0f%%: AUC %.4f-%.4f, AP %.4f-%.4f]", 100.0 * c->level, c->auc_low, c->auc_high,
+                           c->average_precision_low, c->average_precision_high);
         out << "\n";
       }
+      if (const auto& l = descriptor.neighbor_lists)
+        out << formatted("%-*s %-*s lists: %zu of %zu listed neighbours truly similar (precision@%d %.4f); "
+                         "they hold %.1f%% of the truly similar pairs%s\n",
+                         name_width, descriptor.name.c_str(), clip_width, "", l->truly_similar, l->listed, l->k,
+                         l->precision, 100.0 * l->recall, truth.exhaustive ? "" : " of the sample");
     }
   } else {
     out << "ground truth: not available: " << truth.unavailable_reason << "\n";

@@ -251,3 +251,62 @@ TEST_CASE("seqsim eval --rerank emr scores every descriptor re-ranked beside its
   CHECK(test::run_cli("eval " + out + " --emr-anchors 10", &output) == 2);
   CHECK(output.find("need --rerank emr") != std::string::npos);
 }
+
+TEST_CASE("seqsim eval on a neighbour run: every pair when the sample covers them, else a sample with intervals") {
+  const std::string frames = write_posed_frames();
+  const std::string dense = run_and_eval_dir(frames, "eval-neighbours-dense");
+  const std::string sparse = test::fresh_directory("eval-neighbours-sparse");
+  REQUIRE(test::run_cli(frames + " -o " + sparse + " -q -d d2,d1,shell --param d2.samples=20000 --neighbors 2", nullptr) ==
+          0);
+  REQUIRE(test::run_cli("eval -q " + dense) == 0);
+  std::string output;
+  REQUIRE(test::run_cli("eval " + sparse, &output) == 0);
+  INFO(output);
+  CHECK(output.find("precision@2") != std::string::npos);
+  CHECK_FALSE(fs::exists(sparse + "/groundtruth.npy"));
+  const nlohmann::json a = read_json(dense + "/eval.json"), b = read_json(sparse + "/eval.json");
+  // 15 pairs, fewer than the default sample: every pair, the dense run's numbers exactly.
+  CHECK(b["groundtruth"]["sample"]["exhaustive"] == true);
+  CHECK(b["groundtruth"]["sample"]["sampled_pairs"] == 15);
+  CHECK(b["groundtruth"]["truly_similar_pairs"] == a["groundtruth"]["truly_similar_pairs"]);
+  CHECK(b["groundtruth"]["matrix"].is_null());
+  const MatrixXfRowMajor truth = read_npy(dense + "/groundtruth.npy");
+  const double threshold = a["groundtruth"]["threshold"].get<double>();
+  for (std::size_t d = 0; d < 3; ++d) {
+    const std::string name = a["descriptors"][d]["name"];
+    INFO(name);
+    CHECK(b["descriptors"][d]["roc"][0] == a["descriptors"][d]["roc"][0]);
+    CHECK(test::read_text(sparse + "/roc/" + name + ".csv") == test::read_text(dense + "/roc/" + name + ".csv"));
+    CHECK(b["descriptors"][d]["confidence"].is_null());
+    // The lists' score, counted here from the dense ground truth.
+    const MatrixXiRowMajor lists = read_npy_int32(sparse + "/" + name + ".neighbors.npy");
+    int similar = 0;
+    for (Eigen::Index i = 0; i < 6; ++i)
+      for (Eigen::Index c = 0; c < 2; ++c) similar += truth(i, lists(i, c)) < threshold;
+    const auto& score = b["descriptors"][d]["neighbor_lists"];
+    CHECK(score["listed"] == 12);
+    CHECK(score["truly_similar"] == similar);
+    CHECK(score["precision"].get<double>() == Approx(similar / 12.0));
+  }
+  // A sample of 9 of the 15 pairs: estimates with intervals, ground truth of the sample and the lists.
+  REQUIRE(test::run_cli("eval -q " + sparse + " --sample-pairs 9 --bootstrap 50", &output) == 0);
+  const nlohmann::json c = read_json(sparse + "/eval.json");
+  const auto& sample = c["groundtruth"]["sample"];
+  CHECK(sample["exhaustive"] == false);
+  CHECK(sample["sampled_pairs"] == 9);
+  CHECK(sample["pairs_in_run"] == 15);
+  CHECK(sample["evaluated_pairs"].get<int>() >= 9);
+  CHECK(sample["evaluated_pairs"].get<int>() <= 15);
+  CHECK(c["groundtruth"]["pairs"] == 9);
+  for (const auto& descriptor : c["descriptors"]) {
+    INFO(descriptor["name"]);
+    CHECK(descriptor["roc"][0]["pairs"] == 9);
+    if (!descriptor["roc"][0]["auc"].is_null()) {
+      const auto& interval = descriptor["confidence"]["auc"];
+      CHECK(interval[0].get<double>() <= descriptor["roc"][0]["auc"].get<double>() + 1e-12);
+      CHECK(interval[1].get<double>() >= descriptor["roc"][0]["auc"].get<double>() - 1e-12);
+    }
+  }
+  CHECK(test::run_cli("eval -q " + sparse + " --rerank emr", &output) == 2);
+  CHECK(output.find("--neighbors run") != std::string::npos);
+}

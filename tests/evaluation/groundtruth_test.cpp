@@ -3,6 +3,7 @@
 #include <tbb/task_arena.h>
 
 #include <catch2/catch.hpp>
+#include <stdexcept>
 #include <cmath>
 
 #include "seqsim/core/error.hpp"
@@ -116,4 +117,19 @@ TEST_CASE("height, axes and the truly-similar threshold") {
   D << 0.0, 0.1, 0.1, 0.0;
   CHECK(truly_similar(D, 0.1)(0, 1) == false);  // "falls below": strict
   CHECK(truly_similar(D, 0.10001)(0, 1) == true);
+}
+
+TEST_CASE("registered Hausdorff distances of chosen pairs are the matrix entries") {
+  const Vertices rest = icosphere(2, 1.0).V;
+  std::vector<Vertices> frames;
+  for (int k = 0; k < 5; ++k) frames.push_back(animated_frame(rest, k));
+  const Eigen::MatrixXd D = registered_hausdorff_matrix(frames);
+  const std::vector<std::pair<std::size_t, std::size_t>> pairs = {{0, 3}, {4, 1}, {2, 2}, {1, 2}};
+  const std::vector<double> values = registered_hausdorff_pairs(frames, pairs);
+  REQUIRE(values.size() == 4);
+  CHECK(values[0] == D(0, 3));
+  CHECK(values[1] == Approx(D(1, 4)).epsilon(1e-12));  // the other direction of registration
+  CHECK(values[2] == 0.0);
+  CHECK(values[3] == D(1, 2));
+  CHECK_THROWS_AS(registered_hausdorff_pairs(frames, {{0, 5}}), std::out_of_range);
 }

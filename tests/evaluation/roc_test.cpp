@@ -2,7 +2,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
 
 using namespace seqsim;
 
@@ -92,4 +95,40 @@ TEST_CASE("ROC needs both kinds of pairs") {
   CHECK_THROWS_AS(roc_curve(pairs({1, 2}, {1, 1})), NumericalError);
   CHECK_THROWS_AS(roc_curve(pairs({1, 2}, {0, 0})), NumericalError);
   CHECK_THROWS_AS(roc_curve(pairs({1, 2}, {0})), NumericalError);
+}
+
+TEST_CASE("bootstrap intervals of AUC and AP: exact for a perfect ranking, about the sampling error otherwise") {
+  const LabelledPairs perfect = pairs({0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, {1, 1, 0, 0, 0, 0});
+  const RocConfidence exact = bootstrap_confidence(perfect, 50, 3);
+  CHECK(exact.auc_low == 1.0);
+  CHECK(exact.auc_high == 1.0);
+  CHECK(exact.average_precision_low == 1.0);
+  CHECK(exact.average_precision_high == 1.0);
+  CHECK(exact.resamples <= 50);
+  CHECK(exact.resamples > 40);  // a resample without a similar pair is skipped
+
+  // 2,000 pairs, 10% similar, similar ones shifted: the interval holds the sample's own AUC and
+  // is about as wide as the normal approximation of the AUC's standard error (Hanley and
+  // McNeil 1982) says.
+  Rng rng(17);
+  LabelledPairs sample;
+  for (int k = 0; k < 2000; ++k) {
+    const bool similar = rng.uniform() < 0.1;
+    sample.distances.push_back(rng.uniform() + (similar ? -0.4 : 0.0));
+    sample.truly_similar.push_back(similar ? 1 : 0);
+  }
+  const RocCurve curve = roc_curve(sample);
+  const double auc = area_under_curve(curve), ap = average_precision(curve);
+  const RocConfidence c = bootstrap_confidence(sample, 400, 5);
+  CHECK(c.resamples == 400);
+  CHECK(c.auc_low < auc);
+  CHECK(auc < c.auc_high);
+  CHECK(c.average_precision_low < ap);
+  CHECK(ap < c.average_precision_high);
+  const double P = static_cast<double>(curve.positives), N = static_cast<double>(curve.negatives);
+  const double q1 = auc / (2 - auc), q2 = 2 * auc * auc / (1 + auc);
+  const double se = std::sqrt((auc * (1 - auc) + (P - 1) * (q1 - auc * auc) + (N - 1) * (q2 - auc * auc)) / (P * N));
+  CHECK(c.auc_high - c.auc_low > 0.5 * 2 * 1.96 * se);
+  CHECK(c.auc_high - c.auc_low < 2.0 * 2 * 1.96 * se);
+  CHECK_THROWS_AS(bootstrap_confidence(pairs({0.1, 0.2}, {1, 1}), 10, 1), NumericalError);
 }

@@ -331,3 +331,10 @@ def test_neighbour_lists_equal_the_cli_and_the_dense_ranking(walk, tmp_path):
     with pytest.raises(seqsim.OptionError, match="dense matrices"):
         dense.neighbors("d2")
     assert directory.run_json["neighbors"] == 3
+    # evaluate: ten frames, fewer pairs than the sample, so every pair: the dense run's numbers.
+    dense_out = tmp_path / "cli-dense"
+    cli(*walk, "-o", dense_out, "-d", ",".join(names), "--param", "d2.samples=20000", "--no-transitions", "-q")
+    sparse_roc, dense_roc = seqsim.evaluate(str(out), write=False), seqsim.evaluate(str(dense_out), write=False)
+    for name in names:
+        assert sparse_roc[name]["auc"] == dense_roc[name]["auc"]
+        assert sparse_roc[name]["average_precision"] == dense_roc[name]["average_precision"]

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seqsim/core/axis.hpp"
@@ -37,6 +38,12 @@ void require_shared_topology(const std::vector<TriangleSoup>& frames, const std:
 /// the thread count. \p frames: N matrices #V by 3 with the same #V.
 /// \throw NumericalError when the frames differ in vertex count or have none.
 Eigen::MatrixXd registered_hausdorff_matrix(const std::vector<Vertices>& frames);
+
+/// The same distances for the given pairs (i, j) of frames only, in their order (0 for i == j):
+/// what a sampled evaluation needs. \throw NumericalError as the matrix; std::out_of_range for a
+/// frame index out of range.
+std::vector<double> registered_hausdorff_pairs(const std::vector<Vertices>& frames,
+                                               const std::vector<std::pair<std::size_t, std::size_t>>& pairs);
 
 /// Pairs whose distance falls below \p threshold (strictly, as in the paper).
 SimilarityMask truly_similar(const Eigen::MatrixXd& hausdorff, double threshold);

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -82,5 +83,20 @@ struct RocSummary {
 };
 
 RocSummary summarize(const RocCurve& curve);
+
+/// How far an AUC and an average precision measured on a uniform sample of pairs may be from
+/// their values over all pairs: percentile bootstrap intervals (the pairs resampled with
+/// replacement, AUC and AP recomputed each time, ties as in area_under_curve and
+/// average_precision).
+struct RocConfidence {
+  double level = 0.95;
+  int resamples = 0;  ///< resamples that had similar and dissimilar pairs (the others are skipped)
+  double auc_low = 0.0, auc_high = 0.0;
+  double average_precision_low = 0.0, average_precision_high = 0.0;
+};
+
+/// \p resamples >= 1 draws from Rng(\p seed); \p level in (0, 1).
+/// \throw NumericalError as roc_curve when the pairs lack similar or dissimilar ones.
+RocConfidence bootstrap_confidence(const LabelledPairs& pairs, int resamples, std::uint64_t seed, double level = 0.95);
 
 }  // namespace seqsim

@@ -5,8 +5,11 @@
 /// class file, retrieval statistics. See docs/evaluation.md.
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seqsim/evaluation/groundtruth.hpp"
@@ -36,6 +39,19 @@ struct EvaluationOptions {
   /// (similarity/manifold_ranking.hpp, computed from its distance matrix): entries "NAME+emr",
   /// their matrices written as NAME.emr.npy.
   std::optional<ManifoldRankingOptions> rerank;
+  /// A --neighbors run (lists, no matrices) is evaluated on pairs: the ground truth of a seeded
+  /// uniform sample of this many distinct pairs (all pairs when there are no more), on which
+  /// every descriptor's ROC numbers are estimated with bootstrap confidence intervals, and of
+  /// every listed pair, on which each descriptor's lists are scored (the fraction of listed
+  /// neighbours that are truly similar).
+  std::size_t sample_pairs = 100000;
+  std::uint64_t sample_seed = 1;
+  int bootstrap_resamples = 200;
+  /// For a --neighbors run: descriptor d's distance of each pair of matrix rows, as its dense
+  /// matrix would hold it (NaN where it could not describe a frame). The evaluation layer does
+  /// not know the descriptors; the command line computes them from the feature tables.
+  std::function<std::vector<double>(std::size_t d, const std::vector<std::pair<std::size_t, std::size_t>>& pairs)>
+      pair_distances;
 };
 
 /// The run's frames that have a matrix row, in row order.
@@ -61,6 +77,24 @@ struct GroundTruthResult {
   /// Fraction of truly similar pairs with the threshold ratio applied to the largest extent
   /// instead of the height (the protocol of the reference results); equal ratio, other length.
   double truly_similar_fraction_largest_extent = 0.0;
+  /// A --neighbors run: the ground truth of sampled pairs and listed pairs only (hausdorff and
+  /// truly_similar are then empty; truly_similar_pairs and the fractions are the sample's).
+  bool sampled = false;
+  bool exhaustive = false;          ///< the sample is every pair: the numbers are exact
+  std::size_t sampled_pairs = 0;    ///< distinct pairs of the uniform sample
+  std::size_t listed_pairs = 0;     ///< distinct pairs in some descriptor's lists
+  std::size_t evaluated_pairs = 0;  ///< their union: the pairs whose ground truth was computed
+};
+
+/// How well a --neighbors run's lists find truly similar frames.
+struct NeighborListScore {
+  int k = 0;
+  std::size_t listed = 0;         ///< (row, neighbour) entries, padding not counted
+  std::size_t truly_similar = 0;  ///< of them, truly similar pairs
+  double precision = 0.0;         ///< truly_similar / listed
+  /// Of the truly similar pairs of the sample (all of them when it is exhaustive), the fraction
+  /// that one of the two frames lists: how many of the transitions-to-be the lists keep.
+  double recall = 0.0;
 };
 
 /// ROC numbers of one set of pairs: all frames, or the pairs within one clip.
@@ -82,6 +116,9 @@ struct DescriptorEvaluation {
   std::optional<RocCurve> curve;  ///< over all pairs, when defined
   std::vector<GroupRoc> groups;   ///< all pairs first, then one per clip when there are several
   std::optional<RetrievalStatistics> retrieval;
+  /// A sampled evaluation (not exhaustive): intervals of the AUC and AP of groups.front().
+  std::optional<RocConfidence> confidence;
+  std::optional<NeighborListScore> neighbor_lists;  ///< a --neighbors run
 };
 
 struct EvaluationTimings {
