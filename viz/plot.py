@@ -8,7 +8,13 @@ Writes PNG files (800 x 600 pixels) into RUN_DIR/plots/:
                                         sequence paper's Figs. 4 and 5), clip boundaries and the
                                         valleys below the threshold marked
   matrix_<descriptor>.png               the distance matrix as a heat map, transitions marked
+  neighbors_<descriptor>.png            a --neighbors run, instead of the matrix: each frame's
+                                        listed neighbours, coloured by distance
   roc.png                               ROC curves of every descriptor (after `seqsim eval`)
+
+A --neighbors run has no matrices: `seqsim plot` computes the similarity curve and the
+consecutive-frame distances from the feature tables and passes them with --curves FILE.npy
+(per descriptor two rows: distances of row K to every row, then of row k to row k + 1).
 """
 import argparse
 import csv
@@ -77,11 +83,11 @@ def metric_label(descriptor):
     return f"{descriptor['metric']} distance ({descriptor['name']} units)"
 
 
-def relative_threshold(matrix, rows, factor):
-    """The C++ default rule on the raw matrix: factor x median distance between consecutive frames."""
-    steps = [matrix[k, k + 1] for k in range(len(rows) - 1)
-             if rows[k][1] == rows[k + 1][1] and rows[k + 1][2] == rows[k][2] + 1 and not np.isnan(matrix[k, k + 1])]
-    return factor * float(np.median(steps)) if steps else None
+def relative_threshold(steps, rows, factor):
+    """The C++ default rule: factor x median distance between consecutive frames (steps[k]: row k to k + 1)."""
+    within = [steps[k] for k in range(len(rows) - 1)
+              if rows[k][1] == rows[k + 1][1] and rows[k + 1][2] == rows[k][2] + 1 and not np.isnan(steps[k])]
+    return factor * float(np.median(within)) if within else None
 
 
 def missing_note(matrix):
@@ -91,12 +97,11 @@ def missing_note(matrix):
     return f" ({missing} pairs missing)" if missing else ""
 
 
-def plot_similarity(directory, descriptor, matrix, rows, frame, transitions, out):
-    curve = matrix[frame]
+def plot_similarity(directory, descriptor, curve, steps, missing, rows, frame, transitions, out):
     fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
     ax.plot(np.arange(len(curve)), curve, color="tab:blue", label=f"distance to frame {frame}")
     factor = transitions["parameters"]["threshold_factor"] if transitions else 1.5
-    threshold = relative_threshold(matrix, rows, factor)
+    threshold = relative_threshold(steps, rows, factor)
     if threshold is not None:
         ax.axhline(threshold, color="tab:red", linestyle="--", linewidth=1,
                    label=f"threshold ({factor:g} x median step)")
@@ -112,8 +117,7 @@ def plot_similarity(directory, descriptor, matrix, rows, frame, transitions, out
     ax.set_xlabel("frame (matrix row; grey lines separate clips)")
     ax.set_ylabel(metric_label(descriptor))
     clip, in_clip = rows[frame][1], rows[frame][2]
-    title(ax, f"Similarity curve: {descriptor['name']}, query {os.path.basename(clip)} frame {in_clip}"
-          + missing_note(matrix))
+    title(ax, f"Similarity curve: {descriptor['name']}, query {os.path.basename(clip)} frame {in_clip}" + missing)
     ax.legend(loc="upper right")
     ax.set_xlim(0, len(curve) - 1)
     fig.tight_layout()
@@ -143,6 +147,36 @@ def plot_matrix(descriptor, matrix, rows, transitions, out):
     ax.set_ylabel("frame (matrix row)")
     driver = ", ".join(d["name"] for d in transitions["descriptors"]) if transitions else "none"
     title(ax, f"Distance matrix: {descriptor['name']} (transitions found with {driver})" + missing_note(matrix))
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def plot_neighbors(directory, descriptor, rows, transitions, out):
+    """A --neighbors run's lists: a point at (listed row, row) per entry, coloured by distance."""
+    listed = np.load(os.path.join(directory, descriptor["neighbors"]))
+    distances = np.load(os.path.join(directory, descriptor["neighbor_distances"]))
+    frame_rows, columns = np.nonzero(listed >= 0)
+    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+    size = max(0.5, min(8.0, 4000.0 / max(1, len(rows))))
+    points = ax.scatter(listed[frame_rows, columns], frame_rows, c=distances[frame_rows, columns], s=size,
+                        cmap="viridis_r", marker="s", linewidths=0)
+    fig.colorbar(points, ax=ax, label=metric_label(descriptor))
+    if transitions and transitions["transitions"]:
+        kept = [t for t in transitions["transitions"] if t["in_graph"]]
+        if kept:
+            ax.plot([t["to_row"] for t in kept], [t["from_row"] for t in kept], "o", markersize=5,
+                    markerfacecolor="none", markeredgecolor="red", label="transition in motion graph")
+            ax.legend(loc="upper right", fontsize=8)
+    starts, _ = clip_boundaries(rows)
+    for start in starts[1:]:
+        ax.axhline(start - 0.5, color="grey", linewidth=0.8)
+        ax.axvline(start - 0.5, color="grey", linewidth=0.8)
+    ax.set_xlim(-0.5, len(rows) - 0.5)
+    ax.set_ylim(len(rows) - 0.5, -0.5)
+    ax.set_xlabel("listed neighbour (matrix row)")
+    ax.set_ylabel("frame (matrix row)")
+    title(ax, f"Nearest neighbours: each frame's {listed.shape[1]} nearest frames by {descriptor['name']}")
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)
@@ -196,6 +230,7 @@ def main():
     parser.add_argument("directory")
     parser.add_argument("--frame", type=int, default=0, help="matrix row of the similarity-curve query")
     parser.add_argument("--descriptor", default=None, help="only this descriptor (default: all)")
+    parser.add_argument("--curves", default=None, help="a --neighbors run: the curves seqsim plot computed")
     args = parser.parse_args()
     try:
         run, rows, transitions = load_run(args.directory)
@@ -208,15 +243,21 @@ def main():
     if not 0 <= args.frame < len(rows):
         sys.stderr.write(f"seqsim plot: --frame {args.frame} is outside 0..{len(rows) - 1}\n")
         return 2
-    if run.get("neighbors"):
-        sys.stderr.write(f"seqsim plot: the run in {args.directory} has neighbour lists (--neighbors "
-                         f"{run['neighbors']}), not dense matrices: similarity curves and matrix plots need "
-                         "the dense matrices; run seqsim again without --neighbors\n")
-        return 2
     descriptors = [d for d in run["descriptors"] if args.descriptor in (None, d["name"])]
     if not descriptors:
         sys.stderr.write(f"seqsim plot: the run has no descriptor {args.descriptor}\n")
         return 2
+    curves = None
+    if run.get("neighbors"):
+        if args.curves is None:
+            sys.stderr.write(f"seqsim plot: the run in {args.directory} has neighbour lists (--neighbors "
+                             f"{run['neighbors']}), not dense matrices: plot it with seqsim plot, which computes "
+                             "its similarity curves from the feature tables\n")
+            return 2
+        curves = np.load(args.curves)
+        if curves.shape != (2 * len(descriptors), len(rows)):
+            sys.stderr.write(f"seqsim plot: {args.curves} is {curves.shape}, not {2 * len(descriptors)} x {len(rows)}\n")
+            return 1
     plots = os.path.join(args.directory, "plots")
     os.makedirs(plots, exist_ok=True)
     written = []
@@ -230,11 +271,21 @@ def main():
         os.replace(temporary, final)
         written.append(final)
 
-    for descriptor in descriptors:
+    for k, descriptor in enumerate(descriptors):
+        name = descriptor["name"]
+        if curves is not None:
+            curve, steps = curves[2 * k], curves[2 * k + 1]
+            missing = int(np.isnan(np.delete(curve, args.frame)).sum())
+            note = f" ({missing} frames without a distance)" if missing else ""
+            save(f"similarity_{name}_frame{args.frame}.png", plot_similarity, args.directory, descriptor, curve, steps,
+                 note, rows, args.frame, transitions)
+            save(f"neighbors_{name}.png", plot_neighbors, args.directory, descriptor, rows, transitions)
+            continue
         matrix = np.load(os.path.join(args.directory, descriptor["matrix"]))
-        save(f"similarity_{descriptor['name']}_frame{args.frame}.png", plot_similarity, args.directory, descriptor,
-             matrix, rows, args.frame, transitions)
-        save(f"matrix_{descriptor['name']}.png", plot_matrix, descriptor, matrix, rows, transitions)
+        steps = np.array([matrix[j, j + 1] for j in range(len(rows) - 1)] + [np.nan])
+        save(f"similarity_{name}_frame{args.frame}.png", plot_similarity, args.directory, descriptor, matrix[args.frame],
+             steps, missing_note(matrix), rows, args.frame, transitions)
+        save(f"matrix_{name}.png", plot_matrix, descriptor, matrix, rows, transitions)
     save("roc.png", plot_roc, args.directory, run)
     for path in written:
         print(path)

@@ -63,7 +63,7 @@ TEST_CASE("seqsim plot says what to install when python or matplotlib is missing
   CHECK_THAT(std::string(buffer, m), Contains("apt-get install python3-matplotlib"));
 }
 
-TEST_CASE("seqsim plot names the best ROC curves of many descriptors and refuses a neighbour run") {
+TEST_CASE("seqsim plot names the best ROC curves of many descriptors and draws a neighbour run from its features") {
   const std::string frames = test::fresh_directory("plot-many-frames");
   test::write_breathing_sequence(frames, 12);
   const std::string out = test::fresh_directory("plot-many-out");
@@ -79,6 +79,12 @@ TEST_CASE("seqsim plot names the best ROC curves of many descriptors and refuses
   CHECK(png_size(out + "/plots/roc.png") == std::make_pair(800, 600));
   const std::string sparse = test::fresh_directory("plot-neighbours-out");
   REQUIRE(test::run_cli(frames + " -o " + sparse + " -q -d d2 --param d2.samples=20000 --neighbors 3 --no-transitions") == 0);
-  CHECK(test::run_cli("plot " + sparse, &log) == 2);
-  CHECK_THAT(log, Contains("neighbour lists"));
+  // A neighbour run: the curve and the lists, from the feature tables; the temporary file is gone.
+  REQUIRE(test::run_cli("plot " + sparse + " --frame 3", &log) == 0);
+  CHECK(png_size(sparse + "/plots/similarity_d2_frame3.png") == std::make_pair(800, 600));
+  CHECK(png_size(sparse + "/plots/neighbors_d2.png") == std::make_pair(800, 600));
+  CHECK_FALSE(std::filesystem::exists(sparse + "/plots/matrix_d2.png"));
+  for (const auto& entry : std::filesystem::directory_iterator(sparse)) CHECK(entry.path().filename().string()[0] != '.');
+  CHECK(test::run_cli("plot " + sparse + " --frame 12", &log) == 2);
+  CHECK_THAT(log, Contains("outside 0..11"));
 }
