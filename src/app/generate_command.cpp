@@ -3,11 +3,13 @@
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
+#include "seqsim/descriptors/parameters.hpp"
 #include "seqsim/sequences/synthetic_sequence.hpp"
 
 namespace po = boost::program_options;
@@ -41,12 +43,41 @@ std::string listing() {
   return out.str();
 }
 
+/// `--clips C`: C sequences, one per clip directory, motions cycling and seeds counting up.
+int generate_library(SyntheticSequenceParameters parameters, bool every_motion, int clips,
+                     const std::string& directory, bool quiet) {
+  const std::vector<std::string> motions =
+      every_motion ? motion_names() : split_commas(parameters.motion);
+  if (motions.empty()) throw OptionError("generate: --motion names no motion");
+  const auto start = std::chrono::steady_clock::now();
+  const std::uint64_t first_seed = parameters.seed;
+  std::size_t frames = 0;
+  long vertices = 0;
+  for (int k = 0; k < clips; ++k) {
+    parameters.motion = motions[static_cast<std::size_t>(k) % motions.size()];
+    parameters.seed = first_seed == 0 ? 0 : first_seed + static_cast<std::uint64_t>(k);
+    const SyntheticSequence sequence(parameters);
+    char number[16];
+    std::snprintf(number, sizeof number, "%04d", k);
+    // A file motion's clip is named after its file.
+    const std::string motion_name = std::filesystem::path(parameters.motion).stem().string();
+    frames += write_sequence(sequence, (std::filesystem::path(directory) / (number + ("-" + motion_name))).string()).size();
+    vertices = static_cast<long>(sequence.rest_mesh().V.rows());
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!quiet)
+    std::fprintf(stderr, "seqsim generate: %d clips (%zu motions), %zu frames, %ld vertices, %.2f s -> %s\n", clips,
+                 motions.size(), frames, vertices, seconds, directory.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int generate_command(const std::vector<std::string>& args) {
   const SyntheticSequenceParameters defaults;
   SyntheticSequenceParameters parameters;
   std::string output_directory;
+  int clips = 0;
   po::options_description options("Options");
   options.add_options()
       ("help,h", "print this help and exit")
@@ -64,6 +95,10 @@ int generate_command(const std::vector<std::string>& args) {
        "body height in metres (soles to the top of the head, rest pose)")
       ("body,b", po::value(&parameters.body)->default_value(defaults.body),
        "body shape: a built-in name (see --list) or a .body file")
+      ("clips", po::value(&clips)->default_value(0)->value_name("C"),
+       "a motion library instead of one sequence: C clips of --frames frames each, DIR/NNNN-MOTION/frame_*.obj, "
+       "clip k with motion k of --motion (a comma-separated list; default every built-in motion), cycling, and seed "
+       "--seed + k, so clips of one motion vary; run it as seqsim DIR/* (each clip a directory). At most 100000")
       ("quiet,q", "no summary line on stderr");
   po::variables_map vm;
   try {
@@ -81,6 +116,9 @@ int generate_command(const std::vector<std::string>& args) {
     return 0;
   }
   if (output_directory.empty()) throw OptionError("generate: no output directory given (-o DIR)");
+
+  if (clips < 0 || clips > 100000) throw OptionError("generate: --clips must be in [0, 100000], not " + std::to_string(clips));
+  if (clips > 0) return generate_library(parameters, vm["motion"].defaulted(), clips, output_directory, vm.count("quiet") > 0);
 
   const auto start = std::chrono::steady_clock::now();
   const SyntheticSequence sequence(parameters);

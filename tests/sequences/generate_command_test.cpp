@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -62,4 +63,22 @@ TEST_CASE("seqsim generate --list and --help describe motions, bodies and option
   REQUIRE(test::run_cli("generate --help", &output) == 0);
   for (const std::string option : {"--motion", "--output", "--frames", "--vertices", "--seed", "--height", "--body"})
     CHECK(output.find(option) != std::string::npos);
+}
+
+TEST_CASE("seqsim generate --clips writes a motion library: motions cycle and seeds count up") {
+  const std::string base = test::fresh_directory("generate-library");
+  std::string output;
+  REQUIRE(test::run_cli("generate --clips 3 -m walk,jump -n 2 --vertices 1000 --seed 5 -o " + base + "/lib", &output) ==
+          0);
+  CHECK(output.find("3 clips (2 motions), 6 frames") != std::string::npos);
+  std::vector<std::string> clips;
+  for (const auto& entry : std::filesystem::directory_iterator(base + "/lib")) clips.push_back(entry.path().filename());
+  std::sort(clips.begin(), clips.end());
+  CHECK(clips == std::vector<std::string>{"0000-walk", "0001-jump", "0002-walk"});
+  // Clip k is the sequence of its motion with seed 5 + k, byte for byte.
+  REQUIRE(test::run_cli("generate -q -m walk -n 2 --vertices 1000 --seed 7 -o " + base + "/one") == 0);
+  CHECK(test::read_text(base + "/lib/0002-walk/frame_0001.obj") == test::read_text(base + "/one/frame_0001.obj"));
+  CHECK(test::read_text(base + "/lib/0000-walk/frame_0001.obj") != test::read_text(base + "/one/frame_0001.obj"));
+  CHECK(read_mesh(base + "/lib/0001-jump/frame_0000.obj").mesh.F == read_mesh(base + "/one/frame_0000.obj").mesh.F);
+  CHECK(test::run_cli("generate --clips -1 -o " + base + "/bad", &output) == 2);
 }
