@@ -373,7 +373,9 @@ RunResult run_sequence(const RunConfig& config) {
       graph, [earlier_frames](const FramePtr& work) { return work->record.index - earlier_frames; });
   tbb::flow::function_node<FramePtr, tbb::flow::continue_msg> similarity(
       graph, tbb::flow::serial, [&](FramePtr work) {
+        const auto stage_start = Clock::now();
         accumulator.append(*work);
+        result.similarity_seconds += milliseconds_since(stage_start) / 1000.0;
         if (accumulator.closed()) closed.store(true);
         return tbb::flow::continue_msg();
       });

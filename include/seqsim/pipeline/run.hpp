@@ -153,6 +153,9 @@ struct RunResult {
   std::vector<std::size_t> descriptor_failed_frames;
   RunReference reference;  ///< the run's units, from its first good frame
   double wall_seconds = 0.0;
+  /// Wall time in the serial last stage: the distances to earlier frames, or the neighbour
+  /// searches (which run parallel loops inside it).
+  double similarity_seconds = 0.0;
   int threads = 0;
   bool stopped_on_error = false;  ///< on_error = fail and a frame failed
   bool stopped_on_memory = false;  ///< RunConfig::dense_memory_limit_bytes was reached
