@@ -64,21 +64,17 @@ void check_dense_fits(std::size_t frames, std::size_t descriptors, double limit_
 }
 
 /// Leaves out of \p config the frame paths that \p earlier already took (the same file, however
-/// named), saying how many. \return how many were left out.
+/// named), saying how many, and gives directory-named clips the run's clip of that directory
+/// (RunContinuation::takes). \return how many were left out.
 std::size_t skip_frames_in_run(const RunContinuation& earlier, RunConfig& config) {
-  namespace fs = std::filesystem;
-  const auto key = [](const std::string& path) {
-    std::error_code ec;
-    return fs::absolute(path, ec).lexically_normal().string();
-  };
-  std::set<std::string> taken;
-  for (const FrameRecord& frame : earlier.frames) taken.insert(key(frame.path));
   std::vector<std::string> paths, clips;
-  for (std::size_t k = 0; k < config.frame_paths.size(); ++k)
-    if (!taken.count(key(config.frame_paths[k]))) {
+  for (std::size_t k = 0; k < config.frame_paths.size(); ++k) {
+    std::string clip = config.frame_clips[k];
+    if (earlier.takes(config.frame_paths[k], clip)) {
       paths.push_back(config.frame_paths[k]);
-      clips.push_back(config.frame_clips[k]);
+      clips.push_back(clip);
     }
+  }
   const std::size_t skipped = config.frame_paths.size() - paths.size();
   if (skipped > 0)
     std::fprintf(stderr, "seqsim: %zu of the frames given are already in %s and are skipped\n", skipped,
@@ -369,8 +365,8 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     provenance.frame_source = "arguments";
   }
   const bool append = vm.count("append") > 0;
-  std::shared_ptr<const RunContinuation> earlier;
-  std::size_t earlier_rows = 0;
+  std::shared_ptr<RunContinuation> earlier;
+  std::size_t earlier_rows = 0, earlier_frames = 0;
   if (append) {
     earlier = read_run_continuation(output_directory, config);
     for (const FrameRecord& frame : earlier->frames) earlier_rows += frame.matrix_row >= 0;
@@ -381,6 +377,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
         return 0;
       }
     }
+    earlier_frames = earlier->frames.size();
     config.continuation = earlier;
   }
   const double memory_limit = max_memory_gib > 0.0 ? max_memory_gib * (1 << 30) : available_memory_bytes();
@@ -408,10 +405,11 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   };
 
   const RunResult result = run_sequence(config);
-  // A continued run replaces the earlier one's files: without run.json until its own is written.
-  if (append) remove_derived_outputs(output_directory);
-  feature_tables.commit();
-  write_run_tables(output_directory, result);
+  // Every file is completed beside the directory's own before any replaces one, so that a
+  // failure (a full disk) leaves an earlier run that --append continues as it was.
+  feature_tables.finish();
+  StagingDirectory staging(output_directory);
+  write_run_tables(staging.path(), result);
   std::string transition_summary;
   std::vector<std::string> clips;  // of the matrix rows
   std::vector<int> frames;
@@ -422,12 +420,16 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     transition_summary =
         neighbors > 0
             ? find_and_write_neighbor_transitions(
-                  output_directory, neighbor_transition_name,
+                  staging.path(), neighbor_transition_name,
                   *config.descriptors[static_cast<std::size_t>(config.transition_descriptor)], result, layout,
                   transition_options)
-            : find_and_write_transitions(output_directory, result.descriptor_names, result.distances, layout,
+            : find_and_write_transitions(staging.path(), result.descriptor_names, result.distances, layout,
                                          transition_options);
   }
+  // Then the renames: a continued run's directory is without run.json from the first to the last.
+  if (append) remove_derived_outputs(output_directory);
+  feature_tables.commit();
+  staging.move_into_place();
   write_run_json(output_directory, config, result, provenance);
 
   std::size_t ok = 0;
@@ -436,12 +438,15 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     std::fprintf(stderr, "seqsim: %zu frames, %zu failed, %zu descriptors, %.2f s -> %s\n", result.frames.size(),
                  result.failed_frames, result.descriptor_names.size(), result.wall_seconds,
                  output_directory.c_str());
+  if (earlier && result.frames_already_in_run > 0)  // said as for frames given as arguments
+    std::fprintf(stderr, "seqsim: %zu of the frames streamed are already in %s and were skipped\n",
+                 result.frames_already_in_run, output_directory.c_str());
   if (!vm.count("quiet") && earlier)
     std::fprintf(stderr, "seqsim: %zu frames added to the %zu of the earlier run\n",
-                 result.frames.size() - earlier->frames.size(), earlier->frames.size());
+                 result.frames.size() - earlier_frames, earlier_frames);
   if (!vm.count("quiet") && !transition_summary.empty()) std::fprintf(stderr, "seqsim: %s\n", transition_summary.c_str());
   for (const auto& frame : result.frames)
-    if (frame.status != FrameStatus::Ok && (!earlier || frame.index >= earlier->frames.size()))
+    if (frame.status != FrameStatus::Ok && frame.index >= earlier_frames)
       std::fprintf(stderr, "seqsim: frame %zu failed: %s\n", frame.index, frame.message.c_str());
   // Descriptors that could not describe some frames: one line each, with the first reason.
   for (std::size_t d = 0; d < result.descriptor_names.size(); ++d) {

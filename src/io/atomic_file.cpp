@@ -127,13 +127,19 @@ void AtomicFile::overwrite(std::uint64_t offset, const char* data, std::size_t s
     throw OutputError("error while writing " + temporary_path_ + reason(buffer_->error()));
 }
 
-void AtomicFile::commit() {
+void AtomicFile::finish() {
+  if (finished_) return;
   stream_.flush();
   const bool written = static_cast<bool>(stream_);
   if (!buffer_->close() || !written) {
     const int code = buffer_->error();
     throw OutputError("error while writing " + temporary_path_ + reason(code));
   }
+  finished_ = true;
+}
+
+void AtomicFile::commit() {
+  finish();
   if (std::rename(temporary_path_.c_str(), path_.c_str()) != 0) {
     const int code = errno;
     throw OutputError("cannot rename " + temporary_path_ + " to " + path_ + reason(code));

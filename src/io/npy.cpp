@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <stdexcept>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/io/atomic_file.hpp"
@@ -143,13 +144,21 @@ NpyRowWriter::NpyRowWriter(std::string path, Eigen::Index cols)
 NpyRowWriter::~NpyRowWriter() = default;
 
 void NpyRowWriter::append(const float* row) {
+  if (finished_) throw std::logic_error("NpyRowWriter::append after finish");
   file_->stream().write(reinterpret_cast<const char*>(row), static_cast<std::streamsize>(cols_ * sizeof(float)));
   ++rows_;
 }
 
-void NpyRowWriter::commit() {
+void NpyRowWriter::finish() {
+  if (finished_) return;
   const std::string preamble = npy_preamble("<f4", rows_, cols_, row_writer_preamble);
   file_->overwrite(0, preamble.data(), preamble.size());
+  file_->finish();
+  finished_ = true;
+}
+
+void NpyRowWriter::commit() {
+  finish();
   file_->commit();
 }
 

@@ -171,15 +171,34 @@ std::shared_ptr<RunContinuation> read_run_continuation(const std::string& direct
     throw OptionError("--append: " + directory + " holds no finished run (no run.json) to continue");
   const RunIndex index = read_run_index(directory);
   const json run = read_json(run_json_path);
+  if (run.value("feature_tables_exact", false) != true)
+    throw OptionError("--append: " + directory + " was written by an earlier seqsim, whose distances were not computed "
+                      "from the float32 vectors its feature tables hold, so it cannot be continued exactly; run it again");
+  if (run.value("stopped_on_error", false) == true)
+    throw OptionError("--append: " + directory + " stopped at a frame that could not be read (--on-error fail; see its "
+                      "run.json failures): one run over these frames stops there too. Replace the frame and run again, "
+                      "or run with --on-error skip");
   if (run["descriptors"].size() != index.descriptors.size()) throw InputError(run_json_path, 0, "malformed descriptors");
   check_settings(directory, run, index, config);
 
   auto earlier = std::make_shared<RunContinuation>();
   earlier->source = directory;
   earlier->frames = read_records(index, run, config);
-  for (const FrameRecord& frame : earlier->frames) {
+  earlier->index_frames();
+  for (const FrameRecord& frame : earlier->frames)
     if (frame.status != FrameStatus::Ok) ++earlier->failed_frames;
-    else if (earlier->first_frame_path.empty()) earlier->first_frame_path = index.frame_path(index.frames[frame.index]);
+  // The frame that fixed the run's units: the first that read (which a later failure of its
+  // descriptor stage still leaves failed).
+  const json reference_frame = run.value("reference_frame", json());
+  if (reference_frame.is_null()) {  // no frame read: the first new frame that reads fixes the units
+    if (earlier->failed_frames != earlier->frames.size())
+      throw InputError(run_json_path, 0, "reference_frame is null, but frames read");
+  } else {
+    if (!reference_frame.is_number_integer() || reference_frame.get<long>() < 0 ||
+        reference_frame.get<std::size_t>() >= earlier->frames.size())
+      throw InputError(run_json_path, 0, "reference_frame is not the index of one of its frames");
+    earlier->reference_frame = reference_frame.get<long>();
+    earlier->first_frame_path = index.frame_path(index.frames[reference_frame.get<std::size_t>()]);
   }
   try {
     earlier->reference.length = run.at("reference_length").get<double>();

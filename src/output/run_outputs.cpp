@@ -149,6 +149,10 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"threads", result.threads},
           {"on_error", config.on_error == OnError::Fail ? "fail" : "skip"},
           {"reference_length", result.reference.length},
+          {"reference_frame", result.reference_frame >= 0 ? json(result.reference_frame) : json(nullptr)},
+          // The feature tables hold exactly the vectors the distances were computed from (the
+          // run rounds them to float32 first): what --append and eval of a --neighbors run need.
+          {"feature_tables_exact", true},
           {"first_frame_extent",
            {result.reference.first_frame_extent.x(), result.reference.first_frame_extent.y(),
             result.reference.first_frame_extent.z()}},
@@ -187,10 +191,13 @@ std::size_t remove_dead_temporaries(const std::filesystem::path& dir) {
     if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
       continue;
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
-    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH && it->is_regular_file(ec)) dead.push_back(it->path());
+    // A file, or a killed run's staging folder (StagingDirectory).
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH &&
+        (it->is_regular_file(ec) || (name.rfind(".staging.tmp.", 0) == 0 && it->is_directory(ec))))
+      dead.push_back(it->path());
   }
   std::size_t removed = 0;
-  for (const fs::path& path : dead) removed += fs::remove(path, ec) ? 1 : 0;
+  for (const fs::path& path : dead) removed += fs::remove_all(path, ec) > 0 ? 1 : 0;
   return removed;
 }
 
@@ -249,7 +256,11 @@ std::size_t remove_derived_outputs(const std::string& directory) {
     removed += fs::remove(dir / name, ec) ? 1 : 0;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (name.size() > 8 && name.compare(name.size() - 8, 8, ".emr.npy") == 0 && name[0] != '.')
+    const auto ends_with = [&](const std::string& suffix) {
+      return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    // The candidates too: a continued run without transitions has none, and would leave them.
+    if ((ends_with(".emr.npy") || ends_with(".transition_candidates.npy")) && name[0] != '.')
       removed += fs::remove(it->path(), ec) ? 1 : 0;
   }
   for (const char* folder : {"roc", "plots"}) {
@@ -339,12 +350,47 @@ void FeatureTableFiles::add_row(std::size_t d, const Eigen::VectorXd& vector) {
   table.writer->append(row.data());
 }
 
-void FeatureTableFiles::commit() {
+void FeatureTableFiles::finish() {
   for (std::size_t d = 0; d < names_.size(); ++d) {
     Table& table = *tables_[d];
     const std::string path = (std::filesystem::path(directory_) / (names_[d] + ".features.npy")).string();
-    if (table.writer) table.writer->commit();
-    else write_npy(path, MatrixXfRowMajor(table.rows_before, 0));  // no frame described: N x 0
+    if (!table.writer) {  // no frame described: N x 0
+      table.writer = std::make_unique<NpyRowWriter>(path, 0);
+      for (; table.rows_before > 0; --table.rows_before) table.writer->append(nullptr);
+    }
+    table.writer->finish();
+  }
+}
+
+void FeatureTableFiles::commit() {
+  finish();
+  for (const auto& table : tables_) table->writer->commit();
+}
+
+StagingDirectory::StagingDirectory(const std::string& directory)
+    : directory_(directory),
+      path_((std::filesystem::path(directory) / (".staging.tmp." + std::to_string(::getpid()))).string()) {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+  if (!std::filesystem::create_directory(path_, ec) || ec)
+    throw OutputError("cannot create " + path_ + (ec ? ": " + ec.message() : std::string()));
+}
+
+StagingDirectory::~StagingDirectory() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+void StagingDirectory::move_into_place() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> files;
+  for (fs::directory_iterator it(path_, ec), end; !ec && it != end; it.increment(ec)) files.push_back(it->path());
+  if (ec) throw OutputError("cannot list " + path_ + ": " + ec.message());
+  for (const fs::path& file : files) {
+    const fs::path target = fs::path(directory_) / file.filename();
+    fs::rename(file, target, ec);
+    if (ec) throw OutputError("cannot move " + file.string() + " to " + target.string() + ": " + ec.message());
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -44,15 +45,22 @@ class FrameSource {
     // A continued run goes on numbering each clip's frames, in the units its first frame fixed.
     const RunContinuation& earlier = *config.continuation;
     for (const FrameRecord& frame : earlier.frames) frames_in_clip_[frame.clip] = frame.frame_in_clip + 1;
+    reference_frame_ = earlier.reference_frame;
     if (earlier.first_frame_path.empty()) return;  // no frame of it read
     LoadedMesh loaded =
         config.read_frame ? config.read_frame(earlier.first_frame_path) : read_mesh(earlier.first_frame_path);
     run_ = RunContext::from_first_frame(loaded.mesh, config.up_axis);
     const RunReference& now = run_->reference();
     if (now.length != earlier.reference.length || now.first_frame_extent != earlier.reference.first_frame_extent) {
+      const auto extent = [](const Eigen::Vector3d& e) {
+        std::ostringstream text;
+        text << std::setprecision(17) << e.x() << " x " << e.y() << " x " << e.z();
+        return text.str();
+      };
       std::ostringstream message;
-      message << std::setprecision(17) << "the run's first frame has changed since " << earlier.source
-              << " was run: its reference length is " << now.length << ", the run recorded " << earlier.reference.length;
+      message << std::setprecision(17) << "the frame that fixed the run's units has changed since " << earlier.source
+              << " was run: its reference length is " << now.length << " and its extent " << extent(now.first_frame_extent)
+              << ", the run recorded " << earlier.reference.length << " and " << extent(earlier.reference.first_frame_extent);
       throw InputError(earlier.first_frame_path, 0, message.str());
     }
   }
@@ -64,6 +72,10 @@ class FrameSource {
         if (!path.empty() && path.back() == '\r') path.pop_back();
         if (path.empty()) continue;
         clip = default_clip_name(path);
+        if (config_.continuation && !config_.continuation->takes(path, clip)) {
+          ++skipped_;  // a frame the continued run has
+          continue;
+        }
         return true;
       }
       return false;
@@ -93,6 +105,7 @@ class FrameSource {
         if (!(face_areas(loaded.mesh).sum() > 0.0))
           throw InputError(path, 0, "the surface has zero area: no length unit for the run");
         run_ = RunContext::from_first_frame(loaded.mesh, config_.up_axis);
+        reference_frame_ = static_cast<long>(index);
       }
       work->run = run_;
       work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
@@ -113,12 +126,16 @@ class FrameSource {
   }
 
   RunReference reference() const { return run_ ? run_->reference() : RunReference{}; }
+  long reference_frame() const { return reference_frame_; }
+  std::size_t skipped() const { return skipped_; }
 
  private:
   const RunConfig& config_;
   std::size_t next_ = 0;
   std::map<std::string, std::size_t> frames_in_clip_;
   std::shared_ptr<const RunContext> run_;
+  long reference_frame_ = -1;
+  std::size_t skipped_ = 0;
 };
 
 void compute_descriptors(FrameWork& work, const RunConfig& config) {
@@ -235,16 +252,18 @@ class SimilarityAccumulator {
 
   bool closed() const { return closed_; }
 
-  /// The state after a finished run's frames, as if they had just been appended.
-  void take_earlier(const RunContinuation& earlier) {
+  /// The state after a finished run's frames, as if they had just been appended. Moves the
+  /// vectors, matrices and lists out of \p earlier, so that they are held once.
+  void take_earlier(RunContinuation& earlier) {
     const std::size_t count = config_.descriptors.size();
     if (earlier.vectors.size() != count || (searches_.empty() ? earlier.distances.size() : earlier.neighbors.size()) != count)
       throw std::logic_error("RunContinuation: one entry per descriptor");
-    result_.frames = earlier.frames;
+    result_.frames = std::move(earlier.frames);
+    earlier.frames.clear();
     result_.failed_frames = earlier.failed_frames;
-    earlier_frames_ = earlier.frames.size();
+    earlier_frames_ = result_.frames.size();
     earlier_failed_ = earlier.failed_frames;
-    for (const FrameRecord& frame : earlier.frames) {
+    for (const FrameRecord& frame : result_.frames) {
       if (frame.matrix_row < 0) continue;
       ++next_row_;
       row_clips_.push_back(frame.clip);
@@ -252,7 +271,8 @@ class SimilarityAccumulator {
       for (const DescriptorFailure& failure : frame.descriptor_failures) ++result_.descriptor_failed_frames[failure.descriptor];
     }
     for (std::size_t d = 0; d < count; ++d) {
-      const std::vector<Eigen::VectorXd>& vectors = earlier.vectors[d];
+      std::vector<Eigen::VectorXd> vectors = std::move(earlier.vectors[d]);
+      earlier.vectors[d].clear();
       if (vectors.size() != next_row_) throw std::logic_error("RunContinuation: one vector per matrix row");
       for (const Eigen::VectorXd& v : vectors)
         if (v.size() > 0) {
@@ -266,20 +286,23 @@ class SimilarityAccumulator {
           for (const Eigen::VectorXd& v : vectors)
             keys.push_back(v.size() > 0 ? descriptor.distance_bound_key(v) : Eigen::VectorXd());
         const bool outside = static_cast<int>(d) == config_.transition_descriptor;
-        searches_[d].restore(vectors, std::move(keys), earlier.neighbors[d].rows,
+        searches_[d].restore(std::move(vectors), std::move(keys), earlier.neighbors[d].rows,
                              outside ? &earlier.transition_candidates : nullptr, earlier.neighbors[d].pairs,
                              earlier.neighbors[d].exact_pairs, earlier.source);
+        earlier.neighbors[d] = NeighborLists{};
         continue;
       }
-      const MatrixXfRowMajor& matrix = earlier.distances[d];
+      MatrixXfRowMajor matrix = std::move(earlier.distances[d]);
+      earlier.distances[d] = MatrixXfRowMajor();
       if (static_cast<std::size_t>(matrix.rows()) != next_row_ || matrix.cols() != matrix.rows())
         throw std::logic_error("RunContinuation: an N x N matrix per descriptor");
       for (std::size_t i = 0; i < next_row_; ++i) {
         const auto row = static_cast<Eigen::Index>(i);
         rows_[d].emplace_back(matrix.row(row).data(), matrix.row(row).data() + i);
       }
-      features_[d] = vectors;
+      features_[d] = std::move(vectors);
     }
+    earlier.transition_candidates = MatrixXiRowMajor();
   }
 
   /// Assembles the symmetric matrices and feature tables.
@@ -332,6 +355,30 @@ class SimilarityAccumulator {
 
 }  // namespace
 
+namespace {
+std::string absolute_path(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::absolute(path, ec).lexically_normal().string();
+}
+}  // namespace
+
+void RunContinuation::index_frames() {
+  for (const FrameRecord& frame : frames) {
+    frame_files_.insert(absolute_path(frame.path));
+    directory_clips_.emplace(std::filesystem::path(absolute_path(frame.path)).parent_path().string(), frame.clip);
+  }
+}
+
+bool RunContinuation::takes(const std::string& path, std::string& clip) const {
+  const std::string file = absolute_path(path);
+  if (frame_files_.count(file)) return false;
+  if (clip == default_clip_name(path))
+    if (const auto it = directory_clips_.find(std::filesystem::path(file).parent_path().string());
+        it != directory_clips_.end())
+      clip = it->second;
+  return true;
+}
+
 RunResult run_sequence(const RunConfig& config) {
   if (config.descriptors.empty()) throw OptionError("no descriptors selected");
   if (config.neighbors < 0) throw OptionError("neighbors must be 0 (dense matrices) or positive");
@@ -347,11 +394,11 @@ RunResult run_sequence(const RunConfig& config) {
   for (const auto& descriptor : config.descriptors) result.descriptor_names.emplace_back(descriptor->name());
   const auto start = Clock::now();
   ProgressLine progress(config.show_progress, config.path_stream ? 0 : config.frame_paths.size());
-  FrameSource source(config);
-  SimilarityAccumulator accumulator(config, result, progress);
   const std::size_t earlier_frames = config.continuation ? config.continuation->frames.size() : 0;
+  FrameSource source(config);
+  SimilarityAccumulator accumulator(config, result, progress);  // takes the continuation's contents
   std::atomic<bool> closed{false};
-  std::size_t next_index = config.continuation ? config.continuation->frames.size() : 0;
+  std::size_t next_index = earlier_frames;
 
   tbb::flow::graph graph;
   tbb::flow::input_node<FramePtr> reader(graph, [&](tbb::flow_control& control) -> FramePtr {
@@ -390,6 +437,8 @@ RunResult run_sequence(const RunConfig& config) {
   accumulator.finish();
   progress.finish();
   result.reference = source.reference();
+  result.reference_frame = source.reference_frame();
+  result.frames_already_in_run = source.skipped();
   result.interrupted = config.stop_requested && config.stop_requested->load();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;

@@ -135,7 +135,53 @@ TEST_CASE("appending refuses other settings, a missing run and a changed first f
   test::write_text(paths[0], scaled);
   CHECK(test::run_cli(more, &log) == 1);
   CHECK_THAT(log, Contains(paths[0]));
-  CHECK_THAT(log, Contains("the run's first frame has changed"));
+  CHECK_THAT(log, Contains("the frame that fixed the run's units has changed"));
   CHECK(test::read_text(run + "/run.json") == before);
   CHECK(fs::exists(run + "/d2.npy"));
+}
+
+TEST_CASE("a run continued from another directory keeps its clips, and standard input skips what it has") {
+  const fs::path home = fs::current_path();
+  const std::string base = test::fresh_directory("cli-append-cwd");
+  fs::create_directories(base + "/walk");
+  const auto paths = test::write_breathing_sequence(base + "/walk", 8);
+  std::vector<std::string> relative;
+  for (const std::string& path : paths) relative.push_back("walk/" + fs::path(path).filename().string());
+  fs::current_path(base);
+  const std::string options = descriptors + " --on-error skip";
+  REQUIRE(test::run_cli(joined(relative, 0, 8) + " -o whole" + options) == 0);
+  REQUIRE(test::run_cli(joined(relative, 0, 5) + " -o part" + options) == 0);
+  fs::current_path(home);
+  // From elsewhere, with absolute paths: the clip is still "walk", its frames numbered on.
+  std::string log;
+  REQUIRE(test::run_cli(joined(paths, 5, 8) + " -o " + base + "/part" + options + " --append", &log) == 0);
+  const auto part = frames_without_timings(base + "/part"), whole = frames_without_timings(base + "/whole");
+  REQUIRE(part.size() == whole.size());
+  for (std::size_t k = 0; k < part.size(); ++k) {
+    INFO("frame " << k);
+    CHECK(part[k][2] == whole[k][2]);  // clip
+    CHECK(part[k][3] == whole[k][3]);  // frame_in_clip
+    CHECK(fs::path(part[k][1]).filename() == fs::path(whole[k][1]).filename());
+  }
+  CHECK(same_array(read_npy(base + "/part/d2.npy"), read_npy(base + "/whole/d2.npy")));
+  CHECK(test::read_text(base + "/part/transitions.csv") == test::read_text(base + "/whole/transitions.csv"));
+  // Paths on standard input that the run has are skipped as well.
+  std::string list;
+  for (const std::string& path : paths) list += path + "\n";
+  test::write_text(base + "/list.txt", list);
+  REQUIRE(test::run_cli("- -o " + base + "/part" + options + " --append < " + base + "/list.txt", &log) == 0);
+  CHECK_THAT(log, Contains("8 of the frames streamed are already in"));
+  CHECK(frames_without_timings(base + "/part").size() == 8);
+  for (const auto& entry : fs::directory_iterator(base + "/part")) CHECK(entry.path().filename().string()[0] != '.');
+}
+
+TEST_CASE("a run that stopped at a frame it could not read is not continued") {
+  const std::string frames = test::fresh_directory("cli-append-stopped-frames");
+  auto paths = test::write_breathing_sequence(frames, 5);
+  test::write_text(paths[2], "v 0 0 0\nf 1 2 3\n");
+  const std::string run = test::fresh_directory("cli-append-stopped");
+  std::string log;
+  REQUIRE(test::run_cli(joined(paths, 0, 4) + " -o " + run + descriptors, &log) == 1);  // --on-error fail
+  CHECK(test::run_cli(joined(paths, 4, 5) + " -o " + run + descriptors + " --append", &log) == 2);
+  CHECK_THAT(log, Contains("stopped at a frame that could not be read"));
 }

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "seqsim/geometry/primitives.hpp"
+#include "seqsim/io/npy.hpp"
 #include "seqsim/io/obj_writer.hpp"
 #include "test_support.hpp"
 
@@ -277,6 +278,36 @@ TEST_CASE("a full disk gives a clear error and leaves no torn file under a final
       CHECK((text.find("(30, 30)") != std::string::npos || text.find("(30, 64)") != std::string::npos));
     }
   }
+}
+
+TEST_CASE("a continued run that fills the disk leaves the earlier run as it was") {
+  const std::string frames = test::fresh_directory("full-disk-append-frames");
+  const auto paths = test::write_breathing_sequence(frames, 60);
+  const std::string mount_point = test::fresh_directory("full-disk-append");
+  const SmallFileSystem disk(mount_point, "64k");
+  if (!disk.mounted) {
+    WARN("cannot mount a tmpfs here (not root?): full-disk case not run");
+    return;
+  }
+  std::string first, rest, log;
+  for (std::size_t k = 0; k < paths.size(); ++k) (k < 10 ? first : rest) += " " + paths[k];
+  const std::string options = " -q -d d2,d1 --param d2.samples=20000,d1.samples=20000";
+  const std::string run = mount_point + "/out";
+  REQUIRE(cli(first + " -o " + run + options, log) == 0);  // 9 files, a 4 kB page each
+  const std::string before = test::read_text(run + "/run.json");
+  std::vector<std::string> names_before;
+  for (const auto& entry : fs::directory_iterator(run)) names_before.push_back(entry.path().filename().string());
+  // 60 frames' tables and matrices (about 60 kB, 16 pages) and the rest do not fit beside them.
+  CHECK(cli(rest + " -o " + run + options + " --append", log) == 1);
+  CHECK_THAT(log, Contains("No space left on device"));
+  CHECK(test::read_text(run + "/run.json") == before);
+  std::vector<std::string> names_after;
+  for (const auto& entry : fs::directory_iterator(run)) names_after.push_back(entry.path().filename().string());
+  std::sort(names_before.begin(), names_before.end());
+  std::sort(names_after.begin(), names_after.end());
+  CHECK(names_after == names_before);  // no temporary, no staging folder left
+  CHECK(read_npy(run + "/d2.npy").rows() == 10);
+  CHECK(read_npy(run + "/d2.features.npy").rows() == 10);
 }
 
 TEST_CASE("a read-only output place is refused before any frame is read, naming it") {

@@ -23,7 +23,11 @@ class AtomicFile {
   /// Replaces \p size bytes already written at \p offset (a header completed at the end), after
   /// flushing the stream. \throw OutputError with the system's reason.
   void overwrite(std::uint64_t offset, const char* data, std::size_t size);
-  /// Flushes, closes and renames onto the final path. \throw OutputError on any failure, with
+  /// Flushes and closes the temporary file without renaming it: after it, only commit()'s rename
+  /// is left, so a caller can complete several files before it renames any.
+  /// \throw OutputError as commit().
+  void finish();
+  /// Flushes, closes (unless finish() did) and renames onto the final path. \throw OutputError on any failure, with
   /// the system's reason (a full disk: "No space left on device").
   void commit();
 
@@ -34,6 +38,7 @@ class AtomicFile {
   std::unique_ptr<Buffer> buffer_;
   std::ostream stream_;
   bool committed_ = false;
+  bool finished_ = false;
 };
 
 /// Writes \p content to \p path atomically.

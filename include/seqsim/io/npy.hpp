@@ -37,12 +37,16 @@ class NpyRowWriter {
   void append(const float* row);
   Eigen::Index rows() const { return rows_; }
   Eigen::Index cols() const { return cols_; }
-  /// \throw OutputError with the system's reason (a full disk: "No space left on device").
+  /// Completes the temporary file (the shape in its header) without renaming it; no row may
+  /// follow. \throw OutputError with the system's reason (a full disk: "No space left on device").
+  void finish();
+  /// finish() unless done, then renames into place. \throw OutputError.
   void commit();
 
  private:
   std::unique_ptr<AtomicFile> file_;
   Eigen::Index cols_ = 0, rows_ = 0;
+  bool finished_ = false;
 };
 
 /// Reads a 2-D '<f4' or '<f8' NPY file in C order (the files seqsim writes, and numpy's defaults).

@@ -34,7 +34,8 @@ std::size_t prepare_output_directory(const std::string& directory, bool keep_ear
 /// Before a continued run replaces its files: removes run.json first (until the new one is
 /// written the directory is not a finished run), then what eval, transitions and plot derived
 /// from the earlier frames (transitions, eval.json, groundtruth.npy, NAME.emr.npy, roc/,
-/// plots/). \return how many files and folders were removed.
+/// plots/) and the transition candidates (NAME.transition_candidates.npy, which a continued run
+/// without transitions would not replace). \return how many files and folders were removed.
 std::size_t remove_derived_outputs(const std::string& directory);
 
 /// The feature tables <descriptor>.features.npy of a run, written a row at a time while it goes
@@ -48,7 +49,10 @@ class FeatureTableFiles {
   /// The next row of descriptor \p d: \p vector, or NaN where it is empty (a frame the
   /// descriptor could not describe). \throw OutputError when the file cannot be created.
   void add_row(std::size_t d, const Eigen::VectorXd& vector);
-  /// Writes every table into place. \throw OutputError.
+  /// Completes every table in its temporary file, renaming none (the tables of descriptors that
+  /// described no frame, N x 0, are written to their temporaries too). \throw OutputError.
+  void finish();
+  /// finish(), then renames every table into place. \throw OutputError.
   void commit();
 
  private:
@@ -56,6 +60,25 @@ class FeatureTableFiles {
   std::string directory_;
   std::vector<std::string> names_;
   std::vector<std::unique_ptr<Table>> tables_;
+};
+
+/// A fresh folder ".staging.tmp.PID" in \p directory, where a run's files are written before any
+/// replaces a file of the directory (and which a killed run leaves for the next run to remove);
+/// removed with what is left in it when destroyed.
+class StagingDirectory {
+ public:
+  /// \throw OutputError when it cannot be created.
+  explicit StagingDirectory(const std::string& directory);
+  ~StagingDirectory();
+  StagingDirectory(const StagingDirectory&) = delete;
+  StagingDirectory& operator=(const StagingDirectory&) = delete;
+  const std::string& path() const { return path_; }
+  /// Renames every file in it into the directory, replacing files of the same name.
+  /// \throw OutputError naming the file that could not be moved.
+  void move_into_place();
+
+ private:
+  std::string directory_, path_;
 };
 
 /// Creates \p directory if needed and writes all outputs: write_run_tables, then write_run_json.

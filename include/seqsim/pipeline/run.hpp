@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <functional>
 #include <istream>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -80,8 +82,9 @@ struct RunConfig {
   /// When set, the run continues this finished one (`seqsim --append`): frames_paths are its
   /// further frames, numbered after its frames, and the result covers both, as one run over all
   /// of them in that order would (the same seeds, units, matrices and lists). The caller checks
-  /// that the settings are the ones it ran with.
-  std::shared_ptr<const RunContinuation> continuation;
+  /// that the settings are the ones it ran with. run_sequence takes its frames, vectors,
+  /// matrices and lists (moves them out), so that they are held once.
+  std::shared_ptr<RunContinuation> continuation;
 };
 
 /// A descriptor that could not describe a frame that read well: its matrices hold NaN in the
@@ -116,6 +119,7 @@ struct RunContinuation {
   /// units it gave, to check that it is unchanged.
   std::string first_frame_path;
   RunReference reference;
+  long reference_frame = -1;
   /// Per descriptor, in RunConfig::descriptors order: the vectors of its matrix rows (empty
   /// where the descriptor could not describe the frame).
   std::vector<std::vector<Eigen::VectorXd>> vectors;
@@ -127,6 +131,18 @@ struct RunContinuation {
   MatrixXiRowMajor transition_candidates;
   std::size_t failed_frames = 0;
   std::string source;  ///< the run directory, for messages
+
+  /// Indexes the frames' files and clips for takes(); call once frames is filled.
+  void index_frames();
+  /// Whether a further frame \p path is new to the run (false for a file it has, however the path
+  /// is written). When \p clip is the clip of the path's directory (default_clip_name), it
+  /// becomes the clip of the run's frames from that directory, if any, so a clip goes on
+  /// whatever the current directory.
+  bool takes(const std::string& path, std::string& clip) const;
+
+ private:
+  std::set<std::string> frame_files_;                   // absolute, normalised
+  std::map<std::string, std::string> directory_clips_;  // absolute directory -> clip
 };
 
 struct RunResult {
@@ -151,7 +167,10 @@ struct RunResult {
   std::vector<Eigen::Index> feature_dimensions;
   /// Per descriptor: how many frames it could not describe.
   std::vector<std::size_t> descriptor_failed_frames;
-  RunReference reference;  ///< the run's units, from its first good frame
+  RunReference reference;  ///< the run's units, from its first frame that read
+  long reference_frame = -1;  ///< that frame's index; -1 when no frame read
+  /// A continued run's streamed paths that the earlier run had, skipped.
+  std::size_t frames_already_in_run = 0;
   double wall_seconds = 0.0;
   /// Wall time in the serial last stage: the distances to earlier frames, or the neighbour
   /// searches (which run parallel loops inside it).
