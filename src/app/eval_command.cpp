@@ -44,6 +44,7 @@ std::string usage_text(const po::options_description& options) {
 int eval_command(const std::vector<std::string>& args) {
   po::options_description options("Options");
   EvaluationOptions config;
+  long long sample_pairs = 0;
   std::string up, classes, rerank, reference;
   double threshold = 0.0, threshold_ratio = default_similarity_ratio;
   ManifoldRankingOptions emr;
@@ -66,7 +67,7 @@ int eval_command(const std::vector<std::string>& args) {
       ("emr-anchors", po::value(&emr.anchors)->default_value(emr.anchors), "EMR: anchor frames (k-medoids++), at most the frames")
       ("emr-nearest", po::value(&emr.nearest_anchors)->default_value(emr.nearest_anchors), "EMR: nearest anchors per frame")
       ("emr-alpha", po::value(&emr.alpha)->default_value(emr.alpha), "EMR: ranking propagation alpha in (0, 1)")
-      ("sample-pairs", po::value(&config.sample_pairs)->default_value(config.sample_pairs)->value_name("S"),
+      ("sample-pairs", po::value(&sample_pairs)->default_value(static_cast<long long>(config.sample_pairs))->value_name("S"),
        "a --neighbors run: ground truth of S distinct pairs drawn uniformly (all pairs when there are no more), "
        "on which the ROC numbers are estimated with bootstrap intervals, and of every listed pair, on which the "
        "lists are scored")
@@ -89,6 +90,11 @@ int eval_command(const std::vector<std::string>& args) {
   if (vm.count("threshold") && !vm["threshold-ratio"].defaulted())
     throw OptionError("eval: give --threshold or --threshold-ratio, not both");
 
+  if (sample_pairs < 1 || sample_pairs > 1'000'000'000'000LL)
+    throw OptionError("eval: --sample-pairs must be in [1, 1e12], not " + std::to_string(sample_pairs));
+  config.sample_pairs = static_cast<std::size_t>(sample_pairs);
+  if (config.bootstrap_resamples < 1 || config.bootstrap_resamples > 100000)
+    throw OptionError("eval: --bootstrap must be in [1, 100000], not " + std::to_string(config.bootstrap_resamples));
   if (vm.count("up")) config.up = parse_axis(up);
   if (vm.count("threshold")) config.threshold = threshold;
   config.threshold_ratio = threshold_ratio;

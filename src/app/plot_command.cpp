@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -51,7 +52,12 @@ std::string python_interpreter() {
 /// or empty for a dense run (and for a frame out of range, which plot.py reports).
 std::string neighbor_run_curves(const std::string& directory, int frame, const std::string& only) {
   namespace fs = std::filesystem;
-  const RunIndex run = read_run_index(directory);
+  RunIndex run;
+  try {
+    run = read_run_index(directory);
+  } catch (const InputError&) {
+    return {};  // not a finished run: plot.py says what is wrong with it
+  }
   if (run.descriptors.empty() || !run.descriptors.front().matrix.empty()) return {};
   const std::size_t n = run.rows();
   if (frame < 0 || static_cast<std::size_t>(frame) >= n) return {};
@@ -68,7 +74,7 @@ std::string neighbor_run_curves(const std::string& directory, int frame, const s
   for (std::size_t c = 0; c < chosen.size(); ++c) {
     const std::vector<double> curve = distances(chosen[c], to_frame), step = distances(chosen[c], steps);
     for (std::size_t j = 0; j < n; ++j) curves(static_cast<Eigen::Index>(2 * c), static_cast<Eigen::Index>(j)) =
-        j == static_cast<std::size_t>(frame) ? 0.0f : static_cast<float>(curve[j]);
+        j == static_cast<std::size_t>(frame) && !std::isnan(curve[j]) ? 0.0f : static_cast<float>(curve[j]);
     for (std::size_t k = 0; k + 1 < n; ++k)
       curves(static_cast<Eigen::Index>(2 * c + 1), static_cast<Eigen::Index>(k)) = static_cast<float>(step[k]);
   }
