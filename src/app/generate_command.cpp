@@ -1,10 +1,12 @@
 // `seqsim generate`: options -> SyntheticSequenceParameters -> SyntheticSequence -> OBJ frames.
 
 #include <boost/program_options.hpp>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "commands.hpp"
@@ -53,6 +55,7 @@ int generate_library(SyntheticSequenceParameters parameters, bool every_motion, 
   const std::uint64_t first_seed = parameters.seed;
   std::size_t frames = 0;
   long vertices = 0;
+  std::set<std::string> written;
   for (int k = 0; k < clips; ++k) {
     parameters.motion = motions[static_cast<std::size_t>(k) % motions.size()];
     parameters.seed = first_seed == 0 ? 0 : first_seed + static_cast<std::uint64_t>(k);
@@ -61,10 +64,32 @@ int generate_library(SyntheticSequenceParameters parameters, bool every_motion, 
     std::snprintf(number, sizeof number, "%04d", k);
     // A file motion's clip is named after its file.
     const std::string motion_name = std::filesystem::path(parameters.motion).stem().string();
-    frames += write_sequence(sequence, (std::filesystem::path(directory) / (number + ("-" + motion_name))).string()).size();
+    const std::string clip = number + ("-" + motion_name);
+    frames += write_sequence(sequence, (std::filesystem::path(directory) / clip).string()).size();
+    written.insert(clip);
     vertices = static_cast<long>(sequence.rest_mesh().V.rows());
   }
+  // Clips of an earlier, longer or other library in DIR (NNNN-NAME folders of frame files only)
+  // are removed, so that the directory holds exactly this library, as a sequence's does.
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(directory, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::size_t digits = 0;
+    while (digits < name.size() && std::isdigit(static_cast<unsigned char>(name[digits]))) ++digits;
+    if (!it->is_directory() || digits < 4 || digits + 1 >= name.size() || name[digits] != '-' || written.count(name)) continue;
+    bool frames_only = true;
+    for (fs::directory_iterator f(it->path(), ec), fend; !ec && f != fend; f.increment(ec)) {
+      const std::string file = f->path().filename().string();
+      frames_only = frames_only && f->is_regular_file() && file.rfind("frame_", 0) == 0 && f->path().extension() == ".obj";
+    }
+    if (frames_only && !ec) stale.push_back(it->path());
+  }
+  for (const fs::path& clip : stale) fs::remove_all(clip, ec);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!quiet && !stale.empty())
+    std::fprintf(stderr, "seqsim generate: removed %zu clips of an earlier library in %s\n", stale.size(), directory.c_str());
   if (!quiet)
     std::fprintf(stderr, "seqsim generate: %d clips (%zu motions), %zu frames, %ld vertices, %.2f s -> %s\n", clips,
                  motions.size(), frames, vertices, seconds, directory.c_str());

@@ -81,4 +81,12 @@ TEST_CASE("seqsim generate --clips writes a motion library: motions cycle and se
   CHECK(test::read_text(base + "/lib/0000-walk/frame_0001.obj") != test::read_text(base + "/one/frame_0001.obj"));
   CHECK(read_mesh(base + "/lib/0001-jump/frame_0000.obj").mesh.F == read_mesh(base + "/one/frame_0000.obj").mesh.F);
   CHECK(test::run_cli("generate --clips -1 -o " + base + "/bad", &output) == 2);
+  // A smaller library into the same directory leaves exactly its own clips (others' files kept).
+  test::write_text(base + "/lib/notes.txt", "mine\n");
+  REQUIRE(test::run_cli("generate --clips 1 -m jump -n 2 --vertices 1000 -o " + base + "/lib", &output) == 0);
+  CHECK(output.find("removed 3 clips of an earlier library") != std::string::npos);
+  CHECK(std::filesystem::exists(base + "/lib/0000-jump/frame_0001.obj"));
+  CHECK_FALSE(std::filesystem::exists(base + "/lib/0000-walk"));
+  CHECK_FALSE(std::filesystem::exists(base + "/lib/0002-walk"));
+  CHECK(std::filesystem::exists(base + "/lib/notes.txt"));
 }
