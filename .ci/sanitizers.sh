@@ -2,10 +2,12 @@
 # The sanitizer and fuzz jobs of CI, run by .ci/run after the Release build and tests:
 #   asan  build everything with -DSEQSIM_SANITIZE=address,undefined, run the whole test suite
 #   fuzz  build the libFuzzer harnesses in fuzz/ and run each for FUZZ_SECONDS (default 60)
-#   tsan  build with -DSEQSIM_SANITIZE=thread, run the pipeline, descriptors and geometry tests.
-#         Not run by default: Debian's oneTBB is not built with TSan, so TSan cannot see the fork and
-#         join of a parallel_for and reports every value passed into or out of one as a race
-#         (docs/reliability.md). Run it by name.
+#   tsan  build Debian's oneTBB source (apt-get source onetbb, the version the project links) with
+#         -fsanitize=thread into build-tbb-tsan/ (once), then seqsim with -DSEQSIM_SANITIZE=thread
+#         against it, and run the pipeline, descriptors and geometry tests. Without a TSan-built
+#         oneTBB, TSan cannot see the fork and join of a parallel_for and reports every value passed
+#         into or out of one as a race (docs/reliability.md). Not run by default (its cost, in
+#         docs/reliability.md, does not fit CI's 90 minutes beside the others); run it by name.
 #     bash .ci/sanitizers.sh [asan] [fuzz] [tsan]     (no argument: asan, then fuzz)
 # Each job builds in its own directory (build-asan, build-tsan, build-fuzz) and prints its wall
 # time. Installs what it needs on Debian 12 (as root or with sudo). Costs and reasons:
@@ -65,8 +67,33 @@ asan() {
   ctest --test-dir build-asan --output-on-failure -j"$cores"
 }
 
+# oneTBB from Debian's source package, built with ThreadSanitizer, installed in build-tbb-tsan/.
+tsan_tbb() {
+  local prefix=$PWD/build-tbb-tsan
+  [ -f "$prefix/lib/cmake/TBB/TBBConfig.cmake" ] && return 0
+  local sudo="" src
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  src=$(mktemp -d)
+  if ! grep -rqs "^Types:.*deb-src" /etc/apt/sources.list.d/ && ! grep -qs "^deb-src" /etc/apt/sources.list; then
+    # The source lines of Debian's own repositories, beside their binary lines.
+    sed 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources | $sudo tee /etc/apt/sources.list.d/seqsim-deb-src.sources > /dev/null
+    $sudo apt-get update -qq
+  fi
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends dpkg-dev > /dev/null
+  (cd "$src" && apt-get source -qq onetbb > /dev/null 2>&1)
+  cmake -S "$src"/onetbb-*/ -B "$src/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTBB_SANITIZE=thread -DTBB_TEST=OFF \
+    -DTBB_EXAMPLES=OFF -DTBBMALLOC_BUILD=OFF -DTBB_STRICT=OFF -DCMAKE_INSTALL_PREFIX="$prefix" > "$src/configure.log"
+  cmake --build "$src/build" -j"$cores" > "$src/build.log"
+  cmake --install "$src/build" > /dev/null
+  rm -rf "$src"
+}
+
 tsan() {
-  configure build-tsan thread
+  tsan_tbb
+  [ -f build-tsan/CMakeCache.txt ] || cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DSEQSIM_SANITIZE=thread -DSEQSIM_BUILD_BENCH=OFF \
+    -DSEQSIM_BUILD_PYTHON=OFF -DCMAKE_PREFIX_PATH="$PWD/build-tbb-tsan" > build-tsan.configure.log 2>&1 ||
+    { cat build-tsan.configure.log; return 1; }
   cmake --build build-tsan -j"$cores" --target pipeline_tests descriptors_tests geometry_tests
   ctest --test-dir build-tsan --output-on-failure -j"$cores" -R '^(pipeline|descriptors|geometry):'
 }
