@@ -82,8 +82,8 @@ tsan_tbb() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends dpkg-dev > /dev/null
   (cd "$src" && apt-get source -qq onetbb > /dev/null 2>&1)
   cmake -S "$src"/onetbb-*/ -B "$src/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTBB_SANITIZE=thread -DTBB_TEST=OFF \
-    -DTBB_EXAMPLES=OFF -DTBBMALLOC_BUILD=OFF -DTBB_STRICT=OFF -DCMAKE_INSTALL_PREFIX="$prefix" > "$src/configure.log"
-  cmake --build "$src/build" -j"$cores" > "$src/build.log"
+    -DTBB_EXAMPLES=OFF -DTBBMALLOC_BUILD=OFF -DTBB_STRICT=OFF -DCMAKE_INSTALL_PREFIX="$prefix" > "$src/configure.log" 2>&1 || { tail -n 40 "$src/configure.log"; return 1; }
+  cmake --build "$src/build" -j"$cores" > "$src/build.log" 2>&1 || { tail -n 40 "$src/build.log"; return 1; }
   cmake --install "$src/build" > /dev/null
   rm -rf "$src"
 }
