@@ -2,9 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/registry.hpp"
+#include "seqsim/io/run_directory.hpp"
+#include "seqsim/output/run_features.hpp"
 
 namespace po = boost::program_options;
 
@@ -90,6 +95,65 @@ std::string find_and_write_neighbor_transitions(const std::string& directory, co
   return transition_summary(transitions, name) + " (among each frame's " +
          std::to_string(result.transition_candidates.rows.cols()) +
          " nearest frames outside its playback band)";
+}
+
+RunTransitions run_directory_transitions(const RunDirectory& run, const TransitionOptions& options, std::string* driver,
+                                         std::string* among) {
+  const auto descriptors = transition_descriptors(options, run.descriptor_names);
+  driver->clear();
+  for (const auto& d : descriptors) *driver += (driver->empty() ? "" : "+") + d.name;
+  if (!run.neighbor_lists)
+    return compute_run_transitions(run.descriptor_names, run.matrices, run.layout, descriptors, options.parameters);
+  // A --neighbors run: the candidates it collected for one descriptor, in its playback band.
+  if (descriptors.size() != 1)
+    throw OptionError(run.directory + " has neighbour lists: transitions are searched with one descriptor, and "
+                      "--transition-descriptor names " + std::to_string(descriptors.size()));
+  const std::string& name = descriptors.front().name;
+  const std::size_t d = static_cast<std::size_t>(
+      std::find(run.descriptor_names.begin(), run.descriptor_names.end(), name) - run.descriptor_names.begin());
+  const RunIndex index = read_run_index(run.directory);
+  std::ifstream in(index.run_json_path, std::ios::binary);
+  const nlohmann::json document = nlohmann::json::parse(in, nullptr, false);
+  const nlohmann::json entry =
+      document.is_object() && document.contains("descriptors") && document["descriptors"].is_array() &&
+              d < document["descriptors"].size()
+          ? document["descriptors"][d]
+          : nlohmann::json();
+  if (!entry.is_object() || !entry.contains("transition_candidates") || !entry["transition_candidates"].is_string())
+    throw OptionError(run.directory + " has neighbour lists and kept no transition candidates for " + name +
+                      " (run with --no-transitions or another --transition-descriptor): rerun it with " +
+                      "--transition-descriptor " + name);
+  const int band = options.parameters.min_gap_frames();
+  if (entry.value("transition_min_gap_frames", -1) != band)
+    throw OptionError(run.directory + " kept its transition candidates outside a playback band of " +
+                      std::to_string(entry.value("transition_min_gap_frames", -1)) + " frames; --min-gap x --fps gives " +
+                      std::to_string(band) + ": keep the run's band, or rerun it with this one");
+  const std::string file = entry["transition_candidates"].get<std::string>();
+  if (file.empty() || file.find('/') != std::string::npos || file[0] == '.')
+    throw InputError(index.run_json_path, 0, "transition_candidates must name a file inside the run directory");
+  const MatrixXiRowMajor rows = read_npy_int32((std::filesystem::path(run.directory) / file).string());
+  if (static_cast<std::size_t>(rows.rows()) != index.rows())
+    throw InputError(file, 0, std::to_string(rows.rows()) + " rows, but the run has " + std::to_string(index.rows()));
+  std::vector<std::pair<int, int>> candidates;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i)
+    for (Eigen::Index c = 0; c < rows.cols(); ++c) {
+      const std::int32_t j = rows(i, c);
+      if (j == -1) continue;
+      if (j < 0 || j >= rows.rows() || j == i)
+        throw InputError(file, 0, "row " + std::to_string(i) + " lists row " + std::to_string(j));
+      candidates.emplace_back(static_cast<int>(i), j);
+    }
+  if (among)
+    *among = " (among each frame's " + std::to_string(rows.cols()) + " nearest frames outside its playback band)";
+  return compute_run_transitions_among(name, candidates, feature_pair_distance(run.directory, d), run.layout,
+                                       options.parameters);
+}
+
+std::string find_and_write_run_directory_transitions(const RunDirectory& run, const TransitionOptions& options) {
+  std::string driver, among;
+  const RunTransitions transitions = run_directory_transitions(run, options, &driver, &among);
+  write_transition_outputs(run.directory, transitions, run.layout);
+  return transition_summary(transitions, driver) + among;
 }
 
 }  // namespace seqsim::app

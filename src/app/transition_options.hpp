@@ -46,4 +46,16 @@ std::string find_and_write_neighbor_transitions(const std::string& directory, co
                                                 const Descriptor& descriptor, const RunResult& result,
                                                 const ClipLayout& layout, const TransitionOptions& options);
 
+/// The transitions of a finished run directory \p run (read by read_run_directory) under
+/// \p options: from its matrices, or for a --neighbors run among the transition candidates it
+/// kept, distances from its feature tables (the numbers the run itself used). \p driver gets the
+/// descriptors' names for the summary line; \p among (with a --neighbors run) the candidates'
+/// note. \throw OptionError when a --neighbors run kept no candidates for the chosen
+/// descriptor, or for another playback band.
+RunTransitions run_directory_transitions(const RunDirectory& run, const TransitionOptions& options, std::string* driver,
+                                         std::string* among = nullptr);
+
+/// run_directory_transitions, written; returns the summary line.
+std::string find_and_write_run_directory_transitions(const RunDirectory& run, const TransitionOptions& options);
+
 }  // namespace seqsim::app

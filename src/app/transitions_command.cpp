@@ -153,13 +153,15 @@ int transitions_command(const std::vector<std::string>& args) {
   if (vm.count("help")) {
     std::cout << "Usage: seqsim transitions RUN_DIR [options]\n\n"
                  "Searches a finished run's distance matrices again for motion-graph transitions and\n"
-                 "rewrites RUN_DIR/transitions.json, transitions.csv and motion_graph.dot.\n\n"
+                 "rewrites RUN_DIR/transitions.json, transitions.csv and motion_graph.dot. A --neighbors\n"
+                 "run is searched among the transition candidates it kept (its playback band), with\n"
+                 "distances from its feature tables.\n\n"
               << general;
     return 0;
   }
   if (directory.empty()) throw OptionError("no run directory given");
   const RunDirectory run = read_run_directory(directory);
-  const std::string summary = find_and_write_transitions(directory, run.descriptor_names, run.matrices, run.layout, options);
+  const std::string summary = find_and_write_run_directory_transitions(run, options);
   if (!vm.count("quiet")) std::fprintf(stderr, "seqsim: %s\n", summary.c_str());
   return 0;
 }
@@ -224,8 +226,8 @@ int path_command(const std::vector<std::string>& args) {
   TransitionOptions options;
   load_saved_parameters(directory, options);
   if (!vm.count("fps")) fps = options.parameters.fps;
-  const auto descriptors = transition_descriptors(options, run.descriptor_names);
-  const RunTransitions t = compute_run_transitions(run.descriptor_names, run.matrices, run.layout, descriptors, options.parameters);
+  std::string driver;
+  const RunTransitions t = run_directory_transitions(run, options, &driver);
   std::vector<PlaylistEntry> playlist;
   if (walk > 0) {
     int first = -1;

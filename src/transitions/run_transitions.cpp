@@ -135,9 +135,10 @@ RunDirectory read_run_directory(const std::string& directory, bool with_matrices
   RunDirectory run;
   run.directory = directory;
   run.up = index.up;
+  run.neighbor_lists = !index.descriptors.empty() && index.descriptors.front().matrix.empty();
   for (std::size_t d = 0; d < index.descriptors.size(); ++d) {
     run.descriptor_names.push_back(index.descriptors[d].name);
-    if (with_matrices) run.matrices.push_back(read_run_matrix(index, d));
+    if (with_matrices && !run.neighbor_lists) run.matrices.push_back(read_run_matrix(index, d));
   }
   std::vector<std::string> clips;
   std::vector<int> frame_numbers;

@@ -65,9 +65,18 @@ TEST_CASE("seqsim --neighbors K writes N x K lists that agree with the dense run
   const RunNeighbors lists = read_run_neighbors(index, 1);
   CHECK(lists.rows == read_npy_int32(sparse + "/surface-spherical-rotation.neighbors.npy"));
   CHECK_THROWS_WITH(read_run_matrix(index, 0), Contains("--neighbors"));
-  log.clear();
-  CHECK(test::run_cli("transitions " + sparse, &log) != 0);
-  CHECK_THAT(log, Contains("without --neighbors"));
+  // seqsim transitions searches the candidates the run kept again: the run's own transitions;
+  // path plays them; another playback band is refused, naming the run's.
+  const std::string run_transitions = test::read_text(sparse + "/transitions.csv");
+  REQUIRE(test::run_cli("transitions -q " + sparse + transitions, &log) == 0);
+  CHECK(test::read_text(sparse + "/transitions.csv") == run_transitions);
+  REQUIRE(test::run_cli("path -q " + sparse + " --walk 40", &log) == 0);
+  CHECK(fs::exists(sparse + "/playlist.csv"));
+  CHECK(test::run_cli("transitions " + sparse + " --transition-descriptor surface-spherical-rotation --fps 4 --min-gap 2",
+                      &log) == 2);
+  CHECK_THAT(log, Contains("playback band of 4 frames"));
+  CHECK(test::run_cli("transitions " + sparse + " --transition-descriptor d2 --fps 4 --min-gap 1", &log) == 2);
+  CHECK_THAT(log, Contains("kept no transition candidates for d2"));
   // The run's own search takes one transition descriptor.
   log.clear();
   CHECK(test::run_cli(frames + " -o " + sparse + descriptors +

@@ -19,4 +19,8 @@ namespace seqsim {
 std::function<std::vector<double>(std::size_t d, const std::vector<std::pair<std::size_t, std::size_t>>& pairs)>
 feature_pair_distances(const std::string& directory);
 
+/// The same for one descriptor, pair by pair, its table read now: for the transition search of a
+/// --neighbors run (PairDistance). \throw InputError as feature_pair_distances, now.
+std::function<double(int, int)> feature_pair_distance(const std::string& directory, std::size_t d);
+
 }  // namespace seqsim

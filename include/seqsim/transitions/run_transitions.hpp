@@ -61,9 +61,11 @@ struct RunDirectory {
   ClipLayout layout;                     ///< of the matrix rows
   std::vector<std::string> row_paths;    ///< frame file of each row
   std::optional<Axis> up;                ///< the run's up axis, when run.json records it
+  bool neighbor_lists = false;           ///< a --neighbors run: no matrices
 };
 
-/// Reads frames.csv, run.json and (unless \p with_matrices is false) the matrices it lists.
+/// Reads frames.csv, run.json and (unless \p with_matrices is false, or it is a --neighbors
+/// run) the matrices it lists.
 /// \throw InputError naming the file.
 RunDirectory read_run_directory(const std::string& directory, bool with_matrices = true);
 
