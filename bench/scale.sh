@@ -17,6 +17,11 @@ clip_frames=${CLIP_FRAMES:-1000}
 vertices=${VERTICES:-1000}
 clips=$(( (frames + clip_frames - 1) / clip_frames ))
 library="$work/library-$clips-x-$clip_frames-v$vertices"
+# A larger library of the same clips serves too: its first clips are these, byte for byte.
+for bigger in "$work"/library-*-x-"$clip_frames"-v"$vertices"; do
+  n=${bigger#"$work"/library-}; n=${n%%-*}
+  if [ -f "$bigger/.complete" ] && [ "$n" -ge "$clips" ]; then library=$bigger; break; fi
+done
 if [ ! -f "$library/.complete" ]; then
   rm -rf "$library"
   "$seqsim" generate --clips "$clips" -n "$clip_frames" --vertices "$vertices" -o "$library" -q
