@@ -114,11 +114,10 @@ std::vector<std::pair<std::string, std::vector<Eigen::Index>>> rows_by_clip(cons
   return clips;
 }
 
-GroupRoc group_roc(const Eigen::MatrixXd& distances, const SimilarityMask& truth, const std::vector<Eigen::Index>& rows,
-                   std::optional<std::string> clip, std::optional<RocCurve>* curve_out) {
+/// The ROC numbers of one group of labelled pairs (its curve into \p curve_out when defined).
+GroupRoc group_roc(const LabelledPairs& pairs, std::optional<std::string> clip, std::optional<RocCurve>* curve_out) {
   GroupRoc group;
   group.clip = std::move(clip);
-  const LabelledPairs pairs = upper_triangle_pairs(distances, truth, rows);
   group.pairs = pairs.distances.size();
   group.missing_pairs = pairs.missing;
   for (char similar : pairs.truly_similar) group.truly_similar_pairs += similar ? 1 : 0;
@@ -128,6 +127,11 @@ GroupRoc group_roc(const Eigen::MatrixXd& distances, const SimilarityMask& truth
     if (curve_out) *curve_out = std::move(curve);
   }
   return group;
+}
+
+GroupRoc group_roc(const Eigen::MatrixXd& distances, const SimilarityMask& truth, const std::vector<Eigen::Index>& rows,
+                   std::optional<std::string> clip, std::optional<RocCurve>* curve_out) {
+  return group_roc(upper_triangle_pairs(distances, truth, rows), std::move(clip), curve_out);
 }
 
 /// Pair (i, j), i < j, of the index k = j (j - 1) / 2 + i, and back.
@@ -225,8 +229,6 @@ void evaluate_neighbor_run(const RunIndex& run, RunEvaluation& evaluation) {
     if (distances.size() != sample_pairs.size()) throw std::logic_error("pair_distances: one distance per pair");
     // All pairs first, then the pairs within each clip, as for a dense run.
     const auto group = [&](std::optional<std::string> clip, bool keep_curve) {
-      GroupRoc roc;
-      roc.clip = clip;
       LabelledPairs labelled;
       for (std::size_t p = 0; p < sample.size(); ++p) {
         const auto [i, j] = sample_pairs[p];
@@ -238,19 +240,10 @@ void evaluate_neighbor_run(const RunIndex& run, RunEvaluation& evaluation) {
         labelled.distances.push_back(distances[p]);
         labelled.truly_similar.push_back(truth_of(sample[p]) < truth.threshold ? 1 : 0);
       }
-      roc.pairs = labelled.distances.size();
-      roc.missing_pairs = labelled.missing;
-      for (char similar : labelled.truly_similar) roc.truly_similar_pairs += similar ? 1 : 0;
-      if (roc.truly_similar_pairs > 0 && roc.truly_similar_pairs < roc.pairs) {
-        RocCurve curve = roc_curve(labelled);
-        roc.summary = summarize(curve);
-        if (keep_curve) {
-          entry.curve = std::move(curve);
-          if (!truth.exhaustive)
-            entry.confidence =
-                bootstrap_confidence(labelled, options.bootstrap_resamples, derive_seed(options.sample_seed, d, 1));
-        }
-      }
+      GroupRoc roc = group_roc(labelled, clip, keep_curve ? &entry.curve : nullptr);
+      if (keep_curve && roc.summary && !truth.exhaustive)
+        entry.confidence =
+            bootstrap_confidence(labelled, options.bootstrap_resamples, derive_seed(options.sample_seed, d, 1));
       entry.groups.push_back(std::move(roc));
     };
     group(std::nullopt, true);

@@ -60,18 +60,11 @@ class AtomicFile::Buffer : public std::streambuf {
   /// Writes what is buffered, then \p n bytes at \p offset (inside what is written).
   bool write_at(std::uint64_t offset, const char* s, std::size_t n) {
     if (!drain()) return false;
-    while (n > 0) {
-      const ssize_t written = ::pwrite(fd_, s, n, static_cast<off_t>(offset));
-      if (written < 0) {
-        if (errno == EINTR) continue;
-        error_ = errno;
-        return false;
-      }
-      s += written;
-      n -= static_cast<std::size_t>(written);
-      offset += static_cast<std::uint64_t>(written);
-    }
-    return true;
+    return write_loop(s, n, [&](const char* p, std::size_t k) {
+      const ssize_t written = ::pwrite(fd_, p, k, static_cast<off_t>(offset));
+      if (written > 0) offset += static_cast<std::uint64_t>(written);
+      return written;
+    });
   }
 
  private:
@@ -83,8 +76,13 @@ class AtomicFile::Buffer : public std::streambuf {
   }
   bool write_all(const char* s, std::size_t n) {
     if (error_ != 0) return false;
+    return write_loop(s, n, [&](const char* p, std::size_t k) { return ::write(fd_, p, k); });
+  }
+  /// Calls \p write until all \p n bytes are out, retrying on EINTR; keeps errno of a failure.
+  template <class Write>
+  bool write_loop(const char* s, std::size_t n, Write write) {
     while (n > 0) {
-      const ssize_t written = ::write(fd_, s, n);
+      const ssize_t written = write(s, n);
       if (written < 0) {
         if (errno == EINTR) continue;
         error_ = errno;
