@@ -64,6 +64,8 @@ std::string neighbor_run_curves(const std::string& directory, int frame, const s
   std::vector<std::pair<std::size_t, std::size_t>> to_frame, steps;
   for (std::size_t j = 0; j < n; ++j) to_frame.emplace_back(static_cast<std::size_t>(frame), j);
   for (std::size_t k = 0; k + 1 < n; ++k) steps.emplace_back(k, k + 1);
+  std::vector<std::pair<std::size_t, std::size_t>> pairs = to_frame;
+  pairs.insert(pairs.end(), steps.begin(), steps.end());
   const auto distances = feature_pair_distances(directory);
   std::vector<std::size_t> chosen;
   for (std::size_t d = 0; d < run.descriptors.size(); ++d)
@@ -72,7 +74,10 @@ std::string neighbor_run_curves(const std::string& directory, int frame, const s
       MatrixXfRowMajor::Constant(static_cast<Eigen::Index>(2 * chosen.size()), static_cast<Eigen::Index>(n),
                                  std::numeric_limits<float>::quiet_NaN());
   for (std::size_t c = 0; c < chosen.size(); ++c) {
-    const std::vector<double> curve = distances(chosen[c], to_frame), step = distances(chosen[c], steps);
+    // One call a descriptor, so its feature table is read once: the curve's pairs, then the steps'.
+    const std::vector<double> all = distances(chosen[c], pairs);
+    const double* curve = all.data();
+    const double* step = all.data() + n;
     for (std::size_t j = 0; j < n; ++j) curves(static_cast<Eigen::Index>(2 * c), static_cast<Eigen::Index>(j)) =
         j == static_cast<std::size_t>(frame) && !std::isnan(curve[j]) ? 0.0f : static_cast<float>(curve[j]);
     for (std::size_t k = 0; k + 1 < n; ++k)
