@@ -7,6 +7,7 @@ install(TARGETS seqsim seqsim_cli EXPORT seqsimTargets
 # The public API only: include/seqsim/. Private headers live in src/<module>/ and are not installed.
 install(DIRECTORY include/seqsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(PROGRAMS viz/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsim/viz)
+install(DIRECTORY viz/viewer DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsim/viz)
 # The definitions a user edits (motions, bodies, clip manifests) and their README, to copy from;
 # the program has the built-in ones embedded and does not read these.
 install(DIRECTORY sequences/ DESTINATION ${CMAKE_INSTALL_DATADIR}/seqsim/sequences)

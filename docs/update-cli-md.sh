@@ -8,7 +8,7 @@ here=$(cd "$(dirname "$0")" && pwd)
   echo "# Command-line reference"
   echo
   echo "Generated from the program by \`bash docs/update-cli-md.sh\`; a test fails when it is out of date."
-  for command in "" "generate " "eval " "transitions " "path " "export " "plot " "learn-fusion " "perturb "; do
+  for command in "" "generate " "eval " "transitions " "path " "export " "plot " "learn-fusion " "perturb " "view "; do
     echo
     echo "## seqsim ${command}--help"
     echo

@@ -54,6 +54,17 @@ foreach(client blender gltf-validator)
   set_tests_properties("clients: ${client} on the exported animations" PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
+# The interactive page (seqsim view) in headless Chromium through Selenium, with Debian's
+# interpreter (python3-selenium installs there). Skipped (exit 77) where Chromium, its driver or
+# Selenium is missing; `bash quickstart.sh test` installs them. Screenshots in viewer/screenshots.
+find_program(SEQSIM_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SEQSIM_SYSTEM_PYTHON)
+  add_test(NAME "viewer: seqsim view in headless Chromium"
+    COMMAND ${SEQSIM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.py $<TARGET_FILE:seqsim_cli>
+            ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+  set_tests_properties("viewer: seqsim view in headless Chromium" PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # The Python package (python/) against the command line, with pytest, in the interpreter the
 # bindings were built for. Skipped (exit 77) where pytest is missing; quickstart installs it.
 if(SEQSIM_BUILD_PYTHON)

@@ -11,7 +11,9 @@ add_executable(seqsim_cli
   plot_command.cpp
   run_command.cpp
   transition_options.cpp
+  static_server.cpp
   transitions_command.cpp
+  view_command.cpp
 )
 target_compile_definitions(seqsim_cli PRIVATE SEQSIM_SOURCE_VIZ_DIR="${PROJECT_SOURCE_DIR}/viz")
 set_target_properties(seqsim_cli PROPERTIES OUTPUT_NAME seqsim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}

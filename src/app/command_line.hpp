@@ -5,6 +5,7 @@
 
 #include <boost/program_options.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -47,5 +48,21 @@ inline boost::program_options::variables_map parse_with_directory(
 
 /// Whether long work draws a progress line: on a terminal, not in CI, not with --quiet.
 inline bool show_progress(bool quiet) { return !quiet && ::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr; }
+
+/// A file of the viz folder (plot.py, viewer/index.html): under $SEQSIM_VIZ_DIR, else installed
+/// beside the executable (share/seqsim/viz), else in the source tree.
+/// \throw Error naming the file and the variable that points at it.
+inline std::string find_viz_file(const std::string& relative) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  if (const char* dir = std::getenv("SEQSIM_VIZ_DIR")) candidates.emplace_back(fs::path(dir) / relative);
+  std::error_code ec;
+  const fs::path executable = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(executable.parent_path() / ".." / "share" / "seqsim" / "viz" / relative);
+  candidates.emplace_back(fs::path(SEQSIM_SOURCE_VIZ_DIR) / relative);
+  for (const auto& candidate : candidates)
+    if (fs::exists(candidate)) return candidate.string();
+  throw Error("cannot find viz/" + relative + " (set SEQSIM_VIZ_DIR to the folder that holds it)");
+}
 
 }  // namespace seqsim::app

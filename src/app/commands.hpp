@@ -32,4 +32,7 @@ int perturb_command(const std::vector<std::string>& args);
 /// `seqsim plot OUTDIR`: similarity curves, matrices and ROC curves as PNG files (viz/plot.py).
 int plot_command(const std::vector<std::string>& args);
 
+/// `seqsim view OUTDIR`: an interactive page of the run in OUTDIR/view (docs/viewer.md).
+int view_command(const std::vector<std::string>& args);
+
 }  // namespace seqsim::app

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
       args.erase(args.begin());
       return seqsim::app::plot_command(args);
     }
+    if (!args.empty() && args.front() == "view") {
+      args.erase(args.begin());
+      return seqsim::app::view_command(args);
+    }
     if (!args.empty() && args.front() == "path") {
       args.erase(args.begin());
       return seqsim::app::path_command(args);

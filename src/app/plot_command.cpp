@@ -25,20 +25,6 @@ namespace po = boost::program_options;
 namespace seqsim::app {
 namespace {
 
-/// viz/plot.py: $SEQSIM_VIZ_DIR, else installed beside the executable, else the source tree.
-std::string plot_script() {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> candidates;
-  if (const char* dir = std::getenv("SEQSIM_VIZ_DIR")) candidates.emplace_back(fs::path(dir) / "plot.py");
-  std::error_code ec;
-  const fs::path executable = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back(executable.parent_path() / ".." / "share" / "seqsim" / "viz" / "plot.py");
-  candidates.emplace_back(fs::path(SEQSIM_SOURCE_VIZ_DIR) / "plot.py");
-  for (const auto& candidate : candidates)
-    if (fs::exists(candidate)) return candidate.string();
-  throw Error("cannot find viz/plot.py (set SEQSIM_VIZ_DIR to the folder that holds it)");
-}
-
 /// Debian's interpreter first: python3-matplotlib installs into its dist-packages, which another
 /// python3 earlier on PATH would not see.
 std::string python_interpreter() {
@@ -113,7 +99,7 @@ int plot_command(const std::vector<std::string>& args) {
   }
   if (directory.empty()) throw OptionError("no run directory given");
   const std::string python = python_interpreter();
-  std::vector<std::string> argv_strings = {python, plot_script(), directory, "--frame", std::to_string(frame)};
+  std::vector<std::string> argv_strings = {python, find_viz_file("plot.py"), directory, "--frame", std::to_string(frame)};
   if (!descriptor.empty()) argv_strings.insert(argv_strings.end(), {"--descriptor", descriptor});
   // A --neighbors run has no matrix rows to draw: the curves come from its feature tables.
   const std::string curves = neighbor_run_curves(directory, frame, descriptor);

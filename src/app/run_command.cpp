@@ -91,8 +91,8 @@ std::string usage_text(const po::options_description& options) {
   std::ostringstream out;
   out << "Usage: seqsim [run] FRAME... [options]\n"
          "       seqsim generate --motion NAME -o DIR [options]   (see seqsim generate --help)\n"
-         "       seqsim eval|transitions|path|export|plot RUN_DIR [options]   (on a finished run; see\n"
-         "       seqsim COMMAND --help)\n"
+         "       seqsim eval|transitions|path|export|plot|view RUN_DIR [options]   (on a finished run;\n"
+         "       see seqsim COMMAND --help)\n"
          "       seqsim learn-fusion RUN_DIR... -o WEIGHTS.json   (weights of the fused distance)\n"
          "       seqsim perturb SRC DST [options]   (a 3D-video-like copy of a sequence)\n\n"
          "Computes shape descriptors for every frame of a mesh sequence (OBJ, OFF, PLY; one file\n"

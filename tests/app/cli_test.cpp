@@ -223,7 +223,7 @@ TEST_CASE("docs/cli.md holds the current --help texts") {
   const std::string doc = test::read_text(std::string(SEQSIM_SOURCE_DIR) + "/docs/cli.md");
   for (const char* command :
        {"--help", "generate --help", "eval --help", "transitions --help", "path --help", "export --help", "plot --help",
-        "learn-fusion --help", "perturb --help"}) {
+        "learn-fusion --help", "perturb --help", "view --help"}) {
     INFO(command << ": run bash docs/update-cli-md.sh to refresh docs/cli.md");
     std::string help;
     REQUIRE(test::run_cli(command, &help) == 0);

@@ -1,0 +1,428 @@
+#include "seqsim/output/view_page.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unordered_map>
+
+#include "seqsim/core/axis.hpp"
+#include "seqsim/core/error.hpp"
+#include "seqsim/geometry/decimation.hpp"
+#include "seqsim/io/atomic_file.hpp"
+#include "seqsim/io/csv_table.hpp"
+#include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/io/npy.hpp"
+#include "seqsim/io/run_directory.hpp"
+#include "seqsim/pipeline/progress.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace seqsim {
+namespace {
+
+std::string base64(const std::string& bytes) {
+  static const char table[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  const auto byte = [&](std::size_t k) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[k])); };
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = byte(i) << 16 | byte(i + 1) << 8 | byte(i + 2);
+    out += table[v >> 18 & 63];
+    out += table[v >> 12 & 63];
+    out += table[v >> 6 & 63];
+    out += table[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const std::uint32_t v = byte(i) << 16;
+    out += table[v >> 18 & 63];
+    out += table[v >> 12 & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const std::uint32_t v = byte(i) << 16 | byte(i + 1) << 8;
+    out += table[v >> 18 & 63];
+    out += table[v >> 12 & 63];
+    out += table[v >> 6 & 63];
+    out += '=';
+  }
+  return out;
+}
+
+template <typename T>
+void append_bytes(std::string& buffer, const T* data, std::size_t count) {
+  buffer.append(reinterpret_cast<const char*>(data), count * sizeof(T));
+}
+
+/// The page's data files: data/NAME.js, each one call seqsimChunk(NAME, META, BASE64) that the
+/// page's loader answers (a script element loads from file:// where fetch() may not).
+class ChunkWriter {
+ public:
+  explicit ChunkWriter(fs::path directory) : directory_(std::move(directory)) {}
+  void write(const std::string& name, const json& meta, const std::string& binary) {
+    std::string text = "seqsimChunk(" + json(name).dump() + ", " + meta.dump() + ", \"" + base64(binary) + "\");\n";
+    bytes_ += text.size();
+    write_file_atomically((directory_ / (name + ".js")).string(), text);
+  }
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  fs::path directory_;
+  std::size_t bytes_ = 0;
+};
+
+/// three.js as Debian's libjs-three installs it: the classic (non-module) build, which loads
+/// from file://, and its orbit controls.
+fs::path three_js(const std::string& directory) {
+  const fs::path root(directory);
+  if (!fs::exists(root / "build" / "three.min.js") || !fs::exists(root / "examples" / "js" / "controls" / "OrbitControls.js"))
+    throw Error("the page needs three.js, not found in " + root.string() +
+                " (apt-get install libjs-three, or set SEQSIM_THREE_DIR to a folder with build/three.min.js and "
+                "examples/js/controls/OrbitControls.js)");
+  return root;
+}
+
+std::optional<json> read_json(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  json document = json::parse(in, nullptr, false);
+  if (document.is_discarded()) throw InputError(path.string(), 0, "not valid JSON");
+  return document;
+}
+
+/// At most \p limit points of a ROC curve (fpr, tpr), the first and last kept.
+json roc_points(const fs::path& csv_path, std::size_t limit) {
+  const CsvTable table = read_csv(csv_path.string());
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(table.header.begin(), table.header.end(), name);
+    if (it == table.header.end()) throw InputError(csv_path.string(), 1, "no column " + name);
+    return static_cast<std::size_t>(it - table.header.begin());
+  };
+  const std::size_t fpr = column("fpr"), tpr = column("tpr");
+  json points = json::array();
+  const std::size_t n = table.records.size();
+  if (n == 0) return points;
+  const std::size_t step = std::max<std::size_t>(1, (n + limit - 1) / limit);
+  for (std::size_t k = 0; k < n; k += step) {
+    const auto& fields = table.records[k].fields;
+    points.push_back({std::stod(fields.at(fpr)), std::stod(fields.at(tpr))});
+  }
+  if ((n - 1) % step != 0) {
+    const auto& fields = table.records[n - 1].fields;
+    points.push_back({std::stod(fields.at(fpr)), std::stod(fields.at(tpr))});
+  }
+  return points;
+}
+
+/// Frames quantised to 16 bits per coordinate within their box, packed into data chunks of
+/// about four megabytes; faces once when every frame has the first frame's connectivity.
+class GeometryWriter {
+ public:
+  GeometryWriter(ChunkWriter& chunks, int max_vertices) : chunks_(chunks), max_vertices_(max_vertices) {}
+
+  void add(int row, const TriangleSoup& frame) {
+    const TriangleSoup* shown = &frame;
+    TriangleSoup own;
+    bool shared = false;
+    if (!reference_) {
+      reference_ = true;
+      reference_vertices_ = frame.V.rows();
+      reference_faces_ = frame.F;
+      if (max_vertices_ > 0 && frame.V.rows() > max_vertices_) {
+        const TriangleSoup small = seqsim::decimated(frame, max_vertices_);
+        // A halfedge collapse keeps input vertices at their positions: find each by position.
+        std::map<std::array<double, 3>, int> index_of;
+        for (int v = static_cast<int>(frame.V.rows()) - 1; v >= 0; --v)
+          index_of[{frame.V(v, 0), frame.V(v, 1), frame.V(v, 2)}] = v;
+        kept_.resize(small.V.rows());
+        for (Eigen::Index v = 0; v < small.V.rows(); ++v)
+          kept_[static_cast<std::size_t>(v)] = index_of.at({small.V(v, 0), small.V(v, 1), small.V(v, 2)});
+        shared_faces_ = small.F;
+        decimated_ = true;
+      } else {
+        shared_faces_ = frame.F;
+      }
+      std::string faces;
+      append_bytes(faces, shared_faces_.data(), static_cast<std::size_t>(shared_faces_.size()));
+      chunks_.write("faces", {{"faces", shared_faces_.rows()}}, faces);
+      shared = true;
+    } else if (frame.V.rows() == reference_vertices_ && frame.F.rows() == reference_faces_.rows() &&
+               frame.F == reference_faces_) {
+      shared = true;
+    } else {
+      all_shared_ = false;
+      if (max_vertices_ > 0 && frame.V.rows() > max_vertices_) {
+        own = seqsim::decimated(frame, max_vertices_);
+        shown = &own;
+        decimated_ = true;
+      }
+    }
+    Vertices positions;
+    if (shared && !kept_.empty()) {
+      positions.resize(static_cast<Eigen::Index>(kept_.size()), 3);
+      for (std::size_t v = 0; v < kept_.size(); ++v) positions.row(static_cast<Eigen::Index>(v)) = frame.V.row(kept_[v]);
+    } else {
+      positions = shown->V;
+    }
+    if (first_vertices_ == 0) first_vertices_ = static_cast<std::size_t>(positions.rows());
+    const Eigen::RowVector3d low = positions.colwise().minCoeff(), high = positions.colwise().maxCoeff();
+    const Eigen::RowVector3d size = (high - low).cwiseMax(1e-30);
+    json meta = {{"row", row},
+                 {"vertices", positions.rows()},
+                 {"min", {low(0), low(1), low(2)}},
+                 {"size", {size(0), size(1), size(2)}},
+                 {"positions", buffer_.size()}};
+    std::vector<std::uint16_t> quantised(static_cast<std::size_t>(positions.size()));
+    for (Eigen::Index v = 0; v < positions.rows(); ++v)
+      for (int c = 0; c < 3; ++c)
+        quantised[static_cast<std::size_t>(3 * v + c)] =
+            static_cast<std::uint16_t>(std::lround(std::clamp((positions(v, c) - low(c)) / size(c), 0.0, 1.0) * 65535.0));
+    append_bytes(buffer_, quantised.data(), quantised.size());
+    while (buffer_.size() % 4 != 0) buffer_ += '\0';
+    if (shared) {
+      meta["faces"] = nullptr;  // the shared list
+    } else {
+      meta["faces"] = buffer_.size();
+      meta["face_count"] = shown->F.rows();
+      append_bytes(buffer_, shown->F.data(), static_cast<std::size_t>(shown->F.size()));
+    }
+    frames_.push_back(meta);
+    if (buffer_.size() >= chunk_bytes) flush();
+  }
+
+  /// Writes the last chunk; returns the manifest's geometry entry.
+  json finish() {
+    flush();
+    return {{"chunks", chunk_names_},
+            {"frame_chunk", frame_chunk_},
+            {"shared_faces", all_shared_},
+            {"decimated", decimated_},
+            {"source_vertices", reference_vertices_}};
+  }
+  std::size_t first_vertices() const { return first_vertices_; }
+  bool all_shared() const { return all_shared_; }
+  bool decimated() const { return decimated_; }
+
+ private:
+  static constexpr std::size_t chunk_bytes = 4u << 20;
+
+  void flush() {
+    if (frames_.empty()) return;
+    const std::string name = "frames-" + std::to_string(chunk_names_.size());
+    for (const json& frame : frames_) frame_chunk_[std::to_string(frame["row"].get<int>())] = chunk_names_.size();
+    chunks_.write(name, {{"frames", frames_}}, buffer_);
+    chunk_names_.push_back(name);
+    frames_ = json::array();
+    buffer_.clear();
+  }
+
+  ChunkWriter& chunks_;
+  int max_vertices_;
+  bool reference_ = false, all_shared_ = true, decimated_ = false;
+  Eigen::Index reference_vertices_ = 0;
+  Faces reference_faces_, shared_faces_;
+  std::vector<int> kept_;
+  std::size_t first_vertices_ = 0;
+  std::string buffer_;
+  json frames_ = json::array();
+  json chunk_names_ = json::array();
+  json frame_chunk_ = json::object();
+};
+
+int row_of(const RunIndex& run, const std::string& clip, int frame) {
+  for (std::size_t row = 0; row < run.rows(); ++row)
+    if (run.frame_of_row(row).clip == clip && run.frame_of_row(row).frame_in_clip == frame) return static_cast<int>(row);
+  return -1;
+}
+
+/// The playlists `seqsim path` wrote into the run directory (NAME.json with output frames).
+json playlists(const fs::path& directory, const RunIndex& run) {
+  json list = json::array();
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(directory))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) {
+    const std::optional<json> document = read_json(file);
+    if (!document || !document->is_object() || !document->contains("frames") || !(*document)["frames"].is_array())
+      continue;
+    const json& frames = (*document)["frames"];
+    if (frames.empty() || !frames.front().is_object() || !frames.front().contains("output_frame")) continue;
+    json entries = json::array();
+    for (const json& f : frames) {
+      json entry = {{"row", f.value("row", -1)}, {"weight", f.value("blend_weight", 1.0)},
+                    {"via_transition", f.value("via_transition", false)}};
+      if (f.contains("blend_from_clip") && f["blend_from_clip"].is_string() && f.contains("blend_from_frame") &&
+          f["blend_from_frame"].is_number_integer())
+        entry["blend_from"] = row_of(run, f["blend_from_clip"], f["blend_from_frame"]);
+      if (f.contains("placement") && f["placement"].contains("matrix")) entry["matrix"] = f["placement"]["matrix"];
+      if (f.contains("blend_from_placement") && f["blend_from_placement"].contains("matrix"))
+        entry["blend_matrix"] = f["blend_from_placement"]["matrix"];
+      entries.push_back(entry);
+    }
+    list.push_back({{"name", file.stem().string()}, {"frames", entries}});
+  }
+  return list;
+}
+
+std::string bytes_of(const MatrixXfRowMajor& m) {
+  std::string out;
+  append_bytes(out, m.data(), static_cast<std::size_t>(m.size()));
+  return out;
+}
+
+}  // namespace
+
+ViewSummary write_view_page(const std::string& run_directory, const ViewOptions& options) {
+  const fs::path assets(options.assets_directory);
+  for (const char* file : {"index.html", "viewer.js", "viewer.css"})
+    if (!fs::exists(assets / file)) throw Error("the viewer's file " + (assets / file).string() + " is missing");
+  const fs::path three = three_js(options.three_directory);
+  const RunIndex index = read_run_index(run_directory);
+  const std::size_t n = index.rows();
+  const bool neighbor_lists = !index.descriptors.empty() && index.descriptors.front().matrix.empty();
+  const fs::path directory(run_directory);
+  const fs::path final_path = directory / "view";
+  const fs::path partial = directory / (".view-partial-" + std::to_string(::getpid()));
+  fs::remove_all(partial);
+  fs::create_directories(partial / "data");
+  fs::create_directories(partial / "lib");
+  // A failure part way leaves any earlier page as it was and no partial folder.
+  struct RemoveOnFailure {
+    fs::path path;
+    bool armed = true;
+    ~RemoveOnFailure() {
+      std::error_code ec;
+      if (armed) fs::remove_all(path, ec);
+    }
+  } cleanup{partial};
+  ChunkWriter chunks(partial / "data");
+  json manifest;
+  manifest["run"] = fs::weakly_canonical(fs::absolute(directory)).filename().string();
+  manifest["neighbor_lists"] = neighbor_lists;
+
+  // Clips in order of their first row, as the transitions' clip layout numbers them.
+  std::vector<std::string> clip_names;
+  json frames = json::array();
+  std::vector<std::string> paths;
+  for (std::size_t row = 0; row < n; ++row) {
+    const RunFrame& frame = index.frame_of_row(row);
+    auto clip = std::find(clip_names.begin(), clip_names.end(), frame.clip);
+    if (clip == clip_names.end()) clip = clip_names.insert(clip_names.end(), frame.clip);
+    paths.push_back(index.frame_path(frame));
+    frames.push_back({{"clip", clip - clip_names.begin()},
+                      {"frame", frame.frame_in_clip},
+                      {"name", fs::path(paths.back()).filename().string()}});
+  }
+  manifest["clips"] = clip_names;
+  manifest["frames"] = frames;
+
+  // Evaluation: each descriptor's AUC / AP and ROC curve, the ground truth matrix.
+  std::map<std::string, json> scores;
+  manifest["groundtruth"] = nullptr;
+  if (const auto eval = read_json(directory / "eval.json")) {
+    if (eval->contains("descriptors") && (*eval)["descriptors"].is_array())
+      for (const json& d : (*eval)["descriptors"]) {
+        if (!d.is_object() || !d.contains("name")) continue;
+        json score = json::object();
+        if (d.contains("roc") && d["roc"].is_array())
+          for (const json& r : d["roc"])
+            if (r.is_object() && r.value("clip", json()).is_null()) {
+              score["auc"] = r.value("auc", json());
+              score["ap"] = r.value("average_precision", json());
+            }
+        if (d.contains("roc_curve") && d["roc_curve"].is_string() && fs::exists(directory / d["roc_curve"].get<std::string>()))
+          score["roc"] = roc_points(directory / d["roc_curve"].get<std::string>(), 400);
+        scores[d["name"].get<std::string>()] = score;
+      }
+    const json& truth = (*eval).value("groundtruth", json());
+    if (truth.is_object() && truth.value("available", false) && truth.contains("matrix") && truth["matrix"].is_string() &&
+        fs::exists(directory / truth["matrix"].get<std::string>())) {
+      const MatrixXfRowMajor g = read_npy((directory / truth["matrix"].get<std::string>()).string());
+      if (static_cast<std::size_t>(g.rows()) == n && static_cast<std::size_t>(g.cols()) == n) {
+        chunks.write("groundtruth", json::object(), bytes_of(g));
+        manifest["groundtruth"] = {{"chunk", "groundtruth"}, {"threshold", truth.value("threshold", 0.0)}};
+      }
+    }
+  }
+
+  json descriptors = json::array();
+  for (std::size_t d = 0; d < index.descriptors.size(); ++d) {
+    const std::string& name = index.descriptors[d].name;
+    json entry = {{"name", name}, {"metric", index.descriptors[d].metric}};
+    if (neighbor_lists) {
+      const RunNeighbors lists = read_run_neighbors(index, d);
+      std::string binary;
+      append_bytes(binary, lists.rows.data(), static_cast<std::size_t>(lists.rows.size()));
+      append_bytes(binary, lists.distances.data(), static_cast<std::size_t>(lists.distances.size()));
+      const std::string chunk = "neighbors-" + std::to_string(d);
+      chunks.write(chunk, {{"k", lists.rows.cols()}}, binary);
+      entry["neighbors"] = chunk;
+    } else {
+      const std::string chunk = "matrix-" + std::to_string(d);
+      chunks.write(chunk, json::object(), bytes_of(read_run_matrix(index, d)));
+      entry["matrix"] = chunk;
+    }
+    if (const auto it = scores.find(name); it != scores.end()) entry.update(it->second);
+    descriptors.push_back(entry);
+  }
+  manifest["descriptors"] = descriptors;
+
+  manifest["transitions"] = nullptr;
+  if (const auto t = read_json(directory / "transitions.json"); t && t->is_object()) {
+    json list = json::array();
+    for (const json& tr : t->value("transitions", json::array()))
+      list.push_back({{"from", tr.value("from_row", -1)}, {"to", tr.value("to_row", -1)}, {"cost", tr.value("cost", 0.0)},
+                      {"in_graph", tr.value("in_graph", false)}, {"blend_frames", tr.value("blend_frames", 0)}});
+    json drivers = json::array();
+    for (const json& d : t->value("descriptors", json::array())) drivers.push_back(d.value("name", ""));
+    manifest["transitions"] = {{"descriptors", drivers},
+                               {"threshold", t->value("threshold_used", 0.0)},
+                               {"half_window", t->value("half_window_frames", 0)},
+                               {"min_gap", t->value("min_gap_frames", 1)},
+                               {"list", list},
+                               {"motion_graph", t->value("motion_graph", json::object())}};
+  }
+  manifest["playlists"] = playlists(directory, index);
+
+  GeometryWriter geometry(chunks, options.max_vertices);
+  ProgressLine progress(options.show_progress, n);
+  for (std::size_t row = 0; row < n; ++row) {
+    geometry.add(static_cast<int>(row), read_mesh(paths[row]).mesh);
+    progress.update(row + 1, 0);
+  }
+  progress.finish();
+  manifest["geometry"] = geometry.finish();
+  if (index.up) manifest["up"] = axis_name(*index.up);
+
+  write_file_atomically((partial / "data" / "manifest.js").string(), "seqsimManifest(" + manifest.dump() + ");\n");
+  for (const char* file : {"index.html", "viewer.js", "viewer.css"}) fs::copy_file(assets / file, partial / file);
+  fs::copy_file(three / "build" / "three.min.js", partial / "lib" / "three.min.js");
+  fs::copy_file(three / "examples" / "js" / "controls" / "OrbitControls.js", partial / "lib" / "OrbitControls.js");
+  // Replace an earlier page only now that this one is complete.
+  fs::remove_all(final_path);
+  fs::rename(partial, final_path);
+  cleanup.armed = false;
+
+  ViewSummary summary;
+  summary.index_html = (final_path / "index.html").string();
+  summary.frames = n;
+  summary.vertices = geometry.first_vertices();
+  summary.shared_faces = geometry.all_shared();
+  summary.decimated = geometry.decimated();
+  summary.bytes = chunks.bytes();
+  return summary;
+}
+
+}  // namespace seqsim
