@@ -9,11 +9,12 @@ cd "$(dirname "$0")"
 packages=(cmake make g++ pkg-config libeigen3-dev libopenvdb-dev libboost-iostreams-dev libembree-dev
   libopenmesh-dev libtbb-dev libboost-program-options-dev catch2 libspectra-dev libnanoflann-dev
   libfftw3-dev nlohmann-json3-dev libbenchmark-dev libsuitesparse-dev python3-matplotlib python3-numpy
-  pybind11-dev python3-dev python3-pytest)
+  pybind11-dev python3-dev python3-pytest libjs-three)
 # The tests also open exported animations in real clients: Blender, and the Khronos glTF
-# validator (an npm package, installed into build/npm below).
+# validator (an npm package, installed into build/npm below); and the page of `seqsim view` in
+# headless Chromium.
 if [ "${1:-demo}" = test ]; then
-  packages+=(blender)
+  packages+=(blender chromium chromium-driver python3-selenium)
   command -v npm > /dev/null || packages+=(nodejs npm)
 fi
 missing=()
@@ -40,7 +41,10 @@ case "${1:-demo}" in
     ./build/seqsim "$frames" -o build/demo/out
     ./build/seqsim eval build/demo/out
     ./build/seqsim plot build/demo/out --frame 0 > /dev/null
+    ./build/seqsim view build/demo/out -q
     echo "quickstart: outputs in build/demo/out, plots in build/demo/out/plots (see docs/output-formats.md)"
+    echo "quickstart: to explore the run, open file://$(pwd)/build/demo/out/view/index.html in a browser"
+    echo "            (or: ./build/seqsim view build/demo/out --serve 8000, then http://127.0.0.1:8000/)"
     ;;
   test)
     if [ ! -d build/npm/node_modules/gltf-validator ]; then
