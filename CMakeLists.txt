@@ -37,7 +37,7 @@ target_include_directories(seqsim
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(seqsim
   PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE OpenVDB::openvdb embree OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json nanoflann::nanoflann
+  PRIVATE OpenVDB::openvdb embree OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json nanoflann::nanoflann seqsim_hnswlib
           Spectra::Spectra PkgConfig::FFTW3)
 if(TARGET seqsim::cholmod)
   target_link_libraries(seqsim PRIVATE seqsim::cholmod)

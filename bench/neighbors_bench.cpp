@@ -1,7 +1,9 @@
 // The nearest-neighbour search against all pairs, on descriptor vectors of finished runs.
 //
-//   seqsim_neighbors_bench [-j THREADS] [--repeat R] [--search-only] DESCRIPTOR K RUN_DIR...
+//   seqsim_neighbors_bench [-j THREADS] [--repeat R] [--search-only] [--approximate C] DESCRIPTOR K RUN_DIR...
 //
+// --approximate C: also the approximate search (C candidates a frame from an HNSW graph), timed,
+// with its recall@K against the exact lists of the search with the bound.
 // --repeat R: the library R times, every copy after the first with each value scaled by a random
 // factor in [0.995, 1.005] (seeded), for a large N; --search-only: only the search with the
 // bound (no all-pairs reference, which needs N^2 / 2 doubles), with the peak RSS.
@@ -40,25 +42,49 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 /// The search over copies of the vectors and keys made before the clock starts (the run moves
 /// its vectors into the search; copying 770 KB vectors would be timed otherwise).
 NeighborLists search(const Descriptor& descriptor, int k, const std::vector<Eigen::VectorXd>& vectors,
-                     const std::vector<Eigen::VectorXd>& keys, bool bound, double& seconds) {
+                     const std::vector<Eigen::VectorXd>& keys, bool bound, double& seconds, int candidates = 0) {
   std::vector<Eigen::VectorXd> vector_copies = vectors, key_copies = bound ? keys : std::vector<Eigen::VectorXd>();
   key_copies.resize(vectors.size());
   const auto start = Clock::now();
-  NearestNeighborSearch search(descriptor, k, bound);
+  NearestNeighborSearch search(descriptor, k, bound, candidates);
   for (std::size_t i = 0; i < vectors.size(); ++i) search.append(std::move(vector_copies[i]), std::move(key_copies[i]));
   seconds = seconds_since(start);
   return search.lists();
 }
 
+/// The share of \p exact's entries that \p approximate lists in the same row.
+double recall(const NeighborLists& exact, const NeighborLists& approximate) {
+  std::size_t found = 0, wanted = 0;
+  for (Eigen::Index i = 0; i < exact.rows.rows(); ++i)
+    for (Eigen::Index c = 0; c < exact.rows.cols(); ++c) {
+      if (exact.rows(i, c) < 0) continue;
+      ++wanted;
+      found += (approximate.rows.row(i).array() == exact.rows(i, c)).any() ? 1 : 0;
+    }
+  return wanted ? static_cast<double>(found) / static_cast<double>(wanted) : 1.0;
+}
+
+void report_approximate(const Descriptor& descriptor, int k, int candidates, const std::vector<Eigen::VectorXd>& vectors,
+                        const std::vector<Eigen::VectorXd>& keys, const NeighborLists& exact) {
+  double seconds = 0.0;
+  const NeighborLists lists = search(descriptor, k, vectors, keys, true, seconds, candidates);
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  std::printf("approximate, C = %d: %.3f s, %llu of %llu pairs evaluated (%.2f%%), recall@%d %.4f, peak RSS %.0f MiB\n",
+              candidates, seconds, static_cast<unsigned long long>(lists.exact_pairs),
+              static_cast<unsigned long long>(lists.pairs), 100.0 * static_cast<double>(lists.exact_pairs) / static_cast<double>(lists.pairs),
+              k, recall(exact, lists), static_cast<double>(usage.ru_maxrss) / 1024.0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int threads = tbb::info::default_concurrency(), repeat = 1;
+  int threads = tbb::info::default_concurrency(), repeat = 1, candidates = 0;
   bool search_only = false;
   for (;;) {
     const std::string flag = argc > 1 ? argv[1] : "";
-    if ((flag == "-j" || flag == "--repeat") && argc > 2) {
-      (flag == "-j" ? threads : repeat) = std::atoi(argv[2]);
+    if ((flag == "-j" || flag == "--repeat" || flag == "--approximate") && argc > 2) {
+      (flag == "-j" ? threads : flag == "--repeat" ? repeat : candidates) = std::atoi(argv[2]);
       argc -= 2;
       argv += 2;
     } else if (flag == "--search-only") {
@@ -70,7 +96,8 @@ int main(int argc, char** argv) {
     }
   }
   if (argc < 4 || threads < 1 || repeat < 1) {
-    std::fprintf(stderr, "usage: seqsim_neighbors_bench [-j THREADS] [--repeat R] [--search-only] DESCRIPTOR K RUN_DIR...\n");
+    std::fprintf(stderr, "usage: seqsim_neighbors_bench [-j THREADS] [--repeat R] [--search-only] [--approximate C] "
+                         "DESCRIPTOR K RUN_DIR...\n");
     return 2;
   }
   tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
@@ -104,6 +131,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(lists.exact_pairs), static_cast<unsigned long long>(lists.pairs),
                 100.0 * static_cast<double>(lists.exact_pairs) / static_cast<double>(lists.pairs),
                 static_cast<double>(usage.ru_maxrss) / 1024.0);
+    if (candidates > 0) report_approximate(*descriptor, k, candidates, vectors, keys, lists);
     return 0;
   }
 
@@ -141,6 +169,8 @@ int main(int argc, char** argv) {
     if (bound && !descriptor->has_distance_bound()) continue;
     double seconds = 0.0;
     const NeighborLists lists = search(*descriptor, k, vectors, keys, bound, seconds);
+    if (candidates > 0 && (bound || !descriptor->has_distance_bound()))
+      report_approximate(*descriptor, k, candidates, vectors, keys, lists);
     // The lists against the all-pairs ranking: each listed distance, and nothing left out nearer.
     std::size_t wrong = 0;
     for (std::size_t i = 0; i < n; ++i) {

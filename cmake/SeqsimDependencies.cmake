@@ -2,7 +2,7 @@
 # lists them).
 #   public, in libseqsim's interface (seqsimConfig.cmake finds them again): Eigen3, TBB
 #   private to libseqsim (never in an installed header): OpenVDB, embree, OpenMesh, nlohmann_json,
-#     nanoflann, Spectra, FFTW, CHOLMOD (optional)
+#     nanoflann, hnswlib, Spectra, FFTW, CHOLMOD (optional)
 #   the command line: Boost.Program_options
 #   tests (SEQSIM_BUILD_TESTS): Catch2; benchmarks (SEQSIM_BUILD_BENCH): Google Benchmark and
 #     CGAL, both optional
@@ -44,6 +44,10 @@ if(NOT TARGET nanoflann::nanoflann)
   add_library(nanoflann::nanoflann INTERFACE IMPORTED)
   target_include_directories(nanoflann::nanoflann INTERFACE ${NANOFLANN_INCLUDE_DIR})
 endif()
+# hnswlib (the approximate neighbour search): Debian's libhnswlib-dev, headers only.
+find_path(HNSWLIB_INCLUDE_DIR hnswlib/hnswlib.h REQUIRED)
+add_library(seqsim_hnswlib INTERFACE IMPORTED)
+target_include_directories(seqsim_hnswlib SYSTEM INTERFACE ${HNSWLIB_INCLUDE_DIR})
 
 # FFTW (the azimuthal rotation search) has pkg-config files only on Debian.
 find_package(PkgConfig REQUIRED)

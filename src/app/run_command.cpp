@@ -198,7 +198,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   std::string output_directory, descriptor_list, on_error, up;
   std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, clip_manifests;
   std::vector<FamilyOptionValues> family_values = family_options();
-  int threads = 0, max_in_flight = 0, neighbors = 0;
+  int threads = 0, max_in_flight = 0, neighbors = 0, neighbor_candidates = 0;
   double max_memory_gib = 0.0;
   std::uint64_t seed = 1;
   options.add_options()
@@ -228,12 +228,16 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("append", "continue the finished run in --output with these further frames, computing only theirs and the "
        "new rows: the result is that of one run over all the frames in that order. Its settings (descriptors, "
-       "metrics, parameters, --seed, --up, --neighbors) must be the run's; frames it already has are skipped, so "
+       "metrics, parameters, --seed, --up, --neighbors, --neighbors-approximate) must be the run's; frames it already has are skipped, so "
        "the same command resumes an interrupted run")
       ("neighbors", po::value(&neighbors)->default_value(0)->value_name("K"),
        "K > 0: per descriptor, each frame's K nearest frames (<descriptor>.neighbors.npy and "
        ".neighbor_distances.npy, exact) instead of the dense N x N matrices, in O(N K) memory; transitions are "
        "searched among each frame's K nearest outside its playback band; 0 = dense; at most 10000")
+      ("neighbors-approximate", po::value(&neighbor_candidates)->default_value(0)->value_name("C"),
+       "with --neighbors K: C >= K, approximate lists: each frame is compared exactly with only its C nearest "
+       "earlier frames by a proxy (the descriptor's bound key, else its vector, under L2) found in an HNSW graph "
+       "(hnswlib), trading recall for time; 0 = exact; at most 10000")
       ("max-memory", po::value(&max_memory_gib)->default_value(0.0)->value_name("GIB"),
        "memory the dense matrices may take, GiB; a dense run that needs more is refused before it starts "
        "(0 = the machine's memory, or the cgroup's limit when lower)")
@@ -280,11 +284,16 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
 
   if (neighbors < 0 || neighbors > max_neighbors)
     throw OptionError("--neighbors must be in [0, " + std::to_string(max_neighbors) + "], not " + std::to_string(neighbors));
+  if (neighbor_candidates != 0 && neighbors == 0) throw OptionError("--neighbors-approximate needs --neighbors K");
+  if (neighbor_candidates != 0 && (neighbor_candidates < neighbors || neighbor_candidates > max_neighbors))
+    throw OptionError("--neighbors-approximate must be 0 or in [K, " + std::to_string(max_neighbors) + "] (K = " +
+                      std::to_string(neighbors) + "), not " + std::to_string(neighbor_candidates));
   if (!(max_memory_gib >= 0.0 && max_memory_gib < 1e9))
     throw OptionError("--max-memory must be in [0, 1e9) GiB, not " + std::to_string(max_memory_gib));
 
   RunConfig config;
   config.neighbors = neighbors;
+  config.neighbor_candidates = neighbor_candidates;
   config.threads = threads;
   config.seed = seed;
   config.max_frames_in_flight = max_in_flight;

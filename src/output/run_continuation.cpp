@@ -82,6 +82,11 @@ void check_settings(const std::string& directory, const json& run, const RunInde
   if (neighbors != now)
     differs(directory, "--neighbors", neighbors.is_null() ? "0 (dense matrices)" : neighbors.dump(),
             config.neighbors > 0 ? std::to_string(config.neighbors) : "0 (dense matrices)");
+  const json approximate = run.value("neighbors_approximate", json());
+  const json approximate_now = config.neighbors > 0 && config.neighbor_candidates > 0 ? json(config.neighbor_candidates) : json(nullptr);
+  if (approximate != approximate_now)
+    differs(directory, "--neighbors-approximate", approximate.is_null() ? "0 (exact lists)" : approximate.dump(),
+            approximate_now.is_null() ? "0 (exact lists)" : approximate_now.dump());
   if (config.neighbors > 0 && config.transition_descriptor >= 0) {
     const std::size_t d = static_cast<std::size_t>(config.transition_descriptor);
     const json& entry = run["descriptors"][d];

@@ -146,6 +146,8 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"keep_order", provenance.keep_order},
           {"seed", config.seed},
           {"neighbors", config.neighbors > 0 ? json(config.neighbors) : json(nullptr)},
+          {"neighbors_approximate",
+           config.neighbors > 0 && config.neighbor_candidates > 0 ? json(config.neighbor_candidates) : json(nullptr)},
           {"threads", result.threads},
           {"on_error", config.on_error == OnError::Fail ? "fail" : "skip"},
           {"reference_length", result.reference.length},

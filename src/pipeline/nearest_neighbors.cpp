@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <hnswlib/hnswlib.h>
+
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -22,11 +24,74 @@ constexpr std::size_t bound_block = 256;
 /// Room for rounding: distance() and its bound are computed along different paths.
 bool rules_out(double bound, double kth) { return bound > kth + 1e-9 * kth + 1e-12; }
 
+/// The graph's parameters: hnswlib's defaults for M, a construction breadth that keeps the
+/// graph's own recall high, a fixed seed for the levels.
+constexpr std::size_t graph_links = 16, graph_construction_breadth = 100, graph_seed = 100;
+
 }  // namespace
 
-NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound)
-    : descriptor_(descriptor), k_(k), uses_bound_(use_bound && descriptor.has_distance_bound()) {
+/// The approximate search's proxies of the described rows, in an HNSW graph under L2 (float).
+struct NearestNeighborSearch::ProxyIndex {
+  std::size_t dimension = 0;
+  std::unique_ptr<hnswlib::L2Space> space;
+  std::unique_ptr<hnswlib::HierarchicalNSW<float>> graph;
+  std::vector<float> buffer;
+
+  const float* floats(const Eigen::VectorXd& proxy) {
+    if (graph && static_cast<std::size_t>(proxy.size()) != dimension)
+      throw NumericalError("approximate neighbour search: proxies of " + std::to_string(proxy.size()) + " and " +
+                           std::to_string(dimension) + " values");
+    buffer.assign(proxy.data(), proxy.data() + proxy.size());
+    return buffer.data();
+  }
+  void add(const Eigen::VectorXd& proxy, std::size_t row) {
+    if (!graph) {
+      dimension = static_cast<std::size_t>(proxy.size());
+      space = std::make_unique<hnswlib::L2Space>(dimension);
+      graph = std::make_unique<hnswlib::HierarchicalNSW<float>>(space.get(), 1024, graph_links,
+                                                                graph_construction_breadth, graph_seed);
+    }
+    const float* data = floats(proxy);
+    if (graph->cur_element_count == graph->max_elements_) graph->resizeIndex(2 * graph->max_elements_);
+    graph->addPoint(data, static_cast<hnswlib::labeltype>(row));
+  }
+  /// The rows of the \p k nearest proxies, in increasing row order.
+  std::vector<std::size_t> nearest(const Eigen::VectorXd& proxy, std::size_t k) {
+    std::vector<std::size_t> rows;
+    if (!graph || graph->cur_element_count == 0) return rows;
+    k = std::min(k, static_cast<std::size_t>(graph->cur_element_count));
+    graph->setEf(std::max<std::size_t>(2 * k, 64));
+    auto found = graph->searchKnn(floats(proxy), k);
+    for (; !found.empty(); found.pop()) rows.push_back(static_cast<std::size_t>(found.top().second));
+    std::sort(rows.begin(), rows.end());
+    return rows;
+  }
+};
+
+NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound,
+                                             int approximate_candidates)
+    : descriptor_(descriptor),
+      k_(k),
+      uses_bound_(use_bound && descriptor.has_distance_bound()),
+      candidates_(approximate_candidates) {
   if (k < 1) throw OptionError("nearest-neighbour search: K must be at least 1");
+  if (candidates_ < 0) throw OptionError("approximate neighbour search: the candidates must be 0 (exact) or more");
+  if (candidates_ > 0) {
+    if (candidates_ < k) throw OptionError("--neighbors-approximate: the candidates a frame, " +
+                                           std::to_string(candidates_) + ", must be at least K = " + std::to_string(k));
+    index_ = std::make_shared<ProxyIndex>();
+  }
+}
+
+std::vector<std::size_t> NearestNeighborSearch::approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy) {
+  std::size_t wanted = static_cast<std::size_t>(candidates_);
+  if (inside_) {
+    // The frames of the playback band would crowd out the second lists' candidates: ask for
+    // as many more as the band holds among the recent rows.
+    const std::size_t recent = std::min<std::size_t>(row, 4 * static_cast<std::size_t>(candidates_) + 1024);
+    for (std::size_t j = row - recent; j < row; ++j) wanted += vectors_[j].size() > 0 && inside_(j, row) ? 1 : 0;
+  }
+  return index_->nearest(proxy, wanted);
 }
 
 double NearestNeighborSearch::kth(const std::vector<std::vector<Entry>>& lists, std::size_t row) const {
@@ -53,13 +118,25 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   if (uses_bound_ && key.size() == 0) throw NumericalError(std::string(descriptor_.name()) + ": no bound key");
   std::vector<std::size_t> others;
   std::vector<char> outside;  // whether the pair also counts for the second lists
+  std::uint64_t described = 0, described_outside = 0;
   for (std::size_t j = 0; j < row; ++j)
     if (vectors_[j].size() > 0) {
+      const bool out = inside_ && !inside_(j, row);
+      ++described;
+      described_outside += out ? 1 : 0;
+      if (!index_) {
+        others.push_back(j);
+        outside.push_back(out ? 1 : 0);
+      }
+    }
+  const Eigen::VectorXd& proxy = uses_bound_ ? key : vector;
+  if (index_)
+    for (std::size_t j : approximate_candidates_of(row, proxy)) {
       others.push_back(j);
       outside.push_back(inside_ && !inside_(j, row) ? 1 : 0);
     }
-  pairs_ += others.size();
-  for (char o : outside) outside_pairs_ += o;
+  pairs_ += described;
+  outside_pairs_ += described_outside;
   const auto me = static_cast<std::int32_t>(row);
   // The argument order of the dense matrices, so that a distance is the same number in both.
   const auto measure = [&](std::size_t j) { return descriptor_.distance(vector, vectors_[j]); };
@@ -73,11 +150,12 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
       ++outside_exact_pairs_;
     }
   };
-  if (!uses_bound_) {
+  if (!uses_bound_ || index_) {
     std::vector<double> distances(others.size());
     tbb::parallel_for(std::size_t{0}, others.size(), [&](std::size_t n) { distances[n] = measure(others[n]); });
     exact_pairs_ += others.size();
     for (std::size_t n = 0; n < others.size(); ++n) record(n, distances[n]);
+    if (index_) index_->add(proxy, row);
   } else {
     std::vector<double> bounds(others.size());
     tbb::parallel_for(std::size_t{0}, others.size(),
@@ -110,7 +188,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
     }
   }
   vectors_.push_back(std::move(vector));
-  keys_.push_back(std::move(key));
+  keys_.push_back(index_ ? Eigen::VectorXd() : std::move(key));  // the graph holds the approximate search's proxy
 }
 
 void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::vector<Eigen::VectorXd> keys,
@@ -152,6 +230,9 @@ void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::v
                                : std::vector<std::vector<Entry>>(n);
   vectors_ = std::move(vectors);
   keys_ = std::move(keys);
+  if (index_)
+    for (std::size_t i = 0; i < n; ++i)
+      if (vectors_[i].size() > 0) index_->add(uses_bound_ ? keys_[i] : vectors_[i], i);
   pairs_ = pairs;
   exact_pairs_ = exact_pairs;
 }

@@ -191,7 +191,7 @@ class SimilarityAccumulator {
     result_.descriptor_failed_frames.assign(config.descriptors.size(), 0);
     result_.feature_dimensions.assign(config.descriptors.size(), 0);
     if (config.neighbors > 0)
-      for (const auto& descriptor : config.descriptors) searches_.emplace_back(*descriptor, config.neighbors);
+      for (const auto& descriptor : config.descriptors) searches_.emplace_back(*descriptor, config.neighbors, true, config.neighbor_candidates);
     if (config.neighbors > 0 && config.transition_descriptor >= 0)
       // The transition candidates: each frame's nearest frames outside its playback band.
       searches_.at(static_cast<std::size_t>(config.transition_descriptor))

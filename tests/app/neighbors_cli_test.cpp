@@ -133,3 +133,28 @@ TEST_CASE("a dense run from standard input stops where one more frame would not 
                           std::string(limit) + " < " + frames + "/list.txt") == 0);
   CHECK(read_npy_int32(out + "/d2.neighbors.npy").rows() == 6);
 }
+
+TEST_CASE("approximate lists with every frame a candidate are the exact lists, and the option is checked") {
+  const std::string frames = test::fresh_directory("cli-approximate-frames");
+  test::write_breathing_sequence(frames, 9);
+  const std::string exact = test::fresh_directory("cli-approximate-exact");
+  const std::string approximate = test::fresh_directory("cli-approximate");
+  REQUIRE(test::run_cli(frames + " -o " + exact + descriptors + " --neighbors 3 --no-transitions") == 0);
+  // 9 frames, 8 candidates: every earlier frame is compared, so the lists are exact.
+  REQUIRE(test::run_cli(frames + " -o " + approximate + descriptors + " --neighbors 3 --neighbors-approximate 8 --no-transitions") == 0);
+  for (const char* name : {"d2", "surface-spherical-rotation"}) {
+    INFO(name);
+    CHECK(read_npy_int32(approximate + "/" + name + ".neighbors.npy") == read_npy_int32(exact + "/" + name + ".neighbors.npy"));
+    CHECK(read_npy(approximate + "/" + name + ".neighbor_distances.npy") ==
+          read_npy(exact + "/" + name + ".neighbor_distances.npy"));
+  }
+  const auto run = nlohmann::json::parse(test::read_text(approximate + "/run.json"));
+  CHECK(run["neighbors_approximate"] == 8);
+  std::string log;
+  CHECK(test::run_cli(frames + " -o " + exact + descriptors + " --neighbors 3 --neighbors-approximate 8 --no-transitions --append", &log) != 0);
+  CHECK_THAT(log, Contains("--neighbors-approximate"));
+  CHECK(test::run_cli(frames + " -o " + approximate + descriptors + " --neighbors 3 --neighbors-approximate 2", &log) == 2);
+  CHECK_THAT(log, Contains("--neighbors-approximate must be 0 or in [K"));
+  CHECK(test::run_cli(frames + " -o " + approximate + descriptors + " --neighbors-approximate 5", &log) == 2);
+  CHECK_THAT(log, Contains("needs --neighbors K"));
+}

@@ -10,7 +10,7 @@ rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" > "$work.install.log" 2>&1 || { cat "$work.install.log"; exit 1; }
 include=$work/prefix/include
 # The private dependencies are not in seqsimConfig.cmake, so no installed header may need them.
-private='#include *[<"](nanoflann|fftw3|Spectra/|embree3/|openvdb/|OpenMesh/|cholmod|suitesparse/|nlohmann/|boost/|CGAL/)'
+private='#include *[<"](nanoflann|fftw3|Spectra/|embree3/|openvdb/|OpenMesh/|cholmod|suitesparse/|nlohmann/|boost/|CGAL/|hnswlib/)'
 if grep -rnE "$private" "$include"; then
   echo "install_test: an installed header includes a private dependency (above): make the header" \
     "private (src/<module>/, next to its .cpp) or declare the dependency in seqsimConfig.cmake.in" >&2

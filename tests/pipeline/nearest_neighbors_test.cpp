@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
+#include <tbb/global_control.h>
+
 #include <atomic>
+#include <functional>
 #include <cmath>
 #include <limits>
 
@@ -255,4 +258,95 @@ TEST_CASE("a search restored from another's first rows goes on to the same lists
     NearestNeighborSearch broken(plane, 4);
     CHECK_THROWS_AS(broken.restore(vectors, keys, rows, nullptr, 0, 0, "test"), InputError);
   }
+}
+
+namespace {
+
+/// The share of the brute-force K nearest of each row that \p lists holds.
+double recall(const NeighborLists& lists, const std::vector<Eigen::VectorXd>& points,
+              const std::function<bool(std::size_t, std::size_t)>& excluded = {}) {
+  const Eigen::Index k = lists.rows.cols();
+  std::size_t found = 0, wanted = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::vector<std::pair<double, std::size_t>> all;
+    for (std::size_t j = 0; j < points.size(); ++j)
+      if (j != i && !(excluded && excluded(i, j))) all.emplace_back((points[i] - points[j]).norm(), j);
+    std::sort(all.begin(), all.end());
+    for (Eigen::Index c = 0; c < k && c < static_cast<Eigen::Index>(all.size()); ++c) {
+      ++wanted;
+      const auto row = lists.rows.row(static_cast<Eigen::Index>(i));
+      found += (row.array() == static_cast<int>(all[static_cast<std::size_t>(c)].second)).any() ? 1 : 0;
+    }
+  }
+  return static_cast<double>(found) / static_cast<double>(wanted);
+}
+
+}  // namespace
+
+TEST_CASE("the approximate search lists exact distances, finds nearly all neighbours and measures few pairs") {
+  Rng rng(5);
+  std::vector<Eigen::VectorXd> points;
+  Eigen::Vector2d p(5.0, 5.0);
+  for (int n = 0; n < 800; ++n) points.push_back(p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5));
+  const auto euclid = [&](std::size_t i, std::size_t j) { return (points[i] - points[j]).norm(); };
+  PlanePoints plane;
+  plane.bounded = false;  // the proxy is then the vector itself
+  NearestNeighborSearch search(plane, 5, true, 20);
+  REQUIRE(search.approximate_candidates() == 20);
+  for (const auto& q : points) search.append(q);
+  const NeighborLists lists = search.lists();
+  CHECK(lists.pairs == 800u * 799u / 2u);
+  CHECK(lists.exact_pairs <= 800u * 20u);
+  CHECK(lists.exact_pairs == static_cast<std::uint64_t>(plane.calls.load()));
+  // Every listed distance is the pair's own, nearest first; only the choice of pairs is approximate.
+  for (Eigen::Index i = 0; i < lists.rows.rows(); ++i)
+    for (Eigen::Index c = 0; c < lists.rows.cols(); ++c) {
+      const int j = lists.rows(i, c);
+      REQUIRE(j >= 0);
+      CHECK(lists.distances(i, c) == static_cast<float>(euclid(static_cast<std::size_t>(i), static_cast<std::size_t>(j))));
+      if (c > 0) CHECK(lists.distances(i, c) >= lists.distances(i, c - 1));
+    }
+  const double found = recall(lists, points);
+  INFO("recall@5 " << found);
+  CHECK(found >= 0.95);
+
+  // With as many candidates as frames, every pair is measured: the exact lists.
+  PlanePoints all_pairs;
+  all_pairs.bounded = false;
+  NearestNeighborSearch wide(all_pairs, 5, true, 800), exact(all_pairs, 5);
+  for (const auto& q : points) wide.append(q), exact.append(q);
+  CHECK(wide.lists().rows == exact.lists().rows);
+  CHECK(recall(wide.lists(), points) == 1.0);
+
+  CHECK_THROWS_AS(NearestNeighborSearch(plane, 5, true, 4), OptionError);
+}
+
+TEST_CASE("the approximate search does not depend on the thread count and keeps second lists outside a band") {
+  Rng rng(9);
+  std::vector<Eigen::VectorXd> points;
+  Eigen::Vector2d p(5.0, 5.0);
+  for (int n = 0; n < 500; ++n) points.push_back(p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5));
+  const auto inside = [](std::size_t a, std::size_t b) { return (a > b ? a - b : b - a) < 12; };
+  std::vector<NeighborLists> results;
+  for (const int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    PlanePoints plane;  // with its bound: the proxy is the bound key, x alone
+    NearestNeighborSearch search(plane, 6, true, 40);
+    search.also_list_outside(inside);
+    for (const auto& q : points) search.append(q, plane.distance_bound_key(q));
+    results.push_back(search.outside_lists());
+    if (threads == 1) {
+      INFO("recall@6 outside the band " << recall(results.back(), points, inside) << ", of all "
+                                         << recall(search.lists(), points));
+      CHECK(recall(results.back(), points, inside) >= 0.8);
+      CHECK(recall(search.lists(), points) >= 0.8);
+      for (Eigen::Index i = 0; i < results.back().rows.rows(); ++i)
+        for (Eigen::Index c = 0; c < results.back().rows.cols(); ++c) {
+          const int j = results.back().rows(i, c);
+          if (j >= 0) CHECK_FALSE(inside(static_cast<std::size_t>(i), static_cast<std::size_t>(j)));
+        }
+    }
+  }
+  CHECK(results[0].rows == results[1].rows);
+  CHECK(results[0].distances == results[1].distances);
 }

@@ -11,10 +11,20 @@
 /// for a pair whose bound does not exceed both frames' current K-th distance: a skipped pair
 /// can enter neither list, so the lists are those of the brute-force search. Ties are broken
 /// by the smaller row. Results do not depend on the thread count.
+///
+/// Approximate mode (`--neighbors-approximate C`): instead of every earlier frame, each new
+/// frame is compared exactly with its C nearest earlier frames by a proxy, found in a
+/// hierarchical navigable small-world graph (hnswlib; Malkov and Yashunin, TPAMI 2020) of the
+/// earlier frames' proxies: the bound key where the descriptor has a bound, else the vector, under
+/// L2. The pairs are offered to both frames' lists as in the exact search, so an earlier frame
+/// gains a neighbour whenever a later frame finds it. Deterministic (the graph is built
+/// serially with a fixed seed); the lists are those of the exact search restricted to the
+/// pairs measured, so each listed distance is exact and recall is what is traded.
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,7 +49,8 @@ class NearestNeighborSearch {
  public:
   /// \param descriptor compares the vectors (its bound, when it has one and \p use_bound).
   /// \param k >= 1.
-  NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound = true);
+  /// \param approximate_candidates 0: exact. C > 0: approximate, C candidates a frame (>= k).
+  NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound = true, int approximate_candidates = 0);
 
   /// Keeps, in the same pass, second lists of each row's K nearest rows among the pairs (earlier
   /// row, new row) for which \p inside is false: e.g. outside one clip's playback band, for the
@@ -57,8 +68,11 @@ class NearestNeighborSearch {
                const MatrixXiRowMajor* outside_rows, std::uint64_t pairs, std::uint64_t exact_pairs,
                const std::string& source);
 
-  /// Whether append() wants each vector's bound key.
+  /// Whether append() wants each vector's bound key (the exact search's bound, or the
+  /// approximate search's proxy).
   bool uses_bound() const { return uses_bound_; }
+  /// C of the approximate mode; 0 when exact.
+  int approximate_candidates() const { return candidates_; }
 
   /// Adds the next row: \p vector empty for a row the descriptor could not describe; \p key its
   /// Descriptor::distance_bound_key when uses_bound(), else ignored. Runs parallel loops.
@@ -79,6 +93,10 @@ class NearestNeighborSearch {
   void offer(std::vector<std::vector<Entry>>& lists, std::size_t row, Entry entry) const;
   double kth(const std::vector<std::vector<Entry>>& lists, std::size_t row) const;
   NeighborLists to_lists(const std::vector<std::vector<Entry>>& best) const;
+  /// The earlier rows the approximate search compares \p row with (its proxy's nearest).
+  std::vector<std::size_t> approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy);
+
+  struct ProxyIndex;  // the HNSW graph, hnswlib's types kept out of this header
 
   const Descriptor& descriptor_;
   int k_;
@@ -87,6 +105,8 @@ class NearestNeighborSearch {
   std::vector<std::vector<Entry>> best_;          // per row, sorted, at most k
   std::vector<std::vector<Entry>> outside_best_;  // the same among pairs outside (also_list_outside)
   std::function<bool(std::size_t, std::size_t)> inside_;
+  int candidates_ = 0;
+  std::shared_ptr<ProxyIndex> index_;
   std::uint64_t pairs_ = 0, exact_pairs_ = 0, outside_pairs_ = 0, outside_exact_pairs_ = 0;
 };
 

@@ -43,6 +43,9 @@ struct RunConfig {
   /// 0: dense N x N distance matrices. K > 0: per descriptor only each frame's K nearest
   /// frames (exact; see nearest_neighbors.hpp), in O(N K) memory.
   int neighbors = 0;
+  /// With neighbors > 0: 0 = exact lists; C > 0 = approximate, each frame compared exactly with
+  /// its C nearest earlier frames by a proxy in an HNSW graph (nearest_neighbors.hpp).
+  int neighbor_candidates = 0;
   /// With neighbors > 0: the descriptor (position in descriptors) whose transition candidates
   /// the run collects, each frame's `neighbors` nearest frames outside its playback band
   /// (frames of its clip fewer than transition_min_gap_frames apart); -1 = none.
