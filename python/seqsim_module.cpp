@@ -310,11 +310,15 @@ ClipLayout layout_of(const RunResult& result) {
 std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clips, const std::vector<std::string>& names,
                                   const py::dict& parameters, const py::dict& metrics, int threads, std::uint64_t seed,
                                   const std::string& up, const std::string& on_error, const std::string& output,
-                                  bool transitions, int neighbors, const py::object& progress) {
+                                  bool transitions, int neighbors, int neighbors_approximate, const py::object& progress) {
   auto run = std::make_shared<PyRun>();
   RunConfig& config = run->config;
   if (neighbors < 0 || neighbors > 10000) throw OptionError("neighbors must be in [0, 10000], not " + std::to_string(neighbors));
+  if (neighbors_approximate != 0 && (neighbors == 0 || neighbors_approximate < neighbors || neighbors_approximate > 10000))
+    throw OptionError("neighbors_approximate must be 0 or in [neighbors, 10000] with neighbors > 0, not " +
+                      std::to_string(neighbors_approximate));
   config.neighbors = neighbors;
+  config.neighbor_candidates = neighbors_approximate;
   if (threads < 0 || threads > 1024) throw OptionError("threads must be in [0, 1024], not " + std::to_string(threads));
   config.threads = threads;
   config.seed = seed;
@@ -323,8 +327,9 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
   else if (on_error == "skip") config.on_error = OnError::Skip;
   else throw OptionError("on_error must be 'fail' or 'skip', not '" + on_error + "'");
   config.descriptors = make_descriptors(names.empty() ? descriptor_names() : names, parameters, metrics);
-  if (neighbors > 0 && transitions && !output.empty()) {
-    // The transition candidates are collected as the run goes, for the default transition descriptor.
+  if (neighbors > 0 && transitions) {
+    // The transition candidates are collected as the run goes, for the default transition
+    // descriptor: for the outputs, and for transitions() and playlist() of the Result.
     std::vector<std::string> chosen_names;
     for (const auto& d : config.descriptors) chosen_names.emplace_back(d->name());
     const std::string chosen = default_transition_descriptors(chosen_names).front().name;
@@ -446,11 +451,25 @@ RunTransitions run_transitions(const PyRun& run, const std::string& descriptors,
   p.threshold = threshold;
   p.threshold_factor = factor;
   validate(p);
-  run.require_dense("transitions()");
-  if (run.result.distances.empty() || run.result.distances.front().rows() < 2)
-    throw OptionError("transitions need a run of at least two frames");
   const auto chosen = descriptors.empty() || descriptors == "auto" ? default_transition_descriptors(run.result.descriptor_names)
                                                                    : parse_transition_descriptors(descriptors);
+  if (run.config.neighbors > 0) {
+    // Among the candidates the run collected: one descriptor, the run's playback band.
+    if (run.config.transition_descriptor < 0)
+      throw OptionError("transitions() of a run with neighbors=K needs the run made with transitions=True");
+    const Descriptor& descriptor = *run.config.descriptors[static_cast<std::size_t>(run.config.transition_descriptor)];
+    if (chosen.size() != 1 || chosen.front().name != descriptor.name())
+      throw OptionError("this run has neighbour lists: its transitions are searched with " + std::string(descriptor.name()) +
+                        ", the descriptor whose candidates it collected, not '" + descriptors + "'");
+    if (p.min_gap_frames() != run.config.transition_min_gap_frames)
+      throw OptionError("this run has neighbour lists, collected outside a playback band of " +
+                        std::to_string(run.config.transition_min_gap_frames) + " frames: min_gap x fps must give it");
+    if (run.matrix_rows() < 2) throw OptionError("transitions need a run of at least two frames");
+    return compute_run_transitions_among(std::string(descriptor.name()), transition_candidate_pairs(run.result),
+                                         transition_pair_distance(descriptor, run.result), layout_of(run.result), p);
+  }
+  if (run.result.distances.empty() || run.result.distances.front().rows() < 2)
+    throw OptionError("transitions need a run of at least two frames");
   return compute_run_transitions(run.result.descriptor_names, run.result.distances, layout_of(run.result), chosen, p);
 }
 
@@ -813,5 +832,6 @@ PYBIND11_MODULE(_seqsim, m) {
       "{row, clip, frame, via_transition, blend_from_row, blend_weight}.");
   m.def("_run", &run_frames, py::arg("frames"), py::arg("clips"), py::arg("descriptors"), py::arg("parameters"),
         py::arg("metrics"), py::arg("threads"), py::arg("seed"), py::arg("up"), py::arg("on_error"), py::arg("output"),
-        py::arg("transitions"), py::arg("neighbors") = 0, py::arg("progress") = py::none());
+        py::arg("transitions"), py::arg("neighbors") = 0, py::arg("neighbors_approximate") = 0,
+        py::arg("progress") = py::none());
 }

@@ -64,7 +64,7 @@ def descriptors():
 
 
 def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, threads=0, seed=1, up="y",
-        on_error="fail", output=None, transitions=True, progress=None, neighbors=0):
+        on_error="fail", output=None, transitions=True, progress=None, neighbors=0, neighbors_approximate=0):
     """Runs seqsim on ``frames`` and returns a :class:`Result`.
 
     frames: paths (str or os.PathLike) of mesh files and/or ``(V, F)`` pairs of arrays, in order.
@@ -80,7 +80,7 @@ def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, thr
     """
     return _seqsim._run(list(frames), clips, list(descriptors or []), dict(parameters or {}), dict(metrics or {}),
                         int(threads), int(seed), str(up), str(on_error), os.fspath(output) if output is not None else "",
-                        bool(transitions), int(neighbors), progress)
+                        bool(transitions), int(neighbors), int(neighbors_approximate), progress)
 
 
 class Run:

@@ -301,6 +301,23 @@ def test_transitions_and_playlists_equal_the_cli(tmp_path):
     assert [(p["frame"], p["via_transition"]) for p in mine] == [(w["frame"], w["via_transition"]) for w in walk]
     with pytest.raises(seqsim.OptionError):
         seqsim.transitions(result, descriptors="d2")
+    # A run with neighbour lists: transitions among the candidates it collected, as the CLI's
+    # --neighbors run finds them; approximate lists with every frame a candidate are the exact ones.
+    sparse_out = tmp_path / "sparse"
+    cli(frames, "-o", sparse_out, "-d", "template-frame-shepard", "--neighbors", 10, "-q")
+    expected = json.loads((sparse_out / "transitions.json").read_text())["transitions"]
+    paths = sorted(str(p) for p in frames.glob("*.obj"))
+    for approximate in [0, 60]:
+        sparse = seqsim.run(paths, descriptors=["template-frame-shepard"], neighbors=10, neighbors_approximate=approximate)
+        got = seqsim.transitions(sparse)
+        assert len(got) == len(expected) > 0
+        for g, e in zip(got, expected):
+            assert (g["from"]["frame"], g["to"]["frame"], g["in_graph"]) == (e["from_frame"], e["to_frame"], e["in_graph"])
+            assert abs(g["cost"] - e["cost"]) <= 1e-12 * max(1.0, abs(e["cost"]))
+    with pytest.raises(seqsim.OptionError, match="playback band"):
+        seqsim.transitions(sparse, min_gap=2.0)
+    with pytest.raises(seqsim.OptionError, match="neighbors_approximate"):
+        seqsim.run(paths[:3], descriptors=["d2"], neighbors=2, neighbors_approximate=1)
 
 
 def test_neighbour_lists_equal_the_cli_and_the_dense_ranking(walk, tmp_path):
