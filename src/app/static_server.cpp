@@ -6,6 +6,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <sys/time.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -56,19 +60,25 @@ fs::path resolve(const fs::path& root, std::string target) {
   target = target.substr(0, target.find_first_of("?#"));
   std::string decoded;
   for (std::size_t i = 0; i < target.size(); ++i) {
-    if (target[i] == '%' && i + 2 < target.size()) {
+    if (target[i] == '%') {
+      const auto hex = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
+      if (i + 2 >= target.size() || !hex(target[i + 1]) || !hex(target[i + 2])) return {};
       decoded += static_cast<char>(std::stoi(target.substr(i + 1, 2), nullptr, 16));
       i += 2;
     } else {
       decoded += target[i];
     }
   }
-  if (decoded.empty() || decoded.front() != '/') return {};
+  if (decoded.empty() || decoded.front() != '/' || decoded.find('\0') != std::string::npos) return {};
   if (decoded.back() == '/') decoded += "index.html";
   const fs::path relative = fs::path(decoded.substr(1)).lexically_normal();
   if (relative.empty() || relative.is_absolute() || *relative.begin() == "..") return {};
-  const fs::path path = root / relative;
-  return fs::is_regular_file(path) ? path : fs::path();
+  // Inside the root once links are followed, too.
+  std::error_code ec;
+  const fs::path path = fs::canonical(root / relative, ec);
+  if (ec || !fs::is_regular_file(path)) return {};
+  const auto mismatch = std::mismatch(root.begin(), root.end(), path.begin(), path.end());
+  return mismatch.first == root.end() ? path : fs::path();
 }
 
 void handle(int client, const fs::path& root) {
@@ -126,11 +136,21 @@ void serve_directory(const std::string& directory, int port) {
   for (;;) {
     const int client = ::accept(listener, nullptr, nullptr);
     if (client < 0) {
-      if (errno == EINTR) continue;
+      // A connection that went away, or no descriptor free for a moment: wait for the next.
+      if (errno == EINTR || errno == ECONNABORTED || errno == EPROTO || errno == EAGAIN) continue;
+      if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
+        ::usleep(100000);
+        continue;
+      }
       const std::string reason = std::strerror(errno);
       ::close(listener);
       throw Error("--serve: " + reason);
     }
+    // One connection at a time: one that sends nothing (a browser's speculative preconnect) is
+    // given up after two seconds rather than blocking the others.
+    timeval timeout{2, 0};
+    ::setsockopt(client, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    ::setsockopt(client, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
     handle(client, root);
     ::close(client);
   }

@@ -101,7 +101,27 @@ std::optional<json> read_json(const fs::path& path) {
   return document;
 }
 
-/// At most \p limit points of a ROC curve (fpr, tpr), the first and last kept.
+/// Runs \p read on the contents of \p path; a field of an unexpected type or value (nlohmann's
+/// type errors, a number that does not parse) becomes an InputError naming the file.
+template <typename Read>
+auto reading(const fs::path& path, Read read) {
+  try {
+    return read();
+  } catch (const json::exception& error) {
+    throw InputError(path.string(), 0, std::string("unexpected contents: ") + error.what());
+  } catch (const std::invalid_argument& error) {
+    throw InputError(path.string(), 0, std::string("a number that does not parse (") + error.what() + ")");
+  } catch (const std::out_of_range& error) {
+    throw InputError(path.string(), 0, std::string("a field out of range (") + error.what() + ")");
+  }
+}
+
+/// Whether \p value is a matrix row of a run of \p n rows.
+bool is_row(const json& value, std::size_t n) {
+  return value.is_number_integer() && value.get<long long>() >= 0 && static_cast<std::size_t>(value.get<long long>()) < n;
+}
+
+/// About \p limit points of a ROC curve (fpr, tpr), the first and last kept.
 json roc_points(const fs::path& csv_path, std::size_t limit) {
   const CsvTable table = read_csv(csv_path.string());
   const auto column = [&](const std::string& name) {
@@ -110,18 +130,20 @@ json roc_points(const fs::path& csv_path, std::size_t limit) {
     return static_cast<std::size_t>(it - table.header.begin());
   };
   const std::size_t fpr = column("fpr"), tpr = column("tpr");
+  const auto number = [&](std::size_t record, std::size_t field) {
+    const auto& fields = table.records[record].fields;
+    try {
+      return std::stod(fields.at(field));
+    } catch (const std::exception&) {
+      throw InputError(csv_path.string(), table.records[record].line, "a rate that is not a number");
+    }
+  };
   json points = json::array();
   const std::size_t n = table.records.size();
   if (n == 0) return points;
   const std::size_t step = std::max<std::size_t>(1, (n + limit - 1) / limit);
-  for (std::size_t k = 0; k < n; k += step) {
-    const auto& fields = table.records[k].fields;
-    points.push_back({std::stod(fields.at(fpr)), std::stod(fields.at(tpr))});
-  }
-  if ((n - 1) % step != 0) {
-    const auto& fields = table.records[n - 1].fields;
-    points.push_back({std::stod(fields.at(fpr)), std::stod(fields.at(tpr))});
-  }
+  for (std::size_t k = 0; k < n; k += step) points.push_back({number(k, fpr), number(k, tpr)});
+  if ((n - 1) % step != 0) points.push_back({number(n - 1, fpr), number(n - 1, tpr)});
   return points;
 }
 
@@ -253,33 +275,71 @@ json playlists(const fs::path& directory, const RunIndex& run) {
   for (const auto& entry : fs::directory_iterator(directory))
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
+  const auto is_matrix = [](const json& m) {
+    if (!m.is_array() || m.size() < 3) return false;
+    for (std::size_t r = 0; r < 3; ++r) {
+      if (!m[r].is_array() || m[r].size() < 4) return false;
+      for (std::size_t c = 0; c < 4; ++c)
+        if (!m[r][c].is_number()) return false;
+    }
+    return true;
+  };
   for (const fs::path& file : files) {
     const std::optional<json> document = read_json(file);
     if (!document || !document->is_object() || !document->contains("frames") || !(*document)["frames"].is_array())
       continue;
     const json& frames = (*document)["frames"];
     if (frames.empty() || !frames.front().is_object() || !frames.front().contains("output_frame")) continue;
-    json entries = json::array();
-    for (const json& f : frames) {
-      json entry = {{"row", f.value("row", -1)}, {"weight", f.value("blend_weight", 1.0)},
-                    {"via_transition", f.value("via_transition", false)}};
-      if (f.contains("blend_from_clip") && f["blend_from_clip"].is_string() && f.contains("blend_from_frame") &&
-          f["blend_from_frame"].is_number_integer())
-        entry["blend_from"] = row_of(run, f["blend_from_clip"], f["blend_from_frame"]);
-      if (f.contains("placement") && f["placement"].contains("matrix")) entry["matrix"] = f["placement"]["matrix"];
-      if (f.contains("blend_from_placement") && f["blend_from_placement"].contains("matrix"))
-        entry["blend_matrix"] = f["blend_from_placement"]["matrix"];
-      entries.push_back(entry);
-    }
+    // A playlist of `seqsim path`: every frame must be a row of this run.
+    json entries = reading(file, [&] {
+      json list = json::array();
+      for (const json& f : frames) {
+        if (!f.is_object() || !is_row(f.value("row", json()), run.rows()))
+          throw InputError(file.string(), 0, "a playlist frame that is not a row of this run (" +
+                                                 (f.is_object() ? f.value("row", json()).dump() : f.dump()) + ")");
+        const json weight = f.value("blend_weight", json(1.0));
+        json entry = {{"row", f["row"]}, {"weight", weight.is_number() ? weight.get<double>() : 1.0},
+                      {"via_transition", f.value("via_transition", json(false)).is_boolean() && f["via_transition"].get<bool>()}};
+        if (f.contains("blend_from_clip") && f["blend_from_clip"].is_string() && f.contains("blend_from_frame") &&
+            f["blend_from_frame"].is_number_integer()) {
+          const int from = row_of(run, f["blend_from_clip"], f["blend_from_frame"]);
+          if (from >= 0) entry["blend_from"] = from;
+        }
+        if (!entry.contains("blend_from")) entry["weight"] = 1.0;  // nothing to fade from
+        if (f.contains("placement") && f["placement"].is_object() && is_matrix(f["placement"].value("matrix", json())))
+          entry["matrix"] = f["placement"]["matrix"];
+        if (f.contains("blend_from_placement") && f["blend_from_placement"].is_object() &&
+            is_matrix(f["blend_from_placement"].value("matrix", json())))
+          entry["blend_matrix"] = f["blend_from_placement"]["matrix"];
+        list.push_back(entry);
+      }
+      return list;
+    });
     list.push_back({{"name", file.stem().string()}, {"frames", entries}});
   }
   return list;
 }
 
-std::string bytes_of(const MatrixXfRowMajor& m) {
-  std::string out;
-  append_bytes(out, m.data(), static_cast<std::size_t>(m.size()));
-  return out;
+/// Rows per chunk of an N x N matrix: about 16 MB of float32 a chunk (a browser's strings, and
+/// so one chunk's base64 text, have a length limit of a few hundred megabytes).
+std::size_t matrix_chunk_rows(std::size_t n) { return std::max<std::size_t>(1, (4u << 20) / std::max<std::size_t>(1, n)); }
+
+json matrix_chunk_names(const std::string& name, std::size_t n) {
+  json names = json::array();
+  const std::size_t rows = matrix_chunk_rows(n);
+  for (std::size_t first = 0, part = 0; first < n; first += rows, ++part) names.push_back(name + "-" + std::to_string(part));
+  return names;
+}
+
+/// \p matrix as chunks NAME-0, NAME-1, ... of matrix_chunk_rows(N) rows each (float32, rows first).
+void write_matrix_chunks(ChunkWriter& chunks, const std::string& name, const MatrixXfRowMajor& matrix) {
+  const std::size_t n = static_cast<std::size_t>(matrix.rows()), rows = matrix_chunk_rows(n);
+  for (std::size_t first = 0, part = 0; first < n; first += rows, ++part) {
+    const std::size_t count = std::min(rows, n - first);
+    std::string bytes;
+    append_bytes(bytes, matrix.data() + first * n, count * n);
+    chunks.write(name + "-" + std::to_string(part), {{"first_row", first}, {"rows", count}}, bytes);
+  }
 }
 
 }  // namespace
@@ -292,10 +352,17 @@ ViewSummary write_view_page(const std::string& run_directory, const ViewOptions&
   const RunIndex index = read_run_index(run_directory);
   const std::size_t n = index.rows();
   const bool neighbor_lists = !index.descriptors.empty() && index.descriptors.front().matrix.empty();
+  if (n == 0) throw InputError(index.frames_csv_path, 0, "the run has no frame with a matrix row: nothing to show");
+  if (!neighbor_lists && n > view_max_dense_rows)
+    throw OptionError("the page holds a dense run's matrices in the browser's memory, up to " +
+                      std::to_string(view_max_dense_rows) + " frames; this run has " + std::to_string(n) +
+                      ": view a --neighbors run of it");
   const fs::path directory(run_directory);
   const fs::path final_path = directory / "view";
+  // Folders an interrupted page left behind, then this one's.
+  for (const auto& entry : fs::directory_iterator(directory))
+    if (entry.is_directory() && entry.path().filename().string().rfind(".view-partial-", 0) == 0) fs::remove_all(entry.path());
   const fs::path partial = directory / (".view-partial-" + std::to_string(::getpid()));
-  fs::remove_all(partial);
   fs::create_directories(partial / "data");
   fs::create_directories(partial / "lib");
   // A failure part way leaves any earlier page as it was and no partial folder.
@@ -331,10 +398,10 @@ ViewSummary write_view_page(const std::string& run_directory, const ViewOptions&
   // Evaluation: each descriptor's AUC / AP and ROC curve, the ground truth matrix.
   std::map<std::string, json> scores;
   manifest["groundtruth"] = nullptr;
-  if (const auto eval = read_json(directory / "eval.json")) {
+  if (const auto eval = read_json(directory / "eval.json"); eval && eval->is_object()) reading(directory / "eval.json", [&] {
     if (eval->contains("descriptors") && (*eval)["descriptors"].is_array())
       for (const json& d : (*eval)["descriptors"]) {
-        if (!d.is_object() || !d.contains("name")) continue;
+        if (!d.is_object() || !d.contains("name") || !d["name"].is_string()) continue;
         json score = json::object();
         if (d.contains("roc") && d["roc"].is_array())
           for (const json& r : d["roc"])
@@ -346,16 +413,17 @@ ViewSummary write_view_page(const std::string& run_directory, const ViewOptions&
           score["roc"] = roc_points(directory / d["roc_curve"].get<std::string>(), 400);
         scores[d["name"].get<std::string>()] = score;
       }
-    const json& truth = (*eval).value("groundtruth", json());
-    if (truth.is_object() && truth.value("available", false) && truth.contains("matrix") && truth["matrix"].is_string() &&
+    const json truth = (*eval).value("groundtruth", json());
+    if (truth.is_object() && truth.value("available", json(false)) == json(true) && truth.contains("matrix") &&
+        truth["matrix"].is_string() && truth.value("threshold", json()).is_number() &&
         fs::exists(directory / truth["matrix"].get<std::string>())) {
       const MatrixXfRowMajor g = read_npy((directory / truth["matrix"].get<std::string>()).string());
       if (static_cast<std::size_t>(g.rows()) == n && static_cast<std::size_t>(g.cols()) == n) {
-        chunks.write("groundtruth", json::object(), bytes_of(g));
-        manifest["groundtruth"] = {{"chunk", "groundtruth"}, {"threshold", truth.value("threshold", 0.0)}};
+        write_matrix_chunks(chunks, "groundtruth", g);
+        manifest["groundtruth"] = {{"chunks", matrix_chunk_names("groundtruth", n)}, {"threshold", truth["threshold"]}};
       }
     }
-  }
+  });
 
   json descriptors = json::array();
   for (std::size_t d = 0; d < index.descriptors.size(); ++d) {
@@ -371,8 +439,8 @@ ViewSummary write_view_page(const std::string& run_directory, const ViewOptions&
       entry["neighbors"] = chunk;
     } else {
       const std::string chunk = "matrix-" + std::to_string(d);
-      chunks.write(chunk, json::object(), bytes_of(read_run_matrix(index, d)));
-      entry["matrix"] = chunk;
+      write_matrix_chunks(chunks, chunk, read_run_matrix(index, d));
+      entry["matrix"] = matrix_chunk_names(chunk, n);
     }
     if (const auto it = scores.find(name); it != scores.end()) entry.update(it->second);
     descriptors.push_back(entry);
@@ -381,18 +449,26 @@ ViewSummary write_view_page(const std::string& run_directory, const ViewOptions&
 
   manifest["transitions"] = nullptr;
   if (const auto t = read_json(directory / "transitions.json"); t && t->is_object()) {
-    json list = json::array();
-    for (const json& tr : t->value("transitions", json::array()))
-      list.push_back({{"from", tr.value("from_row", -1)}, {"to", tr.value("to_row", -1)}, {"cost", tr.value("cost", 0.0)},
-                      {"in_graph", tr.value("in_graph", false)}, {"blend_frames", tr.value("blend_frames", 0)}});
-    json drivers = json::array();
-    for (const json& d : t->value("descriptors", json::array())) drivers.push_back(d.value("name", ""));
-    manifest["transitions"] = {{"descriptors", drivers},
-                               {"threshold", t->value("threshold_used", 0.0)},
-                               {"half_window", t->value("half_window_frames", 0)},
-                               {"min_gap", t->value("min_gap_frames", 1)},
-                               {"list", list},
-                               {"motion_graph", t->value("motion_graph", json::object())}};
+    const fs::path path = directory / "transitions.json";
+    manifest["transitions"] = reading(path, [&] {
+      json list = json::array();
+      for (const json& tr : t->value("transitions", json::array())) {
+        if (!tr.is_object() || !is_row(tr.value("from_row", json()), n) || !is_row(tr.value("to_row", json()), n) ||
+            !tr.value("cost", json()).is_number())
+          throw InputError(path.string(), 0, "a transition without the rows and cost of this run: " + tr.dump());
+        list.push_back({{"from", tr["from_row"]}, {"to", tr["to_row"]}, {"cost", tr["cost"]},
+                        {"in_graph", tr.value("in_graph", json(false)) == json(true)},
+                        {"blend_frames", tr.value("blend_frames", 0)}});
+      }
+      json drivers = json::array();
+      for (const json& d : t->value("descriptors", json::array())) drivers.push_back(d.value("name", std::string()));
+      return json{{"descriptors", drivers},
+                  {"threshold", t->value("threshold_used", 0.0)},
+                  {"half_window", t->value("half_window_frames", 0)},
+                  {"min_gap", t->value("min_gap_frames", 1)},
+                  {"list", list},
+                  {"motion_graph", t->value("motion_graph", json::object())}};
+    });
   }
   manifest["playlists"] = playlists(directory, index);
 

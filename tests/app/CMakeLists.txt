@@ -11,4 +11,5 @@ seqsim_module_tests(app
   perturb_cli_test.cpp
   neighbors_cli_test.cpp
   append_cli_test.cpp
+  view_cli_test.cpp
 )

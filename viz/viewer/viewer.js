@@ -28,12 +28,28 @@ function loadChunk(name) {
   const script = document.createElement("script");
   script.src = "data/" + name + ".js";
   script.onerror = () => { waiting.delete(name); reject(new Error("cannot load data/" + name + ".js")); };
+  // A script that ran without registering its chunk (truncated, or not one of ours).
+  script.onload = () => {
+    if (waiting.has(name)) { waiting.delete(name); reject(new Error("data/" + name + ".js holds no data chunk")); }
+  };
   document.head.appendChild(script);
   return promise;
 }
 
 function floats(chunk, offsetBytes, count) {
   return new Float32Array(chunk.bytes.buffer, chunk.bytes.byteOffset + offsetBytes, count);
+}
+
+/// An N x N matrix written as chunks of whole rows (first_row, rows in each chunk's meta).
+async function loadMatrix(names, n) {
+  const parts = await Promise.all(names.map(loadChunk));
+  const matrix = new Float32Array(n * n);
+  for (const part of parts) matrix.set(floats(part, 0, part.meta.rows * n), part.meta.first_row * n);
+  return matrix;
+}
+
+function escapeHtml(text) {
+  return String(text).replace(/[&<>"']/g, c => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
 }
 
 // ---- state -------------------------------------------------------------------------------
@@ -63,6 +79,7 @@ function fail(error) {
 
 function frameLabel(row) {
   const f = S.manifest.frames[row];
+  if (!f) return `${row} (no such frame)`;
   if (S.manifest.clips.length === 1 && f.frame === row) return `${row} (${f.name})`;
   const clip = S.manifest.clips.length > 1 ? S.manifest.clips[f.clip].split("/").pop() + ":" : "";
   return `${row} (${clip}${f.frame}, ${f.name})`;
@@ -98,37 +115,42 @@ function quantiles(values, qs) {
 }
 
 // ---- matrix heat map ---------------------------------------------------------------------
+// The image has at most MAX_IMAGE pixels a side: beyond, each pixel shows the smallest
+// distance of the cells it covers (the alike pairs stay visible when zoomed out).
+const MAX_IMAGE = 2048;
 function buildMatrixImage() {
-  const n = S.n;
-  const image = document.createElement("canvas");
-  image.width = n; image.height = n;
-  const context = image.getContext("2d");
-  const pixels = context.createImageData(n, n);
-  const put = (i, j, rgb) => {
-    const p = 4 * (i * n + j);
-    pixels.data[p] = rgb[0]; pixels.data[p + 1] = rgb[1]; pixels.data[p + 2] = rgb[2]; pixels.data[p + 3] = 255;
+  const n = S.n, m = Math.min(n, MAX_IMAGE), bin = x => Math.min(m - 1, Math.floor(x * m / n));
+  const least = new Float32Array(m * m).fill(Infinity), seen = new Uint8Array(m * m);
+  const offer = (i, j, d) => {
+    const p = bin(i) * m + bin(j);
+    seen[p] = 1;
+    if (d < least[p]) least[p] = d;
   };
+  let high;
   if (S.matrix) {
-    const [low, high] = quantiles(S.matrix, [0.0, 0.98]);
+    high = quantiles(S.matrix, [0.98])[0];
     for (let i = 0; i < n; ++i)
-      for (let j = 0; j < n; ++j) {
-        const d = S.matrix[i * n + j];
-        put(i, j, Number.isFinite(d) ? viridis((d - 0) / (high || 1)) : [150, 150, 150]);
-      }
-    S.scaleRange = [low, high];
+      for (let j = 0; j < n; ++j) offer(i, j, S.matrix[i * n + j]);
   } else {
-    for (let p = 0; p < n * n; ++p) { pixels.data[4 * p] = pixels.data[4 * p + 1] = pixels.data[4 * p + 2] = 235; pixels.data[4 * p + 3] = 255; }
     const { k, rows, distances } = S.neighbors;
-    const [, high] = quantiles(distances, [0, 0.98]);
+    high = quantiles(distances, [0.98])[0];
     for (let i = 0; i < n; ++i) {
-      put(i, i, viridis(0));
+      offer(i, i, 0);
       for (let c = 0; c < k; ++c) {
         const j = rows[i * k + c];
         if (j < 0) continue;
-        const rgb = viridis(distances[i * k + c] / (high || 1));
-        put(i, j, rgb); put(j, i, rgb);
+        offer(i, j, distances[i * k + c]); offer(j, i, distances[i * k + c]);
       }
     }
+  }
+  const image = document.createElement("canvas");
+  image.width = m; image.height = m;
+  const context = image.getContext("2d");
+  const pixels = context.createImageData(m, m);
+  for (let p = 0; p < m * m; ++p) {
+    // Not listed (neighbour lists): light grey; NaN (not measurable): grey.
+    const rgb = !seen[p] ? [235, 235, 235] : Number.isFinite(least[p]) ? viridis(least[p] / (high || 1)) : [150, 150, 150];
+    pixels.data[4 * p] = rgb[0]; pixels.data[4 * p + 1] = rgb[1]; pixels.data[4 * p + 2] = rgb[2]; pixels.data[4 * p + 3] = 255;
   }
   context.putImageData(pixels, 0, 0);
   S.image = image;
@@ -381,6 +403,8 @@ function drawCurve() {
   const i = S.selected[0], n = S.n, t = S.manifest.transitions;
   const raw = new Float64Array(n);
   for (let j = 0; j < n; ++j) raw[j] = distance(i, j);
+  // The threshold and valleys are the transition search's: shown on its own descriptor's curve.
+  const driver = t && t.descriptors.length === 1 && t.descriptors[0] === S.manifest.descriptors[S.descriptor].name;
   const filtered = S.matrix && t ? filteredRow(i, t.half_window) : null;
   let high = 0;
   for (const v of raw) if (Number.isFinite(v)) high = Math.max(high, v);
@@ -405,8 +429,8 @@ function drawCurve() {
   if (S.matrix) line(raw, filtered ? "#b0bec5" : "#1e88e5", 1);
   else { context.fillStyle = "#1e88e5"; raw.forEach((v, j) => { if (Number.isFinite(v)) context.fillRect(X(j) - 2, Y(v) - 2, 4, 4); }); }
   let valleys = 0;
-  if (filtered) {
-    line(filtered, "#1e88e5", 1.5);
+  if (filtered) line(filtered, "#1e88e5", 1.5);
+  if (filtered && driver) {
     context.strokeStyle = "#e53935"; context.setLineDash([4, 3]); context.beginPath();
     context.moveTo(left, Y(t.threshold)); context.lineTo(right, Y(t.threshold)); context.stroke(); context.setLineDash([]);
     context.fillStyle = "#e53935";
@@ -420,8 +444,9 @@ function drawCurve() {
   }
   const j = S.selected[1];
   context.strokeStyle = "#43a047"; context.lineWidth = 1; context.beginPath(); context.moveTo(X(j), top); context.lineTo(X(j), bottom); context.stroke();
-  document.getElementById("curve-info").textContent = filtered
+  document.getElementById("curve-info").textContent = filtered && driver
     ? `grey: distance, blue: time-filtered (${2 * t.half_window + 1} frames), red dashes: transition threshold ${fmt(t.threshold)}, ${valleys} valleys below it outside the playback band; green: frame ${j}`
+    : filtered ? `grey: distance, blue: time-filtered (${2 * t.half_window + 1} frames); the transitions are searched with ${t.descriptors.join("+")}; green: frame ${j}`
     : (S.matrix ? "distance to every frame (no transitions in this run)" : "distances to the frame's nearest neighbours (a --neighbors run)");
 }
 
@@ -450,7 +475,7 @@ function sortableTable(table, columns, rows, onClick, initial) {
     for (const r of sorted) {
       const tr = document.createElement("tr");
       for (const [name, value] of Object.entries(r.data || {})) tr.dataset[name] = value;
-      tr.innerHTML = columns.map(c => `<td>${c.show ? c.show(r) : r[c.key]}</td>`).join("");
+      tr.innerHTML = columns.map(c => `<td>${c.show ? c.show(r) : escapeHtml(r[c.key])}</td>`).join("");
       if (onClick) tr.addEventListener("click", event => onClick(r, event));
       body.appendChild(tr);
     }
@@ -470,7 +495,7 @@ function setupTransitions() {
     `${g.edges} edges, ${g.transitions} transitions (${g.nodes_removed} nodes pruned of ${g.nodes_before_pruning}).`;
   const rows = t.list.map(tr => ({ from: tr.from, to: tr.to, cost: tr.cost, graph: tr.in_graph ? "yes" : "no",
     truth: S.truth ? S.truth[tr.from * S.n + tr.to] / S.manifest.groundtruth.threshold : null, data: { from: tr.from, to: tr.to } }));
-  const columns = [{ key: "from", title: "from", show: r => frameLabel(r.from) }, { key: "to", title: "to", show: r => frameLabel(r.to) },
+  const columns = [{ key: "from", title: "from", show: r => escapeHtml(frameLabel(r.from)) }, { key: "to", title: "to", show: r => escapeHtml(frameLabel(r.to)) },
     { key: "cost", title: "cost", show: r => fmt(r.cost) }, { key: "graph", title: "in graph" }];
   if (S.truth) columns.push({ key: "truth", title: "truth / threshold", show: r => fmt(r.truth) });
   sortableTable(document.getElementById("transitions"), columns, rows, r => selectPair(r.from, r.to), { key: "cost", ascending: true });
@@ -514,7 +539,7 @@ function setupRoc() {
   const ranked = descriptors.map((d, index) => ({ index, ap: d.ap })).filter(d => d.ap != null).sort((a, b) => b.ap - a.ap);
   rocShown = new Set(ranked.slice(0, 5).map(d => d.index));
   const rows = descriptors.map((d, index) => ({ index, name: d.name, auc: d.auc, ap: d.ap, data: { index } }));
-  const columns = [{ key: "name", title: "descriptor", show: r => `<input type="checkbox" ${rocShown.has(r.index) ? "checked" : ""}><span class="swatch"></span>${r.name}` },
+  const columns = [{ key: "name", title: "descriptor", show: r => `<input type="checkbox" ${rocShown.has(r.index) ? "checked" : ""}><span class="swatch"></span>${escapeHtml(r.name)}` },
     { key: "auc", title: "AUC", show: r => fmt(r.auc) }, { key: "ap", title: "AP", show: r => fmt(r.ap) }];
   sortableTable(document.getElementById("scores"), columns, rows, (r, event) => {
     if (event.target.tagName !== "INPUT") { selectDescriptor(r.index); return; }
@@ -565,7 +590,7 @@ async function showPlayFrame(position) {
   document.getElementById("play-slider").value = position;
   const label = document.getElementById("play-frame");
   label.textContent = `${position + 1} / ${entries.length}: ${frameLabel(entry.row)}` +
-    (entry.weight < 1 ? ` (cross-fade ${fmt(entry.weight)} from ${frameLabel(entry.blend_from)})` : "");
+    (entry.weight < 1 && entry.blend_from >= 0 ? ` (cross-fade ${fmt(entry.weight)} from ${frameLabel(entry.blend_from)})` : "");
   label.dataset.position = position;
 }
 
@@ -576,7 +601,7 @@ function setupPlayback() {
   playControls.addEventListener("change", () => playView.render());
   const source = document.getElementById("play-source"), slider = document.getElementById("play-slider"), button = document.getElementById("play");
   source.innerHTML = `<option value="sequence">the sequence (${S.n} frames)</option>` +
-    S.manifest.playlists.map((p, k) => `<option value="${k}">playlist ${p.name} (${p.frames.length} frames)</option>`).join("");
+    S.manifest.playlists.map((p, k) => `<option value="${k}">playlist ${escapeHtml(p.name)} (${p.frames.length} frames)</option>`).join("");
   const reset = () => { slider.max = playEntries().length - 1; showPlayFrame(0).catch(fail); };
   source.addEventListener("change", reset);
   slider.addEventListener("input", () => showPlayFrame(+slider.value).catch(fail));
@@ -603,8 +628,7 @@ async function selectDescriptor(index) {
   document.getElementById("descriptor-score").textContent = d.ap != null ? `AUC ${fmt(d.auc)}, AP ${fmt(d.ap)}` : "";
   setStatus("loading " + d.name + "…");
   if (d.matrix) {
-    const chunk = await loadChunk(d.matrix);
-    S.matrix = floats(chunk, 0, S.n * S.n);
+    S.matrix = await loadMatrix(d.matrix, S.n);
   } else {
     const chunk = await loadChunk(d.neighbors), k = chunk.meta.k;
     S.neighbors = { k, rows: new Int32Array(chunk.bytes.buffer, chunk.bytes.byteOffset, S.n * k), distances: floats(chunk, 4 * S.n * k, S.n * k) };
@@ -630,12 +654,9 @@ window.seqsimManifest = async function (manifest) {
     manifest.frames.forEach((f, row) => S.rowAt[f.clip].set(f.frame, row));
     const picker = document.getElementById("descriptor");
     picker.innerHTML = manifest.descriptors.map((d, k) =>
-      `<option value="${k}">${d.name}${d.ap != null ? ` (AP ${fmt(d.ap)})` : ""}</option>`).join("");
+      `<option value="${k}">${escapeHtml(d.name)}${d.ap != null ? ` (AP ${fmt(d.ap)})` : ""}</option>`).join("");
     picker.addEventListener("change", () => selectDescriptor(+picker.value).catch(fail));
-    if (manifest.groundtruth) {
-      const chunk = await loadChunk(manifest.groundtruth.chunk);
-      S.truth = floats(chunk, 0, S.n * S.n);
-    }
+    if (manifest.groundtruth) S.truth = await loadMatrix(manifest.groundtruth.chunks, S.n);
     setupMatrix(); setupPairViews(); setupCurve(); setupTransitions(); setupRoc(); setupPlayback();
     fitMatrix();
     const first = manifest.transitions && manifest.transitions.descriptors.length === 1

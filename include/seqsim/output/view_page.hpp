@@ -9,6 +9,10 @@
 
 namespace seqsim {
 
+/// The most frames of a dense run the page shows: the browser holds its N x N matrices (256 MB
+/// each at this size). Longer captures: a --neighbors run.
+constexpr std::size_t view_max_dense_rows = 8192;
+
 struct ViewOptions {
   /// The page's own files: a folder with index.html, viewer.js and viewer.css (viz/viewer).
   std::string assets_directory;
