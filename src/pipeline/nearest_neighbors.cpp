@@ -79,9 +79,12 @@ NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k
   if (candidates_ > 0) {
     if (candidates_ < k) throw OptionError("--neighbors-approximate: the candidates a frame, " +
                                            std::to_string(candidates_) + ", must be at least K = " + std::to_string(k));
-    index_ = std::make_shared<ProxyIndex>();
+    index_ = std::make_unique<ProxyIndex>();
   }
 }
+
+NearestNeighborSearch::NearestNeighborSearch(NearestNeighborSearch&&) noexcept = default;
+NearestNeighborSearch::~NearestNeighborSearch() = default;
 
 std::vector<std::size_t> NearestNeighborSearch::approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy) {
   std::size_t wanted = static_cast<std::size_t>(candidates_);

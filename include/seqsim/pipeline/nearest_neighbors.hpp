@@ -51,6 +51,9 @@ class NearestNeighborSearch {
   /// \param k >= 1.
   /// \param approximate_candidates 0: exact. C > 0: approximate, C candidates a frame (>= k).
   NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound = true, int approximate_candidates = 0);
+  NearestNeighborSearch(NearestNeighborSearch&&) noexcept;
+  NearestNeighborSearch(const NearestNeighborSearch&) = delete;  // the graph is not copied
+  ~NearestNeighborSearch();
 
   /// Keeps, in the same pass, second lists of each row's K nearest rows among the pairs (earlier
   /// row, new row) for which \p inside is false: e.g. outside one clip's playback band, for the
@@ -106,7 +109,7 @@ class NearestNeighborSearch {
   std::vector<std::vector<Entry>> outside_best_;  // the same among pairs outside (also_list_outside)
   std::function<bool(std::size_t, std::size_t)> inside_;
   int candidates_ = 0;
-  std::shared_ptr<ProxyIndex> index_;
+  std::unique_ptr<ProxyIndex> index_;
   std::uint64_t pairs_ = 0, exact_pairs_ = 0, outside_pairs_ = 0, outside_exact_pairs_ = 0;
 };
 
