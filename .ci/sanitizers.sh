@@ -64,7 +64,9 @@ timed() {
 asan() {
   configure build-asan address,undefined
   cmake --build build-asan -j"$cores"
-  ctest --test-dir build-asan --output-on-failure -j"$cores"
+  # The page in a browser tests its script, not the sanitised program (tests/app/view_cli_test.cpp
+  # runs seqsim view itself): left to the Release suite.
+  ctest --test-dir build-asan --output-on-failure -j"$cores" -E "^viewer:"
 }
 
 # oneTBB from Debian's source package, built with ThreadSanitizer, installed in build-tbb-tsan/.
