@@ -10,8 +10,14 @@
 
 namespace seqsim {
 
-TriangleSoup decimated(const TriangleSoup& mesh, int vertices) {
-  if (mesh.V.rows() <= vertices) return mesh;
+TriangleSoup decimated(const TriangleSoup& mesh, int vertices, std::vector<int>* kept_indices) {
+  if (mesh.V.rows() <= vertices) {
+    if (kept_indices) {
+      kept_indices->resize(static_cast<std::size_t>(mesh.V.rows()));
+      for (std::size_t i = 0; i < kept_indices->size(); ++i) (*kept_indices)[i] = static_cast<int>(i);
+    }
+    return mesh;
+  }
   using Mesh = OpenMesh::TriMesh_ArrayKernelT<>;
   Mesh m;
   std::vector<Mesh::VertexHandle> handles;
@@ -54,6 +60,7 @@ TriangleSoup decimated(const TriangleSoup& mesh, int vertices) {
   out.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
   for (std::size_t f = 0; f < faces.size(); ++f)
     for (int k = 0; k < 3; ++k) out.F(static_cast<Eigen::Index>(f), k) = faces[f][static_cast<std::size_t>(k)];
+  if (kept_indices) *kept_indices = std::move(kept);
   return out;
 }
 

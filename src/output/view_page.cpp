@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -162,15 +161,8 @@ class GeometryWriter {
       reference_vertices_ = frame.V.rows();
       reference_faces_ = frame.F;
       if (max_vertices_ > 0 && frame.V.rows() > max_vertices_) {
-        const TriangleSoup small = seqsim::decimated(frame, max_vertices_);
-        // A halfedge collapse keeps input vertices at their positions: find each by position.
-        std::map<std::array<double, 3>, int> index_of;
-        for (int v = static_cast<int>(frame.V.rows()) - 1; v >= 0; --v)
-          index_of[{frame.V(v, 0), frame.V(v, 1), frame.V(v, 2)}] = v;
-        kept_.resize(small.V.rows());
-        for (Eigen::Index v = 0; v < small.V.rows(); ++v)
-          kept_[static_cast<std::size_t>(v)] = index_of.at({small.V(v, 0), small.V(v, 1), small.V(v, 2)});
-        shared_faces_ = small.F;
+        // The same input vertices and faces for every frame of this connectivity.
+        shared_faces_ = seqsim::decimated(frame, max_vertices_, &kept_).F;
         decimated_ = true;
       } else {
         shared_faces_ = frame.F;

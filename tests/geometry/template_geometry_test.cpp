@@ -151,4 +151,10 @@ TEST_CASE("template decimation keeps input vertices and a closed genus-0 surface
   for (Eigen::Index i = 0; i < sphere.V.rows(); ++i) input.emplace(sphere.V(i, 0), sphere.V(i, 1), sphere.V(i, 2));
   for (Eigen::Index i = 0; i < small.V.rows(); ++i) CHECK(input.count({small.V(i, 0), small.V(i, 1), small.V(i, 2)}) == 1);
   CHECK(decimated(sphere, 5000).V.rows() == sphere.V.rows());
+  // The input index of each kept vertex: another frame of this mesh shown with those vertices.
+  std::vector<int> kept;
+  const TriangleSoup again = decimated(sphere, 500, &kept);
+  REQUIRE(kept.size() == static_cast<std::size_t>(again.V.rows()));
+  for (std::size_t i = 0; i < kept.size(); ++i) CHECK(again.V.row(static_cast<Eigen::Index>(i)) == sphere.V.row(kept[i]));
+  CHECK(std::set<int>(kept.begin(), kept.end()).size() == kept.size());
 }
