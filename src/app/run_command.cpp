@@ -236,7 +236,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
        "searched among each frame's K nearest outside its playback band; 0 = dense; at most 10000")
       ("neighbors-approximate", po::value(&neighbor_candidates)->default_value(0)->value_name("C"),
        "with --neighbors K: C >= K, approximate lists: each frame is compared exactly with only its C nearest "
-       "earlier frames by a proxy (the descriptor's bound key, else its vector, under L2) found in an HNSW graph "
+       "earlier frames by a proxy (its vector, or a rotation-invariant spectrum of it, under L2) found in an HNSW graph "
        "(hnswlib), trading recall for time; 0 = exact; at most 10000")
       ("max-memory", po::value(&max_memory_gib)->default_value(0.0)->value_name("GIB"),
        "memory the dense matrices may take, GiB; a dense run that needs more is refused before it starts "

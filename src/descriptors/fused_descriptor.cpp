@@ -176,6 +176,24 @@ Eigen::VectorXd FusedDescriptor::distance_bound_key(ConstVectorRef vector) const
   return pack_parts(parts);  // the vector's layout, so component_lengths() reads it
 }
 
+Eigen::VectorXd FusedDescriptor::neighbor_proxy(ConstVectorRef vector) const {
+  // The components' proxies, each times w_k / s_k as in the fused distance (an L2 of the parts
+  // where the distance sums them: a ranking proxy, not a bound).
+  const std::vector<Eigen::Index> lengths = component_lengths(vector, components_.size());
+  std::vector<Eigen::VectorXd> parts;
+  Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size()), size = 0;
+  for (std::size_t k = 0; k < components_.size(); ++k) {
+    const FusionComponent& c = weights_.components[k];
+    parts.push_back(components_[k]->neighbor_proxy(vector.segment(offset, lengths[k])) * (c.weight / c.scale));
+    size += parts.back().size();
+    offset += lengths[k];
+  }
+  Eigen::VectorXd proxy(size);
+  Eigen::Index at = 0;
+  for (const auto& part : parts) proxy.segment(at, part.size()) = part, at += part.size();
+  return proxy;
+}
+
 double FusedDescriptor::distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const {
   // The weights are not negative and the scales positive, so a sum of lower bounds bounds the sum.
   return fused_distance(weights_, per_component(key_a, key_b, [](const Descriptor& component, ConstVectorRef x,

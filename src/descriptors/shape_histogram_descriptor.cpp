@@ -1,5 +1,7 @@
 #include "seqsim/descriptors/shape_histogram_descriptor.hpp"
 
+#include <cmath>
+
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
 
@@ -96,6 +98,32 @@ bool ShapeHistogram::has_distance_bound() const {
 Eigen::VectorXd ShapeHistogram::distance_bound_key(ConstVectorRef vector) const {
   if (!has_distance_bound()) return Descriptor::distance_bound_key(vector);
   return rotation_histogram_bound_key(vector, params_.bins, params_.search);
+}
+
+Eigen::VectorXd ShapeHistogram::neighbor_proxy(ConstVectorRef vector) const {
+  if (partition_ != HistogramPartition::spherical_rotation) return Descriptor::neighbor_proxy(vector);
+  // The coarse histogram (rings x M, ring-major, at the start of the vector): per ring the
+  // magnitudes |DFT_M[k]|, k = 0 .. M/2, times sqrt(w_k / M) (w_k = 2 but for k = 0 and M/2).
+  // A turn by whole coarse bins leaves them as they are, and by Parseval and the triangle
+  // inequality their L2 distance is at most that of the coarse histograms at any such turn (the
+  // search's finer turns can come closer: a ranking proxy, not a bound).
+  const RotationHistogramLayout layout = rotation_layout(params_.bins, params_.search);
+  const int M = layout.coarse_bins, half = M / 2 + 1;
+  Eigen::VectorXd proxy(static_cast<Eigen::Index>(layout.rings) * half);
+  for (int r = 0; r < layout.rings; ++r) {
+    const double* ring = vector.data() + static_cast<Eigen::Index>(r) * M;
+    for (int k = 0; k < half; ++k) {
+      double re = 0.0, im = 0.0;
+      for (int m = 0; m < M; ++m) {
+        const double angle = -2.0 * 3.14159265358979323846 * k * m / M;
+        re += ring[m] * std::cos(angle);
+        im += ring[m] * std::sin(angle);
+      }
+      const double w = (k == 0 || 2 * k == M) ? 1.0 : 2.0;
+      proxy(static_cast<Eigen::Index>(r) * half + k) = std::sqrt(w / M) * std::hypot(re, im);
+    }
+  }
+  return proxy;
 }
 
 double ShapeHistogram::distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const {

@@ -72,7 +72,8 @@ NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k
                                              int approximate_candidates)
     : descriptor_(descriptor),
       k_(k),
-      uses_bound_(use_bound && descriptor.has_distance_bound()),
+      // The approximate search finds candidates by the descriptor's proxy, not its bound.
+      uses_bound_(use_bound && descriptor.has_distance_bound() && approximate_candidates == 0),
       candidates_(approximate_candidates) {
   if (k < 1) throw OptionError("nearest-neighbour search: K must be at least 1");
   if (candidates_ < 0) throw OptionError("approximate neighbour search: the candidates must be 0 (exact) or more");
@@ -132,7 +133,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
         outside.push_back(out ? 1 : 0);
       }
     }
-  const Eigen::VectorXd& proxy = uses_bound_ ? key : vector;
+  const Eigen::VectorXd proxy = index_ ? descriptor_.neighbor_proxy(vector) : Eigen::VectorXd();
   if (index_)
     for (std::size_t j : approximate_candidates_of(row, proxy)) {
       others.push_back(j);
@@ -191,7 +192,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
     }
   }
   vectors_.push_back(std::move(vector));
-  keys_.push_back(index_ ? Eigen::VectorXd() : std::move(key));  // the graph holds the approximate search's proxy
+  keys_.push_back(std::move(key));
 }
 
 void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::vector<Eigen::VectorXd> keys,
@@ -235,7 +236,7 @@ void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::v
   keys_ = std::move(keys);
   if (index_)
     for (std::size_t i = 0; i < n; ++i)
-      if (vectors_[i].size() > 0) index_->add(uses_bound_ ? keys_[i] : vectors_[i], i);
+      if (vectors_[i].size() > 0) index_->add(descriptor_.neighbor_proxy(vectors_[i]), i);
   pairs_ = pairs;
   exact_pairs_ = exact_pairs;
 }

@@ -3,11 +3,13 @@
 // work. Run under ASan or TSan this catches a search object freed while still in use.
 
 #include <catch2/catch.hpp>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "test_support.hpp"
@@ -56,4 +58,37 @@ TEST_CASE("two rotation descriptors with different layouts in one run give what 
     CHECK(together.distances[d] == alone.distances[0]);
     CHECK(together.distances[d].maxCoeff() > 0.0f);
   }
+}
+
+TEST_CASE("the neighbour proxy of a rotation-searched histogram ignores whole-bin turns and bounds their distance") {
+  std::shared_ptr<Descriptor> volume = make_descriptor("volume-spherical-rotation");
+  volume->set_parameter("shells", "3");
+  volume->set_parameter("polar_bins", "4");  // 12 rings of 8 azimuth bins
+  const int rings = 12, bins = 8;
+  Rng rng(17);
+  const auto random_histogram = [&] {
+    Eigen::VectorXd h(rings * bins);
+    for (Eigen::Index i = 0; i < h.size(); ++i) h(i) = rng.uniform();
+    return h;
+  };
+  // Every ring turned by the same whole number of bins: the shape turned about the up axis.
+  const auto turned = [&](const Eigen::VectorXd& h, int by) {
+    Eigen::VectorXd t(h.size());
+    for (int r = 0; r < rings; ++r)
+      for (int m = 0; m < bins; ++m) t(r * bins + (m + by) % bins) = h(r * bins + m);
+    return t;
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd a = random_histogram(), b = random_histogram();
+    const Eigen::VectorXd pa = volume->neighbor_proxy(a);
+    REQUIRE(pa.size() == rings * (bins / 2 + 1));
+    for (int by = 1; by < bins; ++by) CHECK((volume->neighbor_proxy(turned(a, by)) - pa).norm() <= 1e-12 * pa.norm());
+    // The proxies' distance is at most the histograms' distance at every whole-bin turn.
+    double best = std::numeric_limits<double>::infinity();
+    for (int by = 0; by < bins; ++by) best = std::min(best, (turned(a, by) - b).norm());
+    CHECK((pa - volume->neighbor_proxy(b)).norm() <= best * (1 + 1e-12));
+  }
+  // Other descriptors: the vector itself.
+  const Eigen::VectorXd v = random_histogram();
+  CHECK(make_descriptor("d2")->neighbor_proxy(v) == v);
 }

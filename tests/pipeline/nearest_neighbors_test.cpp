@@ -330,7 +330,7 @@ TEST_CASE("the approximate search does not depend on the thread count and keeps 
   std::vector<NeighborLists> results;
   for (const int threads : {1, 2}) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    PlanePoints plane;  // with its bound: the proxy is the bound key, x alone
+    PlanePoints plane;  // with its bound, which the approximate search does not use
     NearestNeighborSearch search(plane, 6, true, 40);
     search.also_list_outside(inside);
     for (const auto& q : points) search.append(q, plane.distance_bound_key(q));

@@ -73,6 +73,12 @@ class Descriptor {
   /// (the search allows a relative 1e-9), and much cheaper. \pre has_distance_bound().
   virtual double distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const;
 
+  /// A vector whose L2 distances rank pairs roughly as distance() does, cheap to compare: the
+  /// approximate nearest-neighbour search (--neighbors-approximate) finds its candidates by it.
+  /// The vector itself unless overridden (the rotation-searched histograms: their rings'
+  /// azimuthal spectral magnitudes, which no rotation about the up axis changes).
+  virtual Eigen::VectorXd neighbor_proxy(ConstVectorRef vector) const { return vector; }
+
   /// Whether distance() measures with the selected metric; false for a descriptor that combines
   /// its components' own distances (fused), to which --metric does not apply.
   virtual bool uses_metric() const { return true; }

@@ -43,6 +43,7 @@ class FusedDescriptor : public DescriptorWithParameters<FusedParameters> {
   /// When some component has a bound: sum_k w_k b_k / s_k, b_k the component's bound where it
   /// has one, else its distance (the key then holds the component's vector itself).
   bool has_distance_bound() const override;
+  Eigen::VectorXd neighbor_proxy(ConstVectorRef vector) const override;
   Eigen::VectorXd distance_bound_key(ConstVectorRef vector) const override;
   double distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const override;
 

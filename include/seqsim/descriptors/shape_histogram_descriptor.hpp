@@ -70,6 +70,7 @@ class ShapeHistogram final : public DescriptorWithParameters<ShapeHistogramParam
   bool has_distance_bound() const override;
   Eigen::VectorXd distance_bound_key(ConstVectorRef vector) const override;
   double distance_lower_bound(ConstVectorRef key_a, ConstVectorRef key_b) const override;
+  Eigen::VectorXd neighbor_proxy(ConstVectorRef vector) const override;
 
  protected:
   /// Only the fields this variant uses: samples or volume, polar_bins and search where they apply.

@@ -15,8 +15,8 @@
 /// Approximate mode (`--neighbors-approximate C`): instead of every earlier frame, each new
 /// frame is compared exactly with its C nearest earlier frames by a proxy, found in a
 /// hierarchical navigable small-world graph (hnswlib; Malkov and Yashunin, TPAMI 2020) of the
-/// earlier frames' proxies: the bound key where the descriptor has a bound, else the vector, under
-/// L2. The pairs are offered to both frames' lists as in the exact search, so an earlier frame
+/// earlier frames' proxies (Descriptor::neighbor_proxy: the vector itself, or for the
+/// rotation-searched histograms their rings' azimuthal spectral magnitudes) under L2. The pairs are offered to both frames' lists as in the exact search, so an earlier frame
 /// gains a neighbour whenever a later frame finds it. Deterministic (the graph is built
 /// serially with a fixed seed); the lists are those of the exact search restricted to the
 /// pairs measured, so each listed distance is exact and recall is what is traded.
@@ -71,8 +71,8 @@ class NearestNeighborSearch {
                const MatrixXiRowMajor* outside_rows, std::uint64_t pairs, std::uint64_t exact_pairs,
                const std::string& source);
 
-  /// Whether append() wants each vector's bound key (the exact search's bound, or the
-  /// approximate search's proxy).
+  /// Whether append() wants each vector's bound key (the exact search with a bound; the
+  /// approximate search computes its proxies itself).
   bool uses_bound() const { return uses_bound_; }
   /// C of the approximate mode; 0 when exact.
   int approximate_candidates() const { return candidates_; }
