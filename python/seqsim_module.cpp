@@ -304,6 +304,10 @@ ClipLayout layout_of(const RunResult& result) {
   return ClipLayout::from_rows(clips, numbers);
 }
 
+/// The transitions of a result: its matrices' search, or with neighbors=K the search among the
+/// candidates it collected (one descriptor, its playback band). \throw OptionError otherwise.
+RunTransitions transitions_of(const PyRun& run, const std::string& descriptors, const TransitionParameters& p);
+
 /// Runs the pipeline on \p frames (paths, or (V, F) pairs) with the GIL released. A Ctrl-C
 /// (SIGINT seen by Python) stops it cleanly: what finished is kept, and KeyboardInterrupt is
 /// raised after the outputs (when \p output is given) are written.
@@ -407,22 +411,9 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
   if (!output.empty()) {
     write_run_tables(output, run->result);
     const std::size_t rows = run->matrix_rows();
-    if (transitions && rows >= 2 && neighbors == 0) {
-      const ClipLayout layout = layout_of(run->result);
-      const auto chosen = default_transition_descriptors(run->result.descriptor_names);
-      write_transition_outputs(output, compute_run_transitions(run->result.descriptor_names, run->result.distances, layout, chosen, {}),
-                               layout);
-    } else if (transitions && rows >= 2) {
-      // Among each frame's nearest frames outside its playback band, as the CLI's --neighbors.
-      const ClipLayout layout = layout_of(run->result);
-      const Descriptor& descriptor = *config.descriptors[static_cast<std::size_t>(config.transition_descriptor)];
-      write_transition_outputs(output,
-                               compute_run_transitions_among(std::string(descriptor.name()),
-                                                             transition_candidate_pairs(run->result),
-                                                             transition_pair_distance(descriptor, run->result), layout,
-                                                             {}),
-                               layout);
-    }
+    // The CLI's default search (with neighbors=K among each frame's nearest frames outside its
+    // playback band, as its --neighbors run).
+    if (transitions && rows >= 2) write_transition_outputs(output, transitions_of(*run, "auto", {}), layout_of(run->result));
     RunProvenance provenance;
     provenance.command_line = "python: seqsim.run(...)";
     provenance.frame_source = "python";
@@ -442,14 +433,7 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
 // ---- transitions and playlists ----------------------------------------------------------
 
 
-RunTransitions run_transitions(const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap,
-                               double threshold, double factor) {
-  TransitionParameters p;
-  p.fps = fps;
-  p.window_seconds = window;
-  p.min_gap_seconds = min_gap;
-  p.threshold = threshold;
-  p.threshold_factor = factor;
+RunTransitions transitions_of(const PyRun& run, const std::string& descriptors, const TransitionParameters& p) {
   validate(p);
   const auto chosen = descriptors.empty() || descriptors == "auto" ? default_transition_descriptors(run.result.descriptor_names)
                                                                    : parse_transition_descriptors(descriptors);
@@ -471,6 +455,17 @@ RunTransitions run_transitions(const PyRun& run, const std::string& descriptors,
   if (run.result.distances.empty() || run.result.distances.front().rows() < 2)
     throw OptionError("transitions need a run of at least two frames");
   return compute_run_transitions(run.result.descriptor_names, run.result.distances, layout_of(run.result), chosen, p);
+}
+
+RunTransitions run_transitions(const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap,
+                               double threshold, double factor) {
+  TransitionParameters p;
+  p.fps = fps;
+  p.window_seconds = window;
+  p.min_gap_seconds = min_gap;
+  p.threshold = threshold;
+  p.threshold_factor = factor;
+  return transitions_of(run, descriptors, p);
 }
 
 py::dict row_dict(const ClipLayout& layout, int row) {
