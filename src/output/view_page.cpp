@@ -160,16 +160,15 @@ class GeometryWriter {
       reference_ = true;
       reference_vertices_ = frame.V.rows();
       reference_faces_ = frame.F;
+      Faces shared_faces = frame.F;
       if (max_vertices_ > 0 && frame.V.rows() > max_vertices_) {
         // The same input vertices and faces for every frame of this connectivity.
-        shared_faces_ = seqsim::decimated(frame, max_vertices_, &kept_).F;
+        shared_faces = seqsim::decimated(frame, max_vertices_, &kept_).F;
         decimated_ = true;
-      } else {
-        shared_faces_ = frame.F;
       }
       std::string faces;
-      append_bytes(faces, shared_faces_.data(), static_cast<std::size_t>(shared_faces_.size()));
-      chunks_.write("faces", {{"faces", shared_faces_.rows()}}, faces);
+      append_bytes(faces, shared_faces.data(), static_cast<std::size_t>(shared_faces.size()));
+      chunks_.write("faces", {{"faces", shared_faces.rows()}}, faces);
       shared = true;
     } else if (frame.V.rows() == reference_vertices_ && frame.F.rows() == reference_faces_.rows() &&
                frame.F == reference_faces_) {
@@ -245,7 +244,7 @@ class GeometryWriter {
   int max_vertices_;
   bool reference_ = false, all_shared_ = true, decimated_ = false;
   Eigen::Index reference_vertices_ = 0;
-  Faces reference_faces_, shared_faces_;
+  Faces reference_faces_;
   std::vector<int> kept_;
   std::size_t first_vertices_ = 0;
   std::string buffer_;
@@ -254,11 +253,6 @@ class GeometryWriter {
   json frame_chunk_ = json::object();
 };
 
-int row_of(const RunIndex& run, const std::string& clip, int frame) {
-  for (std::size_t row = 0; row < run.rows(); ++row)
-    if (run.frame_of_row(row).clip == clip && run.frame_of_row(row).frame_in_clip == frame) return static_cast<int>(row);
-  return -1;
-}
 
 /// The playlists `seqsim path` wrote into the run directory (NAME.json with output frames).
 json playlists(const fs::path& directory, const RunIndex& run) {
@@ -267,6 +261,10 @@ json playlists(const fs::path& directory, const RunIndex& run) {
   for (const auto& entry : fs::directory_iterator(directory))
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
+  // A playlist names blended frames by clip and frame: their rows, looked up once.
+  std::map<std::pair<std::string, int>, int> row_of;
+  for (std::size_t row = 0; row < run.rows(); ++row)
+    row_of.emplace(std::make_pair(run.frame_of_row(row).clip, run.frame_of_row(row).frame_in_clip), static_cast<int>(row));
   const auto is_matrix = [](const json& m) {
     if (!m.is_array() || m.size() < 3) return false;
     for (std::size_t r = 0; r < 3; ++r) {
@@ -294,8 +292,8 @@ json playlists(const fs::path& directory, const RunIndex& run) {
                       {"via_transition", f.value("via_transition", json(false)).is_boolean() && f["via_transition"].get<bool>()}};
         if (f.contains("blend_from_clip") && f["blend_from_clip"].is_string() && f.contains("blend_from_frame") &&
             f["blend_from_frame"].is_number_integer()) {
-          const int from = row_of(run, f["blend_from_clip"], f["blend_from_frame"]);
-          if (from >= 0) entry["blend_from"] = from;
+          const auto from = row_of.find({f["blend_from_clip"].get<std::string>(), f["blend_from_frame"].get<int>()});
+          if (from != row_of.end()) entry["blend_from"] = from->second;
         }
         if (!entry.contains("blend_from")) entry["weight"] = 1.0;  // nothing to fade from
         if (f.contains("placement") && f["placement"].is_object() && is_matrix(f["placement"].value("matrix", json())))
