@@ -122,24 +122,26 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   if (uses_bound_ && key.size() == 0) throw NumericalError(std::string(descriptor_.name()) + ": no bound key");
   std::vector<std::size_t> others;
   std::vector<char> outside;  // whether the pair also counts for the second lists
-  std::uint64_t described = 0, described_outside = 0;
-  for (std::size_t j = 0; j < row; ++j)
-    if (vectors_[j].size() > 0) {
-      const bool out = inside_ && !inside_(j, row);
-      ++described;
-      described_outside += out ? 1 : 0;
-      if (!index_) {
-        others.push_back(j);
-        outside.push_back(out ? 1 : 0);
+  // Every earlier described row, for the exact search's candidates and the count of pairs
+  // outside the band; the approximate search without a band needs neither.
+  std::uint64_t described_outside = 0;
+  if (!index_ || inside_)
+    for (std::size_t j = 0; j < row; ++j)
+      if (vectors_[j].size() > 0) {
+        const bool out = inside_ && !inside_(j, row);
+        described_outside += out ? 1 : 0;
+        if (!index_) {
+          others.push_back(j);
+          outside.push_back(out ? 1 : 0);
+        }
       }
-    }
   const Eigen::VectorXd proxy = index_ ? descriptor_.neighbor_proxy(vector) : Eigen::VectorXd();
   if (index_)
     for (std::size_t j : approximate_candidates_of(row, proxy)) {
       others.push_back(j);
       outside.push_back(inside_ && !inside_(j, row) ? 1 : 0);
     }
-  pairs_ += described;
+  pairs_ += described_rows_;
   outside_pairs_ += described_outside;
   const auto me = static_cast<std::int32_t>(row);
   // The argument order of the dense matrices, so that a distance is the same number in both.
@@ -193,6 +195,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   }
   vectors_.push_back(std::move(vector));
   keys_.push_back(std::move(key));
+  ++described_rows_;
 }
 
 void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::vector<Eigen::VectorXd> keys,
@@ -234,6 +237,8 @@ void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::v
                                : std::vector<std::vector<Entry>>(n);
   vectors_ = std::move(vectors);
   keys_ = std::move(keys);
+  described_rows_ = static_cast<std::uint64_t>(
+      std::count_if(vectors_.begin(), vectors_.end(), [](const Eigen::VectorXd& v) { return v.size() > 0; }));
   if (index_)
     for (std::size_t i = 0; i < n; ++i)
       if (vectors_[i].size() > 0) index_->add(descriptor_.neighbor_proxy(vectors_[i]), i);

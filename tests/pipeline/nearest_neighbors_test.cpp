@@ -44,6 +44,16 @@ class PlanePoints : public DescriptorWithParameters<PlaneParameters> {
   mutable std::atomic<long> calls{0};
 };
 
+/// A slow random walk of \p n points in the plane from (5, 5): consecutive rows are near, as
+/// consecutive frames are.
+std::vector<Eigen::VectorXd> random_walk(int n, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Eigen::VectorXd> points;
+  Eigen::Vector2d p(5.0, 5.0);
+  for (int k = 0; k < n; ++k) points.push_back(p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5));
+  return points;
+}
+
 /// Checks \p lists against the distances \p d (rows x rows, NaN = not measurable): each row's
 /// entries are other rows, nearest first, with their distances, and no row left out is nearer
 /// than the last one listed; fewer than K only when fewer others are measurable.
@@ -111,11 +121,7 @@ TEST_CASE("the nearest-neighbour search with a bound gives the brute-force lists
 }
 
 TEST_CASE("second lists outside a band are those of the brute-force search among the pairs outside") {
-  Rng rng(3);
-  std::vector<Eigen::VectorXd> points;
-  // A slow random walk: consecutive rows are near, as consecutive frames are.
-  Eigen::Vector2d p(5.0, 5.0);
-  for (int n = 0; n < 300; ++n) points.push_back(p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5));
+  const std::vector<Eigen::VectorXd> points = random_walk(300, 3);
   const auto inside = [](std::size_t a, std::size_t b) { return (a > b ? a - b : b - a) < 12; };
   for (const bool bounded : {true, false}) {
     INFO("bound " << bounded);
@@ -284,10 +290,7 @@ double recall(const NeighborLists& lists, const std::vector<Eigen::VectorXd>& po
 }  // namespace
 
 TEST_CASE("the approximate search lists exact distances, finds nearly all neighbours and measures few pairs") {
-  Rng rng(5);
-  std::vector<Eigen::VectorXd> points;
-  Eigen::Vector2d p(5.0, 5.0);
-  for (int n = 0; n < 800; ++n) points.push_back(p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5));
+  const std::vector<Eigen::VectorXd> points = random_walk(800, 5);
   const auto euclid = [&](std::size_t i, std::size_t j) { return (points[i] - points[j]).norm(); };
   PlanePoints plane;
   plane.bounded = false;  // the proxy is then the vector itself
@@ -322,10 +325,7 @@ TEST_CASE("the approximate search lists exact distances, finds nearly all neighb
 }
 
 TEST_CASE("the approximate search does not depend on the thread count and keeps second lists outside a band") {
-  Rng rng(9);
-  std::vector<Eigen::VectorXd> points;
-  Eigen::Vector2d p(5.0, 5.0);
-  for (int n = 0; n < 500; ++n) points.push_back(p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5));
+  const std::vector<Eigen::VectorXd> points = random_walk(500, 9);
   const auto inside = [](std::size_t a, std::size_t b) { return (a > b ? a - b : b - a) < 12; };
   std::vector<NeighborLists> results;
   for (const int threads : {1, 2}) {

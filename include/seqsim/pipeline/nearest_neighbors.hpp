@@ -111,6 +111,7 @@ class NearestNeighborSearch {
   int candidates_ = 0;
   std::unique_ptr<ProxyIndex> index_;
   std::uint64_t pairs_ = 0, exact_pairs_ = 0, outside_pairs_ = 0, outside_exact_pairs_ = 0;
+  std::uint64_t described_rows_ = 0;  // rows appended with a vector
 };
 
 }  // namespace seqsim
