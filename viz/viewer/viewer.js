@@ -97,7 +97,7 @@ function distance(i, j) {
 
 function fmt(x) { return Number.isFinite(x) ? (Math.abs(x) >= 1e4 || (Math.abs(x) < 1e-3 && x !== 0) ? x.toExponential(3) : x.toPrecision(4)) : "n/a"; }
 
-// ---- colour map (viridis, 9 stops) -------------------------------------------------------
+// ---- colour map (viridis, 10 stops) ------------------------------------------------------
 const VIRIDIS = [[68, 1, 84], [72, 40, 120], [62, 74, 137], [49, 104, 142], [38, 130, 142],
   [31, 158, 137], [53, 183, 121], [109, 205, 89], [180, 222, 44], [253, 231, 37]];
 function viridis(t) {
@@ -321,8 +321,7 @@ function frameCamera(camera, controls, geometry) {
   const back = camera.up.y ? new THREE.Vector3(0, 0, 1) : new THREE.Vector3(0, -1, 0);
   for (const c of controls) c.target.set(0, 0, 0);
   camera.position.copy(back).multiplyScalar(radius * 3.2);
-  const sphere = { radius };
-  camera.near = sphere.radius * 0.05; camera.far = sphere.radius * 20;
+  camera.near = radius * 0.05; camera.far = radius * 20;
   camera.updateProjectionMatrix();
   for (const c of controls) c.update();
 }
