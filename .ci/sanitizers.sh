@@ -65,8 +65,11 @@ asan() {
   configure build-asan address,undefined
   cmake --build build-asan -j"$cores"
   # The page in a browser tests its script, not the sanitised program (tests/app/view_cli_test.cpp
-  # runs seqsim view itself): left to the Release suite.
-  ctest --test-dir build-asan --output-on-failure -j"$cores" -E "^viewer:"
+  # runs seqsim view itself): left to the Release suite. The approximate-search tests build HNSW
+  # graphs with upper levels, where Debian's hnswlib 0.6.2 reads one entry past a link list for a
+  # prefetch address (hnswalg.h:214, *(datal + j + 1) at the last j), a heap-buffer-overflow read
+  # that ASan stops on: left to the Release suite until that read is kept out of instrumented code.
+  ctest --test-dir build-asan --output-on-failure -j"$cores" -E "^viewer:|^pipeline:the approximate search"
 }
 
 # oneTBB from Debian's source package, built with ThreadSanitizer, installed in build-tbb-tsan/.
