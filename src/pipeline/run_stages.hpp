@@ -1,0 +1,381 @@
+#pragma once
+/// \file
+/// The stages of run_sequence's flow graph, private to the pipeline module: the frame source
+/// (serial reader), the per-frame descriptor stage and the serial similarity stage, and the graph
+/// that joins them. The distributed run (distributed_run.cpp) runs the same stages on each
+/// process's share of the frames.
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
+#include "seqsim/io/frame_list.hpp"
+#include "seqsim/pipeline/progress.hpp"
+#include "seqsim/pipeline/run.hpp"
+
+namespace seqsim::run_stages {
+
+using Clock = std::chrono::steady_clock;
+
+inline double milliseconds_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// A frame travelling through the graph; the mesh is dropped as soon as its descriptors exist.
+struct FrameWork {
+  FrameRecord record;
+  std::unique_ptr<TriangleSoup> mesh;
+  std::shared_ptr<const RunContext> run;
+  std::vector<Eigen::VectorXd> features;
+  std::vector<Eigen::VectorXd> bound_keys;  ///< with --neighbors, for descriptors that have a bound
+};
+using FramePtr = std::shared_ptr<FrameWork>;
+
+/// Serial reader state: where paths come from and the run's reference length.
+class FrameSource {
+ public:
+  /// One process's share of a distributed run: config.frame_paths are its frames, whose units
+  /// and run-level state are \p run's (fixed by frame \p reference_frame of the whole input), and
+  /// whose clips' earlier frames (in the shares before) number \p frames_in_clip.
+  FrameSource(const RunConfig& config, std::shared_ptr<const RunContext> run, long reference_frame,
+              std::map<std::string, std::size_t> frames_in_clip)
+      : config_(config), frames_in_clip_(std::move(frames_in_clip)), run_(std::move(run)),
+        reference_frame_(reference_frame) {}
+
+  explicit FrameSource(const RunConfig& config) : config_(config) {
+    if (!config.continuation) return;
+    // A continued run goes on numbering each clip's frames, in the units its first frame fixed.
+    const RunContinuation& earlier = *config.continuation;
+    for (const FrameRecord& frame : earlier.frames) frames_in_clip_[frame.clip] = frame.frame_in_clip + 1;
+    reference_frame_ = earlier.reference_frame;
+    if (earlier.first_frame_path.empty()) return;  // no frame of it read
+    LoadedMesh loaded =
+        config.read_frame ? config.read_frame(earlier.first_frame_path) : read_mesh(earlier.first_frame_path);
+    run_ = RunContext::from_first_frame(loaded.mesh, config.up_axis);
+    const RunReference& now = run_->reference();
+    if (now.length != earlier.reference.length || now.first_frame_extent != earlier.reference.first_frame_extent) {
+      const auto extent = [](const Eigen::Vector3d& e) {
+        std::ostringstream text;
+        text << std::setprecision(17) << e.x() << " x " << e.y() << " x " << e.z();
+        return text.str();
+      };
+      std::ostringstream message;
+      message << std::setprecision(17) << "the frame that fixed the run's units has changed since " << earlier.source
+              << " was run: its reference length is " << now.length << " and its extent " << extent(now.first_frame_extent)
+              << ", the run recorded " << earlier.reference.length << " and " << extent(earlier.reference.first_frame_extent);
+      throw InputError(earlier.first_frame_path, 0, message.str());
+    }
+  }
+
+  /// The next path and its clip, or false at the end of the input.
+  bool next_path(std::string& path, std::string& clip) {
+    if (config_.path_stream) {
+      while (std::getline(*config_.path_stream, path)) {
+        if (!path.empty() && path.back() == '\r') path.pop_back();
+        if (path.empty()) continue;
+        clip = default_clip_name(path);
+        if (config_.continuation && !config_.continuation->takes(path, clip)) {
+          ++skipped_;  // a frame the continued run has
+          continue;
+        }
+        return true;
+      }
+      return false;
+    }
+    if (next_ >= config_.frame_paths.size()) return false;
+    path = config_.frame_paths[next_];
+    clip = next_ < config_.frame_clips.size() ? config_.frame_clips[next_] : default_clip_name(path);
+    ++next_;
+    return true;
+  }
+
+  FramePtr read(std::size_t index, const std::string& path, const std::string& clip) {
+    auto work = std::make_shared<FrameWork>();
+    work->record.index = index;
+    work->record.path = path;
+    work->record.clip = clip;
+    work->record.frame_in_clip = frames_in_clip_[clip]++;
+    const auto start = Clock::now();
+    try {
+      LoadedMesh loaded = config_.read_frame ? config_.read_frame(path) : read_mesh(path);
+      work->record.read_stats = loaded.stats;
+      work->record.vertices = static_cast<std::size_t>(loaded.mesh.V.rows());
+      work->record.faces = static_cast<std::size_t>(loaded.mesh.F.rows());
+      // The first frame that reads fixes the run's units and is what run-level products learn
+      // from (see RunContext). A share of a distributed run knows that frame already, and the
+      // frames before it fail as they would have here.
+      if (!run_ || static_cast<long>(index) < reference_frame_) {
+        if (!(face_areas(loaded.mesh).sum() > 0.0))
+          throw InputError(path, 0, "the surface has zero area: no length unit for the run");
+        if (!run_) {
+          run_ = RunContext::from_first_frame(loaded.mesh, config_.up_axis);
+          reference_frame_ = static_cast<long>(index);
+        }
+      }
+      work->run = run_;
+      work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
+      work->record.status = FrameStatus::Ok;
+    } catch (const Error& error) {
+      work->record.status = FrameStatus::Failed;
+      work->record.message = error.what();  // names the file (and line) already
+    } catch (const std::bad_alloc&) {
+      work->record.status = FrameStatus::Failed;
+      work->record.message = path + ": out of memory while reading the frame";
+    } catch (const std::exception& error) {
+      // Anything else (a filesystem error, say) is still this frame's failure, not the run's.
+      work->record.status = FrameStatus::Failed;
+      work->record.message = path + ": " + error.what();
+    }
+    work->record.read_milliseconds = milliseconds_since(start);
+    return work;
+  }
+
+  RunReference reference() const { return run_ ? run_->reference() : RunReference{}; }
+  long reference_frame() const { return reference_frame_; }
+  std::size_t skipped() const { return skipped_; }
+
+ private:
+  const RunConfig& config_;
+  std::size_t next_ = 0;
+  std::map<std::string, std::size_t> frames_in_clip_;
+  std::shared_ptr<const RunContext> run_;
+  long reference_frame_ = -1;
+  std::size_t skipped_ = 0;
+};
+
+/// The parallel stage: \p work's descriptor vectors (and, when \p bound_keys, the bound keys of
+/// those with a distance bound), its failures recorded; the mesh is dropped after.
+void compute_descriptors(FrameWork& work, const RunConfig& config, bool bound_keys);
+
+/// Checks what run_sequence checks of a config. \throw OptionError.
+void check_config(const RunConfig& config);
+/// The worker threads of a run (config.threads, or all cores).
+int thread_count(const RunConfig& config);
+
+/// The flow graph: frames from \p source (numbered from \p first_index) are read serially,
+/// described in parallel (compute_descriptors), and handed to \p take serially in input order;
+/// reading stops when take returns false or config.stop_requested is set. Returns when every
+/// frame read has been taken (or refused: after a false, later frames are not taken).
+void run_frame_graph(const RunConfig& config, FrameSource& source, std::size_t first_index, bool bound_keys,
+                     const std::function<bool(FrameWork&)>& take);
+
+/// When the serial stage measures the distances.
+enum class Similarity {
+  as_frames_arrive,  ///< each frame against the earlier ones, as it is taken (run_sequence)
+  supplied_later     ///< only the vectors are kept; set_dense_rows / set_neighbor_lists supply them
+};
+
+/// The serial last stage: keeps descriptor vectors and the growing lower triangle of distances
+/// (or the neighbour searches), and decides which frames the run takes.
+class SimilarityAccumulator {
+ public:
+  SimilarityAccumulator(const RunConfig& config, RunResult& result, ProgressLine& progress,
+                        Similarity when = Similarity::as_frames_arrive)
+      : config_(config), result_(result), progress_(progress), features_(config.descriptors.size()),
+        rows_(config.descriptors.size()), supplied_(when == Similarity::supplied_later) {
+    result_.descriptor_failed_frames.assign(config.descriptors.size(), 0);
+    result_.feature_dimensions.assign(config.descriptors.size(), 0);
+    if (supplied_ && config.continuation) throw OptionError("a run that continues another measures its own distances");
+    if (config.neighbors > 0 && !supplied_)
+      for (const auto& descriptor : config.descriptors) searches_.emplace_back(*descriptor, config.neighbors, true, config.neighbor_candidates);
+    if (!searches_.empty() && config.transition_descriptor >= 0)
+      // The transition candidates: each frame's nearest frames outside its playback band.
+      searches_.at(static_cast<std::size_t>(config.transition_descriptor))
+          .also_list_outside([this](std::size_t earlier, std::size_t row) { return inside_band(earlier, row); });
+    if (config.continuation) take_earlier(*config.continuation);
+  }
+
+  void append(FrameWork& work) {
+    if (closed_) return;  // after a failure under on_error = fail, later frames are not taken
+    if (work.record.status != FrameStatus::Ok) {
+      ++result_.failed_frames;
+      if (config_.on_error == OnError::Fail) {
+        closed_ = true;
+        result_.stopped_on_error = true;
+      }
+    } else if (config_.neighbors == 0 && config_.dense_memory_limit_bytes > 0.0 &&
+               dense_matrix_bytes(next_row_ + 1, config_.descriptors.size()) > config_.dense_memory_limit_bytes) {
+      // One more frame's matrices would not fit: keep what is there, take nothing more.
+      closed_ = true;
+      result_.stopped_on_memory = true;
+      return;
+    } else {
+      const std::size_t k = next_row_++;
+      work.record.matrix_row = static_cast<long>(k);
+      if (config_.neighbors > 0 && config_.transition_descriptor >= 0) {  // for the playback band
+        row_clips_.push_back(work.record.clip);
+        row_frames_.push_back(work.record.frame_in_clip);
+      }
+      for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
+        const Descriptor& descriptor = *config_.descriptors[d];
+        const auto& previous = features_[d];
+        const Eigen::VectorXd& current = work.features[d];
+        if (current.size() == 0) ++result_.descriptor_failed_frames[d];
+        else if (result_.feature_dimensions[d] == 0) result_.feature_dimensions[d] = current.size();
+        if (config_.feature_rows) config_.feature_rows(d, current);
+        if (!searches_.empty()) {
+          // Neighbour lists: the search keeps the vectors (the feature table's too).
+          searches_[d].append(std::move(work.features[d]), std::move(work.bound_keys[d]));
+          continue;
+        }
+        if (supplied_) {
+          features_[d].push_back(std::move(work.features[d]));
+          continue;
+        }
+        // An empty vector is a frame this descriptor could not describe: NaN against every frame.
+        std::vector<float> row(k, std::numeric_limits<float>::quiet_NaN());
+        if (current.size() > 0) {
+          tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
+            if (previous[j].size() > 0) row[j] = static_cast<float>(descriptor.distance(current, previous[j]));
+          });
+        }
+        rows_[d].push_back(std::move(row));
+        features_[d].push_back(std::move(work.features[d]));
+      }
+    }
+    result_.frames.push_back(std::move(work.record));
+    progress_.update(result_.frames.size() - earlier_frames_, result_.failed_frames - earlier_failed_);
+  }
+
+  bool closed() const { return closed_; }
+
+  /// The matrix rows taken so far, and the vectors of descriptor \p d by row (Similarity::supplied_later).
+  std::size_t rows() const { return next_row_; }
+  const std::vector<Eigen::VectorXd>& vectors(std::size_t d) const { return features_.at(d); }
+  /// Whether the pair (earlier row, row) lies in one clip's playback band (within
+  /// transition_min_gap_frames); for a run whose transition candidates are listed.
+  bool inside_band(std::size_t earlier, std::size_t row) const {
+    return row_clips_[earlier] == row_clips_[row] &&
+           row_frames_[row] - row_frames_[earlier] < static_cast<std::size_t>(config_.transition_min_gap_frames);
+  }
+  /// Similarity::supplied_later, dense: descriptor \p d's rows, row i its i distances to the earlier rows.
+  void set_dense_rows(std::size_t d, std::vector<std::vector<float>> rows) { rows_.at(d) = std::move(rows); }
+  /// Similarity::supplied_later, --neighbors: every descriptor's lists, and the transition
+  /// descriptor's candidates outside the playback band.
+  void set_neighbor_lists(std::vector<NeighborLists> lists, NeighborLists outside) {
+    lists_ = std::move(lists);
+    outside_lists_ = std::move(outside);
+  }
+
+  /// The state after a finished run's frames, as if they had just been appended. Moves the
+  /// vectors, matrices and lists out of \p earlier, so that they are held once.
+  void take_earlier(RunContinuation& earlier) {
+    const std::size_t count = config_.descriptors.size();
+    if (earlier.vectors.size() != count || (searches_.empty() ? earlier.distances.size() : earlier.neighbors.size()) != count)
+      throw std::logic_error("RunContinuation: one entry per descriptor");
+    result_.frames = std::move(earlier.frames);
+    earlier.frames.clear();
+    result_.failed_frames = earlier.failed_frames;
+    earlier_frames_ = result_.frames.size();
+    earlier_failed_ = earlier.failed_frames;
+    for (const FrameRecord& frame : result_.frames) {
+      if (frame.matrix_row < 0) continue;
+      ++next_row_;
+      row_clips_.push_back(frame.clip);
+      row_frames_.push_back(frame.frame_in_clip);
+      for (const DescriptorFailure& failure : frame.descriptor_failures) ++result_.descriptor_failed_frames[failure.descriptor];
+    }
+    for (std::size_t d = 0; d < count; ++d) {
+      std::vector<Eigen::VectorXd> vectors = std::move(earlier.vectors[d]);
+      earlier.vectors[d].clear();
+      if (vectors.size() != next_row_) throw std::logic_error("RunContinuation: one vector per matrix row");
+      for (const Eigen::VectorXd& v : vectors)
+        if (v.size() > 0) {
+          result_.feature_dimensions[d] = v.size();
+          break;
+        }
+      const Descriptor& descriptor = *config_.descriptors[d];
+      if (!searches_.empty()) {
+        std::vector<Eigen::VectorXd> keys;
+        if (searches_[d].uses_bound())
+          for (const Eigen::VectorXd& v : vectors)
+            keys.push_back(v.size() > 0 ? descriptor.distance_bound_key(v) : Eigen::VectorXd());
+        const bool outside = static_cast<int>(d) == config_.transition_descriptor;
+        searches_[d].restore(std::move(vectors), std::move(keys), earlier.neighbors[d].rows,
+                             outside ? &earlier.transition_candidates : nullptr, earlier.neighbors[d].pairs,
+                             earlier.neighbors[d].exact_pairs, earlier.source);
+        earlier.neighbors[d] = NeighborLists{};
+        continue;
+      }
+      MatrixXfRowMajor matrix = std::move(earlier.distances[d]);
+      earlier.distances[d] = MatrixXfRowMajor();
+      if (static_cast<std::size_t>(matrix.rows()) != next_row_ || matrix.cols() != matrix.rows())
+        throw std::logic_error("RunContinuation: an N x N matrix per descriptor");
+      for (std::size_t i = 0; i < next_row_; ++i) {
+        const auto row = static_cast<Eigen::Index>(i);
+        rows_[d].emplace_back(matrix.row(row).data(), matrix.row(row).data() + i);
+      }
+      features_[d] = std::move(vectors);
+    }
+    earlier.transition_candidates = MatrixXiRowMajor();
+  }
+
+  /// Assembles the symmetric matrices and feature tables.
+  void finish() {
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
+      const auto& features = searches_.empty() ? features_[d] : searches_[d].vectors();
+      const auto n = static_cast<Eigen::Index>(features.size());
+      if (!searches_.empty()) {
+        result_.neighbors.push_back(searches_[d].lists());
+      } else if (config_.neighbors > 0) {
+        result_.neighbors.push_back(std::move(lists_.at(d)));
+      } else {
+        MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          if (features[static_cast<std::size_t>(i)].size() == 0) distances(i, i) = nan;
+          for (Eigen::Index j = 0; j < i; ++j)
+            distances(i, j) = distances(j, i) = rows_[d][static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        }
+        result_.distances.push_back(std::move(distances));
+      }
+      if (!config_.feature_rows) {
+        MatrixXfRowMajor table(n, result_.feature_dimensions[d]);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const Eigen::VectorXd& feature = features[static_cast<std::size_t>(i)];
+          if (feature.size() == 0) table.row(i).setConstant(nan);
+          else table.row(i) = feature.cast<float>().transpose();
+        }
+        result_.features.push_back(std::move(table));
+      }
+      if (!searches_.empty() && static_cast<int>(d) == config_.transition_descriptor) {
+        result_.transition_candidates = searches_[d].outside_lists();
+        result_.transition_vectors = searches_[d].take_vectors();  // after the table, which reads them
+      } else if (config_.neighbors > 0 && static_cast<int>(d) == config_.transition_descriptor) {
+        result_.transition_candidates = std::move(outside_lists_);
+        result_.transition_vectors = std::move(features_[d]);
+      }
+    }
+  }
+
+ private:
+  const RunConfig& config_;
+  RunResult& result_;
+  ProgressLine& progress_;
+  std::vector<std::vector<Eigen::VectorXd>> features_;   // [descriptor][row]
+  std::vector<std::vector<std::vector<float>>> rows_;    // [descriptor][row][column < row]
+  std::vector<NearestNeighborSearch> searches_;          // [descriptor], with neighbors > 0
+  std::size_t next_row_ = 0;
+  std::size_t earlier_frames_ = 0, earlier_failed_ = 0;  // of a continued run (the progress line counts this run's)
+  std::vector<std::string> row_clips_;                   // clip and frame of each row, when the
+                                                         // transition candidates need them
+  std::vector<std::size_t> row_frames_;
+  bool closed_ = false;
+  bool supplied_ = false;                                // Similarity::supplied_later
+  std::vector<NeighborLists> lists_;                     // supplied: [descriptor]
+  NeighborLists outside_lists_;
+};
+
+
+}  // namespace seqsim::run_stages
