@@ -2,14 +2,14 @@
 
 #include <tbb/parallel_for.h>
 
-#include <hnswlib/hnswlib.h>
-
 #include <algorithm>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
 
 #include "seqsim/core/error.hpp"
+
+#include "pipeline/proxy_index.hpp"
 
 namespace seqsim {
 namespace {
@@ -24,49 +24,7 @@ constexpr std::size_t bound_block = 256;
 /// Room for rounding: distance() and its bound are computed along different paths.
 bool rules_out(double bound, double kth) { return bound > kth + 1e-9 * kth + 1e-12; }
 
-/// The graph's parameters: hnswlib's defaults for M, a construction breadth that keeps the
-/// graph's own recall high, a fixed seed for the levels.
-constexpr std::size_t graph_links = 16, graph_construction_breadth = 100, graph_seed = 100;
-
 }  // namespace
-
-/// The approximate search's proxies of the described rows, in an HNSW graph under L2 (float).
-struct NearestNeighborSearch::ProxyIndex {
-  std::size_t dimension = 0;
-  std::unique_ptr<hnswlib::L2Space> space;
-  std::unique_ptr<hnswlib::HierarchicalNSW<float>> graph;
-  std::vector<float> buffer;
-
-  const float* floats(const Eigen::VectorXd& proxy) {
-    if (graph && static_cast<std::size_t>(proxy.size()) != dimension)
-      throw NumericalError("approximate neighbour search: proxies of " + std::to_string(proxy.size()) + " and " +
-                           std::to_string(dimension) + " values");
-    buffer.assign(proxy.data(), proxy.data() + proxy.size());
-    return buffer.data();
-  }
-  void add(const Eigen::VectorXd& proxy, std::size_t row) {
-    if (!graph) {
-      dimension = static_cast<std::size_t>(proxy.size());
-      space = std::make_unique<hnswlib::L2Space>(dimension);
-      graph = std::make_unique<hnswlib::HierarchicalNSW<float>>(space.get(), 1024, graph_links,
-                                                                graph_construction_breadth, graph_seed);
-    }
-    const float* data = floats(proxy);
-    if (graph->cur_element_count == graph->max_elements_) graph->resizeIndex(2 * graph->max_elements_);
-    graph->addPoint(data, static_cast<hnswlib::labeltype>(row));
-  }
-  /// The rows of the \p k nearest proxies, in increasing row order.
-  std::vector<std::size_t> nearest(const Eigen::VectorXd& proxy, std::size_t k) {
-    std::vector<std::size_t> rows;
-    if (!graph || graph->cur_element_count == 0) return rows;
-    k = std::min(k, static_cast<std::size_t>(graph->cur_element_count));
-    graph->setEf(std::max<std::size_t>(2 * k, 64));
-    auto found = graph->searchKnn(floats(proxy), k);
-    for (; !found.empty(); found.pop()) rows.push_back(static_cast<std::size_t>(found.top().second));
-    std::sort(rows.begin(), rows.end());
-    return rows;
-  }
-};
 
 NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound,
                                              int approximate_candidates)

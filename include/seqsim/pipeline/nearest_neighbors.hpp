@@ -34,6 +34,8 @@
 
 namespace seqsim {
 
+class ProxyIndex;  // the HNSW graph of the approximate mode; hnswlib's types stay out of this header
+
 /// The K nearest other rows of every row, nearest first.
 struct NeighborLists {
   /// N x K rows; -1 pads a row with fewer than K measurable other rows (all -1 for a row the
@@ -98,8 +100,6 @@ class NearestNeighborSearch {
   NeighborLists to_lists(const std::vector<std::vector<Entry>>& best) const;
   /// The earlier rows the approximate search compares \p row with (its proxy's nearest).
   std::vector<std::size_t> approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy);
-
-  struct ProxyIndex;  // the HNSW graph, hnswlib's types kept out of this header
 
   const Descriptor& descriptor_;
   int k_;
