@@ -233,4 +233,97 @@ NeighborLists NearestNeighborSearch::outside_lists() const {
   return lists;
 }
 
+NeighborLists exact_neighbor_rows(const Descriptor& descriptor, int k, const std::vector<Eigen::VectorXd>& vectors,
+                                  const std::vector<Eigen::VectorXd>& keys, std::size_t first, std::size_t last,
+                                  const std::function<bool(std::size_t, std::size_t)>& inside, NeighborLists* outside) {
+  using Entry = std::pair<double, std::int32_t>;  // as NearestNeighborSearch's
+  if (k < 1) throw OptionError("nearest-neighbour search: K must be at least 1");
+  const std::size_t n = vectors.size();
+  if (first > last || last > n) throw std::logic_error("exact_neighbor_rows: rows out of range");
+  const bool bound = descriptor.has_distance_bound();
+  if (bound && keys.size() != n) throw std::logic_error("exact_neighbor_rows: one bound key per vector");
+  const bool second = static_cast<bool>(inside) && outside != nullptr;
+  const auto K = static_cast<std::size_t>(k);
+  const std::size_t count = last - first;
+  std::vector<std::vector<Entry>> best(count), outside_best(count);
+  std::vector<std::uint64_t> pairs(count, 0), outside_pairs(count, 0), evaluated(count, 0), outside_evaluated(count, 0);
+  std::vector<std::size_t> described;
+  for (std::size_t j = 0; j < n; ++j)
+    if (vectors[j].size() > 0) described.push_back(j);
+
+  const auto offer = [K](std::vector<Entry>& list, Entry entry) {
+    if (list.size() == K && !(entry < list.back())) return;
+    list.insert(std::upper_bound(list.begin(), list.end(), entry), entry);
+    if (list.size() > K) list.pop_back();
+  };
+  const auto kth = [K](const std::vector<Entry>& list) {
+    return list.size() < K ? std::numeric_limits<double>::infinity() : list.back().first;
+  };
+  tbb::parallel_for(first, last, [&](std::size_t row) {
+    const std::size_t at = row - first;
+    if (vectors[row].size() == 0) return;
+    std::vector<std::size_t> others;
+    std::vector<char> out;  // whether the pair also counts for the second lists
+    std::vector<double> bounds;
+    for (std::size_t j : described) {
+      if (j == row) continue;
+      const std::size_t later = std::max(j, row), earlier = std::min(j, row);
+      const bool is_out = second && !inside(earlier, later);
+      others.push_back(j);
+      out.push_back(is_out ? 1 : 0);
+      if (j < row) {
+        ++pairs[at];
+        outside_pairs[at] += is_out ? 1 : 0;
+      }
+      if (bound) bounds.push_back(descriptor.distance_lower_bound(keys[later], keys[earlier]));
+    }
+    const auto measure_and_offer = [&](std::size_t m) {
+      const std::size_t j = others[m];
+      const double distance = descriptor.distance(vectors[std::max(j, row)], vectors[std::min(j, row)]);
+      const Entry entry{distance, static_cast<std::int32_t>(j)};
+      offer(best[at], entry);
+      ++evaluated[at];
+      if (out[m]) {
+        offer(outside_best[at], entry);
+        ++outside_evaluated[at];
+      }
+    };
+    if (!bound) {
+      for (std::size_t m = 0; m < others.size(); ++m) measure_and_offer(m);
+      return;
+    }
+    std::vector<std::size_t> order(others.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return bounds[a] < bounds[b] || (bounds[a] == bounds[b] && a < b);
+    });
+    for (std::size_t m : order) {
+      // The second lists' K-th is never nearer than the first's: a pair outside the band is
+      // needed while it can enter the second list, one inside while it can enter the first.
+      const double mine = kth(best[at]), mine_outside = second ? kth(outside_best[at]) : mine;
+      if (rules_out(bounds[m], std::max(mine, mine_outside))) break;  // and every later one
+      if (!rules_out(bounds[m], out[m] ? mine_outside : mine)) measure_and_offer(m);
+    }
+  });
+
+  const auto to_lists = [&](const std::vector<std::vector<Entry>>& lists, const std::vector<std::uint64_t>& pair_counts,
+                            const std::vector<std::uint64_t>& evaluations) {
+    NeighborLists result;
+    result.rows = MatrixXiRowMajor::Constant(static_cast<Eigen::Index>(count), k, -1);
+    result.distances =
+        MatrixXfRowMajor::Constant(static_cast<Eigen::Index>(count), k, std::numeric_limits<float>::quiet_NaN());
+    for (std::size_t i = 0; i < count; ++i) {
+      for (std::size_t c = 0; c < lists[i].size(); ++c) {
+        result.rows(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = lists[i][c].second;
+        result.distances(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = static_cast<float>(lists[i][c].first);
+      }
+      result.pairs += pair_counts[i];
+      result.exact_pairs += evaluations[i];
+    }
+    return result;
+  };
+  if (second) *outside = to_lists(outside_best, outside_pairs, outside_evaluated);
+  return to_lists(best, pairs, evaluated);
+}
+
 }  // namespace seqsim

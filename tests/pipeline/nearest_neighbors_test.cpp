@@ -164,6 +164,61 @@ TEST_CASE("ties between neighbours go to the smaller row, and rows with fewer ot
   CHECK(std::isnan(padded.distances(0, 2)));
 }
 
+TEST_CASE("lists found row by row in shares are those of the incremental search, with and without the bound") {
+  // Rounded points: many exact ties, which both must break towards the smaller row.
+  std::vector<Eigen::VectorXd> points = random_walk(240, 5);
+  for (auto& p : points) p = (p * 4.0).array().round() / 4.0;
+  points[17].resize(0);  // rows a descriptor could not describe
+  points[200].resize(0);
+  const auto inside = [](std::size_t a, std::size_t b) { return (a > b ? a - b : b - a) < 9; };
+  for (const bool bounded : {true, false}) {
+    INFO("bound " << bounded);
+    PlanePoints plane;
+    plane.bounded = bounded;
+    NearestNeighborSearch search(plane, 5);
+    search.also_list_outside(inside);
+    std::vector<Eigen::VectorXd> keys;
+    for (const auto& p : points) {
+      keys.push_back(p.size() > 0 ? plane.distance_bound_key(p) : Eigen::VectorXd());
+      search.append(p, keys.back());
+    }
+    const NeighborLists whole = search.lists(), whole_outside = search.outside_lists();
+    // Three shares of uneven size, as three processes would find them, stacked.
+    NeighborLists stacked, stacked_outside;
+    stacked.rows.resize(0, 5);
+    stacked_outside.rows.resize(0, 5);
+    const std::size_t cuts[] = {0, 31, 170, points.size()};
+    for (int share = 0; share < 3; ++share) {
+      NeighborLists outside;
+      const NeighborLists part =
+          exact_neighbor_rows(plane, 5, points, bounded ? keys : std::vector<Eigen::VectorXd>(), cuts[share],
+                              cuts[share + 1], inside, &outside);
+      REQUIRE(part.rows.rows() == static_cast<Eigen::Index>(cuts[share + 1] - cuts[share]));
+      const auto stack = [](NeighborLists& all, const NeighborLists& more) {
+        MatrixXiRowMajor rows(all.rows.rows() + more.rows.rows(), 5);
+        rows << all.rows, more.rows;
+        MatrixXfRowMajor distances(all.distances.rows() + more.distances.rows(), 5);
+        distances << all.distances, more.distances;
+        all.rows = rows;
+        all.distances = distances;
+        all.pairs += more.pairs;
+        all.exact_pairs += more.exact_pairs;
+      };
+      stack(stacked, part);
+      stack(stacked_outside, outside);
+    }
+    CHECK(stacked.rows == whole.rows);
+    const auto same = stacked.distances.array() == whole.distances.array() ||
+                      (stacked.distances.array().isNaN() && whole.distances.array().isNaN());
+    CHECK(same.all());
+    CHECK(stacked_outside.rows == whole_outside.rows);
+    CHECK(stacked.pairs == whole.pairs);
+    CHECK(stacked_outside.pairs == whole_outside.pairs);
+    if (bounded) CHECK(stacked.exact_pairs < stacked.pairs);  // the bound still prunes, row by row
+    else CHECK(stacked.exact_pairs == 2 * stacked.pairs);     // each pair once from either row
+  }
+}
+
 namespace {
 
 RunConfig neighbour_config(const std::vector<std::string>& paths, int neighbors) {

@@ -47,6 +47,19 @@ struct NeighborLists {
   std::uint64_t exact_pairs = 0;  ///< of them, pairs whose distance() was evaluated
 };
 
+/// The exact lists of rows [first, last) of a finished set of \p vectors, each row searched
+/// against every other: the lists NearestNeighborSearch (exact) builds by appending all the rows
+/// one by one, with the same distances (each pair measured as distance(later row, earlier row))
+/// and ties, found row by row so that processes can share the rows of one search (the
+/// distributed run). \p keys: the vectors' bound keys when the descriptor has a bound (then
+/// used as in NearestNeighborSearch), else empty. With \p inside, \p outside receives the second
+/// lists (NearestNeighborSearch::also_list_outside). pairs counts the described pairs (earlier
+/// row, row) of these rows, exact_pairs the distance() evaluations. Parallel over the rows.
+NeighborLists exact_neighbor_rows(const Descriptor& descriptor, int k, const std::vector<Eigen::VectorXd>& vectors,
+                                  const std::vector<Eigen::VectorXd>& keys, std::size_t first, std::size_t last,
+                                  const std::function<bool(std::size_t earlier, std::size_t row)>& inside = {},
+                                  NeighborLists* outside = nullptr);
+
 class NearestNeighborSearch {
  public:
   /// \param descriptor compares the vectors (its bound, when it has one and \p use_bound).
