@@ -11,6 +11,7 @@ endif()
 option(BUILD_SHARED_LIBS "Build libseqsim as a shared library" ON)
 option(SEQSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SEQSIM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(SEQSIM_WITH_MPI "Share a run among the processes of an MPI job when MPI is installed" ON)
 option(SEQSIM_WITH_CHOLMOD "Use CHOLMOD for the spectral eigen solves when it is installed" ON)
 set(SEQSIM_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address,undefined")
 # The build machine's vector units by default (AVX2/AVX-512 and FMA speed up Eigen's
@@ -39,6 +40,10 @@ target_link_libraries(seqsim
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE OpenVDB::openvdb embree OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json nanoflann::nanoflann seqsim_hnswlib
           Spectra::Spectra PkgConfig::FFTW3)
+if(MPI_CXX_FOUND)
+  target_link_libraries(seqsim PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(seqsim PRIVATE SEQSIM_HAVE_MPI)
+endif()
 if(TARGET seqsim::cholmod)
   target_link_libraries(seqsim PRIVATE seqsim::cholmod)
   target_compile_definitions(seqsim PRIVATE SEQSIM_HAVE_CHOLMOD)

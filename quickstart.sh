@@ -9,7 +9,7 @@ cd "$(dirname "$0")"
 packages=(cmake make g++ pkg-config libeigen3-dev libopenvdb-dev libboost-iostreams-dev libembree-dev
   libopenmesh-dev libtbb-dev libboost-program-options-dev catch2 libspectra-dev libnanoflann-dev
   libfftw3-dev nlohmann-json3-dev libbenchmark-dev libsuitesparse-dev python3-matplotlib python3-numpy
-  pybind11-dev python3-dev python3-pytest libjs-three libhnswlib-dev)
+  pybind11-dev python3-dev python3-pytest libjs-three libhnswlib-dev libopenmpi-dev openmpi-bin)
 # The tests also open exported animations in real clients: Blender, and the Khronos glTF
 # validator (an npm package, installed into build/npm below); and the page of `seqsim view` in
 # headless Chromium.

@@ -2,7 +2,7 @@
 # lists them).
 #   public, in libseqsim's interface (seqsimConfig.cmake finds them again): Eigen3, TBB
 #   private to libseqsim (never in an installed header): OpenVDB, embree, OpenMesh, nlohmann_json,
-#     nanoflann, hnswlib, Spectra, FFTW, CHOLMOD (optional)
+#     nanoflann, hnswlib, Spectra, FFTW, CHOLMOD (optional), OpenMPI (optional)
 #   the command line: Boost.Program_options
 #   tests (SEQSIM_BUILD_TESTS): Catch2; benchmarks (SEQSIM_BUILD_BENCH): Google Benchmark and
 #     CGAL, both optional
@@ -52,6 +52,18 @@ target_include_directories(seqsim_hnswlib SYSTEM INTERFACE ${HNSWLIB_INCLUDE_DIR
 # FFTW (the azimuthal rotation search) has pkg-config files only on Debian.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+
+# MPI (libopenmpi-dev) is optional: when found, `mpirun -np P seqsim ...` shares one run among P
+# processes (run_sequence_distributed, docs/scaling.md); without it everything else is the same.
+# Found, it is the target MPI::MPI_CXX.
+if(SEQSIM_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    message(STATUS "MPI found: ${MPI_CXX_LIBRARIES} (mpirun -np P seqsim ...)")
+  else()
+    message(STATUS "MPI not found: seqsim runs as one process")
+  endif()
+endif()
 
 # CHOLMOD (libsuitesparse-dev) is optional: when found, the eigen solver can factorise with
 # CHOLMOD's supernodal LLT (Factorization::Cholmod). The default stays Eigen's SimplicialLDLT:

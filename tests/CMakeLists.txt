@@ -65,6 +65,17 @@ if(SEQSIM_SYSTEM_PYTHON)
   set_tests_properties("viewer: seqsim view in headless Chromium" PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# mpirun -np P seqsim ... against one process, byte for byte, and the failure cases, with
+# Debian's interpreter (any Python 3 would do). Only where the build found MPI and mpirun.
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE AND SEQSIM_SYSTEM_PYTHON)
+  foreach(case equal failures)
+    add_test(NAME "mpi: mpirun ${case}"
+      COMMAND ${SEQSIM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.py $<TARGET_FILE:seqsim_cli>
+              ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi-${case} ${case})
+  endforeach()
+  set_tests_properties("mpi: mpirun equal" PROPERTIES TIMEOUT 900)
+endif()
+
 # The Python package (python/) against the command line, with pytest, in the interpreter the
 # bindings were built for. Skipped (exit 77) where pytest is missing; quickstart installs it.
 if(SEQSIM_BUILD_PYTHON)

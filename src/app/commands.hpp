@@ -4,10 +4,15 @@
 #include <string>
 #include <vector>
 
+namespace seqsim {
+class ProcessGroup;
+}
+
 namespace seqsim::app {
 
 /// `seqsim [run] FRAMES... [options]`: descriptors and distance matrices of a sequence.
-int run_command(const std::vector<std::string>& args, int argc, char** argv);
+/// \p group: the processes of an MPI job that share the run (null: this process alone).
+int run_command(const std::vector<std::string>& args, int argc, char** argv, const ProcessGroup* group = nullptr);
 
 /// `seqsim generate --motion NAME -o DIR`: writes a synthetic sequence, one OBJ per frame.
 int generate_command(const std::vector<std::string>& args);

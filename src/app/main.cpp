@@ -4,15 +4,36 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
+#include "seqsim/pipeline/distributed_run.hpp"
 
 int main(int argc, char** argv) {
+  // Started by mpirun (or srun): the processes share one run (docs/scaling.md).
+  std::unique_ptr<seqsim::ProcessGroup> group;
+  if (seqsim::ProcessGroup::launched_by_mpi()) {
+    try {
+      group = std::make_unique<seqsim::ProcessGroup>(argc, argv);
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "seqsim: %s\n", error.what());
+      return 1;
+    }
+  }
+  const bool shared = group && group->size() > 1;
+  const bool speaks = !shared || group->rank() == 0;  // rank 0 reports what every rank would
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
+    const bool runs = args.empty() || args.front() == "run" ||
+                      (args.front() != "generate" && args.front() != "eval" && args.front() != "transitions" &&
+                       args.front() != "plot" && args.front() != "view" && args.front() != "path" &&
+                       args.front() != "export" && args.front() != "perturb" && args.front() != "learn-fusion");
+    if (shared && !runs)
+      throw seqsim::OptionError("seqsim " + args.front() + " is one process's work; only a run (seqsim FRAMES ...) "
+                                "is shared among MPI processes: run it without mpirun");
     if (!args.empty() && args.front() == "generate") {
       args.erase(args.begin());
       return seqsim::app::generate_command(args);
@@ -50,11 +71,14 @@ int main(int argc, char** argv) {
       return seqsim::app::learn_fusion_command(args);
     }
     if (!args.empty() && args.front() == "run") args.erase(args.begin());
-    return seqsim::app::run_command(args, argc, argv);
+    return seqsim::app::run_command(args, argc, argv, group.get());
   } catch (const seqsim::OptionError& error) {
-    std::fprintf(stderr, "seqsim: %s\nTry 'seqsim --help'.\n", error.what());
+    // Options are the same on every rank, and so is their error: said once, and every rank ends.
+    if (speaks) std::fprintf(stderr, "seqsim: %s\nTry 'seqsim --help'.\n", error.what());
     return 2;
   } catch (const std::exception& error) {
+    // Other ranks may be waiting for this one: under MPI the whole job ends, naming the rank.
+    if (shared) group->abort(1, error.what());
     std::fprintf(stderr, "seqsim: %s\n", error.what());
     return 1;
   }

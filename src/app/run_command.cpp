@@ -13,6 +13,7 @@
 #include <iostream>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -25,6 +26,7 @@
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/output/run_continuation.hpp"
 #include "seqsim/output/run_outputs.hpp"
+#include "seqsim/pipeline/distributed_run.hpp"
 #include "seqsim/pipeline/run.hpp"
 #include "seqsim/version.hpp"
 
@@ -193,7 +195,7 @@ void apply_family_options(std::vector<FamilyOptionValues>& options, const std::v
 }  // namespace
 
 
-int run_command(const std::vector<std::string>& args, int argc, char** argv) {
+int run_command(const std::vector<std::string>& args, int argc, char** argv, const ProcessGroup* group) {
   po::options_description options("Options");
   std::string output_directory, descriptor_list, on_error, up;
   std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, clip_manifests;
@@ -243,7 +245,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
        "(0 = the machine's memory, or the cgroup's limit when lower)")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2, at most 100000")
-      ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)");
+      ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)")
+      ("progress", "draw the progress line even where standard error is not a terminal, e.g. under mpirun (whose "
+       "processes never see the terminal: rank 0 draws the whole job's)");
   for (FamilyOptionValues& entry : family_values)
     options.add_options()(entry.option.name.c_str(),
                           po::value(&entry.values)->composing()->value_name(entry.option.value_name),
@@ -374,6 +378,10 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     provenance.frame_source = "arguments";
   }
   const bool append = vm.count("append") > 0;
+  // Under mpirun the processes share the run; rank 0 alone reads standard input and writes.
+  const bool shared = group != nullptr && group->size() > 1;
+  const bool writes = !shared || group->rank() == 0;
+  if (shared && append) throw OptionError("--append is not available under MPI: continue the run with one process");
   std::shared_ptr<RunContinuation> earlier;
   std::size_t earlier_rows = 0, earlier_frames = 0;
   if (append) {
@@ -394,10 +402,11 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
     check_dense_fits(earlier_rows + config.frame_paths.size(), config.descriptors.size(), memory_limit);
   // Streamed paths: the count is not known before the run, which stops at the limit instead.
   if (neighbors == 0 && from_stdin) config.dense_memory_limit_bytes = memory_limit;
-  if (const std::size_t removed = prepare_output_directory(output_directory, append); removed > 0)
-    std::fprintf(stderr, "seqsim: removed the outputs of an earlier run in %s (%zu files)\n", output_directory.c_str(),
-                 removed);
-  config.show_progress = show_progress(vm.count("quiet") > 0);
+  if (writes)
+    if (const std::size_t removed = prepare_output_directory(output_directory, append); removed > 0)
+      std::fprintf(stderr, "seqsim: removed the outputs of an earlier run in %s (%zu files)\n",
+                   output_directory.c_str(), removed);
+  config.show_progress = writes && !vm.count("quiet") && (vm.count("progress") || show_progress(false));
   config.stop_requested = &stop_requested;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
@@ -405,18 +414,22 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   // The feature tables are written while the run goes, not held in memory until the end.
   std::vector<std::string> descriptor_names_in_order;
   for (const auto& d : config.descriptors) descriptor_names_in_order.emplace_back(d->name());
-  FeatureTableFiles feature_tables(output_directory, descriptor_names_in_order);
-  if (earlier)
-    for (std::size_t d = 0; d < earlier->vectors.size(); ++d)
-      for (const Eigen::VectorXd& vector : earlier->vectors[d]) feature_tables.add_row(d, vector);
-  config.feature_rows = [&feature_tables](std::size_t d, const Eigen::VectorXd& vector) {
-    feature_tables.add_row(d, vector);
-  };
+  std::optional<FeatureTableFiles> feature_tables;
+  if (writes) {
+    feature_tables.emplace(output_directory, descriptor_names_in_order);
+    if (earlier)
+      for (std::size_t d = 0; d < earlier->vectors.size(); ++d)
+        for (const Eigen::VectorXd& vector : earlier->vectors[d]) feature_tables->add_row(d, vector);
+    config.feature_rows = [&feature_tables](std::size_t d, const Eigen::VectorXd& vector) {
+      feature_tables->add_row(d, vector);
+    };
+  }
 
-  const RunResult result = run_sequence(config);
+  const RunResult result = shared ? run_sequence_distributed(config, *group) : run_sequence(config);
+  if (!writes) return 0;  // rank 0 writes the outputs and reports
   // Every file is completed beside the directory's own before any replaces one, so that a
   // failure (a full disk) leaves an earlier run that --append continues as it was.
-  feature_tables.finish();
+  feature_tables->finish();
   StagingDirectory staging(output_directory);
   write_run_tables(staging.path(), result);
   std::string transition_summary;
@@ -437,7 +450,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv) {
   }
   // Then the renames: a continued run's directory is without run.json from the first to the last.
   if (append) remove_derived_outputs(output_directory);
-  feature_tables.commit();
+  feature_tables->commit();
   staging.move_into_place();
   write_run_json(output_directory, config, result, provenance);
 

@@ -149,6 +149,12 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"neighbors_approximate",
            config.neighbors > 0 && config.neighbor_candidates > 0 ? json(config.neighbor_candidates) : json(nullptr)},
           {"threads", result.threads},
+          {"processes", result.processes},
+          {"communication",
+           result.processes > 1 ? json{{"frame_list_bytes", result.communication.frame_list_bytes},
+                                       {"frame_bytes", result.communication.frame_bytes},
+                                       {"result_bytes", result.communication.result_bytes}}
+                                : json(nullptr)},
           {"on_error", config.on_error == OnError::Fail ? "fail" : "skip"},
           {"reference_length", result.reference.length},
           {"reference_frame", result.reference_frame >= 0 ? json(result.reference_frame) : json(nullptr)},

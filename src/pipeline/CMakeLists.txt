@@ -1,5 +1,7 @@
-# pipeline: the flow graph (run_sequence), the nearest-neighbour search and the progress line.
+# pipeline: the flow graph (run_sequence), its distributed form (MPI, when found), the
+# nearest-neighbour search and the progress line.
 target_sources(seqsim PRIVATE
+  distributed_run.cpp
   nearest_neighbors.cpp
   progress.cpp
   proxy_index.cpp
