@@ -75,6 +75,31 @@ TEST_CASE("a run-level product is made once for all frames of a run, and again f
   CHECK(made == 2);
 }
 
+TEST_CASE("a run-level product provided by another run is taken as made, and listed with its key") {
+  const TriangleSoup first = icosphere(1);
+  const auto maker = RunContext::from_first_frame(first), taker = RunContext::from_first_frame(first);
+  std::atomic<int> made{0};
+  const auto learn = [&] {
+    ++made;
+    return ExpensiveIntermediate{maker->first_frame().total_area()};
+  };
+  maker->product<ExpensiveIntermediate>("dictionary:a", learn);
+  maker->product<ExpensiveIntermediate>("dictionary:b", learn);
+  CHECK_THROWS(maker->product<ExpensiveIntermediate>("broken", []() -> ExpensiveIntermediate {
+    throw std::runtime_error("no");
+  }));
+  const auto listed = maker->made_products<ExpensiveIntermediate>();  // the failed one is not
+  REQUIRE(listed.size() == 2);
+  CHECK(listed[0].first == "dictionary:a");
+  CHECK(listed[1].first == "dictionary:b");
+  CHECK(maker->made_products<int>().empty());
+  for (const auto& [key, product] : listed) taker->provide_product<ExpensiveIntermediate>(key, *product);
+  CHECK(taker->product<ExpensiveIntermediate>("dictionary:a", learn).value == Approx(first_frame_area(first)));
+  CHECK(made == 2);  // not made again
+  taker->provide_product<ExpensiveIntermediate>("dictionary:a", ExpensiveIntermediate{-1.0});
+  CHECK(taker->product<ExpensiveIntermediate>("dictionary:a", learn).value == Approx(first_frame_area(first)));
+}
+
 TEST_CASE("the run reference is rigid-motion invariant in length and records the first frame's extent") {
   const TriangleSoup cube = box(Eigen::Vector3d(1, 2, 3), 2);
   const RunReference reference = RunReference::from_first_frame(cube, Axis::Z);

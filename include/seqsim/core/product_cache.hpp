@@ -18,6 +18,7 @@
 #include <string>
 #include <typeindex>
 #include <utility>
+#include <vector>
 
 namespace seqsim {
 
@@ -42,6 +43,25 @@ class ProductCache {
     });
     if (slot->error) std::rethrow_exception(slot->error);
     return *static_cast<const T*>(slot->value.get());
+  }
+
+  /// The products of type T made so far (not those whose maker threw), with their keys, in key
+  /// order. Call when no product is being made.
+  template <class T>
+  std::vector<std::pair<std::string, std::shared_ptr<const T>>> made() const {
+    std::vector<std::pair<std::string, std::shared_ptr<const T>>> products;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, slot] : slots_)
+      if (id.first == std::type_index(typeid(T)) && slot->value)
+        products.emplace_back(id.second, std::static_pointer_cast<const T>(slot->value));
+    return products;
+  }
+
+  /// Makes \p value the product of type T for \p key, as if make() had returned it; a product
+  /// made before is kept (makers are deterministic: it is the same).
+  template <class T>
+  void provide(const std::string& key, T value) const {
+    get<T>(key, [&]() -> T { return std::move(value); });
   }
 
  private:

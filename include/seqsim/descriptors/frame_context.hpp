@@ -55,6 +55,17 @@ class RunContext {
   const T& product(const std::string& key, Make&& make) const {
     return products_.get<T>(key, std::forward<Make>(make));
   }
+  /// The run-level products of type T made so far, with their keys (ProductCache::made): what a
+  /// run shared among processes sends from the one that prepared them.
+  template <class T>
+  std::vector<std::pair<std::string, std::shared_ptr<const T>>> made_products() const {
+    return products_.made<T>();
+  }
+  /// Gives the run the product of type T for \p key, as if it had made it (ProductCache::provide).
+  template <class T>
+  void provide_product(const std::string& key, T value) const {
+    products_.provide<T>(key, std::move(value));
+  }
 
  private:
   RunReference reference_;
