@@ -152,6 +152,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"processes", result.processes},
           {"communication",
            result.processes > 1 ? json{{"frame_list_bytes", result.communication.frame_list_bytes},
+                                       {"run_state_bytes", result.communication.run_state_bytes},
                                        {"frame_bytes", result.communication.frame_bytes},
                                        {"result_bytes", result.communication.result_bytes}}
                                 : json(nullptr)},

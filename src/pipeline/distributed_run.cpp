@@ -16,6 +16,8 @@
 #include <type_traits>
 
 #include "pipeline/run_stages.hpp"
+#include "seqsim/descriptors/gaussian_mixture.hpp"
+#include "seqsim/descriptors/template_descriptors.hpp"
 #endif
 
 namespace seqsim {
@@ -236,6 +238,85 @@ void get_lists(ByteReader& in, NeighborLists& lists, Eigen::Index first, Eigen::
   lists.exact_pairs += in.get<std::uint64_t>();
 }
 
+template <class Matrix>
+void put_matrix(Bytes& out, const Matrix& m) {
+  out.put<std::int64_t>(m.rows());
+  out.put<std::int64_t>(m.cols());
+  out.put_array(m.data(), static_cast<std::size_t>(m.size()));
+}
+
+template <class Matrix>
+Matrix get_matrix(ByteReader& in) {
+  const auto rows = in.get<std::int64_t>(), cols = in.get<std::int64_t>();
+  const auto values = in.get_array<typename Matrix::Scalar>();
+  if (static_cast<std::int64_t>(values.size()) != rows * cols) throw std::logic_error("distributed run: a matrix of the wrong size");
+  Matrix m(rows, cols);
+  std::copy(values.begin(), values.end(), m.data());  // the same storage order on both sides
+  return m;
+}
+
+/// The run-level products the families make (RunContext::product): the spectral family's GMM
+/// dictionaries and the template family's prepared templates, with their keys. A product of
+/// another type would be prepared by each process itself, deterministically, to the same value.
+using PreparedTemplates = std::shared_ptr<const std::vector<PreparedTemplate>>;
+
+void put_run_products(Bytes& out, const RunContext& run) {
+  const auto dictionaries = run.made_products<GaussianMixture>();
+  out.put<std::uint64_t>(dictionaries.size());
+  for (const auto& [key, mixture] : dictionaries) {
+    out.put(key);
+    put_matrix(out, mixture->weights);
+    put_matrix(out, mixture->means);
+    put_matrix(out, mixture->variances);
+  }
+  const auto templates = run.made_products<PreparedTemplates>();
+  out.put<std::uint64_t>(templates.size());
+  for (const auto& [key, prepared] : templates) {
+    out.put(key);
+    out.put<std::uint64_t>((*prepared)->size());
+    for (const PreparedTemplate& t : **prepared) {
+      out.put(t.label);
+      put_matrix(out, t.mesh.V);
+      put_matrix(out, t.mesh.F);
+      put_matrix(out, t.own_feature);
+      put_matrix(out, t.basis.vectors);
+      put_matrix(out, t.basis.B);
+      put_matrix(out, t.basis.values);
+      put_matrix(out, t.basis.mean);
+      out.put(t.basis.unit);
+    }
+  }
+}
+
+void take_run_products(ByteReader& in, const RunContext& run) {
+  const auto dictionaries = in.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < dictionaries; ++k) {
+    const std::string key = in.get_string();
+    GaussianMixture mixture;
+    mixture.weights = get_matrix<Eigen::VectorXd>(in);
+    mixture.means = get_matrix<Eigen::MatrixXd>(in);
+    mixture.variances = get_matrix<Eigen::MatrixXd>(in);
+    run.provide_product<GaussianMixture>(key, std::move(mixture));
+  }
+  const auto template_sets = in.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < template_sets; ++k) {
+    const std::string key = in.get_string();
+    auto prepared = std::make_shared<std::vector<PreparedTemplate>>(in.get<std::uint64_t>());
+    for (PreparedTemplate& t : *prepared) {
+      t.label = in.get_string();
+      t.mesh.V = get_matrix<Vertices>(in);
+      t.mesh.F = get_matrix<Faces>(in);
+      t.own_feature = get_matrix<Eigen::VectorXd>(in);
+      t.basis.vectors = get_matrix<Eigen::MatrixXd>(in);
+      t.basis.B = get_matrix<Eigen::VectorXd>(in);
+      t.basis.values = get_matrix<Eigen::VectorXd>(in);
+      t.basis.mean = get_matrix<Eigen::VectorXd>(in);
+      t.basis.unit = in.get<double>();
+    }
+    run.provide_product<PreparedTemplates>(key, PreparedTemplates(std::move(prepared)));
+  }
+}
+
 /// Rank \p r's share [first, last) of \p count items, in order.
 std::pair<std::size_t, std::size_t> block_of(std::size_t count, int r, int ranks) {
   const auto at = [&](int k) { return static_cast<std::size_t>(static_cast<unsigned long long>(count) * k / ranks); };
@@ -395,12 +476,46 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
   FrameSource source(share, run, reference_frame, std::move(frames_in_clip));
   JobProgress progress(group, show_progress, n);
   std::vector<FramePtr> described;
-  run_frame_graph(share, source, block_first, false, [&](FrameWork& work) {
+  const auto take = [&](FrameWork& work) {
     const bool failed = work.record.status != FrameStatus::Ok;
     progress.taken(failed);
     described.push_back(std::make_shared<FrameWork>(std::move(work)));
     return !(failed && config.on_error == OnError::Fail);  // the frames after it are not taken
-  });
+  };
+
+  // The run-level preparation, once: rank 0 describes the run's first frame, which makes what the
+  // families prepare from it (dictionaries, templates), and sends those products to the others
+  // before they describe anything. When that frame is the first of rank 0's block (the input's
+  // first frame read), it is that description, taken as the block's first frame.
+  std::size_t graph_first = block_first;
+  bool go_on = true;
+  Bytes state;
+  if (me == 0 && run) {
+    if (static_cast<std::size_t>(reference_frame) == block_first && block_first < block_last) {
+      std::string path, clip;
+      source.next_path(path, clip);
+      FramePtr work = source.read(block_first, path, clip);
+      compute_descriptors(*work, share, false);
+      go_on = take(*work);
+      ++graph_first;
+    } else {
+      RunConfig preparing = share;
+      preparing.frame_hook = nullptr;  // not a frame of this block: nothing of it is written
+      FrameWork work;
+      work.record.index = static_cast<std::size_t>(reference_frame);
+      work.record.status = FrameStatus::Ok;
+      work.mesh = std::make_unique<TriangleSoup>(first);
+      work.run = run;
+      compute_descriptors(work, preparing, false);
+    }
+    put_run_products(state, *run);
+  }
+  sent.run_state_bytes = broadcast_bytes(state.data, 0);
+  if (me != 0 && run) {
+    ByteReader products(state.data);
+    take_run_products(products, *run);
+  }
+  if (go_on) run_frame_graph(share, source, graph_first, false, take);
   progress.finish();
   const auto describe_end = Clock::now();
 

@@ -182,10 +182,11 @@ struct RunResult {
   /// Processes that shared the run (run_sequence_distributed); threads are each one's.
   int processes = 1;
   /// What a distributed run's processes sent each other, in bytes (0 for one process): rank
-  /// 0's frame list and first frame, broadcast; every rank's frame records and vectors,
-  /// broadcast to every other; the distances or lists sent to rank 0.
+  /// 0's frame list and first frame, broadcast; the run-level products it prepared, broadcast;
+  /// every rank's frame records and vectors, broadcast to every other; the distances or lists
+  /// sent to rank 0.
   struct Communication {
-    std::uint64_t frame_list_bytes = 0, frame_bytes = 0, result_bytes = 0;
+    std::uint64_t frame_list_bytes = 0, run_state_bytes = 0, frame_bytes = 0, result_bytes = 0;
   } communication;
   bool stopped_on_error = false;  ///< on_error = fail and a frame failed
   bool stopped_on_memory = false;  ///< RunConfig::dense_memory_limit_bytes was reached
