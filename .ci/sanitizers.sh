@@ -65,11 +65,14 @@ asan() {
   configure build-asan address,undefined
   cmake --build build-asan -j"$cores"
   # The page in a browser tests its script, not the sanitised program (tests/app/view_cli_test.cpp
-  # runs seqsim view itself): left to the Release suite. The approximate-search tests build HNSW
-  # graphs with upper levels, where Debian's hnswlib 0.6.2 reads one entry past a link list for a
-  # prefetch address (hnswalg.h:214, *(datal + j + 1) at the last j), a heap-buffer-overflow read
-  # that ASan stops on: left to the Release suite until that read is kept out of instrumented code.
-  ctest --test-dir build-asan --output-on-failure -j"$cores" -E "^viewer:|^pipeline:the approximate search"
+  # runs seqsim view itself): left to the Release suite. (hnswlib's prefetch read past a link
+  # list is kept out of instrumented code: src/pipeline/CMakeLists.txt.)
+  ctest --test-dir build-asan --output-on-failure -j"$cores" -E "^viewer:|^mpi:"
+  # Under mpirun, without leak checks: OpenMPI leaves about 120 KB of its own allocations at
+  # exit, in components it has unloaded (no symbols to suppress them by). Memory errors and
+  # undefined behaviour still stop the test. The every-descriptor case is left to the Release
+  # suite (6.5 minutes under ASan); modes and failures cover every path of the shared run.
+  ASAN_OPTIONS="detect_leaks=0" ctest --test-dir build-asan --output-on-failure -R "^mpi: mpirun (modes|failures)"
 }
 
 # oneTBB from Debian's source package, built with ThreadSanitizer, installed in build-tbb-tsan/.

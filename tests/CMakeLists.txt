@@ -68,12 +68,11 @@ endif()
 # mpirun -np P seqsim ... against one process, byte for byte, and the failure cases, with
 # Debian's interpreter (any Python 3 would do). Only where the build found MPI and mpirun.
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE AND SEQSIM_SYSTEM_PYTHON)
-  foreach(case equal failures)
+  foreach(case every-descriptor modes failures)
     add_test(NAME "mpi: mpirun ${case}"
       COMMAND ${SEQSIM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.py $<TARGET_FILE:seqsim_cli>
               ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi-${case} ${case})
   endforeach()
-  set_tests_properties("mpi: mpirun equal" PROPERTIES TIMEOUT 900)
 endif()
 
 # The Python package (python/) against the command line, with pytest, in the interpreter the

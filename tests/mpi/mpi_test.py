@@ -2,7 +2,9 @@
 """mpirun -np P seqsim ... against one process: every output byte for byte (frames.csv without
 its timing columns; run.json records timings and the processes), and the failure cases.
 
-Usage: mpi_test.py SEQSIM MPIRUN WORK CASE, CASE one of: equal, failures.
+Usage: mpi_test.py SEQSIM MPIRUN WORK CASE, CASE one of: every-descriptor (all descriptors,
+dense, 2 processes), modes (stdin, two clips, a skipped frame; exact, approximate and dense on 3
+processes), failures.
 """
 import csv
 import json
@@ -69,14 +71,21 @@ if WORK.exists():
     shutil.rmtree(WORK)
 WORK.mkdir(parents=True)
 
-if CASE == "equal":
+if CASE == "every-descriptor":
     # Every descriptor, dense, with transitions: run-level preparation (dictionaries, templates,
     # the reference frame) included.
     generate(WORK / "walk", "walk", 14, 1200)
     run([SEQSIM, WORK / "walk", "-o", WORK / "single", "-q", "-j", 2])
     run(LAUNCH + ["-np", 2, SEQSIM, WORK / "walk", "-o", WORK / "shared", "-q", "-j", 1])
     same_outputs(WORK / "single", WORK / "shared", 2)
+    state = json.load(open(WORK / "shared" / "run.json"))["communication"]["run_state_bytes"]
+    check(state > 0, f"the dictionaries and templates were broadcast ({state} bytes)")
 
+    # The progress line of the whole job on rank 0 (asked for: mpirun's processes never see a terminal).
+    result = run(LAUNCH + ["-np", 2, SEQSIM, WORK / "walk", "-o", WORK / "progress", "-d", "d2", "-j", 1, "--progress"])
+    check(f"frames {14}/{14}" in result.stderr, "rank 0 draws the progress of both processes' frames")
+
+elif CASE == "modes":
     # Two clips streamed on stdin, one broken frame skipped; exact neighbour lists with the
     # rotation search's bound and the transition candidates; three processes, uneven blocks.
     generate(WORK / "lib" / "run", "run-circle", 23, 1000)
@@ -93,10 +102,6 @@ if CASE == "equal":
         same_outputs(WORK / f"single-{name}", WORK / f"shared-{name}", 3)
     frames = frames_without_timings(WORK / "shared-exact" / "frames.csv")
     check(sum(row[7] == "failed" for row in frames[1:]) == 1, "the broken frame is recorded as failed")
-
-    # The progress line of the whole job on rank 0 (asked for: mpirun's processes never see a terminal).
-    result = run(LAUNCH + ["-np", 2, SEQSIM, WORK / "walk", "-o", WORK / "progress", "-d", "d2", "-j", 1, "--progress"])
-    check(f"frames {14}/{14}" in result.stderr, "rank 0 draws the progress of both processes' frames")
 
 elif CASE == "failures":
     generate(WORK / "seq", "walk", 12, 1000)
