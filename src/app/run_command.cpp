@@ -101,7 +101,9 @@ std::string usage_text(const po::options_description& options) {
          "per frame) in a streaming pipeline and writes frame-to-frame distance matrices.\n"
          "FRAME is a mesh file, a directory (all mesh files in it) or '-' (paths one per line on\n"
          "standard input, taken in arrival order while the run goes on). Frames are ordered by\n"
-         "natural, numeric-aware file name order (2.obj before 10.obj) unless --keep-order.\n\n"
+         "natural, numeric-aware file name order (2.obj before 10.obj) unless --keep-order.\n"
+         "Started by mpirun or srun (a build with MPI), the processes share one run with the same\n"
+         "outputs: mpirun -np 4 seqsim FRAMES -o OUT -j 8 (see docs/scaling.md).\n\n"
       << options
       << "\nOutputs in the output directory: frames.csv, <descriptor>.npy (N x N float32\n"
          "distances; with --neighbors K, <descriptor>.neighbors.npy and .neighbor_distances.npy,\n"
