@@ -2,6 +2,7 @@
 // library, and turns any error into one clear line on stderr and a non-zero exit.
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <memory>
@@ -15,6 +16,15 @@
 int main(int argc, char** argv) {
   // Started by mpirun (or srun): the processes share one run (docs/scaling.md).
   std::unique_ptr<seqsim::ProcessGroup> group;
+  // srun without an MPI plugin starts every task as a process of its own: they would all run
+  // the whole job into one directory.
+  if (const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
+      tasks && std::getenv("SLURM_PROCID") && std::atoi(tasks) > 1 && !seqsim::ProcessGroup::launched_by_mpi()) {
+    if (std::string(std::getenv("SLURM_PROCID")) == "0")
+      std::fprintf(stderr, "seqsim: started by srun as %s tasks without MPI (no PMI in the environment): use srun "
+                   "--mpi=pmix (or pmi2), or mpirun; see docs/scaling.md\n", tasks);
+    return 2;
+  }
   if (seqsim::ProcessGroup::launched_by_mpi()) {
     try {
       group = std::make_unique<seqsim::ProcessGroup>(argc, argv);

@@ -399,7 +399,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
     earlier_frames = earlier->frames.size();
     config.continuation = earlier;
   }
-  const double memory_limit = max_memory_gib > 0.0 ? max_memory_gib * (1 << 30) : available_memory_bytes();
+  double memory_limit = max_memory_gib > 0.0 ? max_memory_gib * (1 << 30) : available_memory_bytes();
+  // Rank 0's machine holds the matrices: its limit is every process's, so that all decide alike.
+  if (shared) memory_limit = std::stod(group->broadcast(std::to_string(memory_limit)));
   if (neighbors == 0 && !from_stdin)
     check_dense_fits(earlier_rows + config.frame_paths.size(), config.descriptors.size(), memory_limit);
   // Streamed paths: the count is not known before the run, which stops at the limit instead.

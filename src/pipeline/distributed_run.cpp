@@ -223,13 +223,13 @@ void put_lists(Bytes& out, const NeighborLists& lists) {
   out.put(lists.exact_pairs);
 }
 
-/// Appends the lists in \p in (rows x k) to \p lists at row \p first.
-void get_lists(ByteReader& in, NeighborLists& lists, Eigen::Index first, Eigen::Index rows) {
+/// Appends the lists in \p in (rows x k, from rank \p from) to \p lists at row \p first.
+void get_lists(ByteReader& in, NeighborLists& lists, Eigen::Index first, Eigen::Index rows, int from) {
   const std::vector<std::int32_t> listed = in.get_array<std::int32_t>();
   const std::vector<float> distances = in.get_array<float>();
   const Eigen::Index k = lists.rows.cols();
   if (static_cast<Eigen::Index>(listed.size()) != rows * k || static_cast<Eigen::Index>(distances.size()) != rows * k)
-    throw std::logic_error("distributed run: neighbour lists of the wrong size");
+    throw std::logic_error("distributed run: neighbour lists of the wrong size from rank " + std::to_string(from));
   if (rows > 0) {
     lists.rows.middleRows(first, rows) = Eigen::Map<const MatrixXiRowMajor>(listed.data(), rows, k);
     lists.distances.middleRows(first, rows) = Eigen::Map<const MatrixXfRowMajor>(distances.data(), rows, k);
@@ -463,6 +463,20 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
   const std::shared_ptr<const RunContext> run =
       reference_frame >= 0 ? RunContext::from_first_frame(first, config.up_axis) : nullptr;
 
+  // The serial stage that takes the frames in input order, made before any frame is described
+  // (its searches check their options). The approximate search is rank 0's alone; the other
+  // searches are shared out below. feature_rows is rank 0's.
+  const bool approximate = config.neighbors > 0 && config.neighbor_candidates > 0;
+  RunConfig taking = config;
+  if (me != 0) taking.feature_rows = nullptr;
+  RunResult result;
+  for (const auto& descriptor : config.descriptors) result.descriptor_names.emplace_back(descriptor->name());
+  if (config.neighbors > 0) result.transition_descriptor = config.transition_descriptor;
+  ProgressLine quiet(false, 0);
+  const bool takes_frames = me == 0 || !approximate;
+  SimilarityAccumulator accumulator(taking, result, quiet,
+                                    approximate ? Similarity::as_frames_arrive : Similarity::supplied_later);
+
   // 2. This rank's block, described by the flow graph.
   const auto [block_first, block_last] = block_of(n, me, ranks);
   RunConfig share = config;
@@ -495,7 +509,7 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
       std::string path, clip;
       source.next_path(path, clip);
       FramePtr work = source.read(block_first, path, clip);
-      compute_descriptors(*work, share, false);
+      compute_descriptors(*work, share, config.neighbors > 0);
       go_on = take(*work);
       ++graph_first;
     } else {
@@ -506,7 +520,7 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
       work.record.status = FrameStatus::Ok;
       work.mesh = std::make_unique<TriangleSoup>(first);
       work.run = run;
-      compute_descriptors(work, preparing, false);
+      compute_descriptors(work, preparing, config.neighbors > 0);
     }
     put_run_products(state, *run);
   }
@@ -515,7 +529,9 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
     ByteReader products(state.data);
     take_run_products(products, *run);
   }
-  if (go_on) run_frame_graph(share, source, graph_first, false, take);
+    // Bound keys as one process computes them, so that a key that cannot be made fails that
+  // descriptor's frame the same way; they are not sent (the exact search makes them again).
+  if (go_on) run_frame_graph(share, source, graph_first, config.neighbors > 0, take);
   progress.finish();
   const auto describe_end = Clock::now();
 
@@ -530,15 +546,6 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
     for (const Eigen::VectorXd& vector : work->features) mine.put_vector(vector);
   }
   described.clear();
-  const bool approximate = config.neighbors > 0 && config.neighbor_candidates > 0;
-  RunResult result;
-  for (const auto& descriptor : config.descriptors) result.descriptor_names.emplace_back(descriptor->name());
-  if (config.neighbors > 0) result.transition_descriptor = config.transition_descriptor;
-  ProgressLine quiet(false, 0);
-  // The approximate search is rank 0's alone; the other searches are shared out below.
-  const bool takes_frames = me == 0 || !approximate;
-  SimilarityAccumulator accumulator(config, result, quiet,
-                                    approximate ? Similarity::as_frames_arrive : Similarity::supplied_later);
   bool interrupted = false, gap = false;
   for (int r = 0; r < ranks; ++r) {
     std::vector<char> data = r == me ? std::move(mine.data) : std::vector<char>();
@@ -598,12 +605,13 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
         for (std::size_t d = 0; d < descriptors; ++d)
           for (std::size_t i = first_row; i < last_row; ++i) {
             if (static_cast<std::size_t>(data.data() + data.size() - at) < i * sizeof(float))
-              throw std::logic_error("distributed run: distance rows of the wrong size");
+              throw std::logic_error("distributed run: distance rows of the wrong size from rank " + std::to_string(r));
             all[d][i].resize(i);
             std::memcpy(all[d][i].data(), at, i * sizeof(float));
             at += i * sizeof(float);
           }
-        if (at != data.data() + data.size()) throw std::logic_error("distributed run: distance rows of the wrong size");
+        if (at != data.data() + data.size())
+          throw std::logic_error("distributed run: distance rows of the wrong size from rank " + std::to_string(r));
       }
       for (std::size_t d = 0; d < descriptors; ++d) accumulator.set_dense_rows(d, std::move(all[d]));
     }
@@ -651,8 +659,8 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
         const auto [first_row, last_row] = block_of(rows, r, ranks);
         const auto at = static_cast<Eigen::Index>(first_row), count = static_cast<Eigen::Index>(last_row - first_row);
         for (std::size_t d = 0; d < descriptors; ++d) {
-          get_lists(lists, all[d], at, count);
-          if (static_cast<int>(d) == config.transition_descriptor) get_lists(lists, outside, at, count);
+          get_lists(lists, all[d], at, count, r);
+          if (static_cast<int>(d) == config.transition_descriptor) get_lists(lists, outside, at, count, r);
         }
       }
       accumulator.set_neighbor_lists(std::move(all), std::move(outside));

@@ -121,6 +121,13 @@ elif CASE == "failures":
     result = run(LAUNCH + ["-np", 2, SEQSIM, WORK / "seq", "-o", WORK / "single", "--append"], expect=2)
     check("--append is not available under MPI" in result.stderr, "--append under mpirun is refused")
 
+    # srun without an MPI plugin would start independent runs into one directory: refused.
+    env = dict(ENV, SLURM_STEP_NUM_TASKS="2", SLURM_PROCID="0")
+    result = subprocess.run([SEQSIM, str(WORK / "seq"), "-o", str(WORK / "srun"), "-d", "d2", "-q"], env=env,
+                            capture_output=True, text=True)
+    check(result.returncode == 2 and "--mpi=pmix" in result.stderr and not (WORK / "srun").exists(),
+          "srun tasks without PMI are refused before anything is written")
+
     # A process that dies ends the job, and leaves no output file behind, torn or not.
     generate(WORK / "long", "walk", 200, 3000)
     out = WORK / "killed"

@@ -6,8 +6,9 @@
 /// How the work is split (docs/scaling.md):
 /// 1. Rank 0 fixes the frame list (reading standard input to its end first, when the paths come
 ///    from there) and reads the run's first frame that reads; both are broadcast, and every rank
-///    builds the run context (units, reference frame) from that one mesh. Run-level products
-///    (dictionaries, templates) are prepared from it by each rank, deterministically.
+///    builds the run context (units, reference frame) from that one mesh. Rank 0 describes that
+///    frame first and broadcasts the run-level products it made (dictionaries, templates), which
+///    the other ranks take instead of making them.
 /// 2. Each rank reads and describes a contiguous block of the frames (rank r the r-th of P
 ///    near-equal blocks, in input order) with the usual flow graph and its own threads.
 /// 3. The frames' records and vectors are exchanged (every rank receives every vector, float32,
