@@ -33,8 +33,8 @@ bool ProcessGroup::launched_by_mpi() {
 bool ProcessGroup::available() { return false; }
 
 ProcessGroup::ProcessGroup(int&, char**&) {
-  throw Error("this seqsim was built without MPI (libopenmpi-dev was not found when it was configured); "
-              "install it and rebuild, or run seqsim without mpirun");
+  throw Error("this seqsim was built without MPI (-DSEQSIM_WITH_MPI=OFF, or libopenmpi-dev not found when it was "
+              "configured); rebuild with it, or run seqsim without mpirun");
 }
 ProcessGroup::~ProcessGroup() = default;
 
