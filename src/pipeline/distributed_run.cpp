@@ -577,12 +577,7 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
       const std::vector<Eigen::VectorXd>& vectors = accumulator.vectors(d);
       band[d].resize(band_last - band_first);
       tbb::parallel_for(band_first, band_last, [&, first_row = band_first](std::size_t i) {
-        // As the single-process serial stage measures them: NaN where a frame was not described.
-        std::vector<float> row(i, std::numeric_limits<float>::quiet_NaN());
-        if (vectors[i].size() > 0)
-          for (std::size_t j = 0; j < i; ++j)
-            if (vectors[j].size() > 0) row[j] = static_cast<float>(descriptor.distance(vectors[i], vectors[j]));
-        band[d][i - first_row] = std::move(row);
+        band[d][i - first_row] = distance_row(descriptor, vectors[i], vectors, i, false);  // as one process's
       });
     }
     if (me != 0) {

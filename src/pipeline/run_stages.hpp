@@ -170,6 +170,22 @@ int thread_count(const RunConfig& config);
 void run_frame_graph(const RunConfig& config, FrameSource& source, std::size_t first_index, bool bound_keys,
                      const std::function<bool(FrameWork&)>& take);
 
+/// Row \p k of a dense matrix: the distances of \p current (the frame of row k) to the first
+/// \p k \p previous vectors, float32, measured as distance(current, earlier). An empty vector is
+/// a frame the descriptor could not describe: NaN against every frame. \p parallel: over the
+/// earlier frames (else serial, for a caller that runs rows in parallel); the values are the same.
+inline std::vector<float> distance_row(const Descriptor& descriptor, const Eigen::VectorXd& current,
+                                       const std::vector<Eigen::VectorXd>& previous, std::size_t k, bool parallel) {
+  std::vector<float> row(k, std::numeric_limits<float>::quiet_NaN());
+  if (current.size() == 0) return row;
+  const auto measure = [&](std::size_t j) {
+    if (previous[j].size() > 0) row[j] = static_cast<float>(descriptor.distance(current, previous[j]));
+  };
+  if (parallel) tbb::parallel_for(std::size_t{0}, k, measure);
+  else for (std::size_t j = 0; j < k; ++j) measure(j);
+  return row;
+}
+
 /// When the serial stage measures the distances.
 enum class Similarity {
   as_frames_arrive,  ///< each frame against the earlier ones, as it is taken (run_sequence)
@@ -233,14 +249,7 @@ class SimilarityAccumulator {
           features_[d].push_back(std::move(work.features[d]));
           continue;
         }
-        // An empty vector is a frame this descriptor could not describe: NaN against every frame.
-        std::vector<float> row(k, std::numeric_limits<float>::quiet_NaN());
-        if (current.size() > 0) {
-          tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
-            if (previous[j].size() > 0) row[j] = static_cast<float>(descriptor.distance(current, previous[j]));
-          });
-        }
-        rows_[d].push_back(std::move(row));
+        rows_[d].push_back(distance_row(descriptor, current, previous, k, true));
         features_[d].push_back(std::move(work.features[d]));
       }
     }
