@@ -24,6 +24,36 @@ constexpr std::size_t bound_block = 256;
 /// Room for rounding: distance() and its bound are computed along different paths.
 bool rules_out(double bound, double kth) { return bound > kth + 1e-9 * kth + 1e-12; }
 
+using Entry = std::pair<double, std::int32_t>;  // (distance, row), ordered lexicographically
+
+/// The K-th distance of a list kept to K entries; infinity while it has fewer.
+double kth_of(const std::vector<Entry>& list, std::size_t k) {
+  return list.size() < k ? std::numeric_limits<double>::infinity() : list.back().first;
+}
+
+/// Adds \p entry to a sorted list kept to its \p k smallest entries.
+void offer_to(std::vector<Entry>& list, Entry entry, std::size_t k) {
+  if (list.size() == k && !(entry < list.back())) return;
+  list.insert(std::upper_bound(list.begin(), list.end(), entry), entry);
+  if (list.size() > k) list.pop_back();
+}
+
+/// Rows x k lists from sorted per-row entries, -1 and NaN padding a short row.
+NeighborLists lists_of(const std::vector<std::vector<Entry>>& best, int k) {
+  NeighborLists lists;
+  const auto n = static_cast<Eigen::Index>(best.size());
+  lists.rows = MatrixXiRowMajor::Constant(n, k, -1);
+  lists.distances = MatrixXfRowMajor::Constant(n, k, std::numeric_limits<float>::quiet_NaN());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& row = best[static_cast<std::size_t>(i)];
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      lists.rows(i, static_cast<Eigen::Index>(c)) = row[c].second;
+      lists.distances(i, static_cast<Eigen::Index>(c)) = static_cast<float>(row[c].first);
+    }
+  }
+  return lists;
+}
+
 }  // namespace
 
 NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k, bool use_bound,
@@ -57,15 +87,11 @@ std::vector<std::size_t> NearestNeighborSearch::approximate_candidates_of(std::s
 }
 
 double NearestNeighborSearch::kth(const std::vector<std::vector<Entry>>& lists, std::size_t row) const {
-  const auto& best = lists[row];
-  return best.size() < static_cast<std::size_t>(k_) ? std::numeric_limits<double>::infinity() : best.back().first;
+  return kth_of(lists[row], static_cast<std::size_t>(k_));
 }
 
 void NearestNeighborSearch::offer(std::vector<std::vector<Entry>>& lists, std::size_t row, Entry entry) const {
-  auto& best = lists[row];
-  if (best.size() == static_cast<std::size_t>(k_) && !(entry < best.back())) return;
-  best.insert(std::upper_bound(best.begin(), best.end(), entry), entry);
-  if (best.size() > static_cast<std::size_t>(k_)) best.pop_back();
+  offer_to(lists[row], entry, static_cast<std::size_t>(k_));
 }
 
 void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) {
@@ -205,18 +231,7 @@ void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::v
 }
 
 NeighborLists NearestNeighborSearch::to_lists(const std::vector<std::vector<Entry>>& best) const {
-  NeighborLists lists;
-  const auto n = static_cast<Eigen::Index>(best.size());
-  lists.rows = MatrixXiRowMajor::Constant(n, k_, -1);
-  lists.distances = MatrixXfRowMajor::Constant(n, k_, std::numeric_limits<float>::quiet_NaN());
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto& row = best[static_cast<std::size_t>(i)];
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      lists.rows(i, static_cast<Eigen::Index>(c)) = row[c].second;
-      lists.distances(i, static_cast<Eigen::Index>(c)) = static_cast<float>(row[c].first);
-    }
-  }
-  return lists;
+  return lists_of(best, k_);
 }
 
 NeighborLists NearestNeighborSearch::lists() const {
@@ -236,7 +251,6 @@ NeighborLists NearestNeighborSearch::outside_lists() const {
 NeighborLists exact_neighbor_rows(const Descriptor& descriptor, int k, const std::vector<Eigen::VectorXd>& vectors,
                                   const std::vector<Eigen::VectorXd>& keys, std::size_t first, std::size_t last,
                                   const std::function<bool(std::size_t, std::size_t)>& inside, NeighborLists* outside) {
-  using Entry = std::pair<double, std::int32_t>;  // as NearestNeighborSearch's
   if (k < 1) throw OptionError("nearest-neighbour search: K must be at least 1");
   const std::size_t n = vectors.size();
   if (first > last || last > n) throw std::logic_error("exact_neighbor_rows: rows out of range");
@@ -251,14 +265,6 @@ NeighborLists exact_neighbor_rows(const Descriptor& descriptor, int k, const std
   for (std::size_t j = 0; j < n; ++j)
     if (vectors[j].size() > 0) described.push_back(j);
 
-  const auto offer = [K](std::vector<Entry>& list, Entry entry) {
-    if (list.size() == K && !(entry < list.back())) return;
-    list.insert(std::upper_bound(list.begin(), list.end(), entry), entry);
-    if (list.size() > K) list.pop_back();
-  };
-  const auto kth = [K](const std::vector<Entry>& list) {
-    return list.size() < K ? std::numeric_limits<double>::infinity() : list.back().first;
-  };
   tbb::parallel_for(first, last, [&](std::size_t row) {
     const std::size_t at = row - first;
     if (vectors[row].size() == 0) return;
@@ -281,10 +287,10 @@ NeighborLists exact_neighbor_rows(const Descriptor& descriptor, int k, const std
       const std::size_t j = others[m];
       const double distance = descriptor.distance(vectors[std::max(j, row)], vectors[std::min(j, row)]);
       const Entry entry{distance, static_cast<std::int32_t>(j)};
-      offer(best[at], entry);
+      offer_to(best[at], entry, K);
       ++evaluated[at];
       if (out[m]) {
-        offer(outside_best[at], entry);
+        offer_to(outside_best[at], entry, K);
         ++outside_evaluated[at];
       }
     };
@@ -300,7 +306,7 @@ NeighborLists exact_neighbor_rows(const Descriptor& descriptor, int k, const std
     for (std::size_t m : order) {
       // The second lists' K-th is never nearer than the first's: a pair outside the band is
       // needed while it can enter the second list, one inside while it can enter the first.
-      const double mine = kth(best[at]), mine_outside = second ? kth(outside_best[at]) : mine;
+      const double mine = kth_of(best[at], K), mine_outside = second ? kth_of(outside_best[at], K) : mine;
       if (rules_out(bounds[m], std::max(mine, mine_outside))) break;  // and every later one
       if (!rules_out(bounds[m], out[m] ? mine_outside : mine)) measure_and_offer(m);
     }
@@ -308,18 +314,8 @@ NeighborLists exact_neighbor_rows(const Descriptor& descriptor, int k, const std
 
   const auto to_lists = [&](const std::vector<std::vector<Entry>>& lists, const std::vector<std::uint64_t>& pair_counts,
                             const std::vector<std::uint64_t>& evaluations) {
-    NeighborLists result;
-    result.rows = MatrixXiRowMajor::Constant(static_cast<Eigen::Index>(count), k, -1);
-    result.distances =
-        MatrixXfRowMajor::Constant(static_cast<Eigen::Index>(count), k, std::numeric_limits<float>::quiet_NaN());
-    for (std::size_t i = 0; i < count; ++i) {
-      for (std::size_t c = 0; c < lists[i].size(); ++c) {
-        result.rows(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = lists[i][c].second;
-        result.distances(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = static_cast<float>(lists[i][c].first);
-      }
-      result.pairs += pair_counts[i];
-      result.exact_pairs += evaluations[i];
-    }
+    NeighborLists result = lists_of(lists, k);
+    for (std::size_t i = 0; i < count; ++i) result.pairs += pair_counts[i], result.exact_pairs += evaluations[i];
     return result;
   };
   if (second) *outside = to_lists(outside_best, outside_pairs, outside_evaluated);
