@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,49 +38,22 @@ int main(int argc, char** argv) {
   const bool speaks = !shared || group->rank() == 0;  // rank 0 reports what every rank would
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    const bool runs = args.empty() || args.front() == "run" ||
-                      (args.front() != "generate" && args.front() != "eval" && args.front() != "transitions" &&
-                       args.front() != "plot" && args.front() != "view" && args.front() != "path" &&
-                       args.front() != "export" && args.front() != "perturb" && args.front() != "learn-fusion");
-    if (shared && !runs)
-      throw seqsim::OptionError("seqsim " + args.front() + " is one process's work; only a run (seqsim FRAMES ...) "
-                                "is shared among MPI processes: run it without mpirun");
-    if (!args.empty() && args.front() == "generate") {
-      args.erase(args.begin());
-      return seqsim::app::generate_command(args);
-    }
-    if (!args.empty() && args.front() == "eval") {
-      args.erase(args.begin());
-      return seqsim::app::eval_command(args);
-    }
-    if (!args.empty() && args.front() == "transitions") {
-      args.erase(args.begin());
-      return seqsim::app::transitions_command(args);
-    }
-    if (!args.empty() && args.front() == "plot") {
-      args.erase(args.begin());
-      return seqsim::app::plot_command(args);
-    }
-    if (!args.empty() && args.front() == "view") {
-      args.erase(args.begin());
-      return seqsim::app::view_command(args);
-    }
-    if (!args.empty() && args.front() == "path") {
-      args.erase(args.begin());
-      return seqsim::app::path_command(args);
-    }
-    if (!args.empty() && args.front() == "export") {
-      args.erase(args.begin());
-      return seqsim::app::export_command(args);
-    }
-    if (!args.empty() && args.front() == "perturb") {
-      args.erase(args.begin());
-      return seqsim::app::perturb_command(args);
-    }
-    if (!args.empty() && args.front() == "learn-fusion") {
-      args.erase(args.begin());
-      return seqsim::app::learn_fusion_command(args);
-    }
+    // The subcommands on a finished run or of their own; anything else is a run.
+    using Command = int (*)(const std::vector<std::string>&);
+    static const std::map<std::string, Command> commands = {
+        {"generate", seqsim::app::generate_command}, {"eval", seqsim::app::eval_command},
+        {"transitions", seqsim::app::transitions_command}, {"plot", seqsim::app::plot_command},
+        {"view", seqsim::app::view_command}, {"path", seqsim::app::path_command},
+        {"export", seqsim::app::export_command}, {"perturb", seqsim::app::perturb_command},
+        {"learn-fusion", seqsim::app::learn_fusion_command}};
+    if (!args.empty())
+      if (const auto command = commands.find(args.front()); command != commands.end()) {
+        if (shared)
+          throw seqsim::OptionError("seqsim " + args.front() + " is one process's work; only a run (seqsim FRAMES "
+                                    "...) is shared among MPI processes: run it without mpirun");
+        args.erase(args.begin());
+        return command->second(args);
+      }
     if (!args.empty() && args.front() == "run") args.erase(args.begin());
     return seqsim::app::run_command(args, argc, argv, group.get());
   } catch (const seqsim::OptionError& error) {
