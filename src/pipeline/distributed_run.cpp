@@ -411,28 +411,17 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
   std::vector<std::string> paths, clips;
   Bytes header;
   if (me == 0) {
-    if (config.path_stream) {
-      for (std::string path; std::getline(*config.path_stream, path);) {
-        if (!path.empty() && path.back() == '\r') path.pop_back();
-        if (!path.empty()) paths.push_back(path);
-      }
-    } else {
-      paths = config.frame_paths;
-    }
-    for (std::size_t k = 0; k < paths.size(); ++k)
-      clips.push_back(k < config.frame_clips.size() && !config.path_stream ? config.frame_clips[k]
-                                                                          : default_clip_name(paths[k]));
+    // The paths and clips as one process's reader takes them, then its rule for the first
+    // frame: the first that reads, with an area (the frames before it fail, here and later).
+    FrameSource scan(config);
+    for (std::string path, clip; scan.next_path(path, clip);) paths.push_back(path), clips.push_back(clip);
     long reference = -1;
     TriangleSoup first;
     for (std::size_t k = 0; k < paths.size() && reference < 0; ++k) {
-      try {  // as the reader decides it: the first frame that reads, with an area
-        LoadedMesh loaded = config.read_frame ? config.read_frame(paths[k]) : read_mesh(paths[k]);
-        if (!(face_areas(loaded.mesh).sum() > 0.0)) continue;
-        reference = static_cast<long>(k);
-        first = std::move(loaded.mesh);
-      } catch (const std::exception&) {
-        // that frame's failure is met again, and reported, by the rank that reads it
-      }
+      FramePtr work = scan.read(k, paths[k], clips[k]);
+      if (work->record.status != FrameStatus::Ok) continue;  // met again, and reported, by its rank
+      reference = static_cast<long>(k);
+      first = std::move(*work->mesh);
     }
     header.put<std::uint64_t>(paths.size());
     for (std::size_t k = 0; k < paths.size(); ++k) header.put(paths[k]), header.put(clips[k]);
