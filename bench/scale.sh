@@ -30,7 +30,8 @@ fi
 out="$work/run-$frames-$descriptors-k$k"
 rm -rf "$out"
 # The first FRAMES frames of the library, clip by clip, on standard input.
-find "$library" -name 'frame_*.obj' | sort | head -n "$frames" > "$work/list"
+# (awk reads to the end: head would stop sort with SIGPIPE, which pipefail reports as a failure.)
+find "$library" -name 'frame_*.obj' | sort | awk -v n="$frames" 'NR <= n' > "$work/list"
 /usr/bin/time -f "%e %M %U %S" -o "$work/time" sh -c "\"$seqsim\" - -o \"$out\" -q -d \"$descriptors\" --neighbors $k --no-transitions $* < \"$work/list\""
 read -r wall rss_kib user sys < "$work/time"
 search=$(sed -n 's/.*"similarity_seconds": \([0-9.e+-]*\).*/\1/p' "$out/run.json" | head -n 1)

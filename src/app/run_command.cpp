@@ -243,8 +243,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
        "earlier frames by a proxy (its vector, or a rotation-invariant spectrum of it, under L2) found in an HNSW graph "
        "(hnswlib), trading recall for time; 0 = exact; at most 10000")
       ("max-memory", po::value(&max_memory_gib)->default_value(0.0)->value_name("GIB"),
-       "memory the dense matrices may take, GiB; a dense run that needs more is refused before it starts "
-       "(0 = the machine's memory, or the cgroup's limit when lower)")
+       "memory the dense matrices may take, GiB; a dense run that needs more is refused before it starts; "
+       "with --neighbors, half of it may hold the descriptor vectors, and later ones are read back from the "
+       "feature tables when needed (0 = the machine's memory, or the cgroup's limit when lower)")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2, at most 100000")
       ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)")
@@ -427,6 +428,14 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
     config.feature_rows = [&feature_tables](std::size_t d, const Eigen::VectorXd& vector) {
       feature_tables->add_row(d, vector);
     };
+    // Neighbour lists need only O(N K) memory, so the vectors are what grows: past half the
+    // memory limit they are read back from the tables when needed.
+    if (neighbors > 0) {
+      config.neighbor_vector_memory_bytes = memory_limit / 2.0;
+      config.read_feature_row = [&feature_tables](std::size_t d, std::size_t row, float* values) {
+        feature_tables->read_row(d, row, values);
+      };
+    }
   }
 
   const RunResult result = shared ? run_sequence_distributed(config, *group) : run_sequence(config);

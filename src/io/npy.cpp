@@ -1,6 +1,10 @@
 #include "seqsim/io/npy.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -139,14 +143,38 @@ NpyRowWriter::NpyRowWriter(std::string path, Eigen::Index cols)
     : file_(std::make_unique<AtomicFile>(std::move(path))), cols_(cols) {
   const std::string preamble = npy_preamble("<f4", 0, cols_, row_writer_preamble);
   file_->stream().write(preamble.data(), static_cast<std::streamsize>(preamble.size()));
+  read_fd_ = ::open(file_->temporary_path().c_str(), O_RDONLY | O_CLOEXEC);  // read_row says if it failed
 }
 
-NpyRowWriter::~NpyRowWriter() = default;
+NpyRowWriter::~NpyRowWriter() {
+  if (read_fd_ >= 0) ::close(read_fd_);
+}
 
 void NpyRowWriter::append(const float* row) {
   if (finished_) throw std::logic_error("NpyRowWriter::append after finish");
   file_->stream().write(reinterpret_cast<const char*>(row), static_cast<std::streamsize>(cols_ * sizeof(float)));
+  file_->stream().flush();
   ++rows_;
+}
+
+void NpyRowWriter::read_row(Eigen::Index row, float* values) const {
+  if (row < 0 || row >= rows_) throw std::logic_error("NpyRowWriter::read_row: no such row");
+  const auto bytes = static_cast<std::size_t>(cols_) * sizeof(float);
+  auto offset = static_cast<off_t>(row_writer_preamble + static_cast<std::size_t>(row) * bytes);
+  char* into = reinterpret_cast<char*>(values);
+  std::size_t left = bytes;
+  while (left > 0) {
+    const ssize_t got = read_fd_ >= 0 ? ::pread(read_fd_, into, left, offset) : -1;
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) {
+      const int code = got < 0 ? errno : 0;
+      throw OutputError("cannot read back row " + std::to_string(row) + " of " + file_->temporary_path() +
+                        (code != 0 ? std::string(": ") + std::strerror(code) : std::string(": the file is shorter")));
+    }
+    into += got;
+    offset += got;
+    left -= static_cast<std::size_t>(got);
+  }
 }
 
 void NpyRowWriter::finish() {

@@ -108,7 +108,8 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
       entry["neighbor_distances"] = std::string(descriptor.name()) + ".neighbor_distances.npy";
       entry["neighbor_search"] = {{"pairs", lists.pairs},
                                   {"exact_pairs", lists.exact_pairs},
-                                  {"bound", descriptor.has_distance_bound()}};
+                                  {"bound", descriptor.has_distance_bound()},
+                                  {"rows_read_back", lists.rows_read_back}};
     }
     if (sparse && static_cast<int>(d) == result.transition_descriptor) {
       entry["transition_candidates"] = std::string(descriptor.name()) + ".transition_candidates.npy";
@@ -357,6 +358,12 @@ void FeatureTableFiles::add_row(std::size_t d, const Eigen::VectorXd& vector) {
   Eigen::VectorXf row = vector.size() == 0 ? Eigen::VectorXf::Constant(cols, std::numeric_limits<float>::quiet_NaN())
                                            : Eigen::VectorXf(vector.cast<float>());
   table.writer->append(row.data());
+}
+
+void FeatureTableFiles::read_row(std::size_t d, std::size_t row, float* values) const {
+  const Table& table = *tables_.at(d);
+  if (!table.writer) throw std::logic_error(names_[d] + ": no feature row to read back");
+  table.writer->read_row(static_cast<Eigen::Index>(row), values);
 }
 
 void FeatureTableFiles::finish() {

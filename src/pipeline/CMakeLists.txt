@@ -6,6 +6,7 @@ target_sources(seqsim PRIVATE
   progress.cpp
   proxy_index.cpp
   run.cpp
+  vector_rows.cpp
 )
 # The HNSW graph without the address sanitizer's checks (it keeps the undefined-behaviour ones):
 # Debian's hnswlib 0.6.2 reads one entry past a link list to compute a prefetch address

@@ -81,7 +81,7 @@ std::vector<std::size_t> NearestNeighborSearch::approximate_candidates_of(std::s
     // The frames of the playback band would crowd out the second lists' candidates: ask for
     // as many more as the band holds among the recent rows.
     const std::size_t recent = std::min<std::size_t>(row, 4 * static_cast<std::size_t>(candidates_) + 1024);
-    for (std::size_t j = row - recent; j < row; ++j) wanted += vectors_[j].size() > 0 && inside_(j, row) ? 1 : 0;
+    for (std::size_t j = row - recent; j < row; ++j) wanted += vectors_.described(j) && inside_(j, row) ? 1 : 0;
   }
   return index_->nearest(proxy, wanted);
 }
@@ -99,7 +99,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   best_.emplace_back();
   outside_best_.emplace_back();
   if (vector.size() == 0) {
-    vectors_.emplace_back();
+    vectors_.push_back(Eigen::VectorXd());
     keys_.emplace_back();
     return;
   }
@@ -111,7 +111,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   std::uint64_t described_outside = 0;
   if (!index_ || inside_)
     for (std::size_t j = 0; j < row; ++j)
-      if (vectors_[j].size() > 0) {
+      if (vectors_.described(j)) {
         const bool out = inside_ && !inside_(j, row);
         described_outside += out ? 1 : 0;
         if (!index_) {
@@ -129,7 +129,10 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   outside_pairs_ += described_outside;
   const auto me = static_cast<std::int32_t>(row);
   // The argument order of the dense matrices, so that a distance is the same number in both.
-  const auto measure = [&](std::size_t j) { return descriptor_.distance(vector, vectors_[j]); };
+  const auto measure = [&](std::size_t j) {
+    Eigen::VectorXd scratch;  // the earlier vector read back, when it is not in memory
+    return descriptor_.distance(vector, vectors_.row(j, scratch));
+  };
   const auto record = [&](std::size_t n, double distance) {
     const std::size_t j = others[n];
     offer(best_, row, {distance, static_cast<std::int32_t>(j)});
@@ -185,7 +188,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
 void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::vector<Eigen::VectorXd> keys,
                                     const MatrixXiRowMajor& rows, const MatrixXiRowMajor* outside_rows,
                                     std::uint64_t pairs, std::uint64_t exact_pairs, const std::string& source) {
-  if (!vectors_.empty()) throw std::logic_error("NearestNeighborSearch::restore after append");
+  if (vectors_.size() > 0) throw std::logic_error("NearestNeighborSearch::restore after append");
   const std::size_t n = vectors.size();
   if (uses_bound_ && keys.size() != n) throw std::logic_error("NearestNeighborSearch::restore: one key per vector");
   if (!uses_bound_) keys.assign(n, Eigen::VectorXd());
@@ -219,13 +222,15 @@ void NearestNeighborSearch::restore(std::vector<Eigen::VectorXd> vectors, std::v
   best_ = lists_of(rows, "neighbour lists");
   outside_best_ = outside_rows ? lists_of(*outside_rows, "transition candidates")
                                : std::vector<std::vector<Entry>>(n);
-  vectors_ = std::move(vectors);
   keys_ = std::move(keys);
-  described_rows_ = static_cast<std::uint64_t>(
-      std::count_if(vectors_.begin(), vectors_.end(), [](const Eigen::VectorXd& v) { return v.size() > 0; }));
-  if (index_)
-    for (std::size_t i = 0; i < n; ++i)
-      if (vectors_[i].size() > 0) index_->add(descriptor_.neighbor_proxy(vectors_[i]), i);
+  described_rows_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (vectors[i].size() > 0) {
+      ++described_rows_;
+      if (index_) index_->add(descriptor_.neighbor_proxy(vectors[i]), i);
+    }
+    vectors_.push_back(std::move(vectors[i]));
+  }
   pairs_ = pairs;
   exact_pairs_ = exact_pairs;
 }
@@ -238,6 +243,7 @@ NeighborLists NearestNeighborSearch::lists() const {
   NeighborLists lists = to_lists(best_);
   lists.pairs = pairs_;
   lists.exact_pairs = exact_pairs_;
+  lists.rows_read_back = vectors_.size() - vectors_.rows_in_memory();
   return lists;
 }
 

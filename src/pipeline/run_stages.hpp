@@ -204,7 +204,13 @@ class SimilarityAccumulator {
     result_.feature_dimensions.assign(config.descriptors.size(), 0);
     if (supplied_ && config.continuation) throw OptionError("a run that continues another measures its own distances");
     if (config.neighbors > 0 && !supplied_)
-      for (const auto& descriptor : config.descriptors) searches_.emplace_back(*descriptor, config.neighbors, true, config.neighbor_candidates);
+      for (std::size_t d = 0; d < config.descriptors.size(); ++d) {
+        searches_.emplace_back(*config.descriptors[d], config.neighbors, true, config.neighbor_candidates);
+        if (config.feature_rows && config.read_feature_row)
+          searches_.back().keep_vectors(
+              config.neighbor_vector_memory_bytes / static_cast<double>(config.descriptors.size()),
+              [read = config.read_feature_row, d](std::size_t row, float* values) { read(d, row, values); });
+      }
     if (!searches_.empty() && config.transition_descriptor >= 0)
       // The transition candidates: each frame's nearest frames outside its playback band.
       searches_.at(static_cast<std::size_t>(config.transition_descriptor))
@@ -334,8 +340,13 @@ class SimilarityAccumulator {
   void finish() {
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
     for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
-      const auto& features = searches_.empty() ? features_[d] : searches_[d].vectors();
-      const auto n = static_cast<Eigen::Index>(features.size());
+      const auto n = static_cast<Eigen::Index>(searches_.empty() ? features_[d].size() : searches_[d].rows());
+      // Row i's vector, from wherever it is kept.
+      Eigen::VectorXd read_back;
+      const auto feature = [&](Eigen::Index i) -> const Eigen::VectorXd& {
+        const auto row = static_cast<std::size_t>(i);
+        return searches_.empty() ? features_[d][row] : searches_[d].vectors().row(row, read_back);
+      };
       if (!searches_.empty()) {
         result_.neighbors.push_back(searches_[d].lists());
       } else if (config_.neighbors > 0) {
@@ -343,7 +354,7 @@ class SimilarityAccumulator {
       } else {
         MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
         for (Eigen::Index i = 0; i < n; ++i) {
-          if (features[static_cast<std::size_t>(i)].size() == 0) distances(i, i) = nan;
+          if (feature(i).size() == 0) distances(i, i) = nan;
           for (Eigen::Index j = 0; j < i; ++j)
             distances(i, j) = distances(j, i) = rows_[d][static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
         }
@@ -352,9 +363,9 @@ class SimilarityAccumulator {
       if (!config_.feature_rows) {
         MatrixXfRowMajor table(n, result_.feature_dimensions[d]);
         for (Eigen::Index i = 0; i < n; ++i) {
-          const Eigen::VectorXd& feature = features[static_cast<std::size_t>(i)];
-          if (feature.size() == 0) table.row(i).setConstant(nan);
-          else table.row(i) = feature.cast<float>().transpose();
+          const Eigen::VectorXd& vector = feature(i);
+          if (vector.size() == 0) table.row(i).setConstant(nan);
+          else table.row(i) = vector.cast<float>().transpose();
         }
         result_.features.push_back(std::move(table));
       }
@@ -363,7 +374,7 @@ class SimilarityAccumulator {
         result_.transition_vectors = searches_[d].take_vectors();  // after the table, which reads them
       } else if (config_.neighbors > 0 && static_cast<int>(d) == config_.transition_descriptor) {
         result_.transition_candidates = std::move(outside_lists_);
-        result_.transition_vectors = std::move(features_[d]);
+        result_.transition_vectors = VectorRows(std::move(features_[d]));
       }
     }
   }

@@ -50,7 +50,9 @@ TEST_CASE("a run continued with --append is the run over all its frames, dense a
   const std::string frames = test::fresh_directory("cli-append-frames");
   auto paths = test::write_breathing_sequence(frames, 10);
   test::write_text(paths[7], "v 0 0 0\nf 1 2 3\n");  // a frame that cannot be read, in the appended part
-  for (const std::string& mode : {std::string(" --on-error skip"), std::string(" --on-error skip --neighbors 3")}) {
+  // The last: every vector read back from the feature tables, the earlier run's included.
+  for (const std::string& mode : {std::string(" --on-error skip"), std::string(" --on-error skip --neighbors 3"),
+                                  std::string(" --on-error skip --neighbors 3 --max-memory 1e-12")}) {
     INFO(mode);
     const std::string whole = test::fresh_directory("cli-append-whole"), part = test::fresh_directory("cli-append-part");
     REQUIRE(test::run_cli(joined(paths, 0, 10) + " -o " + whole + descriptors + mode) == 0);
@@ -85,8 +87,10 @@ TEST_CASE("a run continued with --append is the run over all its frames, dense a
       CHECK(a[key] == b[key]);
     CHECK(a["frames_failed"] == 1);
     if (sparse)
-      for (std::size_t d = 0; d < 2; ++d)
+      for (std::size_t d = 0; d < 2; ++d) {
         CHECK(a["descriptors"][d].at("neighbor_search") == b["descriptors"][d].at("neighbor_search"));
+        CHECK(a["descriptors"][d]["neighbor_search"]["rows_read_back"] == (mode.find("max-memory") != std::string::npos ? 9 : 0));
+      }
   }
 }
 

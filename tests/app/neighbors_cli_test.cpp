@@ -53,7 +53,25 @@ TEST_CASE("seqsim --neighbors K writes N x K lists that agree with the dense run
       }
     CHECK(read_npy(sparse + "/" + name + ".features.npy") == read_npy(dense + "/" + name + ".features.npy"));
   }
+  // The same run holding no vector in memory (each read back from the feature tables when a pair
+  // is measured) writes the same lists, tables and transitions.
+  const std::string read_back = test::fresh_directory("cli-neighbours-read-back");
+  REQUIRE(test::run_cli(frames + " -o " + read_back + descriptors + transitions + " --neighbors 3 --max-memory 1e-12") ==
+          0);
+  CHECK(test::read_text(read_back + "/transitions.csv") == dense_transitions);
+  for (const char* name : {"d2", "surface-spherical-rotation"})
+    for (const char* file : {".neighbors.npy", ".neighbor_distances.npy", ".features.npy", ".transition_candidates.npy"}) {
+      INFO(name << file);
+      if (fs::exists(sparse + "/" + name + file))
+        CHECK(test::read_text(read_back + "/" + name + file) == test::read_text(sparse + "/" + name + file));
+    }
+  const auto read_back_run = nlohmann::json::parse(test::read_text(read_back + "/run.json"));
+  CHECK(read_back_run["descriptors"][1]["neighbor_search"]["rows_read_back"] == 9);
+  CHECK(read_back_run["descriptors"][1]["neighbor_search"]["exact_pairs"] ==
+        nlohmann::json::parse(test::read_text(sparse + "/run.json"))["descriptors"][1]["neighbor_search"]["exact_pairs"]);
+
   const auto run = nlohmann::json::parse(test::read_text(sparse + "/run.json"));
+  CHECK(run["descriptors"][1]["neighbor_search"]["rows_read_back"] == 0);
   CHECK(run["neighbors"] == 3);
   CHECK(run["descriptors"][1]["matrix"].is_null());
   CHECK(run["descriptors"][1]["neighbors"] == "surface-spherical-rotation.neighbors.npy");

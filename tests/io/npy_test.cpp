@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
+
 #include <filesystem>
+#include <stdexcept>
 
 #include "seqsim/io/atomic_file.hpp"
 #include "seqsim/io/npy.hpp"
@@ -45,7 +47,16 @@ TEST_CASE("an NPY row writer completes the shape at commit and shows nothing bef
     for (int i = 0; i < 4; ++i) writer.append(m.row(i).data());
     CHECK(writer.rows() == 4);
     CHECK_FALSE(std::filesystem::exists(dir + "/rows.npy"));  // only the temporary so far
+    // Each row is read back as written, before the shape is complete and after the rename.
+    Eigen::RowVector3f back;
+    for (int i : {2, 0, 3}) {
+      writer.read_row(i, back.data());
+      CHECK(back == m.row(i));
+    }
+    CHECK_THROWS_AS(writer.read_row(4, back.data()), std::logic_error);
     writer.commit();
+    writer.read_row(1, back.data());
+    CHECK(back == m.row(1));
   }
   CHECK(read_npy(dir + "/rows.npy") == m);
   const std::string bytes = test::read_text(dir + "/rows.npy");

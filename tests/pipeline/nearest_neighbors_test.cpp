@@ -405,3 +405,63 @@ TEST_CASE("the approximate search does not depend on the thread count and keeps 
   CHECK(results[0].rows == results[1].rows);
   CHECK(results[0].distances == results[1].distances);
 }
+
+TEST_CASE("vectors past the memory budget are read back and give the same lists") {
+  // The rows a reader serves, as a run's feature table would: float32.
+  std::vector<Eigen::VectorXd> points = random_walk(300, 13);
+  for (auto& p : points) p = p.cast<float>().cast<double>();
+  points[40].resize(0);  // a row the descriptor could not describe
+  std::atomic<long> reads{0};
+  const auto reader = [&](std::size_t row, float* values) {
+    ++reads;
+    REQUIRE(points[row].size() == 2);
+    for (Eigen::Index c = 0; c < 2; ++c) values[c] = static_cast<float>(points[row](c));
+  };
+
+  SECTION("the store keeps its first rows and reads the rest back") {
+    VectorRows rows(10 * 2 * sizeof(double), reader);  // room for ten vectors
+    for (const auto& p : points) rows.push_back(p);
+    CHECK(rows.size() == points.size());
+    CHECK(rows.rows_in_memory() == 10);
+    CHECK(rows.bytes_in_memory() == 10 * 2 * sizeof(double));
+    Eigen::VectorXd scratch;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      CHECK(rows.described(i) == (points[i].size() > 0));
+      const Eigen::VectorXd& back = rows.row(i, scratch);
+      CHECK(back.size() == points[i].size());
+      if (back.size() > 0) CHECK(back == points[i]);
+      CHECK((&back == &scratch) == (i >= 10));
+    }
+    CHECK(reads.load() == 299 - 10);  // every described row past the tenth, once
+    VectorRows unlimited(1e300, {});  // no reader: everything in memory, whatever the budget
+    for (const auto& p : points) unlimited.push_back(p);
+    CHECK(unlimited.rows_in_memory() == points.size());
+  }
+
+  SECTION("exact with and without the bound, approximate, and second lists outside a band") {
+    const auto inside = [](std::size_t a, std::size_t b) { return (a > b ? a - b : b - a) < 12; };
+    for (const bool bounded : {true, false})
+      for (const int candidates : {0, 30}) {
+        INFO("bound " << bounded << ", candidates " << candidates);
+        PlanePoints plane;
+        plane.bounded = bounded;
+        NearestNeighborSearch in_memory(plane, 5, true, candidates), read_back(plane, 5, true, candidates);
+        read_back.keep_vectors(20 * 2 * sizeof(double), reader);
+        in_memory.also_list_outside(inside);
+        read_back.also_list_outside(inside);
+        const long before = reads.load();
+        for (const auto& p : points) {
+          const Eigen::VectorXd key = p.size() > 0 && bounded ? plane.distance_bound_key(p) : Eigen::VectorXd();
+          in_memory.append(p, key);
+          read_back.append(p, key);
+        }
+        CHECK(reads.load() > before);
+        CHECK(read_back.vectors().rows_in_memory() == 20);
+        CHECK(read_back.lists().rows == in_memory.lists().rows);
+        const MatrixXfRowMajor a = read_back.lists().distances, b = in_memory.lists().distances;
+        CHECK(((a.array().isNaN() && b.array().isNaN()) || a.array() == b.array()).all());  // row 40: NaN
+        CHECK(read_back.outside_lists().rows == in_memory.outside_lists().rows);
+        CHECK(read_back.lists().exact_pairs == in_memory.lists().exact_pairs);
+      }
+  }
+}

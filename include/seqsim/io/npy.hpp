@@ -33,8 +33,13 @@ class NpyRowWriter {
   NpyRowWriter(const NpyRowWriter&) = delete;
   NpyRowWriter& operator=(const NpyRowWriter&) = delete;
 
-  /// Appends one row of cols() values. A write error is reported by commit().
+  /// Appends one row of cols() values, written through to the file (where read_row() finds it).
+  /// A write error is reported by commit().
   void append(const float* row);
+  /// Reads back row \p row (< rows()) into \p values (cols() floats), from the file, also after
+  /// finish() and commit(). Safe to call from several threads at once, but not while append() runs.
+  /// \throw OutputError when the file cannot be read there.
+  void read_row(Eigen::Index row, float* values) const;
   Eigen::Index rows() const { return rows_; }
   Eigen::Index cols() const { return cols_; }
   /// Completes the temporary file (the shape in its header) without renaming it; no row may
@@ -45,6 +50,7 @@ class NpyRowWriter {
 
  private:
   std::unique_ptr<AtomicFile> file_;
+  int read_fd_ = -1;  // the temporary file, opened for read_row (it follows the file's rename)
   Eigen::Index cols_ = 0, rows_ = 0;
   bool finished_ = false;
 };

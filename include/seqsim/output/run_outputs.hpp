@@ -49,6 +49,10 @@ class FeatureTableFiles {
   /// The next row of descriptor \p d: \p vector, or NaN where it is empty (a frame the
   /// descriptor could not describe). \throw OutputError when the file cannot be created.
   void add_row(std::size_t d, const Eigen::VectorXd& vector);
+  /// Reads back row \p row of descriptor \p d's table into \p values (its width of floats): a
+  /// row add_row() gave a vector. Safe from several threads at once, not during add_row().
+  /// \throw OutputError when the file cannot be read.
+  void read_row(std::size_t d, std::size_t row, float* values) const;
   /// Completes every table in its temporary file, renaming none (the tables of descriptors that
   /// described no frame, N x 0, are written to their temporaries too). \throw OutputError.
   void finish();

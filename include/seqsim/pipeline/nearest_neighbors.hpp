@@ -31,6 +31,7 @@
 
 #include "seqsim/descriptors/descriptor.hpp"
 #include "seqsim/io/npy.hpp"
+#include "seqsim/pipeline/vector_rows.hpp"
 
 namespace seqsim {
 
@@ -45,6 +46,8 @@ struct NeighborLists {
   MatrixXfRowMajor distances;
   std::uint64_t pairs = 0;        ///< pairs of described rows (i < j), excluded pairs not counted
   std::uint64_t exact_pairs = 0;  ///< of them, pairs whose distance() was evaluated
+  /// Rows whose vectors the search did not hold but read back when needed (keep_vectors()).
+  std::size_t rows_read_back = 0;
 };
 
 /// The exact lists of rows [first, last) of a finished set of \p vectors, each row searched
@@ -75,6 +78,14 @@ class NearestNeighborSearch {
   /// transition search. Call before the first append().
   void also_list_outside(std::function<bool(std::size_t earlier, std::size_t row)> inside) { inside_ = std::move(inside); }
 
+  /// Keeps the vectors in memory only while they take at most \p memory_bytes, and reads later
+  /// rows back through \p reader when a pair with them is measured (VectorRows): for a run
+  /// whose vectors are written as it goes (its feature tables). The lists do not change. Call
+  /// before the first append() or restore().
+  void keep_vectors(double memory_bytes, VectorRows::Reader reader) {
+    vectors_ = VectorRows(memory_bytes, std::move(reader));
+  }
+
   /// Continues from the rows of a finished search (`seqsim --append`): their \p vectors, \p keys
   /// (when uses_bound()), lists \p rows (N x K, -1 pads) and, with also_list_outside(), the second
   /// lists \p outside_rows. The listed pairs' distances are measured again from the vectors, so
@@ -97,10 +108,10 @@ class NearestNeighborSearch {
   void append(Eigen::VectorXd vector, Eigen::VectorXd key = {});
 
   std::size_t rows() const { return vectors_.size(); }
-  /// The vectors appended, by row (empty for a row the descriptor could not describe).
-  const std::vector<Eigen::VectorXd>& vectors() const { return vectors_; }
+  /// The vectors appended, by row (none for a row the descriptor could not describe).
+  const VectorRows& vectors() const { return vectors_; }
   /// The vectors, moved out; nothing may be appended after.
-  std::vector<Eigen::VectorXd> take_vectors() { return std::move(vectors_); }
+  VectorRows take_vectors() { return std::move(vectors_); }
   /// The lists of the rows so far.
   NeighborLists lists() const;
   /// The second lists (also_list_outside); pairs and exact_pairs count the pairs outside.
@@ -117,7 +128,8 @@ class NearestNeighborSearch {
   const Descriptor& descriptor_;
   int k_;
   bool uses_bound_;
-  std::vector<Eigen::VectorXd> vectors_, keys_;
+  VectorRows vectors_;
+  std::vector<Eigen::VectorXd> keys_;
   std::vector<std::vector<Entry>> best_;          // per row, sorted, at most k
   std::vector<std::vector<Entry>> outside_best_;  // the same among pairs outside (also_list_outside)
   std::function<bool(std::size_t, std::size_t)> inside_;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <istream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -82,6 +83,12 @@ struct RunConfig {
   /// the frame), and RunResult::features stays empty: the feature tables are written while the
   /// run goes (see FeatureTableFiles) instead of held until the end.
   std::function<void(std::size_t descriptor, const Eigen::VectorXd& vector)> feature_rows;
+  /// With feature_rows and neighbors > 0: reads back row \p row of descriptor \p d's vectors
+  /// as feature_rows wrote them (float32), for several threads at once. The neighbour searches
+  /// then keep the vectors in memory only up to neighbor_vector_memory_bytes (shared equally
+  /// among the descriptors) and read the later rows back (VectorRows); the results do not change.
+  std::function<void(std::size_t descriptor, std::size_t row, float* values)> read_feature_row;
+  double neighbor_vector_memory_bytes = std::numeric_limits<double>::infinity();
   /// When set, the run continues this finished one (`seqsim --append`): frames_paths are its
   /// further frames, numbered after its frames, and the result covers both, as one run over all
   /// of them in that order would (the same seeds, units, matrices and lists). The caller checks
@@ -162,7 +169,7 @@ struct RunResult {
   /// distances on demand.
   NeighborLists transition_candidates;
   int transition_descriptor = -1;  ///< RunConfig::transition_descriptor
-  std::vector<Eigen::VectorXd> transition_vectors;
+  VectorRows transition_vectors;
   /// Per descriptor: N x D descriptor vectors; a NaN row where the descriptor failed. Empty
   /// when RunConfig::feature_rows took them.
   std::vector<MatrixXfRowMajor> features;
