@@ -498,7 +498,7 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
       std::string path, clip;
       source.next_path(path, clip);
       FramePtr work = source.read(block_first, path, clip);
-      compute_descriptors(*work, share, config.neighbors > 0);
+      compute_descriptors(*work, share, wants_bound_keys(config));
       go_on = take(*work);
       ++graph_first;
     } else {
@@ -509,7 +509,7 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
       work.record.status = FrameStatus::Ok;
       work.mesh = std::make_unique<TriangleSoup>(first);
       work.run = run;
-      compute_descriptors(work, preparing, config.neighbors > 0);
+      compute_descriptors(work, preparing, wants_bound_keys(config));
     }
     put_run_products(state, *run);
   }
@@ -520,7 +520,7 @@ RunResult distributed(const RunConfig& config, const ProcessGroup& group) {
   }
     // Bound keys as one process computes them, so that a key that cannot be made fails that
   // descriptor's frame the same way; they are not sent (the exact search makes them again).
-  if (go_on) run_frame_graph(share, source, graph_first, config.neighbors > 0, take);
+  if (go_on) run_frame_graph(share, source, graph_first, wants_bound_keys(config), take);
   progress.finish();
   const auto describe_end = Clock::now();
 

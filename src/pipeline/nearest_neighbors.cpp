@@ -181,7 +181,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
     }
   }
   vectors_.push_back(std::move(vector));
-  keys_.push_back(std::move(key));
+  keys_.push_back(uses_bound_ ? std::move(key) : Eigen::VectorXd());  // 237 KB a frame for some: only if used
   ++described_rows_;
 }
 

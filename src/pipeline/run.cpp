@@ -162,7 +162,7 @@ RunResult run_sequence(const RunConfig& config) {
   const std::size_t earlier_frames = config.continuation ? config.continuation->frames.size() : 0;
   FrameSource source(config);
   SimilarityAccumulator accumulator(config, result, progress);  // takes the continuation's contents
-  run_frame_graph(config, source, earlier_frames, config.neighbors > 0, [&](FrameWork& work) {
+  run_frame_graph(config, source, earlier_frames, wants_bound_keys(config), [&](FrameWork& work) {
     const auto stage_start = Clock::now();
     accumulator.append(work);
     result.similarity_seconds += milliseconds_since(stage_start) / 1000.0;

@@ -154,6 +154,10 @@ class FrameSource {
   std::size_t skipped_ = 0;
 };
 
+/// Whether the describing stage computes bound keys: for the exact neighbour search, which
+/// prunes by them (the approximate search finds its candidates by proxies instead).
+inline bool wants_bound_keys(const RunConfig& config) { return config.neighbors > 0 && config.neighbor_candidates == 0; }
+
 /// The parallel stage: \p work's descriptor vectors (and, when \p bound_keys, the bound keys of
 /// those with a distance bound), its failures recorded; the mesh is dropped after.
 void compute_descriptors(FrameWork& work, const RunConfig& config, bool bound_keys);
