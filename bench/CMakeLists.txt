@@ -21,6 +21,11 @@ add_executable(seqsim_neighbors_bench neighbors_bench.cpp)
 target_link_libraries(seqsim_neighbors_bench PRIVATE seqsim TBB::tbb)
 seqsim_target_defaults(seqsim_neighbors_bench)
 
+# Recall of a finished approximate --neighbors run, estimated on sampled rows (any size of table).
+add_executable(seqsim_sampled_recall sampled_recall.cpp)
+target_link_libraries(seqsim_sampled_recall PRIVATE seqsim TBB::tbb)
+seqsim_target_defaults(seqsim_sampled_recall)
+
 # Shape diameter against CGAL's (Surface_mesh_segmentation sdf_values; Debian libcgal-dev,
 # header-only): built only when CGAL is found, never required.
 if(CGAL_FOUND)

@@ -131,6 +131,28 @@ MatrixXfRowMajor read_npy(const std::string& path) {
   return matrix;
 }
 
+struct NpyRowReader::File {
+  NpyArray array;
+  std::streamoff data = 0;  // where the rows start
+};
+
+NpyRowReader::NpyRowReader(const std::string& path) : path_(path), file_(std::make_unique<File>()) {
+  file_->array = open_npy(path, {"<f4"}, "little-endian float32");
+  file_->data = file_->array.in.tellg();
+  rows_ = file_->array.rows;
+  cols_ = file_->array.cols;
+}
+
+NpyRowReader::~NpyRowReader() = default;
+
+void NpyRowReader::read_rows(Eigen::Index first, Eigen::Index count, float* values) {
+  if (first < 0 || count < 0 || first + count > rows_) throw std::logic_error("NpyRowReader::read_rows: no such rows");
+  std::ifstream& in = file_->array.in;
+  in.seekg(file_->data + static_cast<std::streamoff>(first) * cols_ * 4);
+  in.read(reinterpret_cast<char*>(values), static_cast<std::streamsize>(count * cols_ * 4));
+  if (!in) throw InputError(path_, 0, "NPY file is truncated");
+}
+
 MatrixXiRowMajor read_npy_int32(const std::string& path) {
   NpyArray array = open_npy(path, {"<i4"}, "little-endian int32");
   MatrixXiRowMajor matrix(array.rows, array.cols);

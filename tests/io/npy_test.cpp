@@ -59,6 +59,13 @@ TEST_CASE("an NPY row writer completes the shape at commit and shows nothing bef
     CHECK(back == m.row(1));
   }
   CHECK(read_npy(dir + "/rows.npy") == m);
+  NpyRowReader reader(dir + "/rows.npy");
+  CHECK(reader.rows() == 4);
+  CHECK(reader.cols() == 3);
+  MatrixXfRowMajor block(2, 3);
+  reader.read_rows(1, 2, block.data());
+  CHECK(block == m.middleRows(1, 2));
+  CHECK_THROWS_AS(reader.read_rows(3, 2, block.data()), std::logic_error);
   const std::string bytes = test::read_text(dir + "/rows.npy");
   const std::size_t header = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
   CHECK((10 + header) % 64 == 0);

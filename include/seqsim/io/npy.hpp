@@ -55,6 +55,25 @@ class NpyRowWriter {
   bool finished_ = false;
 };
 
+/// A 2-D '<f4' NPY file in C order read a block of rows at a time, for a table larger than
+/// memory (a long run's feature table). Not for several threads at once.
+class NpyRowReader {
+ public:
+  /// \throw InputError as read_npy (another type: "expected a 2-D little-endian float32 array").
+  explicit NpyRowReader(const std::string& path);
+  ~NpyRowReader();
+  Eigen::Index rows() const { return rows_; }
+  Eigen::Index cols() const { return cols_; }
+  /// Rows [first, first + count) into \p values (count x cols() floats). \throw InputError.
+  void read_rows(Eigen::Index first, Eigen::Index count, float* values);
+
+ private:
+  struct File;
+  std::string path_;
+  std::unique_ptr<File> file_;
+  Eigen::Index rows_ = 0, cols_ = 0;
+};
+
 /// Reads a 2-D '<f4' or '<f8' NPY file in C order (the files seqsim writes, and numpy's defaults).
 /// \throw InputError when the file is missing or not such an array.
 MatrixXfRowMajor read_npy(const std::string& path);
