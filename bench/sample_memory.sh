@@ -18,7 +18,9 @@ while [ -r "/proc/$pid/status" ]; do
   rss=$(awk '/^VmRSS:/ { print $2 }' "/proc/$pid/status" 2>/dev/null || true)
   hwm=$(awk '/^VmHWM:/ { print $2 }' "/proc/$pid/status" 2>/dev/null || true)
   [ -n "$rss" ] || break
-  table=$(find "$out" -maxdepth 1 -name ".$descriptor.features.npy.tmp.*" -printf '%s\n' 2>/dev/null | head -n 1)
+  # The temporary table while the run goes; the final one once it is renamed.
+  table=$(find "$out" -maxdepth 1 \( -name ".$descriptor.features.npy.tmp.*" -o -name "$descriptor.features.npy" \) \
+    -printf '%s\n' 2>/dev/null | awk 'NR == 1' || true)
   rows=$(( ${table:-128} > 128 ? (${table:-128} - 128) / (4 * dimension) : 0 ))
   echo "$(( $(date +%s) - start )) $rows $(( rss / 1024 )) $(( hwm / 1024 ))"
   sleep "$interval"

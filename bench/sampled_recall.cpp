@@ -7,7 +7,10 @@
 // exact K nearest other rows by the descriptor's distance (default parameters) against every row
 // of DESCRIPTOR.features.npy, read a block at a time so that the table may be larger than memory,
 // and reports the share of those entries that the run's DESCRIPTOR.neighbors.npy lists, with a
-// 95% interval over the sampled rows (mean +- 1.96 standard errors of the per-row recall). The
+// 95% interval over the sampled rows (mean +- 1.96 standard errors of the per-row recall, with
+// the finite-population correction; a normal approximation, which says +- 0 when every sampled
+// row is found whole). The descriptor has its default parameters: a run with others fails the
+// check of its listed distances below (exit 1). The
 // distances are those of the run, bit for bit: a run rounds its vectors to float32 before it
 // measures them, which is what the table holds; each pair is measured with the later row first,
 // as the run does, and ties go to the smaller row. Also checks that every listed distance of the
@@ -75,6 +78,10 @@ int main(int argc, char** argv) {
     if (k > 0 && lists(i, 0) >= 0) candidates.push_back(i);
   Rng rng(seed);
   const auto count = static_cast<std::size_t>(std::min<long>(sample, static_cast<long>(candidates.size())));
+  if (count == 0) {
+    std::fprintf(stderr, "%s: no row of %s has a neighbour listed\n", run.c_str(), name.c_str());
+    return 1;
+  }
   for (std::size_t s = 0; s < count; ++s) {
     const auto pick = s + static_cast<std::size_t>(rng.uniform() * static_cast<double>(candidates.size() - s));
     std::swap(candidates[s], candidates[std::min(pick, candidates.size() - 1)]);
@@ -133,7 +140,12 @@ int main(int argc, char** argv) {
     }
   }
   const double r = static_cast<double>(count), mean = sum / r;
-  const double spread = count > 1 ? std::sqrt(std::max(0.0, (sum_squares - r * mean * mean) / (r - 1.0)) / r) : 0.0;
+  // The standard error of the mean over the rows, with the finite-population correction (the
+  // rows are drawn without replacement from the described ones: 0 when all of them are).
+  const double population = static_cast<double>(candidates.size());
+  const double correction = population > 1.0 ? std::sqrt(std::max(0.0, (population - r) / (population - 1.0))) : 0.0;
+  const double spread =
+      count > 1 ? correction * std::sqrt(std::max(0.0, (sum_squares - r * mean * mean) / (r - 1.0)) / r) : 0.0;
   std::printf("%s, %s: %lld rows, K = %lld; %zu rows sampled (seed %llu), recall@%lld %.4f +- %.4f (95%%: mean +- 1.96 "
               "standard errors over the rows; %zu of %zu entries), %zu listed distances that are not the pair's, %.1f s\n",
               run.c_str(), name.c_str(), static_cast<long long>(n), static_cast<long long>(k), count,

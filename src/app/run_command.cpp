@@ -244,8 +244,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
        "(hnswlib), trading recall for time; 0 = exact; at most 10000")
       ("max-memory", po::value(&max_memory_gib)->default_value(0.0)->value_name("GIB"),
        "memory the dense matrices may take, GiB; a dense run that needs more is refused before it starts; "
-       "with --neighbors, half of it may hold the descriptor vectors, and later ones are read back from the "
-       "feature tables when needed (0 = the machine's memory, or the cgroup's limit when lower)")
+       "with --neighbors, half of it may hold the descriptor vectors (shared equally among the descriptors), and "
+       "later ones are read back from the feature tables when needed (0 = the machine's memory, or the cgroup's "
+       "limit when lower)")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2, at most 100000")
       ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)")

@@ -125,6 +125,10 @@ void AtomicFile::overwrite(std::uint64_t offset, const char* data, std::size_t s
     throw OutputError("error while writing " + temporary_path_ + reason(buffer_->error()));
 }
 
+void AtomicFile::flush() {
+  if (!stream_.flush()) throw OutputError("error while writing " + temporary_path_ + reason(buffer_->error()));
+}
+
 void AtomicFile::finish() {
   if (finished_) return;
   stream_.flush();

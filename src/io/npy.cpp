@@ -165,7 +165,8 @@ NpyRowWriter::NpyRowWriter(std::string path, Eigen::Index cols)
     : file_(std::make_unique<AtomicFile>(std::move(path))), cols_(cols) {
   const std::string preamble = npy_preamble("<f4", 0, cols_, row_writer_preamble);
   file_->stream().write(preamble.data(), static_cast<std::streamsize>(preamble.size()));
-  read_fd_ = ::open(file_->temporary_path().c_str(), O_RDONLY | O_CLOEXEC);  // read_row says if it failed
+  read_fd_ = ::open(file_->temporary_path().c_str(), O_RDONLY | O_CLOEXEC);
+  if (read_fd_ < 0) read_error_ = errno;  // said by read_row, the only reader
 }
 
 NpyRowWriter::~NpyRowWriter() {
@@ -175,7 +176,7 @@ NpyRowWriter::~NpyRowWriter() {
 void NpyRowWriter::append(const float* row) {
   if (finished_) throw std::logic_error("NpyRowWriter::append after finish");
   file_->stream().write(reinterpret_cast<const char*>(row), static_cast<std::streamsize>(cols_ * sizeof(float)));
-  file_->stream().flush();
+  file_->flush();  // says why a write failed (a full disk), not only later when a row is read back
   ++rows_;
 }
 
@@ -186,8 +187,9 @@ void NpyRowWriter::read_row(Eigen::Index row, float* values) const {
   char* into = reinterpret_cast<char*>(values);
   std::size_t left = bytes;
   while (left > 0) {
+    errno = read_error_;
     const ssize_t got = read_fd_ >= 0 ? ::pread(read_fd_, into, left, offset) : -1;
-    if (got < 0 && errno == EINTR) continue;
+    if (got < 0 && errno == EINTR && read_fd_ >= 0) continue;
     if (got <= 0) {
       const int code = got < 0 ? errno : 0;
       throw OutputError("cannot read back row " + std::to_string(row) + " of " + file_->temporary_path() +

@@ -81,7 +81,11 @@ std::vector<std::size_t> NearestNeighborSearch::approximate_candidates_of(std::s
     // The frames of the playback band would crowd out the second lists' candidates: ask for
     // as many more as the band holds among the recent rows.
     const std::size_t recent = std::min<std::size_t>(row, 4 * static_cast<std::size_t>(candidates_) + 1024);
-    for (std::size_t j = row - recent; j < row; ++j) wanted += vectors_.described(j) && inside_(j, row) ? 1 : 0;
+    if (rows_inside_) {
+      for (std::size_t j : rows_inside_(row)) wanted += j >= row - recent && vectors_.described(j) ? 1 : 0;
+    } else {
+      for (std::size_t j = row - recent; j < row; ++j) wanted += vectors_.described(j) && inside_(j, row) ? 1 : 0;
+    }
   }
   return index_->nearest(proxy, wanted);
 }
@@ -109,7 +113,12 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   // Every earlier described row, for the exact search's candidates and the count of pairs
   // outside the band; the approximate search without a band needs neither.
   std::uint64_t described_outside = 0;
-  if (!index_ || inside_)
+  if (index_ && rows_inside_) {
+    // The band's rows alone: every other described earlier row is outside it.
+    std::uint64_t described_inside = 0;
+    for (std::size_t j : rows_inside_(row)) described_inside += vectors_.described(j) ? 1 : 0;
+    described_outside = described_rows_ - described_inside;
+  } else if (!index_ || inside_) {
     for (std::size_t j = 0; j < row; ++j)
       if (vectors_.described(j)) {
         const bool out = inside_ && !inside_(j, row);
@@ -119,6 +128,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
           outside.push_back(out ? 1 : 0);
         }
       }
+  }
   const Eigen::VectorXd proxy = index_ ? descriptor_.neighbor_proxy(vector) : Eigen::VectorXd();
   if (index_)
     for (std::size_t j : approximate_candidates_of(row, proxy)) {
@@ -243,7 +253,7 @@ NeighborLists NearestNeighborSearch::lists() const {
   NeighborLists lists = to_lists(best_);
   lists.pairs = pairs_;
   lists.exact_pairs = exact_pairs_;
-  lists.rows_read_back = vectors_.size() - vectors_.rows_in_memory();
+  lists.rows_read_back = vectors_.described_rows_not_held();
   return lists;
 }
 

@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
@@ -195,12 +196,12 @@ std::vector<std::pair<int, int>> transition_candidate_pairs(const RunResult& res
 
 std::function<double(int, int)> transition_pair_distance(const Descriptor& descriptor, const RunResult& result) {
   return [&descriptor, &vectors = result.transition_vectors](int i, int j) {
-    Eigen::VectorXd read_a, read_b;  // the vectors read back, when they are not in memory
-    const Eigen::VectorXd& a = vectors.row(static_cast<std::size_t>(std::max(i, j)), read_a);
-    const Eigen::VectorXd& b = vectors.row(static_cast<std::size_t>(std::min(i, j)), read_b);
-    if (a.size() == 0 || b.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+    const auto later = static_cast<std::size_t>(std::max(i, j)), earlier = static_cast<std::size_t>(std::min(i, j));
+    if (later >= vectors.size()) throw std::out_of_range("transition_pair_distance: no such row");
+    if (!vectors.described(later) || !vectors.described(earlier)) return std::numeric_limits<double>::quiet_NaN();
     if (i == j) return 0.0;
-    return static_cast<double>(static_cast<float>(descriptor.distance(a, b)));
+    Eigen::VectorXd read_a, read_b;  // the vectors read back, when they are not in memory (no read above)
+    return static_cast<double>(static_cast<float>(descriptor.distance(vectors.row(later, read_a), vectors.row(earlier, read_b))));
   };
 }
 

@@ -218,7 +218,8 @@ class SimilarityAccumulator {
     if (!searches_.empty() && config.transition_descriptor >= 0)
       // The transition candidates: each frame's nearest frames outside its playback band.
       searches_.at(static_cast<std::size_t>(config.transition_descriptor))
-          .also_list_outside([this](std::size_t earlier, std::size_t row) { return inside_band(earlier, row); });
+          .also_list_outside([this](std::size_t earlier, std::size_t row) { return inside_band(earlier, row); },
+                             [this](std::size_t row) { return rows_inside_band(row); });
     if (config.continuation) take_earlier(*config.continuation);
   }
 
@@ -242,6 +243,7 @@ class SimilarityAccumulator {
       if (config_.neighbors > 0 && config_.transition_descriptor >= 0) {  // for the playback band
         row_clips_.push_back(work.record.clip);
         row_frames_.push_back(work.record.frame_in_clip);
+        rows_of_clip_[work.record.clip].push_back(k);
       }
       for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
         const Descriptor& descriptor = *config_.descriptors[d];
@@ -278,6 +280,18 @@ class SimilarityAccumulator {
     return row_clips_[earlier] == row_clips_[row] &&
            row_frames_[row] - row_frames_[earlier] < static_cast<std::size_t>(config_.transition_min_gap_frames);
   }
+  /// The earlier rows j < row with inside_band(j, row): the last rows of row's clip, whose
+  /// frames count up with their rows.
+  std::vector<std::size_t> rows_inside_band(std::size_t row) const {
+    std::vector<std::size_t> rows;
+    const std::vector<std::size_t>& same_clip = rows_of_clip_.at(row_clips_[row]);
+    for (auto it = same_clip.rbegin(); it != same_clip.rend(); ++it) {
+      if (*it >= row) continue;
+      if (!inside_band(*it, row)) break;
+      rows.push_back(*it);
+    }
+    return rows;
+  }
   /// Similarity::supplied_later, dense: descriptor \p d's rows, row i its i distances to the earlier rows.
   void set_dense_rows(std::size_t d, std::vector<std::vector<float>> rows) { rows_.at(d) = std::move(rows); }
   /// Similarity::supplied_later, --neighbors: every descriptor's lists, and the transition
@@ -300,6 +314,7 @@ class SimilarityAccumulator {
     earlier_failed_ = earlier.failed_frames;
     for (const FrameRecord& frame : result_.frames) {
       if (frame.matrix_row < 0) continue;
+      rows_of_clip_[frame.clip].push_back(next_row_);
       ++next_row_;
       row_clips_.push_back(frame.clip);
       row_frames_.push_back(frame.frame_in_clip);
@@ -395,6 +410,7 @@ class SimilarityAccumulator {
   std::vector<std::string> row_clips_;                   // clip and frame of each row, when the
                                                          // transition candidates need them
   std::vector<std::size_t> row_frames_;
+  std::map<std::string, std::vector<std::size_t>> rows_of_clip_;  // the rows of each clip, in order
   bool closed_ = false;
   bool supplied_ = false;                                // Similarity::supplied_later
   std::vector<NeighborLists> lists_;                     // supplied: [descriptor]

@@ -18,6 +18,8 @@ void VectorRows::push_back(Eigen::VectorXd vector) {
     if (vector.size() > 0) bytes_ += bytes;
     vectors_.push_back(std::move(vector));
     ++in_memory_;
+  } else if (vector.size() > 0) {
+    ++not_held_;
   }
 }
 

@@ -404,6 +404,22 @@ TEST_CASE("the approximate search does not depend on the thread count and keeps 
   }
   CHECK(results[0].rows == results[1].rows);
   CHECK(results[0].distances == results[1].distances);
+
+  // The band given by its rows as well (what a run does, so that no row asks about every
+  // earlier one): the same lists and counts.
+  PlanePoints plane;
+  NearestNeighborSearch by_predicate(plane, 6, true, 40), by_rows(plane, 6, true, 40);
+  by_predicate.also_list_outside(inside);
+  by_rows.also_list_outside(inside, [](std::size_t row) {
+    std::vector<std::size_t> rows;
+    for (std::size_t j = row >= 11 ? row - 11 : 0; j < row; ++j) rows.push_back(j);
+    return rows;
+  });
+  for (const auto& q : points) by_predicate.append(q), by_rows.append(q);
+  CHECK(by_rows.outside_lists().rows == by_predicate.outside_lists().rows);
+  CHECK(by_rows.outside_lists().pairs == by_predicate.outside_lists().pairs);
+  CHECK(by_rows.outside_lists().exact_pairs == by_predicate.outside_lists().exact_pairs);
+  CHECK(by_rows.lists().rows == by_predicate.lists().rows);
 }
 
 TEST_CASE("vectors past the memory budget are read back and give the same lists") {
@@ -411,10 +427,13 @@ TEST_CASE("vectors past the memory budget are read back and give the same lists"
   std::vector<Eigen::VectorXd> points = random_walk(300, 13);
   for (auto& p : points) p = p.cast<float>().cast<double>();
   points[40].resize(0);  // a row the descriptor could not describe
-  std::atomic<long> reads{0};
+  std::atomic<long> reads{0}, undescribed_reads{0};  // counted on worker threads, checked after
   const auto reader = [&](std::size_t row, float* values) {
     ++reads;
-    REQUIRE(points[row].size() == 2);
+    if (points[row].size() != 2) {
+      ++undescribed_reads;
+      return;
+    }
     for (Eigen::Index c = 0; c < 2; ++c) values[c] = static_cast<float>(points[row](c));
   };
 
@@ -433,6 +452,8 @@ TEST_CASE("vectors past the memory budget are read back and give the same lists"
       CHECK((&back == &scratch) == (i >= 10));
     }
     CHECK(reads.load() == 299 - 10);  // every described row past the tenth, once
+    CHECK(rows.described_rows_not_held() == 299 - 10);
+    CHECK(undescribed_reads.load() == 0);
     VectorRows unlimited(1e300, {});  // no reader: everything in memory, whatever the budget
     for (const auto& p : points) unlimited.push_back(p);
     CHECK(unlimited.rows_in_memory() == points.size());
@@ -456,6 +477,8 @@ TEST_CASE("vectors past the memory budget are read back and give the same lists"
           read_back.append(p, key);
         }
         CHECK(reads.load() > before);
+        CHECK(undescribed_reads.load() == 0);
+        CHECK(read_back.lists().rows_read_back == 299 - 20);
         CHECK(read_back.vectors().rows_in_memory() == 20);
         CHECK(read_back.lists().rows == in_memory.lists().rows);
         const MatrixXfRowMajor a = read_back.lists().distances, b = in_memory.lists().distances;

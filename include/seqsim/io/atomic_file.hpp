@@ -20,6 +20,8 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ostream& stream() { return stream_; }
+  /// Writes what the stream holds to the file. \throw OutputError with the system's reason.
+  void flush();
   /// Where the bytes are until commit(): "<dir>/.<name>.tmp.<pid>".
   const std::string& temporary_path() const { return temporary_path_; }
   /// Replaces \p size bytes already written at \p offset (a header completed at the end), after

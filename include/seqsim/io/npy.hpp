@@ -34,7 +34,7 @@ class NpyRowWriter {
   NpyRowWriter& operator=(const NpyRowWriter&) = delete;
 
   /// Appends one row of cols() values, written through to the file (where read_row() finds it).
-  /// A write error is reported by commit().
+  /// \throw OutputError with the system's reason when the write fails (a full disk).
   void append(const float* row);
   /// Reads back row \p row (< rows()) into \p values (cols() floats), from the file, also after
   /// finish() and commit(). Safe to call from several threads at once, but not while append() runs.
@@ -51,6 +51,7 @@ class NpyRowWriter {
  private:
   std::unique_ptr<AtomicFile> file_;
   int read_fd_ = -1;  // the temporary file, opened for read_row (it follows the file's rename)
+  int read_error_ = 0;  // errno of that open when it failed
   Eigen::Index cols_ = 0, rows_ = 0;
   bool finished_ = false;
 };

@@ -46,7 +46,7 @@ struct NeighborLists {
   MatrixXfRowMajor distances;
   std::uint64_t pairs = 0;        ///< pairs of described rows (i < j), excluded pairs not counted
   std::uint64_t exact_pairs = 0;  ///< of them, pairs whose distance() was evaluated
-  /// Rows whose vectors the search did not hold but read back when needed (keep_vectors()).
+  /// Described rows whose vectors the search did not hold but read back when needed (keep_vectors()).
   std::size_t rows_read_back = 0;
 };
 
@@ -75,8 +75,15 @@ class NearestNeighborSearch {
 
   /// Keeps, in the same pass, second lists of each row's K nearest rows among the pairs (earlier
   /// row, new row) for which \p inside is false: e.g. outside one clip's playback band, for the
-  /// transition search. Call before the first append().
-  void also_list_outside(std::function<bool(std::size_t earlier, std::size_t row)> inside) { inside_ = std::move(inside); }
+  /// transition search. Call before the first append(). \p rows_inside, when given, returns the
+  /// earlier rows j < row for which inside(j, row) is true (in any order): the approximate search
+  /// then counts the band from them instead of asking \p inside about every earlier row, which
+  /// made it O(N^2).
+  void also_list_outside(std::function<bool(std::size_t earlier, std::size_t row)> inside,
+                         std::function<std::vector<std::size_t>(std::size_t row)> rows_inside = {}) {
+    inside_ = std::move(inside);
+    rows_inside_ = std::move(rows_inside);
+  }
 
   /// Keeps the vectors in memory only while they take at most \p memory_bytes, and reads later
   /// rows back through \p reader when a pair with them is measured (VectorRows): for a run
@@ -133,6 +140,7 @@ class NearestNeighborSearch {
   std::vector<std::vector<Entry>> best_;          // per row, sorted, at most k
   std::vector<std::vector<Entry>> outside_best_;  // the same among pairs outside (also_list_outside)
   std::function<bool(std::size_t, std::size_t)> inside_;
+  std::function<std::vector<std::size_t>(std::size_t)> rows_inside_;
   int candidates_ = 0;
   std::unique_ptr<ProxyIndex> index_;
   std::uint64_t pairs_ = 0, exact_pairs_ = 0, outside_pairs_ = 0, outside_exact_pairs_ = 0;

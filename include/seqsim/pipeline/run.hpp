@@ -87,6 +87,8 @@ struct RunConfig {
   /// as feature_rows wrote them (float32), for several threads at once. The neighbour searches
   /// then keep the vectors in memory only up to neighbor_vector_memory_bytes (shared equally
   /// among the descriptors) and read the later rows back (VectorRows); the results do not change.
+  /// It must serve rows until the RunResult is gone (RunResult::transition_vectors reads through
+  /// it), and with a continuation the earlier run's rows must be readable before the run starts.
   std::function<void(std::size_t descriptor, std::size_t row, float* values)> read_feature_row;
   double neighbor_vector_memory_bytes = std::numeric_limits<double>::infinity();
   /// When set, the run continues this finished one (`seqsim --append`): frames_paths are its

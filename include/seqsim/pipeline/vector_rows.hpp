@@ -43,6 +43,8 @@ class VectorRows {
   const Eigen::VectorXd& row(std::size_t i, Eigen::VectorXd& scratch) const;
   /// The rows held in memory, and how many bytes their doubles take.
   std::size_t rows_in_memory() const { return in_memory_; }
+  /// The rows with a vector that is not held (read back when needed).
+  std::size_t described_rows_not_held() const { return not_held_; }
   double bytes_in_memory() const { return bytes_; }
 
  private:
@@ -50,7 +52,7 @@ class VectorRows {
   Reader reader_;
   std::vector<Eigen::VectorXd> vectors_;  // by row; empty where read back (or not described)
   std::vector<Eigen::Index> sizes_;       // by row: the vector's length, 0 when not described
-  std::size_t in_memory_ = 0;
+  std::size_t in_memory_ = 0, not_held_ = 0;
   double bytes_ = 0.0;
 };
 
