@@ -75,14 +75,15 @@ NearestNeighborSearch::NearestNeighborSearch(const Descriptor& descriptor, int k
 NearestNeighborSearch::NearestNeighborSearch(NearestNeighborSearch&&) noexcept = default;
 NearestNeighborSearch::~NearestNeighborSearch() = default;
 
-std::vector<std::size_t> NearestNeighborSearch::approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy) {
+std::vector<std::size_t> NearestNeighborSearch::approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy,
+                                                                          const std::vector<std::size_t>& band) {
   std::size_t wanted = static_cast<std::size_t>(candidates_);
   if (inside_) {
     // The frames of the playback band would crowd out the second lists' candidates: ask for
     // as many more as the band holds among the recent rows.
     const std::size_t recent = std::min<std::size_t>(row, 4 * static_cast<std::size_t>(candidates_) + 1024);
     if (rows_inside_) {
-      for (std::size_t j : rows_inside_(row)) wanted += j >= row - recent && vectors_.described(j) ? 1 : 0;
+      for (std::size_t j : band) wanted += j >= row - recent && vectors_.described(j) ? 1 : 0;
     } else {
       for (std::size_t j = row - recent; j < row; ++j) wanted += vectors_.described(j) && inside_(j, row) ? 1 : 0;
     }
@@ -113,10 +114,12 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   // Every earlier described row, for the exact search's candidates and the count of pairs
   // outside the band; the approximate search without a band needs neither.
   std::uint64_t described_outside = 0;
+  // The band's earlier rows, when the caller lists them (asked once a row).
+  const std::vector<std::size_t> band = index_ && rows_inside_ ? rows_inside_(row) : std::vector<std::size_t>();
   if (index_ && rows_inside_) {
     // The band's rows alone: every other described earlier row is outside it.
     std::uint64_t described_inside = 0;
-    for (std::size_t j : rows_inside_(row)) described_inside += vectors_.described(j) ? 1 : 0;
+    for (std::size_t j : band) described_inside += vectors_.described(j) ? 1 : 0;
     described_outside = described_rows_ - described_inside;
   } else if (!index_ || inside_) {
     for (std::size_t j = 0; j < row; ++j)
@@ -131,7 +134,7 @@ void NearestNeighborSearch::append(Eigen::VectorXd vector, Eigen::VectorXd key) 
   }
   const Eigen::VectorXd proxy = index_ ? descriptor_.neighbor_proxy(vector) : Eigen::VectorXd();
   if (index_)
-    for (std::size_t j : approximate_candidates_of(row, proxy)) {
+    for (std::size_t j : approximate_candidates_of(row, proxy, band)) {
       others.push_back(j);
       outside.push_back(inside_ && !inside_(j, row) ? 1 : 0);
     }

@@ -12,12 +12,11 @@ VectorRows::VectorRows(std::vector<Eigen::VectorXd> vectors) {
 void VectorRows::push_back(Eigen::VectorXd vector) {
   const double bytes = static_cast<double>(vector.size()) * sizeof(double);
   // Once a row is read back, every later one is too: the rows in memory are the first ones.
-  const bool keep = !reader_ || (in_memory_ == sizes_.size() && bytes_ + bytes <= budget_);
+  const bool keep = !reader_ || (vectors_.size() == sizes_.size() && bytes_ + bytes <= budget_);
   sizes_.push_back(vector.size());
   if (keep) {
     if (vector.size() > 0) bytes_ += bytes;
     vectors_.push_back(std::move(vector));
-    ++in_memory_;
   } else if (vector.size() > 0) {
     ++not_held_;
   }
@@ -25,7 +24,7 @@ void VectorRows::push_back(Eigen::VectorXd vector) {
 
 const Eigen::VectorXd& VectorRows::row(std::size_t i, Eigen::VectorXd& scratch) const {
   if (i >= sizes_.size()) throw std::logic_error("VectorRows::row: no such row");
-  if (i < in_memory_) return vectors_[i];
+  if (i < vectors_.size()) return vectors_[i];
   if (sizes_[i] == 0) {
     scratch.resize(0);
     return scratch;

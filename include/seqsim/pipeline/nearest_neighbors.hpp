@@ -129,8 +129,10 @@ class NearestNeighborSearch {
   void offer(std::vector<std::vector<Entry>>& lists, std::size_t row, Entry entry) const;
   double kth(const std::vector<std::vector<Entry>>& lists, std::size_t row) const;
   NeighborLists to_lists(const std::vector<std::vector<Entry>>& best) const;
-  /// The earlier rows the approximate search compares \p row with (its proxy's nearest).
-  std::vector<std::size_t> approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy);
+  /// The earlier rows the approximate search compares \p row with (its proxy's nearest); \p band:
+  /// the band's earlier rows when rows_inside_ lists them.
+  std::vector<std::size_t> approximate_candidates_of(std::size_t row, const Eigen::VectorXd& proxy,
+                                                     const std::vector<std::size_t>& band);
 
   const Descriptor& descriptor_;
   int k_;

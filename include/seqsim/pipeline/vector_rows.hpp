@@ -42,7 +42,7 @@ class VectorRows {
   /// (and a reference to it). Empty when the row has none.
   const Eigen::VectorXd& row(std::size_t i, Eigen::VectorXd& scratch) const;
   /// The rows held in memory, and how many bytes their doubles take.
-  std::size_t rows_in_memory() const { return in_memory_; }
+  std::size_t rows_in_memory() const { return vectors_.size(); }
   /// The rows with a vector that is not held (read back when needed).
   std::size_t described_rows_not_held() const { return not_held_; }
   double bytes_in_memory() const { return bytes_; }
@@ -50,9 +50,9 @@ class VectorRows {
  private:
   double budget_ = std::numeric_limits<double>::infinity();
   Reader reader_;
-  std::vector<Eigen::VectorXd> vectors_;  // by row; empty where read back (or not described)
+  std::vector<Eigen::VectorXd> vectors_;  // the first rows, held (empty where not described)
   std::vector<Eigen::Index> sizes_;       // by row: the vector's length, 0 when not described
-  std::size_t in_memory_ = 0, not_held_ = 0;
+  std::size_t not_held_ = 0;
   double bytes_ = 0.0;
 };
 
