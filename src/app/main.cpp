@@ -9,12 +9,34 @@
 #include <memory>
 #include <string>
 #include <vector>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "commands.hpp"
 #include "seqsim/core/error.hpp"
 #include "seqsim/pipeline/distributed_run.hpp"
 
+namespace {
+
+/// A frame's descriptors allocate and free blocks of one to thirty megabytes (eigenbases and their
+/// Lanczos subspace, sample sets, voxel grids), frame after frame. By default glibc gives blocks
+/// above its dynamic mmap threshold back to the kernel on free, and trims the heap above 128 KB
+/// of free space, so each frame faults the same memory in again (page faults were 10% of a
+/// default run's CPU time, docs/benchmarks.md). Blocks up to 32 MB (glibc's largest mmap
+/// threshold) now come from the heap, and up to 256 MB of free heap is kept for the next frame.
+/// The outputs are unchanged; GLIBC_TUNABLES settings are overridden.
+void keep_freed_memory_for_reuse() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  keep_freed_memory_for_reuse();
   // Started by mpirun (or srun): the processes share one run (docs/scaling.md).
   std::unique_ptr<seqsim::ProcessGroup> group;
   // srun without an MPI plugin starts every task as a process of its own: they would all run
