@@ -16,6 +16,23 @@ double Descriptor::distance_lower_bound(ConstVectorRef, ConstVectorRef) const {
   throw std::logic_error(std::string(name()) + ": no distance bound");
 }
 
+std::string Descriptor::vector_key() const {
+  std::string key(name());
+  key += " metric=";
+  key += metric_name(metric());
+  for (const ParameterValue& value : parameters()) key += " " + value.name + "=" + value.value;
+  return key;
+}
+
+Eigen::VectorXd frame_descriptor_vector(const FrameContext& frame, const Descriptor& descriptor) {
+  const std::string key = descriptor.vector_key();
+  if (key.empty()) return descriptor.compute(frame);
+  struct Vector {
+    Eigen::VectorXd values;
+  };
+  return frame.product<Vector>(key, [&] { return Vector{descriptor.compute(frame)}; }).values;
+}
+
 std::vector<ParameterValue> Descriptor::parameters() const {
   const ParameterList current = parameter_list(false), defaults = parameter_list(true);
   std::vector<ParameterValue> values;

@@ -104,7 +104,7 @@ Eigen::VectorXd FusedDescriptor::compute(const FrameContext& frame) const {
   std::vector<Eigen::VectorXd> parts;
   parts.reserve(components_.size());
   for (const auto& component : components_) {
-    Eigen::VectorXd part = component->compute(frame);
+    Eigen::VectorXd part = frame_descriptor_vector(frame, *component);
     if (part.size() == 0 || !part.allFinite())
       throw NumericalError("component " + std::string(component->name()) + " gave no finite vector");
     parts.push_back(std::move(part));

@@ -308,6 +308,7 @@ class SpectralDescriptor final : public DescriptorWithParameters<SpectralParamet
   }
 
   void set_dictionary(std::shared_ptr<const GaussianMixture> dictionary) override { dictionary_ = std::move(dictionary); }
+  std::string vector_key() const override { return dictionary_ ? std::string() : Descriptor::vector_key(); }
   std::shared_ptr<const GaussianMixture> dictionary() const override { return dictionary_; }
 
   SpectralOperator spectral_operator() const override { return O; }

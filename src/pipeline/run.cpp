@@ -41,7 +41,7 @@ void compute_descriptors(FrameWork& work, const RunConfig& config, bool bound_ke
       try {
         // Rounded to float32, as features.npy stores it: the table then holds exactly the vectors
         // the distances are computed from, so a run can be continued from its files (--append).
-        feature = descriptor.compute(frame).cast<float>().cast<double>();
+        feature = frame_descriptor_vector(frame, descriptor).cast<float>().cast<double>();
         if (feature.size() == 0) throw NumericalError(std::string(descriptor.name()) + " gave an empty vector");
         if (!feature.allFinite()) throw NumericalError(std::string(descriptor.name()) + " gave a non-finite value");
         if (bound_keys && descriptor.has_distance_bound()) key = descriptor.distance_bound_key(feature);

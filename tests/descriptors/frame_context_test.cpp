@@ -4,7 +4,11 @@
 #include <stdexcept>
 #include <catch2/catch.hpp>
 
+#include "seqsim/descriptors/descriptor.hpp"
 #include "seqsim/descriptors/frame_context.hpp"
+#include "seqsim/descriptors/gaussian_mixture.hpp"
+#include "seqsim/descriptors/registry.hpp"
+#include "seqsim/descriptors/spectral_descriptors.hpp"
 #include "seqsim/geometry/primitives.hpp"
 
 using namespace seqsim;
@@ -106,4 +110,66 @@ TEST_CASE("the run reference is rigid-motion invariant in length and records the
   CHECK(reference.length == Approx(std::sqrt(14.0)));
   CHECK(reference.first_frame_extent.isApprox(Eigen::Vector3d(1, 2, 3)));
   CHECK(reference.up_axis == Axis::Z);
+}
+
+namespace {
+
+struct ScaledAreaParameters {
+  double scale = 1.0;
+};
+void describe(ParameterList& list, ScaledAreaParameters& p) {
+  list.real("scale", p.scale, Range::positive(), "factor on the area");
+}
+
+/// The frame's area times its scale, counting its computations.
+class ScaledAreaDescriptor : public DescriptorWithParameters<ScaledAreaParameters> {
+ public:
+  explicit ScaledAreaDescriptor(std::atomic<int>& computed)
+      : DescriptorWithParameters(ScaledAreaParameters{}, Metric::L1), computed_(computed) {}
+  std::string_view name() const override { return "scaled-area"; }
+  std::string_view summary() const override { return "area times a scale"; }
+  std::string_view citation() const override { return "a test"; }
+  Metric default_metric() const override { return Metric::L1; }
+  Invariance invariance() const override { return {}; }
+  Eigen::VectorXd compute(const FrameContext& frame) const override {
+    ++computed_;
+    return Eigen::VectorXd::Constant(1, params_.scale * frame.total_area());
+  }
+
+ private:
+  std::atomic<int>& computed_;
+};
+
+}  // namespace
+
+TEST_CASE("descriptors of one name and settings share a frame's vector, others compute their own") {
+  const TriangleSoup mesh = icosphere(1);
+  const FrameContext frame(mesh, 0, 1, RunContext::from_first_frame(mesh));
+  std::atomic<int> computed{0};
+  ScaledAreaDescriptor a(computed), same(computed), scaled(computed), other_metric(computed);
+  scaled.set_parameter("scale", "2");
+  other_metric.set_metric(Metric::L2);
+  CHECK(a.vector_key() == same.vector_key());
+  CHECK(a.vector_key() != scaled.vector_key());
+  CHECK(a.vector_key() != other_metric.vector_key());
+  CHECK(frame_descriptor_vector(frame, a)[0] == Approx(frame.total_area()));
+  CHECK(frame_descriptor_vector(frame, same)[0] == Approx(frame.total_area()));
+  CHECK(computed == 1);
+  CHECK(frame_descriptor_vector(frame, scaled)[0] == Approx(2.0 * frame.total_area()));
+  CHECK(computed == 2);
+  frame_descriptor_vector(frame, other_metric);
+  CHECK(computed == 3);
+  // Another frame computes its own.
+  const FrameContext next(mesh, 1, 2, RunContext::from_first_frame(mesh));
+  frame_descriptor_vector(next, a);
+  CHECK(computed == 4);
+}
+
+TEST_CASE("a spectral encoding with an attached dictionary shares no vector") {
+  const auto descriptor = make_descriptor("lbo-hks-fv");
+  CHECK_FALSE(descriptor->vector_key().empty());
+  auto* user = dynamic_cast<SpectralDictionaryUser*>(descriptor.get());
+  REQUIRE(user != nullptr);
+  user->set_dictionary(std::make_shared<GaussianMixture>());
+  CHECK(descriptor->vector_key().empty());
 }

@@ -59,6 +59,12 @@ class Descriptor {
   /// thread count. \throw NumericalError when the frame admits no meaningful value.
   virtual Eigen::VectorXd compute(const FrameContext& frame) const = 0;
 
+  /// What compute() depends on besides the frame: the name, the metric and every parameter's
+  /// value. Empty for a descriptor that holds more than its parameters (an attached dictionary);
+  /// its vectors are then never shared (frame_descriptor_vector). Two descriptors with one
+  /// non-empty key compute the same vector.
+  virtual std::string vector_key() const;
+
   /// Distance between two descriptor vectors; the selected metric unless overridden
   /// (rotation-search descriptors compare up to rotation).
   virtual double distance(ConstVectorRef a, ConstVectorRef b) const;
@@ -103,6 +109,12 @@ class Descriptor {
  private:
   Metric metric_;
 };
+
+/// \p descriptor's vector of \p frame, computed once per frame for every descriptor of the same
+/// vector_key() and kept with the frame: the fused descriptor's components cost nothing more when
+/// the run computes the same descriptors itself. A descriptor with an empty key computes its own.
+/// \throw what compute() throws (every descriptor of the key gets the same error).
+Eigen::VectorXd frame_descriptor_vector(const FrameContext& frame, const Descriptor& descriptor);
 
 /// Rules between the fields of a parameters struct, checked after every change (each field's
 /// own range is declared with it). A parameters struct with such rules declares an overload
