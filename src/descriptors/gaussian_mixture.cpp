@@ -64,7 +64,10 @@ Eigen::VectorXd normalise_rows(Eigen::MatrixXd& log_p) {
     if (!std::isfinite(top)) throw NumericalError("gmm: a sample has zero or non-finite likelihood under every component");
     double sum = 0.0;
     for (Eigen::Index c = 0; c < log_p.cols(); ++c) {
-      const double e = std::exp(log_p(t, c) - top);
+      // exp underflows to exactly 0 below -745.2; libm's underflow path costs several times a
+      // normal exp, and most of a sample's components are that far below its best one.
+      const double x = log_p(t, c) - top;
+      const double e = x < -746.0 ? 0.0 : std::exp(x);
       log_p(t, c) = e;
       sum += e;
     }
