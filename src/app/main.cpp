@@ -11,6 +11,9 @@
 #include <vector>
 #ifdef __GLIBC__
 #include <malloc.h>
+#include <unistd.h>
+
+#include <fstream>
 #endif
 
 #include "commands.hpp"
@@ -19,13 +22,15 @@
 
 namespace {
 
-/// A frame's descriptors allocate and free blocks of one to thirty megabytes (eigenbases and their
-/// Lanczos subspace, sample sets, voxel grids), frame after frame. By default glibc gives blocks
-/// above its dynamic mmap threshold back to the kernel on free, and trims the heap above 128 KB
-/// of free space, so each frame faults the same memory in again (page faults were 10% of a
-/// default run's CPU time, docs/benchmarks.md). Blocks up to 32 MB (glibc's largest mmap
-/// threshold) now come from the heap, and up to 256 MB of free heap is kept for the next frame.
-/// The outputs are unchanged; GLIBC_TUNABLES settings are overridden.
+/// A frame's descriptors allocate and free blocks of one to a hundred megabytes (eigenbases and
+/// their Lanczos subspace, sample sets, voxel grids), frame after frame. By default glibc gives
+/// blocks above its dynamic mmap threshold back to the kernel on free, and trims the heap above
+/// 128 KB of free space, so each frame faults the same memory in again, 4 KB at a time (page
+/// faults and their zeroing were 7% of a default crane run's CPU time, docs/benchmarks.md).
+/// Blocks up to 32 MB (glibc's largest mmap threshold) now come from the heap, and up to 256 MB
+/// of free heap is kept for the next frame. Larger blocks (the Lanczos basis of a 42k-vertex
+/// frame is 75 MB) are still mapped and returned, so that a long run's memory is not held by
+/// blocks it no longer uses. The outputs are unchanged; GLIBC_TUNABLES settings are overridden.
 void keep_freed_memory_for_reuse() {
 #ifdef __GLIBC__
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
@@ -33,9 +38,38 @@ void keep_freed_memory_for_reuse() {
 #endif
 }
 
+/// Where the kernel gives transparent huge pages only to memory that asks for them (Debian's
+/// default, "madvise"), glibc asks for them when started with glibc.malloc.hugetlb=1 in
+/// GLIBC_TUNABLES, which it reads only at start-up. So seqsim starts itself again, once, with
+/// that setting added: a mapped block then faults in 2 MB at a time (a default run on 10
+/// elephant-gallop frames, 42k vertices: 88.3 -> 67.7 s wall, 4.3M -> 0.23M page faults; crane's
+/// blocks are under 32 MB, and its time did not change beyond noise). Not done when GLIBC_TUNABLES already names glibc.malloc.hugetlb (set
+/// glibc.malloc.hugetlb=0 to keep the kernel's 4 KB pages), under AddressSanitizer (its own
+/// allocator ignores glibc's tunables), or when the program cannot be started again (it then
+/// goes on as it is).
+void restart_with_huge_pages(char** argv) {
+#if defined(__GLIBC__) && defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+  const char* current = std::getenv("GLIBC_TUNABLES");
+  const std::string before = current ? current : "";
+  if (before.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  std::string mode;
+  std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
+  if (mode.find("[madvise]") == std::string::npos) return;  // "always" needs no asking, "never" refuses
+  const std::string tunables = before + (before.empty() ? "" : ":") + "glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Not restarted: go on with the environment as it was.
+  if (current) setenv("GLIBC_TUNABLES", before.c_str(), 1);
+  else unsetenv("GLIBC_TUNABLES");
+#else
+  (void)argv;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  restart_with_huge_pages(argv);
   keep_freed_memory_for_reuse();
   // Started by mpirun (or srun): the processes share one run (docs/scaling.md).
   std::unique_ptr<seqsim::ProcessGroup> group;
