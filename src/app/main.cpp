@@ -43,10 +43,10 @@ void keep_freed_memory_for_reuse() {
 /// GLIBC_TUNABLES, which it reads only at start-up. So seqsim starts itself again, once, with
 /// that setting added: a mapped block then faults in 2 MB at a time (a default run on 10
 /// elephant-gallop frames, 42k vertices: 88.3 -> 67.7 s wall, 4.3M -> 0.23M page faults; crane's
-/// blocks are under 32 MB, and its time did not change beyond noise). Not done when GLIBC_TUNABLES already names glibc.malloc.hugetlb (set
-/// glibc.malloc.hugetlb=0 to keep the kernel's 4 KB pages), under AddressSanitizer (its own
-/// allocator ignores glibc's tunables), or when the program cannot be started again (it then
-/// goes on as it is).
+/// blocks are under 32 MB, and its time did not change beyond noise). Not done when
+/// GLIBC_TUNABLES already names glibc.malloc.hugetlb (glibc.malloc.hugetlb=0 keeps the kernel's
+/// 4 KB pages), under AddressSanitizer (its own allocator ignores glibc's tunables), or when the
+/// program cannot be started again (it then goes on as it is).
 void restart_with_huge_pages(char** argv) {
 #if defined(__GLIBC__) && defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
   const char* current = std::getenv("GLIBC_TUNABLES");
