@@ -12,4 +12,5 @@ seqsim_module_tests(app
   neighbors_cli_test.cpp
   append_cli_test.cpp
   view_cli_test.cpp
+  memory_settings_cli_test.cpp
 )
