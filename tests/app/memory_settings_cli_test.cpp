@@ -88,6 +88,12 @@ int finish(Child& child, const std::vector<std::string>& paths) {
 }  // namespace
 
 TEST_CASE("seqsim restarts itself with huge pages for its allocator and keeps its input, unless told not to") {
+#if defined(__SANITIZE_ADDRESS__)
+  // Built with AddressSanitizer (as every target of the build is): its allocator ignores glibc's
+  // tunables, and seqsim does not restart.
+  WARN("built with AddressSanitizer: seqsim does not restart itself");
+  return;
+#endif
   std::string mode;
   std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
   if (mode.find("[madvise]") == std::string::npos) {
