@@ -20,7 +20,10 @@ std::string Descriptor::vector_key() const {
   std::string key(name());
   key += " metric=";
   key += metric_name(metric());
-  for (const ParameterValue& value : parameters()) key += " " + value.name + "=" + value.value;
+  // Asked once per frame and descriptor: the current values alone (parameters() would also
+  // build the defaults and copy every field's documentation).
+  const ParameterList current = parameter_list(false);
+  for (const Parameter& field : current.fields()) key += " " + field.name() + "=" + field.text();
   return key;
 }
 
