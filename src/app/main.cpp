@@ -25,8 +25,8 @@ namespace {
 /// A frame's descriptors allocate and free blocks of one to a hundred megabytes (eigenbases and
 /// their Lanczos subspace, sample sets, voxel grids), frame after frame. By default glibc gives
 /// blocks above its dynamic mmap threshold back to the kernel on free, and trims the heap above
-/// 128 KB of free space, so each frame faults the same memory in again, 4 KB at a time (page
-/// faults and their zeroing were 7% of a default crane run's CPU time, docs/benchmarks.md).
+/// 128 KB of free space, so each frame faults the same memory in again, 4 KB at a time (system
+/// time, most of it these faults, was 7% of a default crane run's CPU time, docs/benchmarks.md).
 /// Blocks up to 32 MB (glibc's largest mmap threshold) now come from the heap, and up to 256 MB
 /// of free heap is kept for the next frame. Larger blocks (the Lanczos basis of a 42k-vertex
 /// frame is 75 MB) are still mapped and returned, so that a long run's memory is not held by
