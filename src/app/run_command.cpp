@@ -40,6 +40,8 @@ namespace {
 constexpr int max_threads = 1024;
 constexpr int max_frames_in_flight = 100'000;
 constexpr int max_neighbors = 10'000;
+/// A dense run's budget for the earlier frames' vectors (RunConfig::dense_vector_memory_bytes).
+constexpr double dense_vector_memory_bytes = 512.0 * (1 << 20);
 
 /// What the machine (or the cgroup the process runs in, when it sets a lower limit) can hold,
 /// in bytes; 0 when unknown.
@@ -245,8 +247,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
       ("max-memory", po::value(&max_memory_gib)->default_value(0.0)->value_name("GIB"),
        "memory the dense matrices may take, GiB; a dense run that needs more is refused before it starts; "
        "with --neighbors, half of it may hold the descriptor vectors (shared equally among the descriptors), and "
-       "later ones are read back from the feature tables when needed (0 = the machine's memory, or the cgroup's "
-       "limit when lower)")
+       "later ones are read back from the feature tables when needed; a dense run holds the vectors of its first "
+       "frames up to 0.5 GiB or a quarter of it, whichever is less, and reads later ones back (0 = the machine's "
+       "memory, or the cgroup's limit when lower)")
       ("max-in-flight", po::value(&max_in_flight)->default_value(0),
        "frames in the pipeline at once, bounding memory; 0 = 2 x threads + 2, at most 100000")
       ("quiet,q", "no progress line (it is shown only on a terminal anyway, and never when CI is set)")
@@ -429,14 +432,18 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
     config.feature_rows = [&feature_tables](std::size_t d, const Eigen::VectorXd& vector) {
       feature_tables->add_row(d, vector);
     };
-    // Neighbour lists need only O(N K) memory, so the vectors are what grows: past half the
-    // memory limit they are read back from the tables when needed.
-    if (neighbors > 0) {
-      config.neighbor_vector_memory_bytes = memory_limit / 2.0;
-      config.read_feature_row = [&feature_tables](std::size_t d, std::size_t row, float* values) {
-        feature_tables->read_row(d, row, values);
-      };
-    }
+    // Past a budget the earlier frames' vectors are read back from the tables when needed.
+    // Neighbour lists need only O(N K) memory, so the vectors are what grows: half the memory
+    // limit. Dense matrices grow as N^2 themselves, and the vectors (1.6 MB a frame for the
+    // default descriptors as float32) would grow beside them: a fixed 512 MiB, or a quarter
+    // of the limit when that is less.
+    config.read_feature_row = [&feature_tables](std::size_t d, std::size_t row, float* values) {
+      feature_tables->read_row(d, row, values);
+    };
+    if (neighbors > 0) config.neighbor_vector_memory_bytes = memory_limit / 2.0;
+    else
+      config.dense_vector_memory_bytes =
+          memory_limit > 0.0 ? std::min(dense_vector_memory_bytes, memory_limit / 4.0) : dense_vector_memory_bytes;
   }
 
   const RunResult result = shared ? run_sequence_distributed(config, *group) : run_sequence(config);

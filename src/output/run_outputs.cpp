@@ -102,6 +102,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
                   {"feature_dimension", d < result.feature_dimensions.size() ? result.feature_dimensions[d] : 0},
                   {"failed_frames", d < result.descriptor_failed_frames.size() ? result.descriptor_failed_frames[d] : 0},
                   {"total_cpu_ms", total_ms}};
+    if (!sparse && d < result.rows_read_back.size()) entry["rows_read_back"] = result.rows_read_back[d];
     if (sparse && d < result.neighbors.size()) {
       const NeighborLists& lists = result.neighbors[d];
       entry["neighbors"] = std::string(descriptor.name()) + ".neighbors.npy";

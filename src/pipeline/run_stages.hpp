@@ -7,6 +7,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -23,6 +25,7 @@
 #include "seqsim/io/frame_list.hpp"
 #include "seqsim/pipeline/progress.hpp"
 #include "seqsim/pipeline/run.hpp"
+#include "seqsim/pipeline/vector_rows.hpp"
 
 namespace seqsim::run_stages {
 
@@ -246,8 +249,6 @@ class SimilarityAccumulator {
         rows_of_clip_[work.record.clip].push_back(k);
       }
       for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
-        const Descriptor& descriptor = *config_.descriptors[d];
-        const auto& previous = features_[d];
         const Eigen::VectorXd& current = work.features[d];
         if (current.size() == 0) ++result_.descriptor_failed_frames[d];
         else if (result_.feature_dimensions[d] == 0) result_.feature_dimensions[d] = current.size();
@@ -257,12 +258,13 @@ class SimilarityAccumulator {
           searches_[d].append(std::move(work.features[d]), std::move(work.bound_keys[d]));
           continue;
         }
-        if (supplied_) {
-          features_[d].push_back(std::move(work.features[d]));
-          continue;
-        }
-        rows_[d].push_back(distance_row(descriptor, current, previous, k, true));
-        features_[d].push_back(std::move(work.features[d]));
+        if (supplied_) features_[d].push_back(std::move(work.features[d]));
+      }
+      if (searches_.empty() && !supplied_) {
+        // Dense: the row waits with its vectors until a block of rows is measured (flush).
+        for (const Eigen::VectorXd& vector : work.features) pending_bytes_ += static_cast<double>(vector.size()) * sizeof(double);
+        pending_.push_back(std::move(work.features));
+        if (!reads_back() || pending_bytes_ >= pending_budget() || pending_.size() >= max_pending_rows) flush();
       }
     }
     result_.frames.push_back(std::move(work.record));
@@ -352,19 +354,39 @@ class SimilarityAccumulator {
       }
       features_[d] = std::move(vectors);
     }
+    if (searches_.empty()) {
+      // The earlier vectors join the measured rows, within the budget like this run's own.
+      make_measured_rows();
+      std::vector<Eigen::VectorXd> row(count);
+      for (std::size_t i = 0; i < next_row_; ++i) {
+        for (std::size_t d = 0; d < count; ++d) row[d] = std::move(features_[d][i]);
+        const bool hold = hold_next(row);
+        for (std::size_t d = 0; d < count; ++d) measured_[d].push_back(std::move(row[d]), hold);
+      }
+      for (auto& vectors : features_) vectors = {};
+    }
     earlier.transition_candidates = MatrixXiRowMajor();
   }
 
   /// Assembles the symmetric matrices and feature tables.
   void finish() {
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+    const auto flush_start = Clock::now();
+    flush();
+    result_.similarity_seconds += milliseconds_since(flush_start) / 1000.0;
+    const bool measured = searches_.empty() && !supplied_;
+    result_.rows_read_back.assign(config_.descriptors.size(), 0);
     for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
-      const auto n = static_cast<Eigen::Index>(searches_.empty() ? features_[d].size() : searches_[d].rows());
+      const auto n = static_cast<Eigen::Index>(!searches_.empty() ? searches_[d].rows()
+                                               : measured      ? measured_rows(d)
+                                                               : features_[d].size());
+      if (measured && d < measured_.size()) result_.rows_read_back[d] = measured_[d].described_rows_not_held();
       // Row i's vector, from wherever it is kept.
       Eigen::VectorXd read_back;
       const auto feature = [&](Eigen::Index i) -> const Eigen::VectorXd& {
         const auto row = static_cast<std::size_t>(i);
-        return searches_.empty() ? features_[d][row] : searches_[d].vectors().row(row, read_back);
+        if (!searches_.empty()) return searches_[d].vectors().row(row, read_back);
+        return measured ? measured_[d].row(row, read_back) : features_[d][row];
       };
       if (!searches_.empty()) {
         result_.neighbors.push_back(searches_[d].lists());
@@ -373,11 +395,12 @@ class SimilarityAccumulator {
       } else {
         MatrixXfRowMajor distances = MatrixXfRowMajor::Zero(n, n);
         for (Eigen::Index i = 0; i < n; ++i) {
-          if (feature(i).size() == 0) distances(i, i) = nan;
+          if (!described(d, static_cast<std::size_t>(i))) distances(i, i) = nan;
           for (Eigen::Index j = 0; j < i; ++j)
             distances(i, j) = distances(j, i) = rows_[d][static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
         }
         result_.distances.push_back(std::move(distances));
+        rows_[d] = {};  // held once: the triangle goes as its matrix comes
       }
       if (!config_.feature_rows) {
         MatrixXfRowMajor table(n, result_.feature_dimensions[d]);
@@ -388,6 +411,7 @@ class SimilarityAccumulator {
         }
         result_.features.push_back(std::move(table));
       }
+      if (measured && d < measured_.size()) measured_[d] = VectorRows();
       if (!searches_.empty() && static_cast<int>(d) == config_.transition_descriptor) {
         result_.transition_candidates = searches_[d].outside_lists();
         result_.transition_vectors = searches_[d].take_vectors();  // after the table, which reads them
@@ -399,10 +423,109 @@ class SimilarityAccumulator {
   }
 
  private:
+  /// Rows measured together at most, and the share of the vector budget their vectors may take.
+  static constexpr std::size_t max_pending_rows = 64;
+  double pending_budget() const { return config_.dense_vector_memory_bytes / 8.0; }
+  /// Whether measured rows past the budget are read back from the feature tables (else all are held).
+  bool reads_back() const {
+    return config_.feature_rows && config_.read_feature_row && std::isfinite(config_.dense_vector_memory_bytes);
+  }
+
+  /// The store of measured rows' vectors, one per descriptor: with reads_back(), the first rows
+  /// in memory while all their vectors take at most RunConfig::dense_vector_memory_bytes, the
+  /// rest read back from the feature tables (every descriptor holds the same rows).
+  void make_measured_rows() {
+    if (!measured_.empty()) return;
+    for (std::size_t d = 0; d < config_.descriptors.size(); ++d) {
+      if (!reads_back()) {
+        measured_.emplace_back();  // everything in memory
+        continue;
+      }
+      measured_.emplace_back(config_.dense_vector_memory_bytes,
+                             [read = config_.read_feature_row, d](std::size_t row, float* values) { read(d, row, values); });
+    }
+  }
+  /// Whether the next measured row, whose vectors are \p vectors, is held in memory.
+  bool hold_next(const std::vector<Eigen::VectorXd>& vectors) {
+    double bytes = 0.0;
+    for (const Eigen::VectorXd& vector : vectors) bytes += static_cast<double>(vector.size()) * sizeof(double);
+    holding_ = holding_ && held_bytes_ + bytes <= config_.dense_vector_memory_bytes;
+    if (holding_) held_bytes_ += bytes;
+    return holding_;
+  }
+  std::size_t measured_rows(std::size_t d) const { return measured_.empty() ? 0 : measured_[d].size(); }
+  bool described(std::size_t d, std::size_t row) const {
+    return searches_.empty() && !supplied_ ? measured_[d].described(row) : features_[d][row].size() > 0;
+  }
+
+  /// Measures the pending rows: each against every measured row and the pending rows before
+  /// it, as distance(later, earlier); then they join the measured rows. The measured rows that
+  /// are not held are read back once per block, a chunk at a time, not once per pair.
+  void flush() {
+    if (pending_.empty()) return;
+    make_measured_rows();
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+    const std::size_t count = config_.descriptors.size();
+    const std::size_t pending = pending_.size();
+    for (std::size_t d = 0; d < count; ++d) {
+      const Descriptor& descriptor = *config_.descriptors[d];
+      VectorRows& earlier = measured_[d];
+      const std::size_t first = earlier.size();  // the first pending row
+      std::vector<std::vector<float>> rows(pending);
+      for (std::size_t p = 0; p < pending; ++p) rows[p].assign(first + p, nan);
+      // Pairs (pending p, earlier rows [begin, end)), the earlier vectors given by `vector`.
+      const auto measure = [&](std::size_t begin, std::size_t end, const auto& vector) {
+        const std::size_t width = end - begin;
+        tbb::parallel_for(std::size_t{0}, pending * width, [&](std::size_t pair) {
+          const std::size_t p = pair / width, j = begin + pair % width;
+          const Eigen::VectorXd& current = pending_[p][d];
+          const Eigen::VectorXd& other = vector(j);
+          if (current.size() > 0 && other.size() > 0) rows[p][j] = static_cast<float>(descriptor.distance(current, other));
+        });
+      };
+      // The rows held in memory, then the rest read back a chunk at a time.
+      const std::size_t held = std::min(first, earlier.rows_in_memory());
+      Eigen::VectorXd unused;
+      measure(0, held, [&](std::size_t j) -> const Eigen::VectorXd& { return earlier.row(j, unused); });
+      const double row_bytes = std::max<double>(1.0, static_cast<double>(result_.feature_dimensions[d]) * sizeof(double));
+      const auto chunk = static_cast<std::size_t>(std::clamp(pending_budget() / row_bytes, 1.0, 4096.0));
+      std::vector<Eigen::VectorXd> read(std::min(chunk, first - held));
+      for (std::size_t begin = held; begin < first; begin += chunk) {
+        const std::size_t end = std::min(first, begin + chunk);
+        tbb::parallel_for(begin, end, [&](std::size_t j) {
+          Eigen::VectorXd& slot = read[j - begin];
+          const Eigen::VectorXd& row = earlier.row(j, slot);
+          if (&row != &slot) slot = row;
+        });
+        measure(begin, end, [&](std::size_t j) -> const Eigen::VectorXd& { return read[j - begin]; });
+      }
+      read = {};
+      // Among the pending rows.
+      tbb::parallel_for(std::size_t{0}, pending * pending, [&](std::size_t pair) {
+        const std::size_t p = pair / pending, q = pair % pending;
+        const Eigen::VectorXd &current = pending_[p][d], &other = pending_[q][d];
+        if (q < p && current.size() > 0 && other.size() > 0)
+          rows[p][first + q] = static_cast<float>(descriptor.distance(current, other));
+      });
+      for (std::size_t p = 0; p < pending; ++p) rows_[d].push_back(std::move(rows[p]));
+    }
+    for (std::vector<Eigen::VectorXd>& vectors : pending_) {
+      const bool hold = hold_next(vectors);
+      for (std::size_t d = 0; d < count; ++d) measured_[d].push_back(std::move(vectors[d]), hold);
+    }
+    pending_.clear();
+    pending_bytes_ = 0.0;
+  }
+
   const RunConfig& config_;
   RunResult& result_;
   ProgressLine& progress_;
-  std::vector<std::vector<Eigen::VectorXd>> features_;   // [descriptor][row]
+  std::vector<VectorRows> measured_;                      // dense, as frames arrive: [descriptor], by row
+  std::vector<std::vector<Eigen::VectorXd>> pending_;    // [pending row][descriptor], not yet measured
+  double pending_bytes_ = 0.0;
+  double held_bytes_ = 0.0;                              // of the measured rows held
+  bool holding_ = true;                                  // every measured row so far is held
+  std::vector<std::vector<Eigen::VectorXd>> features_;   // [descriptor][row]: supplied_later, continuations
   std::vector<std::vector<std::vector<float>>> rows_;    // [descriptor][row][column < row]
   std::vector<NearestNeighborSearch> searches_;          // [descriptor], with neighbors > 0
   std::size_t next_row_ = 0;

@@ -11,8 +11,13 @@ VectorRows::VectorRows(std::vector<Eigen::VectorXd> vectors) {
 
 void VectorRows::push_back(Eigen::VectorXd vector) {
   const double bytes = static_cast<double>(vector.size()) * sizeof(double);
+  push_back(std::move(vector), bytes_ + bytes <= budget_);
+}
+
+void VectorRows::push_back(Eigen::VectorXd vector, bool hold) {
+  const double bytes = static_cast<double>(vector.size()) * sizeof(double);
   // Once a row is read back, every later one is too: the rows in memory are the first ones.
-  const bool keep = !reader_ || (vectors_.size() == sizes_.size() && bytes_ + bytes <= budget_);
+  const bool keep = !reader_ || (vectors_.size() == sizes_.size() && hold);
   sizes_.push_back(vector.size());
   if (keep) {
     if (vector.size() > 0) bytes_ += bytes;

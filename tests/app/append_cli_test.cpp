@@ -50,8 +50,10 @@ TEST_CASE("a run continued with --append is the run over all its frames, dense a
   const std::string frames = test::fresh_directory("cli-append-frames");
   auto paths = test::write_breathing_sequence(frames, 10);
   test::write_text(paths[7], "v 0 0 0\nf 1 2 3\n");  // a frame that cannot be read, in the appended part
-  // The last: every vector read back from the feature tables, the earlier run's included.
-  for (const std::string& mode : {std::string(" --on-error skip"), std::string(" --on-error skip --neighbors 3"),
+  // With --max-memory: every vector read back from the feature tables, the earlier run's
+  // included (a dense run's matrices of 10 frames still fit in 1e-5 GiB, its vectors do not).
+  for (const std::string& mode : {std::string(" --on-error skip"), std::string(" --on-error skip --max-memory 1e-5"),
+                                  std::string(" --on-error skip --neighbors 3"),
                                   std::string(" --on-error skip --neighbors 3 --max-memory 1e-12")}) {
     INFO(mode);
     const std::string whole = test::fresh_directory("cli-append-whole"), part = test::fresh_directory("cli-append-part");
@@ -86,11 +88,16 @@ TEST_CASE("a run continued with --append is the run over all its frames, dense a
     for (const char* key : {"frames_total", "frames_ok", "frames_failed", "failures", "reference_length", "clips"})
       CHECK(a[key] == b[key]);
     CHECK(a["frames_failed"] == 1);
-    if (sparse)
-      for (std::size_t d = 0; d < 2; ++d) {
+    const int read_back = mode.find("max-memory") != std::string::npos ? 9 : 0;
+    for (std::size_t d = 0; d < 2; ++d) {
+      if (sparse) {
         CHECK(a["descriptors"][d].at("neighbor_search") == b["descriptors"][d].at("neighbor_search"));
-        CHECK(a["descriptors"][d]["neighbor_search"]["rows_read_back"] == (mode.find("max-memory") != std::string::npos ? 9 : 0));
+        CHECK(a["descriptors"][d]["neighbor_search"]["rows_read_back"] == read_back);
+      } else {
+        CHECK(a["descriptors"][d].at("rows_read_back") == read_back);
+        CHECK(b["descriptors"][d].at("rows_read_back") == read_back);
       }
+    }
   }
 }
 

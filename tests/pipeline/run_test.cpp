@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -225,4 +226,48 @@ TEST_CASE("feature rows streamed while the run goes make the same tables, NaN ro
       const Eigen::VectorXd b = held.features[0].row(j).transpose().cast<double>();
       CHECK(static_cast<float>(config.descriptors[0]->distance(a, b)) == held.distances[0](i, j));
     }
+}
+
+TEST_CASE("a dense run that reads earlier vectors back past its budget has the same matrices") {
+  const std::string dir = test::fresh_directory("run-dense-read-back");
+  auto paths = test::write_breathing_sequence(dir, 12);
+  test::write_text(paths[5], "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  RunConfig config = small_config(paths);
+  config.descriptors.insert(config.descriptors.begin() + 1, std::make_shared<PickyDescriptor>(4));
+  const RunResult held = run_sequence(config);  // every vector in memory
+  CHECK(held.rows_read_back == std::vector<std::size_t>(4, 0));
+
+  // The vectors as the tables would hold them, read back from here (float32, as written).
+  std::vector<std::vector<std::vector<float>>> written(config.descriptors.size());
+  std::atomic<std::size_t> reads{0};
+  config.feature_rows = [&](std::size_t d, const Eigen::VectorXd& vector) {
+    const Eigen::VectorXf values = vector.cast<float>();
+    written[d].emplace_back(values.data(), values.data() + values.size());
+  };
+  config.read_feature_row = [&](std::size_t d, std::size_t row, float* values) {
+    ++reads;
+    std::copy(written[d].at(row).begin(), written[d].at(row).end(), values);
+  };
+  // Budgets from "8 rows held, measured in blocks of 2" (a block's vectors may take an eighth
+  // of the budget) down to "nothing held, one row a block".
+  for (const double rows_held : {8.0, 3.0, 0.0}) {
+    INFO("rows held " << rows_held);
+    for (auto& rows : written) rows.clear();
+    reads = 0;
+    double frame_bytes = 0.0;
+    for (const Eigen::Index dimension : held.feature_dimensions) frame_bytes += dimension * sizeof(double);
+    config.dense_vector_memory_bytes = rows_held * frame_bytes + 1.0;
+    const RunResult read_back = run_sequence(config);
+    REQUIRE(read_back.distances.size() == held.distances.size());
+    for (std::size_t d = 0; d < held.distances.size(); ++d) {
+      INFO(held.descriptor_names[d]);
+      const MatrixXfRowMajor &a = read_back.distances[d], &b = held.distances[d];
+      REQUIRE(a.rows() == 12);
+      CHECK(((a.array().isNaN() && b.array().isNaN()) || a.array() == b.array()).all());
+    }
+    CHECK(reads > 0);
+    // Every descriptor holds the same first rows; the picky descriptor describes frame 5 alone.
+    for (std::size_t d : {0u, 2u, 3u}) CHECK(read_back.rows_read_back[d] == 12 - static_cast<std::size_t>(rows_held));
+    CHECK(read_back.rows_read_back[1] == (rows_held > 5.0 ? 0u : 1u));
+  }
 }

@@ -83,14 +83,22 @@ struct RunConfig {
   /// the frame), and RunResult::features stays empty: the feature tables are written while the
   /// run goes (see FeatureTableFiles) instead of held until the end.
   std::function<void(std::size_t descriptor, const Eigen::VectorXd& vector)> feature_rows;
-  /// With feature_rows and neighbors > 0: reads back row \p row of descriptor \p d's vectors
-  /// as feature_rows wrote them (float32), for several threads at once. The neighbour searches
-  /// then keep the vectors in memory only up to neighbor_vector_memory_bytes (shared equally
-  /// among the descriptors) and read the later rows back (VectorRows); the results do not change.
+  /// With feature_rows: reads back row \p row of descriptor \p d's vectors as feature_rows
+  /// wrote them (float32), for several threads at once. The neighbour searches then keep the
+  /// vectors in memory only up to neighbor_vector_memory_bytes (shared equally among the
+  /// descriptors), a dense run up to dense_vector_memory_bytes, and read the later rows back
+  /// (VectorRows); the results do not change.
   /// It must serve rows until the RunResult is gone (RunResult::transition_vectors reads through
   /// it), and with a continuation the earlier run's rows must be readable before the run starts.
   std::function<void(std::size_t descriptor, std::size_t row, float* values)> read_feature_row;
   double neighbor_vector_memory_bytes = std::numeric_limits<double>::infinity();
+  /// Dense runs with feature_rows and read_feature_row: the earlier rows' vectors held in memory
+  /// for the distances of later rows, at most this many bytes (as doubles, split among the
+  /// descriptors by vector length); later rows are read back. The rows are then measured in
+  /// blocks (up to 64, their vectors at most an eighth of this), so that a row not held is read
+  /// once per block rather than once per pair. Infinite: every vector held, each row measured
+  /// as its frame is taken.
+  double dense_vector_memory_bytes = std::numeric_limits<double>::infinity();
   /// When set, the run continues this finished one (`seqsim --append`): frames_paths are its
   /// further frames, numbered after its frames, and the result covers both, as one run over all
   /// of them in that order would (the same seeds, units, matrices and lists). The caller checks
@@ -179,6 +187,9 @@ struct RunResult {
   std::vector<Eigen::Index> feature_dimensions;
   /// Per descriptor: how many frames it could not describe.
   std::vector<std::size_t> descriptor_failed_frames;
+  /// Dense runs, per descriptor: the described rows whose vectors were not held but read back
+  /// from the feature tables for later rows' distances (RunConfig::dense_vector_memory_bytes).
+  std::vector<std::size_t> rows_read_back;
   RunReference reference;  ///< the run's units, from its first frame that read
   long reference_frame = -1;  ///< that frame's index; -1 when no frame read
   /// A continued run's streamed paths that the earlier run had, skipped.

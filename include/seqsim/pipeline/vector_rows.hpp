@@ -34,6 +34,9 @@ class VectorRows {
   /// The next row: \p vector empty for a frame the descriptor could not describe. A row past the
   /// budget must already be readable through the reader.
   void push_back(Eigen::VectorXd vector);
+  /// The next row, held when \p hold (the caller's budget; once a row is not held, no later row
+  /// is). A row not held must already be readable through the reader.
+  void push_back(Eigen::VectorXd vector, bool hold);
 
   std::size_t size() const { return sizes_.size(); }
   /// Whether row \p i has a vector.
