@@ -85,6 +85,36 @@ void pair_distance(benchmark::State& state, const BenchFrame* frame, bool brute_
   for (auto _ : state) benchmark::DoNotOptimize(descriptor->distance(va, vb));
 }
 
+/// 8 x 16 pairs of distinct volume-spherical-rotation vectors (24 vectors, 18 MB: beyond the
+/// core's caches, as in a run), measured one distance() call per pair or by one distances()
+/// call; the per_pair counter is the time of one pair. The vectors are copies of two frames'
+/// scaled by 1 + k / 1000, so that each is its own memory (the work does not depend on the values).
+void pair_block(benchmark::State& state, const BenchFrame* frame, bool together) {
+  const auto descriptor = seqsim::make_descriptor("volume-spherical-rotation");
+  const auto reference = seqsim::RunContext::from_first_frame(frame->mesh);
+  const seqsim::TriangleSoup turned = seqsim::transformed(
+      frame->mesh, Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitY()).toRotationMatrix(), Eigen::Vector3d::Zero());
+  const seqsim::FrameContext a(frame->mesh, 0, 1, reference), b(turned, 1, 1, reference);
+  const Eigen::VectorXd va = descriptor->compute(a), vb = descriptor->compute(b);
+  std::vector<Eigen::VectorXd> vectors;
+  for (int k = 0; k < 24; ++k) vectors.push_back((k % 2 ? vb : va) * (1.0 + k / 1000.0));
+  std::vector<seqsim::ConstVectorRef> rows, columns;
+  for (int k = 0; k < 8; ++k) rows.emplace_back(vectors[static_cast<std::size_t>(k)]);
+  for (int k = 8; k < 24; ++k) columns.emplace_back(vectors[static_cast<std::size_t>(k)]);
+  std::vector<double> out(rows.size() * columns.size());
+  for (auto _ : state) {
+    if (together) {
+      descriptor->distances(rows, columns, out.data());
+    } else {
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        for (std::size_t j = 0; j < columns.size(); ++j) out[i * columns.size() + j] = descriptor->distance(rows[i], columns[j]);
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["per_pair"] = benchmark::Counter(static_cast<double>(out.size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 const bool registered = [] {
   for (const BenchFrame& frame : frames()) {
     benchmark::RegisterBenchmark(("voxelize/" + frame.label).c_str(), voxelize, &frame)
@@ -104,6 +134,10 @@ const bool registered = [] {
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("pair/brute_force/" + frame.label).c_str(), pair_distance, &frame, true)
         ->Unit(benchmark::kMicrosecond);
+    for (const bool together : {false, true})
+      benchmark::RegisterBenchmark(("pair/fft_8x16_" + std::string(together ? "together/" : "one_by_one/") + frame.label).c_str(),
+                                   pair_block, &frame, together)
+          ->Unit(benchmark::kMillisecond);
   }
   return true;
 }();

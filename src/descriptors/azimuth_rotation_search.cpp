@@ -6,6 +6,7 @@
 #include <cmath>
 #include <array>
 #include <complex>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -43,7 +44,7 @@ fftw_plan plan(PlanKind kind, int n) {
 
 /// Per-thread scratch buffers, grown as needed.
 struct Scratch {
-  std::vector<double> a, b, c;
+  std::vector<double> a, b, c, x;
   std::vector<std::complex<double>> spectrum;  // layout-compatible with fftw_complex
   fftw_complex* spectrum_data() { return reinterpret_cast<fftw_complex*>(spectrum.data()); }
 };
@@ -154,50 +155,175 @@ void AzimuthRotationSearch::make_query(const double* coarse, double* query) cons
   query[static_cast<std::ptrdiff_t>(rings_) * 2 * coarse_] = norm;
 }
 
-double AzimuthRotationSearch::min_squared_distance(const double* query, const double* target, int* best_shift) const {
-  Scratch& s = scratch();
-  s.a.assign(static_cast<std::size_t>(half_), 0.0);
-  s.b.assign(static_cast<std::size_t>(half_), 0.0);
-  double* acc_re = s.a.data();
-  double* acc_im = s.b.data();
-  // sum over rings of DFT_M(C)[k mod M] conj(DFT(F)[k]); separate real and imaginary runs so the
-  // inner loop vectorises.
-  for (int r = 0; r < rings_; ++r) {
-    const double* q_re = query + static_cast<std::ptrdiff_t>(r) * 2 * coarse_;
-    const double* q_im = q_re + coarse_;
-    const double* t_re = target + static_cast<std::ptrdiff_t>(r) * 2 * half_;
-    const double* t_im = t_re + half_;
-    for (int k0 = 0; k0 < half_; k0 += coarse_) {
-      const int count = std::min(coarse_, half_ - k0);
-      double* a_re = acc_re + k0;
-      double* a_im = acc_im + k0;
-      const double* f_re = t_re + k0;
-      const double* f_im = t_im + k0;
-      for (int j = 0; j < count; ++j) {
-        a_re[j] += q_re[j] * f_re[j] + q_im[j] * f_im[j];
-        a_im[j] += q_im[j] * f_re[j] - q_re[j] * f_im[j];
+namespace {
+
+/// Eight doubles, one AVX-512 register (two AVX ones, four SSE ones: GCC lowers the type to what
+/// the target has). Each lane is computed on its own, so a lane's value does not depend on the
+/// other lanes, on how many queries are accumulated together, or on the vector width.
+constexpr int lanes = 8;
+typedef double Lanes __attribute__((vector_size(lanes * sizeof(double))));
+
+inline Lanes load(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+
+/// Queries accumulated together against one target, and target chunks of one coarse chunk at
+/// a time: G x R x 2 accumulators stay in registers while the rings go by (R = 5 for one or two
+/// queries, 3 for three: the fastest on the development machine, docs/benchmarks.md).
+constexpr int query_group = 3;
+constexpr int repeats_for(int group) { return group >= 3 ? 3 : 5; }
+
+/// The cross spectra X_g[k] += sum over rings of DFT_M(C_g)[k mod M] conj(DFT(F)[k]) of G
+/// queries against one target, for the R chunks k = p0 + M (t0 + t) + 0 .. lanes-1, t < R, per
+/// ring: re += qr tr, re += qi ti, im += qi tr, im -= qr ti, in that order.
+/// \p x: per query, re[padded] then im[padded]. Requires lanes | M.
+template <int G, int R>
+void accumulate(const double* const* queries, const double* target, int rings, int coarse, int half, int p0, int t0,
+                double* x, std::ptrdiff_t x_stride) {
+  Lanes re[G][R] = {}, im[G][R] = {};
+  for (int r = 0; r < rings; ++r) {
+    const double* t_re = target + static_cast<std::ptrdiff_t>(r) * 2 * half;
+    const double* t_im = t_re + half;
+    Lanes qa[G], qb[G];
+    for (int g = 0; g < G; ++g) {
+      const double* q = queries[g] + static_cast<std::ptrdiff_t>(r) * 2 * coarse;
+      qa[g] = load(q + p0);
+      qb[g] = load(q + coarse + p0);
+    }
+    for (int t = 0; t < R; ++t) {
+      const int k0 = p0 + coarse * (t0 + t);
+      const Lanes tc = load(t_re + k0), td = load(t_im + k0);
+      for (int g = 0; g < G; ++g) {
+        re[g][t] = re[g][t] + qa[g] * tc;
+        re[g][t] = re[g][t] + qb[g] * td;
+        im[g][t] = im[g][t] + qb[g] * tc;
+        im[g][t] = im[g][t] - qa[g] * td;
       }
     }
   }
+  for (int g = 0; g < G; ++g)
+    for (int t = 0; t < R; ++t) {
+      const int k0 = p0 + coarse * (t0 + t);
+      store(x + g * x_stride + k0, re[g][t]);
+      store(x + g * x_stride + x_stride / 2 + k0, im[g][t]);
+    }
+}
+
+template <int G>
+void accumulate_repeats(int repeats, const double* const* queries, const double* target, int rings, int coarse,
+                        int half, int p0, int t0, double* x, std::ptrdiff_t x_stride) {
+  switch (repeats) {
+    case 1: return accumulate<G, 1>(queries, target, rings, coarse, half, p0, t0, x, x_stride);
+    case 2: return accumulate<G, 2>(queries, target, rings, coarse, half, p0, t0, x, x_stride);
+    case 3: return accumulate<G, 3>(queries, target, rings, coarse, half, p0, t0, x, x_stride);
+    case 4: return accumulate<G, 4>(queries, target, rings, coarse, half, p0, t0, x, x_stride);
+    default: return accumulate<G, 5>(queries, target, rings, coarse, half, p0, t0, x, x_stride);
+  }
+}
+
+}  // namespace
+
+Eigen::Index AzimuthRotationSearch::padded_half() const { return (half_ + lanes - 1) / lanes * lanes; }
+
+void AzimuthRotationSearch::cross_spectra(const double* const* queries, int count, const double* target,
+                                          double* x) const {
+  const std::ptrdiff_t stride = 2 * padded_half();
+  // A chunk may run up to lanes - 1 numbers past a ring's half_: into the next run, or past the
+  // last ring into the f norms that follow. When they are fewer, a padded copy is read instead.
+  const int overrun = static_cast<int>(padded_half()) - half_;
+  Scratch& s = scratch();
+  if (overrun > per_) {
+    s.c.assign(static_cast<std::size_t>(target_size() + lanes), 0.0);
+    std::copy(target, target + target_size(), s.c.begin());
+    target = s.c.data();
+  }
+  if (coarse_ % lanes == 0) {
+    for (int q0 = 0; q0 < count; q0 += query_group) {
+      const int group = std::min(query_group, count - q0);
+      for (int p0 = 0; p0 < coarse_; p0 += lanes)
+        // Chunks k0 = p0 + M t below half_ (the last may be partial: its extra lanes are not used).
+        for (int t0 = 0; p0 + coarse_ * t0 < half_; t0 += repeats_for(group)) {
+          int repeats = 0;
+          while (repeats < repeats_for(group) && p0 + coarse_ * (t0 + repeats) < half_) ++repeats;
+          double* out = x + q0 * stride;
+          switch (group) {
+            case 3: accumulate_repeats<3>(repeats, queries + q0, target, rings_, coarse_, half_, p0, t0, out, stride); break;
+            case 2: accumulate_repeats<2>(repeats, queries + q0, target, rings_, coarse_, half_, p0, t0, out, stride); break;
+            default: accumulate_repeats<1>(repeats, queries + q0, target, rings_, coarse_, half_, p0, t0, out, stride);
+          }
+        }
+    }
+    return;
+  }
+  // Any other M: lane by lane, in the same order per number.
+  for (int q = 0; q < count; ++q) {
+    double* re = x + q * stride;
+    double* im = re + stride / 2;
+    std::fill(re, re + stride, 0.0);
+    for (int r = 0; r < rings_; ++r) {
+      const double* q_re = queries[q] + static_cast<std::ptrdiff_t>(r) * 2 * coarse_;
+      const double* q_im = q_re + coarse_;
+      const double* t_re = target + static_cast<std::ptrdiff_t>(r) * 2 * half_;
+      const double* t_im = t_re + half_;
+      for (int k = 0; k < half_; ++k) {
+        const double qa = q_re[k % coarse_], qb = q_im[k % coarse_];
+        re[k] = re[k] + qa * t_re[k];
+        re[k] = re[k] + qb * t_im[k];
+        im[k] = im[k] + qb * t_re[k];
+        im[k] = im[k] - qa * t_im[k];
+      }
+    }
+  }
+}
+
+double AzimuthRotationSearch::minimum_from_cross_spectrum(const double* x, const double* query, const double* target,
+                                                          int* best_shift) const {
+  Scratch& s = scratch();
+  const double* acc_re = x;
+  const double* acc_im = x + padded_half();
   // Times the box spectrum B[k]; the inverse transform is then Nf x the cross-correlation.
   s.spectrum.resize(static_cast<std::size_t>(half_));
   for (int k = 0; k < half_; ++k) {
     s.spectrum[static_cast<std::size_t>(k)].real(acc_re[k] * box_re_[k] - acc_im[k] * box_im_[k]);
     s.spectrum[static_cast<std::size_t>(k)].imag(acc_re[k] * box_im_[k] + acc_im[k] * box_re_[k]);
   }
-  s.c.resize(static_cast<std::size_t>(fine_));
-  fftw_execute_dft_c2r(static_cast<fftw_plan>(c2r_fine_), s.spectrum_data(), s.c.data());
+  s.b.resize(static_cast<std::size_t>(fine_));
+  fftw_execute_dft_c2r(static_cast<fftw_plan>(c2r_fine_), s.spectrum_data(), s.b.data());
   const double query_norm = query[static_cast<std::ptrdiff_t>(rings_) * 2 * coarse_];
   const double* norms = target + static_cast<std::ptrdiff_t>(rings_) * 2 * half_;
   const double scale = 2.0 / fine_;
   double best = std::numeric_limits<double>::infinity();
   int arg = 0;
   for (int shift = 0; shift < fine_; ++shift) {
-    const double d2 = query_norm + norms[shift % per_] - scale * s.c[static_cast<std::size_t>(shift)];
+    const double d2 = query_norm + norms[shift % per_] - scale * s.b[static_cast<std::size_t>(shift)];
     if (d2 < best) best = d2, arg = shift;
   }
   if (best_shift) *best_shift = arg;
   return std::max(0.0, best);
+}
+
+double AzimuthRotationSearch::min_squared_distance(const double* query, const double* target, int* best_shift) const {
+  Scratch& s = scratch();
+  s.a.resize(static_cast<std::size_t>(2 * padded_half()));
+  cross_spectra(&query, 1, target, s.a.data());
+  return minimum_from_cross_spectrum(s.a.data(), query, target, best_shift);
+}
+
+void AzimuthRotationSearch::min_squared_distances(const double* const* queries, int query_count,
+                                                  const double* const* targets, int target_count, double* out) const {
+  Scratch& s = scratch();
+  const std::size_t stride = static_cast<std::size_t>(2 * padded_half());
+  std::vector<double>& x = s.x;
+  x.resize(stride * static_cast<std::size_t>(query_count));
+  for (int t = 0; t < target_count; ++t) {
+    cross_spectra(queries, query_count, targets[t], x.data());
+    for (int q = 0; q < query_count; ++q)
+      out[static_cast<std::ptrdiff_t>(q) * target_count + t] =
+          minimum_from_cross_spectrum(x.data() + stride * static_cast<std::size_t>(q), queries[q], targets[t], nullptr);
+  }
 }
 
 double AzimuthRotationSearch::min_squared_distance_brute_force(const double* coarse, const double* fine,

@@ -8,6 +8,11 @@ double Descriptor::distance(ConstVectorRef a, ConstVectorRef b) const {
   return metric_distance(metric_, a, b);
 }
 
+void Descriptor::distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b, double* out) const {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) out[i * b.size() + j] = distance(a[i], b[j]);
+}
+
 Eigen::VectorXd Descriptor::distance_bound_key(ConstVectorRef) const {
   throw std::logic_error(std::string(name()) + ": no distance bound");
 }

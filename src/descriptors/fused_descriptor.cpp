@@ -157,6 +157,31 @@ double FusedDescriptor::distance(ConstVectorRef a, ConstVectorRef b) const {
                         }));
 }
 
+void FusedDescriptor::distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b,
+                                double* out) const {
+  if (a.empty() || b.empty()) return;
+  // Vectors whose components differ in length get distance()'s message, pair by pair.
+  const std::vector<Eigen::Index> lengths = component_lengths(a.front(), components_.size());
+  for (const auto* set : {&a, &b})
+    for (const ConstVectorRef& v : *set)
+      if (component_lengths(v, components_.size()) != lengths) return Descriptor::distances(a, b, out);
+  const std::size_t pairs = a.size() * b.size();
+  std::vector<std::vector<double>> parts(components_.size(), std::vector<double>(pairs));
+  Eigen::Index offset = 1 + static_cast<Eigen::Index>(components_.size());
+  for (std::size_t k = 0; k < components_.size(); ++k) {
+    std::vector<ConstVectorRef> a_k, b_k;
+    for (const ConstVectorRef& v : a) a_k.emplace_back(v.segment(offset, lengths[k]));
+    for (const ConstVectorRef& v : b) b_k.emplace_back(v.segment(offset, lengths[k]));
+    components_[k]->distances(a_k, b_k, parts[k].data());
+    offset += lengths[k];
+  }
+  std::vector<double> values(components_.size());
+  for (std::size_t pair = 0; pair < pairs; ++pair) {
+    for (std::size_t k = 0; k < components_.size(); ++k) values[k] = parts[k][pair];
+    out[pair] = fused_distance(weights_, values);
+  }
+}
+
 bool FusedDescriptor::has_distance_bound() const {
   for (const auto& component : components_)
     if (component->has_distance_bound()) return true;

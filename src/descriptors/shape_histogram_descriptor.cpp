@@ -91,6 +91,13 @@ double ShapeHistogram::distance(ConstVectorRef a, ConstVectorRef b) const {
   return Descriptor::distance(a, b);
 }
 
+void ShapeHistogram::distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b,
+                               double* out) const {
+  if (partition_ == HistogramPartition::spherical_rotation)
+    return rotation_histogram_distances(a, b, params_.bins, params_.search, metric(), out);
+  Descriptor::distances(a, b, out);
+}
+
 bool ShapeHistogram::has_distance_bound() const {
   return partition_ == HistogramPartition::spherical_rotation && metric() == Metric::L2;
 }

@@ -145,6 +145,49 @@ double rotation_histogram_distance(ConstVectorRef a, ConstVectorRef b,
   return metric == Metric::L2 ? std::sqrt(std::max(0.0, best)) : best;
 }
 
+void rotation_histogram_distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b,
+                                  const SphericalBinParameters& bins, const RotationSearchParameters& search,
+                                  Metric metric, double* out) {
+  const std::size_t na = a.size(), nb = b.size();
+  if (metric != Metric::L2 || search.brute_force) {
+    for (std::size_t i = 0; i < na; ++i)
+      for (std::size_t j = 0; j < nb; ++j) out[i * nb + j] = rotation_histogram_distance(a[i], b[j], bins, search, metric);
+    return;
+  }
+  const RotationHistogramLayout layout = rotation_layout(bins, search);
+  for (const auto* set : {&a, &b})
+    for (const ConstVectorRef& v : *set)
+      if (v.size() != layout.total_size())
+        throw NumericalError("rotation-searched histogram: a descriptor vector of size " + std::to_string(v.size()) +
+                             " does not match the parameters (size " + std::to_string(layout.total_size()) + ")");
+  const AzimuthRotationSearch& fft = search_for(layout);
+  const auto tilts = static_cast<std::size_t>(layout.tilts);
+  // Every tilt's query of one set against the other set's targets: [vector][tilt][other vector].
+  const auto measure = [&](const std::vector<ConstVectorRef>& queries_of, const std::vector<ConstVectorRef>& targets_of,
+                           std::vector<double>& d2) {
+    std::vector<const double*> queries, targets;
+    for (const ConstVectorRef& v : queries_of)
+      for (std::size_t t = 0; t < tilts; ++t)
+        queries.push_back(v.data() + layout.query_offset + static_cast<Eigen::Index>(t) * layout.query_size);
+    for (const ConstVectorRef& v : targets_of) targets.push_back(v.data() + layout.target_offset);
+    d2.resize(queries.size() * targets.size());
+    fft.min_squared_distances(queries.data(), static_cast<int>(queries.size()), targets.data(),
+                              static_cast<int>(targets.size()), d2.data());
+  };
+  std::vector<double> ab, ba;
+  measure(a, b, ab);  // ab[(i tilts + t) nb + j]
+  measure(b, a, ba);  // ba[(j tilts + t) na + i]
+  for (std::size_t i = 0; i < na; ++i)
+    for (std::size_t j = 0; j < nb; ++j) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t t = 0; t < tilts; ++t) {
+        best = std::min(best, ab[(i * tilts + t) * nb + j]);
+        best = std::min(best, ba[(j * tilts + t) * na + i]);
+      }
+      out[i * nb + j] = std::sqrt(best);
+    }
+}
+
 Eigen::VectorXd rotation_histogram_bound_key(ConstVectorRef vector, const SphericalBinParameters& bins,
                                              const RotationSearchParameters& search) {
   const RotationHistogramLayout layout = rotation_layout(bins, search);

@@ -425,6 +425,8 @@ class SimilarityAccumulator {
  private:
   /// Rows measured together at most, and the share of the vector budget their vectors may take.
   static constexpr std::size_t max_pending_rows = 64;
+  /// Pairs measured by one Descriptor::distances call: later rows x earlier rows.
+  static constexpr std::size_t tile_rows = 8, tile_columns = 16;
   double pending_budget() const { return config_.dense_vector_memory_bytes / 8.0; }
   /// Whether measured rows past the budget are read back from the feature tables (else all are held).
   bool reads_back() const {
@@ -473,14 +475,29 @@ class SimilarityAccumulator {
       const std::size_t first = earlier.size();  // the first pending row
       std::vector<std::vector<float>> rows(pending);
       for (std::size_t p = 0; p < pending; ++p) rows[p].assign(first + p, nan);
-      // Pairs (pending p, earlier rows [begin, end)), the earlier vectors given by `vector`.
+      // Pending rows [p_begin, p_end) against earlier rows [j_begin, j_end), whose vectors
+      // `vector` gives: one Descriptor::distances call for the described ones.
+      const auto measure_tile = [&](std::size_t p_begin, std::size_t p_end, std::size_t j_begin, std::size_t j_end,
+                                    const auto& vector) {
+        std::vector<ConstVectorRef> a, b;
+        std::vector<std::size_t> a_rows, b_rows;
+        for (std::size_t p = p_begin; p < p_end; ++p)
+          if (pending_[p][d].size() > 0) a.emplace_back(pending_[p][d]), a_rows.push_back(p);
+        for (std::size_t j = j_begin; j < j_end; ++j)
+          if (const Eigen::VectorXd& other = vector(j); other.size() > 0) b.emplace_back(other), b_rows.push_back(j);
+        if (a.empty() || b.empty()) return;
+        std::vector<double> out(a.size() * b.size());
+        descriptor.distances(a, b, out.data());
+        for (std::size_t i = 0; i < a.size(); ++i)
+          for (std::size_t k = 0; k < b.size(); ++k) rows[a_rows[i]][b_rows[k]] = static_cast<float>(out[i * b.size() + k]);
+      };
+      // Pairs (pending p, earlier rows [begin, end)) in tiles of tile_rows x tile_columns.
       const auto measure = [&](std::size_t begin, std::size_t end, const auto& vector) {
-        const std::size_t width = end - begin;
-        tbb::parallel_for(std::size_t{0}, pending * width, [&](std::size_t pair) {
-          const std::size_t p = pair / width, j = begin + pair % width;
-          const Eigen::VectorXd& current = pending_[p][d];
-          const Eigen::VectorXd& other = vector(j);
-          if (current.size() > 0 && other.size() > 0) rows[p][j] = static_cast<float>(descriptor.distance(current, other));
+        const std::size_t tiles_p = (pending + tile_rows - 1) / tile_rows;
+        const std::size_t tiles_j = (end - begin + tile_columns - 1) / tile_columns;
+        tbb::parallel_for(std::size_t{0}, tiles_p * tiles_j, [&](std::size_t tile) {
+          const std::size_t p = tile / tiles_j * tile_rows, j = begin + tile % tiles_j * tile_columns;
+          measure_tile(p, std::min(pending, p + tile_rows), j, std::min(end, j + tile_columns), vector);
         });
       };
       // The rows held in memory, then the rest read back a chunk at a time.
@@ -500,12 +517,9 @@ class SimilarityAccumulator {
         measure(begin, end, [&](std::size_t j) -> const Eigen::VectorXd& { return read[j - begin]; });
       }
       read = {};
-      // Among the pending rows.
-      tbb::parallel_for(std::size_t{0}, pending * pending, [&](std::size_t pair) {
-        const std::size_t p = pair / pending, q = pair % pending;
-        const Eigen::VectorXd &current = pending_[p][d], &other = pending_[q][d];
-        if (q < p && current.size() > 0 && other.size() > 0)
-          rows[p][first + q] = static_cast<float>(descriptor.distance(current, other));
+      // Among the pending rows: p against the pending rows before it.
+      tbb::parallel_for(std::size_t{1}, pending, [&](std::size_t p) {
+        measure_tile(p, p + 1, first, first + p, [&](std::size_t j) -> const Eigen::VectorXd& { return pending_[j - first][d]; });
       });
       for (std::size_t p = 0; p < pending; ++p) rows_[d].push_back(std::move(rows[p]));
     }

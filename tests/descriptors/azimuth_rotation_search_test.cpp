@@ -29,7 +29,7 @@ TEST_CASE("FFT rotation search finds the same minimum as trying every shift, on 
   // The paper's layout (10 shells x 20 polar bins, 40 azimuth bins of 9 degrees, 1 degree shifts:
   // 360 shifts) and small odd ones.
   for (const Layout layout :
-       {Layout{200, 40, 9}, Layout{3, 8, 5}, Layout{5, 7, 3}, Layout{1, 1, 12}, Layout{4, 6, 1}}) {
+       {Layout{200, 40, 9}, Layout{3, 8, 5}, Layout{3, 16, 1}, Layout{5, 7, 3}, Layout{1, 1, 12}, Layout{4, 6, 1}}) {
     INFO(layout.rings << " rings, " << layout.coarse << " coarse bins x " << layout.per);
     const AzimuthRotationSearch search(layout.rings, layout.coarse, layout.per);
     const std::size_t fine_size = static_cast<std::size_t>(layout.rings) * search.fine_bins();
@@ -59,6 +59,47 @@ TEST_CASE("FFT rotation search finds the same minimum as trying every shift, on 
       search.coarse_from_query(query.data(), coarse_back.data());
       for (std::size_t k = 0; k < fine_size; ++k) CHECK(fine_back[k] == Approx(fine[k]).margin(1e-15));
       for (std::size_t k = 0; k < coarse_size; ++k) CHECK(coarse_back[k] == Approx(coarse[k]).margin(1e-15));
+    }
+  }
+}
+
+TEST_CASE("measuring many pairs at once gives each pair's minimum bit for bit") {
+  // Register-sized chunks of the coarse bins (40, 16, 8), a last chunk past the stored
+  // frequencies that reads into the norms (40 x 9) or from a padded copy (16 x 1), and bin counts
+  // that are no multiple of a chunk (7, 6); odd numbers of queries, so that a group is partial.
+  for (const Layout layout :
+       {Layout{200, 40, 9}, Layout{3, 16, 1}, Layout{4, 8, 5}, Layout{5, 7, 3}, Layout{4, 6, 1}, Layout{2, 40, 18}}) {
+    INFO(layout.rings << " rings, " << layout.coarse << " coarse bins x " << layout.per);
+    const AzimuthRotationSearch search(layout.rings, layout.coarse, layout.per);
+    Rng rng(static_cast<std::uint64_t>(layout.rings * 31 + layout.coarse));
+    const std::size_t fine_size = static_cast<std::size_t>(layout.rings) * search.fine_bins();
+    const std::size_t coarse_size = static_cast<std::size_t>(layout.rings) * layout.coarse;
+    // Each array exactly as long as its data, so that reading past it would be a fault under ASan.
+    std::vector<std::vector<double>> targets(4), queries(5);
+    for (auto& target : targets) {
+      target.resize(static_cast<std::size_t>(search.target_size()));
+      search.make_target(random_histogram(rng, fine_size).data(), target.data());
+    }
+    for (auto& query : queries) {
+      query.resize(static_cast<std::size_t>(search.query_size()));
+      search.make_query(random_histogram(rng, coarse_size).data(), query.data());
+    }
+    std::vector<const double*> t, q;
+    for (const auto& target : targets) t.push_back(target.data());
+    for (const auto& query : queries) q.push_back(query.data());
+    for (const int count : {1, 2, 5}) {
+      std::vector<double> together(static_cast<std::size_t>(count) * t.size());
+      search.min_squared_distances(q.data(), count, t.data(), static_cast<int>(t.size()), together.data());
+      for (int i = 0; i < count; ++i)
+        for (std::size_t j = 0; j < t.size(); ++j) {
+          INFO("query " << i << " of " << count << ", target " << j);
+          const double alone = search.min_squared_distance(q[static_cast<std::size_t>(i)], t[j]);
+          CHECK(together[static_cast<std::size_t>(i) * t.size() + j] == alone);
+          std::vector<double> coarse(coarse_size), fine(fine_size);
+          search.coarse_from_query(q[static_cast<std::size_t>(i)], coarse.data());
+          search.fine_from_target(t[j], fine.data());
+          CHECK(alone == Approx(search.min_squared_distance_brute_force(coarse.data(), fine.data())).epsilon(1e-9).margin(1e-15));
+        }
     }
   }
 }

@@ -248,3 +248,33 @@ TEST_CASE("the spherical binner finds the bins of the acos and atan2 definition"
       CHECK(binner.bin(p) == grid.bin(p, identity));
   }
 }
+
+TEST_CASE("rotation-searched distances of many pairs at once are each pair's distance bit for bit") {
+  const TriangleSoup shape = test::tripod_in_general_position();
+  // With tilts (each a query of its own) and without, and a metric that tries every shift.
+  for (const char* tilt : {"0", "10"}) {
+    const auto descriptor =
+        with("surface-spherical-rotation", {{"samples", "20000"}, {"tilt_max", tilt}, {"tilt_step", "5"}});
+    std::vector<Eigen::VectorXd> vectors;
+    for (int k = 0; k < 5; ++k)
+      vectors.push_back(in_run(*descriptor,
+                               transformed(test::tripod_in_general_position(1.0 + 0.1 * k),
+                                           test::rotation_about(1, 17.0 * k), Eigen::Vector3d::Zero()),
+                               shape));
+    for (const char* metric : {"l2", "l1"}) {
+      if (std::string(metric) == "l1" && std::string(tilt) != "0") continue;  // every shift of 13 tilts: slow
+      INFO("tilt_max " << tilt << ", metric " << metric);
+      descriptor->set_metric(parse_metric(metric));
+      const std::vector<ConstVectorRef> a = {vectors[0], vectors[1], vectors[2]}, b = {vectors[3], vectors[4]};
+      std::vector<double> out(a.size() * b.size());
+      descriptor->distances(a, b, out.data());
+      for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t j = 0; j < b.size(); ++j) CHECK(out[i * b.size() + j] == descriptor->distance(a[i], b[j]));
+      CHECK(out[0] > 0.0);
+    }
+  }
+  const auto descriptor = with("surface-spherical-rotation", {{"samples", "2000"}});
+  const Eigen::VectorXd short_vector = Eigen::VectorXd::Zero(10), good = in_run(*descriptor, shape, shape);
+  std::vector<double> out(1);
+  CHECK_THROWS_AS(descriptor->distances({ConstVectorRef(good)}, {ConstVectorRef(short_vector)}, out.data()), NumericalError);
+}

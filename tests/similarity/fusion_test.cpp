@@ -2,8 +2,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>
+
 #include "seqsim/core/error.hpp"
 #include "seqsim/descriptors/fused_descriptor.hpp"
+#include "seqsim/descriptors/frame_context.hpp"
+#include "seqsim/geometry/primitives.hpp"
 #include "test_support.hpp"
 
 using namespace seqsim;
@@ -103,4 +107,31 @@ TEST_CASE("the built-in weights make a fused descriptor of registered components
   CHECK(weights.training_runs.size() == 4);
   CHECK(weights.leave_one_run_out.size() == 4);
   CHECK(fused.parameters().front().value == "built-in");
+}
+
+TEST_CASE("fused distances of many pairs at once are each pair's distance bit for bit") {
+  const FusedDescriptor fused;  // the built-in components, a rotation-searched histogram among them
+  const TriangleSoup first = box(Eigen::Vector3d(1.0, 2.0, 0.5));
+  const auto run = RunContext::from_first_frame(first, Axis::Y);
+  std::vector<Eigen::VectorXd> vectors;
+  for (int k = 0; k < 4; ++k) {
+    const TriangleSoup mesh =
+        transformed(box(Eigen::Vector3d(1.0 + 0.1 * k, 2.0, 0.5)), Eigen::AngleAxisd(0.3 * k, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                    Eigen::Vector3d::Zero());
+    vectors.push_back(fused.compute(FrameContext(mesh, k, 1, run)));
+  }
+  const std::vector<ConstVectorRef> a = {vectors[0], vectors[1]}, b = {vectors[2], vectors[3], vectors[0]};
+  std::vector<double> out(a.size() * b.size());
+  fused.distances(a, b, out.data());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      INFO(i << ", " << j);
+      CHECK(out[i * b.size() + j] == fused.distance(a[i], b[j]));
+    }
+  CHECK(out[2] < 1e-3 * out[0]);  // vector 0 against itself: 0 but for rounding
+  CHECK(out[0] > 0.0);
+  // A vector whose components have other lengths is refused as distance() refuses it.
+  Eigen::VectorXd other = vectors[1];
+  other[1] -= 1.0;
+  CHECK_THROWS_AS(fused.distances({ConstVectorRef(vectors[0])}, {ConstVectorRef(other)}, out.data()), NumericalError);
 }

@@ -51,6 +51,12 @@ class AzimuthRotationSearch {
   /// min over shifts s in [0, Nf) of || C_query - R F_target,s ||^2 by FFT cross-correlation;
   /// the minimising shift goes to \p best_shift when given.
   double min_squared_distance(const double* query, const double* target, int* best_shift = nullptr) const;
+  /// min_squared_distance() of every query against every target, into
+  /// out[q * target_count + t]: the same numbers, bit for bit, as one call per pair, in less
+  /// time: each target's spectra are read once for two queries, and the accumulators stay in
+  /// registers while the rings go by.
+  void min_squared_distances(const double* const* queries, int query_count, const double* const* targets,
+                             int target_count, double* out) const;
 
   /// The same minimum by trying all Nf shifts one by one on the histograms themselves (the
   /// paper's loop; re-binning through cyclic window sums): the reference for tests and benchmarks.
@@ -96,6 +102,15 @@ class AzimuthRotationSearch {
   void coarse_from_query(const double* query, double* coarse) const;
 
  private:
+  /// half_ rounded up to whole vector registers.
+  Eigen::Index padded_half() const;
+  /// The cross spectra sum_rings DFT_M(C_q)[k mod M] conj(DFT(F)[k]), k < half_, of \p count
+  /// queries against one target into \p x: per query, padded_half() real parts, then as many
+  /// imaginary parts.
+  void cross_spectra(const double* const* queries, int count, const double* target, double* x) const;
+  /// min over shifts of || C - R F_s ||^2 from one pair's cross spectrum (as cross_spectra wrote it).
+  double minimum_from_cross_spectrum(const double* x, const double* query, const double* target, int* best_shift) const;
+
   int rings_, coarse_, per_, fine_, half_;  // half_ = Nf/2 + 1 stored frequencies
   int low_;                                 // frequencies the bound keeps phases of
   Eigen::MatrixXd shift_cos_, shift_sin_;   // M x low_: cos and sin of 2 pi k m / M, k = 1 .. low_

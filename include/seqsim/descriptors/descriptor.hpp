@@ -68,6 +68,10 @@ class Descriptor {
   /// Distance between two descriptor vectors; the selected metric unless overridden
   /// (rotation-search descriptors compare up to rotation).
   virtual double distance(ConstVectorRef a, ConstVectorRef b) const;
+  /// distance(a[i], b[j]) for every i, j into out[i * b.size() + j]: the same numbers, bit for
+  /// bit. One call per pair unless overridden by a descriptor that measures many pairs faster
+  /// together (the rotation-searched histograms, and fused through them). No vector is empty.
+  virtual void distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b, double* out) const;
 
   /// Whether distance_lower_bound() exists for the current parameters and metric: an exact
   /// nearest-neighbour search (--neighbors) then evaluates distance() only for pairs whose bound

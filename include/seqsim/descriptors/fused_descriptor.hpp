@@ -40,6 +40,8 @@ class FusedDescriptor : public DescriptorWithParameters<FusedParameters> {
 
   Eigen::VectorXd compute(const FrameContext& frame) const override;
   double distance(ConstVectorRef a, ConstVectorRef b) const override;
+  /// Each component's distances of the pairs together (Descriptor::distances), then summed as distance() sums them.
+  void distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b, double* out) const override;
   /// When some component has a bound: sum_k w_k b_k / s_k, b_k the component's bound where it
   /// has one, else its distance (the key then holds the component's vector itself).
   bool has_distance_bound() const override;

@@ -66,6 +66,7 @@ class ShapeHistogram final : public DescriptorWithParameters<ShapeHistogramParam
   Eigen::VectorXd compute(const FrameContext& frame) const override;
   /// The rotation partition compares up to rotation about the up axis; the others by the metric.
   double distance(ConstVectorRef a, ConstVectorRef b) const override;
+  void distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b, double* out) const override;
   /// The rotation partition under L2: the DFT-magnitude bound (azimuth_rotation_search.hpp).
   bool has_distance_bound() const override;
   Eigen::VectorXd distance_bound_key(ConstVectorRef vector) const override;

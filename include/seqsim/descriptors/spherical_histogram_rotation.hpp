@@ -69,6 +69,14 @@ double rotation_histogram_distance(ConstVectorRef a, ConstVectorRef b,
                                    const SphericalBinParameters& bins, const RotationSearchParameters& search,
                                    Metric metric);
 
+/// rotation_histogram_distance(a[i], b[j], ...) for every i, j into out[i * b.size() + j], the
+/// same numbers bit for bit; L2 by FFT measures the pairs together
+/// (AzimuthRotationSearch::min_squared_distances), any other case one pair at a time.
+/// \throw NumericalError when a vector does not have the layout's size.
+void rotation_histogram_distances(const std::vector<ConstVectorRef>& a, const std::vector<ConstVectorRef>& b,
+                                  const SphericalBinParameters& bins, const RotationSearchParameters& search,
+                                  Metric metric, double* out);
+
 /// The bound key of such a vector (AzimuthRotationSearch::make_bound_key over its queries).
 /// \throw NumericalError when the vector does not have the layout's size.
 Eigen::VectorXd rotation_histogram_bound_key(ConstVectorRef vector, const SphericalBinParameters& bins,
