@@ -124,6 +124,11 @@ Eigen::Index SphericalGrid::bin(const Eigen::Vector3d& d, const SphericalAxes& a
 
 SphericalBinner::SphericalBinner(const SphericalGrid& grid) : grid_(grid) {
   for (int k = 1; k < grid.polar_bins; ++k) polar_edges_.push_back(std::cos(k * M_PI / grid.polar_bins));
+  for (int c = 0; c < polar_cells; ++c) {
+    const double upper = -1.0 + 2.0 * (c + 1) / polar_cells;
+    polar_start_.push_back(static_cast<int>(std::count_if(polar_edges_.begin(), polar_edges_.end(),
+                                                          [upper](double edge) { return edge >= upper; })));
+  }
   for (int k = 0; k <= grid.azimuth_bins; ++k) {
     const double angle = 2.0 * M_PI * k / grid.azimuth_bins;
     edge_x_.push_back(k == grid.azimuth_bins ? 1.0 : std::cos(angle));
@@ -135,11 +140,14 @@ Eigen::Index SphericalBinner::bin(const Eigen::Vector3d& p) const {
   const double r = p.norm();
   if (!(r > 0.0)) return 0;
   const int shell = clamped_bin(r, grid_.outer_radius, grid_.shells);
-  // acos is decreasing: the polar bin counts the edges whose cosine is at least p_z / r.
+  // acos is decreasing: the polar bin counts the edges whose cosine is at least p_z / r. From a
+  // table's count for z's cell, corrected by the edges next to it either way: exact whatever
+  // the rounding of the cell (and without a binary search's unpredictable branches).
   const double z = std::clamp(p[2] / r, -1.0, 1.0);
-  const int polar = static_cast<int>(
-      std::upper_bound(polar_edges_.begin(), polar_edges_.end(), z, [](double v, double edge) { return v > edge; }) -
-      polar_edges_.begin());
+  const int edges = static_cast<int>(polar_edges_.size());
+  int polar = polar_start_[static_cast<std::size_t>(std::clamp(static_cast<int>((z + 1.0) * (0.5 * polar_cells)), 0, polar_cells - 1))];
+  while (polar < edges && polar_edges_[static_cast<std::size_t>(polar)] >= z) ++polar;
+  while (polar > 0 && polar_edges_[static_cast<std::size_t>(polar - 1)] < z) --polar;
   const int n = grid_.azimuth_bins;
   const double x = p[0], y = p[1];
   if (x == 0.0 && y == 0.0) return grid_.index(shell, polar, 0);  // atan2(0, 0) = 0

@@ -229,8 +229,10 @@ TEST_CASE("spherical histogram parameters are checked") {
 
 TEST_CASE("the spherical binner finds the bins of the acos and atan2 definition") {
   Rng rng(derive_seed(11, 0, 3));
+  // 180 polar bins: several edges share a cell of the binner's table near the poles.
   for (const SphericalGrid grid : {SphericalGrid{10, 20, 40, 1.0}, SphericalGrid{10, 20, 360, 1.0},
-                                   SphericalGrid{3, 1, 2, 1.0}, SphericalGrid{4, 7, 3, 2.0}}) {
+                                   SphericalGrid{3, 1, 2, 1.0}, SphericalGrid{4, 7, 3, 2.0},
+                                   SphericalGrid{2, 180, 360, 1.0}}) {
     const SphericalBinner binner(grid);
     const SphericalAxes identity = SphericalAxes::Identity();
     int mismatches = 0;

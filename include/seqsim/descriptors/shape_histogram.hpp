@@ -114,6 +114,10 @@ class SphericalBinner {
  private:
   SphericalGrid grid_;
   std::vector<double> polar_edges_;  ///< cos(k pi / polar_bins), k = 1 .. polar_bins - 1, decreasing
+  /// For cell c of [-1, 1] cut into polar_cells equal cells: the edges at or above the cell's
+  /// upper end, where the search for a z in the cell starts (usually the answer).
+  std::vector<int> polar_start_;
+  static constexpr int polar_cells = 1024;
   std::vector<double> edge_x_, edge_y_;  ///< azimuth edge k at angle 2 pi k / azimuth_bins, k = 0 .. azimuth_bins
 };
 
