@@ -307,6 +307,11 @@ class SpectralDescriptor final : public DescriptorWithParameters<SpectralParamet
     return super_vector(gmm, moments, s, p.sv_normalize != 0);
   }
 
+  /// The run's dictionary (and so the first frame's eigenbasis and signature).
+  void prepare_run(const FrameContext& first) const override {
+    if (E != SpectralEncoding::Moments && !dictionary_) run_dictionary(first, O, S, this->params_);
+  }
+
   void set_dictionary(std::shared_ptr<const GaussianMixture> dictionary) override { dictionary_ = std::move(dictionary); }
   std::string vector_key() const override { return dictionary_ ? std::string() : Descriptor::vector_key(); }
   std::shared_ptr<const GaussianMixture> dictionary() const override { return dictionary_; }

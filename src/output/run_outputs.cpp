@@ -177,6 +177,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"timings",
            {{"wall_seconds", result.wall_seconds},
             {"similarity_seconds", result.similarity_seconds},
+            {"preparation_seconds", result.preparation_seconds},
             {"read_ms_total", read_ms}}},
           {"clips", clips},
           {"descriptors", descriptors},

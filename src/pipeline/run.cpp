@@ -24,6 +24,16 @@
 namespace seqsim {
 namespace run_stages {
 
+void prepare_run(const RunConfig& config, const RunContext& run) {
+  tbb::parallel_for(std::size_t{0}, config.descriptors.size(), [&](std::size_t d) {
+    try {
+      config.descriptors[d]->prepare_run(run.first_frame());
+    } catch (const std::exception&) {
+      // The descriptor meets the same error when it describes a frame, and reports it there.
+    }
+  });
+}
+
 void compute_descriptors(FrameWork& work, const RunConfig& config, bool bound_keys) {
   const std::size_t count = config.descriptors.size();
   work.record.descriptor_milliseconds.assign(count, 0.0);
@@ -175,6 +185,7 @@ RunResult run_sequence(const RunConfig& config) {
   result.reference = source.reference();
   result.reference_frame = source.reference_frame();
   result.frames_already_in_run = source.skipped();
+  result.preparation_seconds = source.preparation_seconds();
   result.interrupted = config.stop_requested && config.stop_requested->load();
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;

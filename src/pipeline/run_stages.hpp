@@ -45,6 +45,10 @@ struct FrameWork {
 };
 using FramePtr = std::shared_ptr<FrameWork>;
 
+/// Every descriptor's Descriptor::prepare_run on \p run's first frame, in parallel (their errors
+/// ignored: compute() reports them for the frame).
+void prepare_run(const RunConfig& config, const RunContext& run);
+
 /// Serial reader state: where paths come from and the run's reference length.
 class FrameSource {
  public:
@@ -124,11 +128,22 @@ class FrameSource {
         if (!run_) {
           run_ = RunContext::from_first_frame(loaded.mesh, config_.up_axis);
           reference_frame_ = static_cast<long>(index);
+          created_run_ = true;
         }
       }
       work->run = run_;
       work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
       work->record.status = FrameStatus::Ok;
+      if (!prepared_ && created_run_) {
+        // Before any frame is described (this is the first to read), so that every thread makes
+        // the run-level products at once instead of one thread while the others wait for them.
+        prepared_ = true;
+        work->record.read_milliseconds = milliseconds_since(start);
+        const auto prepare_start = Clock::now();
+        prepare_run(config_, *run_);
+        preparation_seconds_ = milliseconds_since(prepare_start) / 1000.0;
+        return work;
+      }
     } catch (const Error& error) {
       work->record.status = FrameStatus::Failed;
       work->record.message = error.what();  // names the file (and line) already
@@ -145,6 +160,9 @@ class FrameSource {
   }
 
   RunReference reference() const { return run_ ? run_->reference() : RunReference{}; }
+  /// Wall time of the run-level preparation from the first frame (prepare_run), 0 when this
+  /// source did not make the run (a share of a distributed run).
+  double preparation_seconds() const { return preparation_seconds_; }
   long reference_frame() const { return reference_frame_; }
   std::size_t skipped() const { return skipped_; }
 
@@ -155,6 +173,8 @@ class FrameSource {
   std::shared_ptr<const RunContext> run_;
   long reference_frame_ = -1;
   std::size_t skipped_ = 0;
+  bool created_run_ = false, prepared_ = false;
+  double preparation_seconds_ = 0.0;
 };
 
 /// Whether the describing stage computes bound keys: for the exact neighbour search, which

@@ -156,6 +156,23 @@ TEST_CASE("the dictionary comes from the run's first frame and an explicit one r
   CHECK_THROWS_AS(learn_spectral_dictionary(*small("lbo-hks-moments"), {first}), OptionError);
 }
 
+TEST_CASE("preparing the run makes the first frame's dictionary, and the vectors do not change") {
+  const TriangleSoup first = bumpy(0.0), second = bumpy(0.7);
+  for (const std::string name : {"klbo-iwks-fv", "lbo-sihks-sv", "lbo-wks-moments"}) {
+    INFO(name);
+    const auto d = small(name);
+    const auto prepared = RunContext::from_first_frame(first), unprepared = RunContext::from_first_frame(first);
+    d->prepare_run(prepared->first_frame());
+    // An encoding's dictionary is made; the moments need none.
+    CHECK(prepared->made_products<GaussianMixture>().size() == (name.find("moments") == std::string::npos ? 1u : 0u));
+    CHECK(unprepared->made_products<GaussianMixture>().empty());
+    const Eigen::VectorXd a = d->compute(FrameContext(second, 1, 5, prepared));
+    const Eigen::VectorXd b = d->compute(FrameContext(second, 1, 5, unprepared));
+    CHECK(a == b);
+    CHECK(prepared->made_products<GaussianMixture>().size() == unprepared->made_products<GaussianMixture>().size());
+  }
+}
+
 TEST_CASE("dictionaries learned together equal those learned one by one, and refuse the moments") {
   const std::vector<TriangleSoup> meshes = {bumpy(0.3, 2), bumpy(0.9, 2), bumpy(1.5, 2)};
   const auto a = small("klbo-iwks-fv"), b = small("lbo-sihks-sv"), c = small("klbo-wks-sv");

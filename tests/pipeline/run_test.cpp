@@ -271,3 +271,44 @@ TEST_CASE("a dense run that reads earlier vectors back past its budget has the s
     CHECK(read_back.rows_read_back[1] == (rows_held > 5.0 ? 0u : 1u));
   }
 }
+
+namespace {
+
+/// Counts its preparations and fails them, as a descriptor whose run-level product cannot be made.
+class PreparingDescriptor : public DescriptorWithParameters<PickyParameters> {
+ public:
+  PreparingDescriptor() : DescriptorWithParameters(PickyParameters{1 << 30}, Metric::L1) {}
+  std::string_view name() const override { return "preparing"; }
+  std::string_view summary() const override { return "area, after a failed preparation"; }
+  std::string_view citation() const override { return "a test"; }
+  Metric default_metric() const override { return Metric::L1; }
+  Invariance invariance() const override { return {}; }
+  void prepare_run(const FrameContext& first) const override {
+    ++preparations;
+    prepared_area = first.total_area();
+    throw NumericalError("preparing: cannot prepare");
+  }
+  Eigen::VectorXd compute(const FrameContext& frame) const override {
+    return Eigen::VectorXd::Constant(1, frame.total_area());
+  }
+  mutable std::atomic<int> preparations{0};
+  mutable double prepared_area = 0.0;
+};
+
+}  // namespace
+
+TEST_CASE("the run prepares every descriptor once from its first frame that reads, and a failed preparation is ignored") {
+  const std::string dir = test::fresh_directory("run-prepare");
+  auto paths = test::write_breathing_sequence(dir, 4);
+  test::write_text(paths[0], "not a mesh\n");  // the run's first frame is the second file
+  RunConfig config = small_config(paths);
+  config.on_error = OnError::Skip;
+  const auto preparing = std::make_shared<PreparingDescriptor>();
+  config.descriptors.push_back(preparing);
+  const RunResult result = run_sequence(config);
+  CHECK(preparing->preparations == 1);
+  CHECK(preparing->prepared_area == Approx(result.frames[1].area));
+  CHECK(result.failed_frames == 1);
+  CHECK(result.descriptor_failed_frames.back() == 0);  // its frames are described all the same
+  CHECK(result.preparation_seconds >= 0.0);
+}

@@ -59,6 +59,13 @@ class Descriptor {
   /// thread count. \throw NumericalError when the frame admits no meaningful value.
   virtual Eigen::VectorXd compute(const FrameContext& frame) const = 0;
 
+  /// Makes the run-level products that compute() will ask for from the run's first frame
+  /// (\p first is RunContext::first_frame(): a spectral encoding's dictionary), so that a run can
+  /// make those of all its descriptors in parallel before it describes any frame. Optional: the
+  /// products are the same either way, and an error here is ignored (compute() meets it again and
+  /// reports it for the frame). Nothing unless overridden.
+  virtual void prepare_run(const FrameContext& first) const { (void)first; }
+
   /// What compute() depends on besides the frame: the name, the metric and every parameter's
   /// value. Empty for a descriptor that holds more than its parameters (an attached dictionary);
   /// its vectors are then never shared (frame_descriptor_vector). Two descriptors with one

@@ -198,6 +198,9 @@ struct RunResult {
   /// Wall time in the serial last stage: the distances to earlier frames, or the neighbour
   /// searches (which run parallel loops inside it).
   double similarity_seconds = 0.0;
+  /// Wall time of making the run-level products (dictionaries) from the first frame, in
+  /// parallel, before the frames are described (Descriptor::prepare_run).
+  double preparation_seconds = 0.0;
   int threads = 0;
   /// Processes that shared the run (run_sequence_distributed); threads are each one's.
   int processes = 1;
