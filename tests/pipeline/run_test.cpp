@@ -142,14 +142,22 @@ class PickyDescriptor : public DescriptorWithParameters<PickyParameters> {
   }
 };
 
+/// small_config over \p count breathing frames in a fresh directory \p name, frame
+/// \p small_frame a tetrahedron (4 faces), and the picky descriptor second: it describes that
+/// frame alone.
+RunConfig config_with_one_small_frame(const std::string& name, int count, int small_frame) {
+  auto paths = test::write_breathing_sequence(test::fresh_directory(name), count);
+  test::write_text(paths[static_cast<std::size_t>(small_frame)],
+                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  RunConfig config = small_config(paths);
+  config.descriptors.insert(config.descriptors.begin() + 1, std::make_shared<PickyDescriptor>(4));
+  return config;
+}
+
 }  // namespace
 
 TEST_CASE("a descriptor that cannot describe a frame leaves NaN in that row and column, the others go on") {
-  const std::string dir = test::fresh_directory("run-descriptor-failure");
-  auto paths = test::write_breathing_sequence(dir, 5);
-  test::write_text(paths[2], "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
-  RunConfig config = small_config(paths);
-  config.descriptors.insert(config.descriptors.begin() + 1, std::make_shared<PickyDescriptor>(4));
+  RunConfig config = config_with_one_small_frame("run-descriptor-failure", 5, 2);
   const RunResult result = run_sequence(config);  // on_error = fail: a descriptor's failure is not the frame's
   CHECK_FALSE(result.stopped_on_error);
   CHECK(result.failed_frames == 0);
@@ -185,11 +193,7 @@ TEST_CASE("a descriptor that cannot describe a frame leaves NaN in that row and 
 }
 
 TEST_CASE("feature rows streamed while the run goes make the same tables, NaN rows included") {
-  const std::string dir = test::fresh_directory("run-feature-rows");
-  auto paths = test::write_breathing_sequence(dir, 5);
-  test::write_text(paths[2], "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
-  RunConfig config = small_config(paths);
-  config.descriptors.insert(config.descriptors.begin() + 1, std::make_shared<PickyDescriptor>(4));
+  RunConfig config = config_with_one_small_frame("run-feature-rows", 5, 2);
   const RunResult held = run_sequence(config);
   CHECK(held.feature_dimensions == std::vector<Eigen::Index>{64, 2, 64, 10});
 
@@ -229,11 +233,7 @@ TEST_CASE("feature rows streamed while the run goes make the same tables, NaN ro
 }
 
 TEST_CASE("a dense run that reads earlier vectors back past its budget has the same matrices") {
-  const std::string dir = test::fresh_directory("run-dense-read-back");
-  auto paths = test::write_breathing_sequence(dir, 12);
-  test::write_text(paths[5], "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
-  RunConfig config = small_config(paths);
-  config.descriptors.insert(config.descriptors.begin() + 1, std::make_shared<PickyDescriptor>(4));
+  RunConfig config = config_with_one_small_frame("run-dense-read-back", 12, 5);
   const RunResult held = run_sequence(config);  // every vector in memory
   CHECK(held.rows_read_back == std::vector<std::size_t>(4, 0));
 
@@ -274,22 +274,16 @@ TEST_CASE("a dense run that reads earlier vectors back past its budget has the s
 
 namespace {
 
-/// Counts its preparations and fails them, as a descriptor whose run-level product cannot be made.
-class PreparingDescriptor : public DescriptorWithParameters<PickyParameters> {
+/// Counts its preparations and fails them, as a descriptor whose run-level product cannot be
+/// made; describes every frame.
+class PreparingDescriptor : public PickyDescriptor {
  public:
-  PreparingDescriptor() : DescriptorWithParameters(PickyParameters{1 << 30}, Metric::L1) {}
+  PreparingDescriptor() : PickyDescriptor(1 << 30) {}
   std::string_view name() const override { return "preparing"; }
-  std::string_view summary() const override { return "area, after a failed preparation"; }
-  std::string_view citation() const override { return "a test"; }
-  Metric default_metric() const override { return Metric::L1; }
-  Invariance invariance() const override { return {}; }
   void prepare_run(const FrameContext& first) const override {
     ++preparations;
     prepared_area = first.total_area();
     throw NumericalError("preparing: cannot prepare");
-  }
-  Eigen::VectorXd compute(const FrameContext& frame) const override {
-    return Eigen::VectorXd::Constant(1, frame.total_area());
   }
   mutable std::atomic<int> preparations{0};
   mutable double prepared_area = 0.0;
