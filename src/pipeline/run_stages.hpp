@@ -128,22 +128,12 @@ class FrameSource {
         if (!run_) {
           run_ = RunContext::from_first_frame(loaded.mesh, config_.up_axis);
           reference_frame_ = static_cast<long>(index);
-          created_run_ = true;
+          unprepared_ = true;
         }
       }
       work->run = run_;
       work->mesh = std::make_unique<TriangleSoup>(std::move(loaded.mesh));
       work->record.status = FrameStatus::Ok;
-      if (!prepared_ && created_run_) {
-        // Before any frame is described (this is the first to read), so that every thread makes
-        // the run-level products at once instead of one thread while the others wait for them.
-        prepared_ = true;
-        work->record.read_milliseconds = milliseconds_since(start);
-        const auto prepare_start = Clock::now();
-        prepare_run(config_, *run_);
-        preparation_seconds_ = milliseconds_since(prepare_start) / 1000.0;
-        return work;
-      }
     } catch (const Error& error) {
       work->record.status = FrameStatus::Failed;
       work->record.message = error.what();  // names the file (and line) already
@@ -156,6 +146,14 @@ class FrameSource {
       work->record.message = path + ": " + error.what();
     }
     work->record.read_milliseconds = milliseconds_since(start);
+    if (unprepared_) {
+      // Before any frame is described (this is the first to read), so that every thread makes
+      // the run-level products at once instead of one thread while the others wait for them.
+      unprepared_ = false;
+      const auto prepare_start = Clock::now();
+      prepare_run(config_, *run_);
+      preparation_seconds_ = milliseconds_since(prepare_start) / 1000.0;
+    }
     return work;
   }
 
@@ -173,7 +171,7 @@ class FrameSource {
   std::shared_ptr<const RunContext> run_;
   long reference_frame_ = -1;
   std::size_t skipped_ = 0;
-  bool created_run_ = false, prepared_ = false;
+  bool unprepared_ = false;  // this source made the run, whose preparation is still to do
   double preparation_seconds_ = 0.0;
 };
 
@@ -463,8 +461,7 @@ class SimilarityAccumulator {
         measured_.emplace_back();  // everything in memory
         continue;
       }
-      measured_.emplace_back(config_.dense_vector_memory_bytes,
-                             [read = config_.read_feature_row, d](std::size_t row, float* values) { read(d, row, values); });
+      measured_.emplace_back([read = config_.read_feature_row, d](std::size_t row, float* values) { read(d, row, values); });
     }
   }
   /// Whether the next measured row, whose vectors are \p vectors, is held in memory.

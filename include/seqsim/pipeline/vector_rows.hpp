@@ -28,6 +28,8 @@ class VectorRows {
   /// Rows in memory while their doubles come to at most \p memory_bytes together; later ones are
   /// read back through \p reader (when \p reader is empty, everything stays in memory).
   VectorRows(double memory_bytes, Reader reader) : budget_(memory_bytes), reader_(std::move(reader)) {}
+  /// Rows held as the caller decides (push_back(vector, hold)), the others read back through \p reader.
+  explicit VectorRows(Reader reader) : reader_(std::move(reader)) {}
   /// Every vector of \p vectors, in memory.
   explicit VectorRows(std::vector<Eigen::VectorXd> vectors);
 
