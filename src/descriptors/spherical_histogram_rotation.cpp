@@ -33,6 +33,13 @@ std::vector<std::pair<int, int>> tilt_grid(const RotationSearchParameters& searc
   return grid;
 }
 
+/// \throw NumericalError when a vector of \p size does not have \p layout's size.
+void check_vector_size(const RotationHistogramLayout& layout, Eigen::Index size) {
+  if (size != layout.total_size())
+    throw NumericalError("rotation-searched histogram: a descriptor vector of size " + std::to_string(size) +
+                         " does not match the parameters (size " + std::to_string(layout.total_size()) + ")");
+}
+
 const AzimuthRotationSearch& search_for(const RotationHistogramLayout& layout) {
   return azimuth_rotation_search(layout.rings, layout.coarse_bins, layout.fine_per_coarse);
 }
@@ -156,10 +163,7 @@ void rotation_histogram_distances(const std::vector<ConstVectorRef>& a, const st
   }
   const RotationHistogramLayout layout = rotation_layout(bins, search);
   for (const auto* set : {&a, &b})
-    for (const ConstVectorRef& v : *set)
-      if (v.size() != layout.total_size())
-        throw NumericalError("rotation-searched histogram: a descriptor vector of size " + std::to_string(v.size()) +
-                             " does not match the parameters (size " + std::to_string(layout.total_size()) + ")");
+    for (const ConstVectorRef& v : *set) check_vector_size(layout, v.size());
   const AzimuthRotationSearch& fft = search_for(layout);
   const auto tilts = static_cast<std::size_t>(layout.tilts);
   // Every tilt's query of one set against the other set's targets: [vector][tilt][other vector].
@@ -191,9 +195,7 @@ void rotation_histogram_distances(const std::vector<ConstVectorRef>& a, const st
 Eigen::VectorXd rotation_histogram_bound_key(ConstVectorRef vector, const SphericalBinParameters& bins,
                                              const RotationSearchParameters& search) {
   const RotationHistogramLayout layout = rotation_layout(bins, search);
-  if (vector.size() != layout.total_size())
-    throw NumericalError("rotation-searched histogram: a descriptor vector of size " + std::to_string(vector.size()) +
-                         " does not match the parameters (size " + std::to_string(layout.total_size()) + ")");
+  check_vector_size(layout, vector.size());
   const AzimuthRotationSearch& fft = search_for(layout);
   std::vector<const double*> queries;
   for (int t = 0; t < layout.tilts; ++t)
