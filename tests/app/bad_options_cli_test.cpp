@@ -371,8 +371,14 @@ TEST_CASE("a run removes what killed runs left: their temporary files and matric
   for (const std::string& name : std::vector<std::string>{".d2.npy.tmp." + dead, ".seqsim-write-probe.tmp." + dead, ".frames.csv.tmp." + alive,
                                   "d1.npy", "d1.features.npy", "notes.txt", ".notes.tmp.x"})
     test::write_text(out + "/" + name, "left\n");
+  // A killed run's staging folder, with a file it had written, and a live process's.
+  fs::create_directory(out + "/.staging.tmp." + dead);
+  test::write_text(out + "/.staging.tmp." + dead + "/d2.npy", "left\n");
+  fs::create_directory(out + "/.staging.tmp." + alive);
   std::string log;
   REQUIRE(cli(frames + " -o " + out + " -q -d d2 --param d2.samples=20000", log) == 0);
+  CHECK_FALSE(fs::exists(out + "/.staging.tmp." + dead));
+  CHECK(fs::is_directory(out + "/.staging.tmp." + alive));
   CHECK_FALSE(fs::exists(out + "/.d2.npy.tmp." + dead));
   CHECK_FALSE(fs::exists(out + "/.seqsim-write-probe.tmp." + dead));
   CHECK_FALSE(fs::exists(out + "/d1.npy"));  // a descriptor's output name, and no run.json names it

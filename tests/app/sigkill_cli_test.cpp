@@ -7,7 +7,9 @@
 // ".<name>.tmp.<pid>" (AtomicFile's, or the output-directory probe ".seqsim-write-probe.tmp.<pid>")
 // whose pid is that of a killed run, and no reader opens it: eval, transitions, path and the
 // viewer read run.json, frames.csv, transitions.json and the files run.json names, never a
-// hidden file. A later run leaves such a file in place (it removes only outputs it knows by name).
+// hidden file. So is a killed run's staging folder, ".staging.tmp.<pid>", where a run writes its
+// matrices and transitions before it renames them into place: it holds only plain files. A later
+// run removes every such leftover of a process that no longer runs.
 
 #include <fcntl.h>
 #include <signal.h>
@@ -67,8 +69,13 @@ Outcome check_directory(const std::string& out, const std::set<pid_t>& killed) {
   for (const auto& entry : fs::directory_iterator(out)) {
     const std::string name = entry.path().filename().string();
     INFO(out << "/" << name);
-    REQUIRE(entry.is_regular_file());
     std::smatch match;
+    if (entry.is_directory() && std::regex_match(name, match, temporary) && name.rfind(".staging.tmp.", 0) == 0) {
+      CHECK(killed.count(static_cast<pid_t>(std::stol(match[1].str()))) == 1);
+      for (const auto& staged : fs::directory_iterator(entry.path())) CHECK(staged.is_regular_file());
+      continue;
+    }
+    REQUIRE(entry.is_regular_file());
     if (std::regex_match(name, match, temporary)) {
       CHECK(killed.count(static_cast<pid_t>(std::stol(match[1].str()))) == 1);
       continue;
@@ -167,4 +174,8 @@ TEST_CASE("a run killed with SIGKILL at random points leaves only complete files
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);
   CHECK(check_directory(out, killed) == Outcome::complete);
+  for (const auto& entry : fs::directory_iterator(out)) {  // the killed runs' leftovers are gone
+    INFO(entry.path().string());
+    CHECK(entry.path().filename().string()[0] != '.');
+  }
 }
