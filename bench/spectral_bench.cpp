@@ -48,7 +48,8 @@ void spectral_curvature(benchmark::State& state) {
 }
 BENCHMARK(spectral_curvature)->Unit(benchmark::kMillisecond);
 
-/// Args: k, factorisation (0 Eigen, 1 CHOLMOD), operator (0 LBO, 1 KLBO).
+/// Args: k, factorisation (0 Eigen, 1 CHOLMOD), operator (0 LBO, 1 KLBO), Lanczos (0 Spectra's,
+/// 1 seqsim's).
 void spectral_eigen_solve(benchmark::State& state) {
   const auto factorization = state.range(1) ? Factorization::Cholmod : Factorization::Eigen;
   if (factorization == Factorization::Cholmod && !have_cholmod()) {
@@ -60,7 +61,7 @@ void spectral_eigen_solve(benchmark::State& state) {
   if (state.range(2)) density = kinetic_density(principal_curvatures(bench_mesh()).mean, op.mass.sum());
   EigenSolveOptions options;
   options.eigenpairs = static_cast<int>(state.range(0));
-  options.method = EigenMethod::Sparse;
+  options.method = state.range(3) ? EigenMethod::Lanczos : EigenMethod::Sparse;
   options.factorization = factorization;
   EigenSolveReport report;
   for (auto _ : state) report = operator_eigenbasis(op, density, options).report;
@@ -68,11 +69,14 @@ void spectral_eigen_solve(benchmark::State& state) {
   state.counters["factor_s"] = report.factor_seconds;
   state.counters["restarts"] = report.iterations;
   state.counters["solves"] = report.operations;
+  state.counters["reorthogonalised"] = report.reorthogonalizations;
+  state.SetLabel(report.method);
 }
 BENCHMARK(spectral_eigen_solve)
-    ->ArgsProduct({{50, 100, 300}, {0, 1}, {0}})
-    ->Args({100, 1, 1})
-    ->Args({100, 0, 1})
+    ->ArgsProduct({{50, 100, 300}, {0, 1}, {0}, {0, 1}})
+    ->Args({100, 1, 1, 0})
+    ->Args({100, 0, 1, 0})
+    ->Args({100, 0, 1, 1})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 

@@ -407,6 +407,10 @@ const OperatorEigenbasis& frame_eigenbasis(const FrameContext& frame, SpectralOp
     const CotanLaplacian& laplacian = frame_laplacian(frame);
     EigenSolveOptions options;
     options.eigenpairs = eigenpairs;
+    // seqsim's Lanczos: the same eigenpairs as Spectra's to its tolerance, at about half the cost
+    // (docs/descriptors-spectral.md, "Measured"). The signatures square the eigenvectors, so the
+    // signs the solver picks do not matter.
+    options.method = EigenMethod::Lanczos;
     if (op == SpectralOperator::LBO) return operator_eigenbasis(laplacian, Eigen::VectorXd(), options);
     const Eigen::VectorXd density =
         kinetic_density(frame_curvatures(frame).mean, laplacian.mass.sum(), kinetic_epsilon);

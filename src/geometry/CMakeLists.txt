@@ -1,7 +1,7 @@
 # geometry: the triangle soup and what is computed on it (sampling, primitives, voxelization,
 # the ray scene, shape diameter, geodesic graph and centricity, Laplacian, curvature, the eigen
-# solver, normalisation, interpolation, decimation). vertex_kdtree.hpp is private: it includes
-# nanoflann, a private dependency.
+# solver and its Lanczos iteration, normalisation, interpolation, decimation). vertex_kdtree.hpp
+# is private: it includes nanoflann, a private dependency.
 target_sources(seqsim PRIVATE
   centricity.cpp
   curvature.cpp
@@ -9,6 +9,7 @@ target_sources(seqsim PRIVATE
   eigen_solver.cpp
   frame_normalization.cpp
   geodesic_graph.cpp
+  lanczos.cpp
   laplacian.cpp
   mean_value_coordinates.cpp
   primitives.cpp

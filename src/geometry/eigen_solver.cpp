@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 #ifdef SEQSIM_HAVE_CHOLMOD
@@ -15,6 +16,7 @@
 #endif
 
 #include "seqsim/core/error.hpp"
+#include "seqsim/geometry/lanczos.hpp"
 
 namespace seqsim {
 namespace {
@@ -167,6 +169,30 @@ Eigenpairs spectra_solve(ShiftInvertOperator<Solver>& op, DiagonalOperator& b_op
                        ", n = " + std::to_string(n) + ")");
 }
 
+/// seqsim's Lanczos (lanczos.hpp) on nev pairs; nothing when it does not converge.
+template <class Solver>
+std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const Eigen::VectorXd& B, Eigen::Index nev,
+                                        const EigenSolveOptions& options, EigenSolveReport& report) {
+  op.set_shift(report.shift);
+  Eigen::VectorXd scaled(B.size());
+  const LinearOperator apply = [&](const double* x, double* y) {
+    scaled = B.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, B.size()));
+    op.perform_op(scaled.data(), y);
+  };
+  LanczosOptions lanczos;
+  lanczos.wanted = nev;
+  lanczos.tolerance = options.tolerance;
+  LanczosResult result = lanczos_largest(apply, B, lanczos);
+  report.reorthogonalizations += result.reorthogonalizations;
+  // theta = 1 / (lambda - sigma) > 0, as W - sigma B is positive definite; largest first is
+  // lambda ascending.
+  if (!result.converged || !(result.values.minCoeff() > 0.0)) return std::nullopt;
+  Eigenpairs pairs;
+  pairs.values = (report.shift + result.values.array().inverse()).matrix();
+  pairs.vectors = std::move(result.vectors);
+  return pairs;
+}
+
 /// Single-vector Lanczos can converge to the wanted number of Ritz values while a copy of an
 /// exactly repeated eigenvalue (a symmetric mesh: a sphere's bands) is still missing, and return
 /// a later eigenvalue in its place. So more pairs than asked are computed, and the count below
@@ -176,7 +202,6 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
                         const char* factorization) {
   const Eigen::Index n = W.rows();
   EigenSolveReport report;
-  report.method = "spectra-shift-invert";
   report.factorization = factorization;
   report.shift = -options.relative_shift / B.sum();
   ShiftInvertOperator<Solver> op(W, B, report);
@@ -184,7 +209,11 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
   Eigen::Index margin = std::max<Eigen::Index>(8, k / 10);
   for (int attempt = 0;; ++attempt) {
     const Eigen::Index nev = std::min(k + margin, n - 1);
-    Eigenpairs pairs = spectra_solve(op, b_op, n, nev, options, report);
+    // seqsim's Lanczos on request, first; Spectra's when it does not converge and for the retries.
+    std::optional<Eigenpairs> fast;
+    if (options.method == EigenMethod::Lanczos && attempt == 0) fast = lanczos_solve(op, B, nev, options, report);
+    report.method = fast ? "lanczos-shift-invert" : "spectra-shift-invert";
+    Eigenpairs pairs = fast ? std::move(*fast) : spectra_solve(op, b_op, n, nev, options, report);
     // tau just above the k-th eigenvalue; every eigenvalue below it must have been found.
     const double kth = pairs.values[k - 1];
     const double tau = kth + 1e-6 * std::abs(kth) + 1e-9 * std::abs(pairs.values[nev - 1]);
@@ -227,7 +256,8 @@ Eigenpairs smallest_eigenpairs(const SparseMatrix& W, const Eigen::VectorXd& B, 
   if (!(options.relative_shift > 0.0)) throw NumericalError("eigen solve: relative_shift must be positive");
   const Eigen::Index k = std::min<Eigen::Index>(options.eigenpairs, n);
   const bool dense = options.method == EigenMethod::Dense || k >= n ||
-                     (options.method == EigenMethod::Automatic && (n <= 400 || 2 * k >= n));
+                     ((options.method == EigenMethod::Automatic || options.method == EigenMethod::Lanczos) &&
+                      (n <= 400 || 2 * k >= n));
   Eigenpairs pairs;
   if (dense) {
     pairs = dense_solve(W, B, k, -options.relative_shift / B.sum());

@@ -2,6 +2,7 @@ seqsim_module_tests(geometry
   centricity_test.cpp
   curvature_test.cpp
   eigen_solver_test.cpp
+  lanczos_test.cpp
   geodesic_graph_test.cpp
   laplacian_test.cpp
   mean_value_coordinates_test.cpp

@@ -1,5 +1,5 @@
-// The generalised eigen solver: Spectra shift-invert against a dense solve, B-orthonormality,
-// factorisations, the KLBO with K = I against the LBO.
+// The generalised eigen solver: Spectra's and seqsim's Lanczos in shift-invert mode against a
+// dense solve, B-orthonormality, factorisations, the KLBO with K = I against the LBO.
 
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
@@ -65,6 +65,51 @@ TEST_CASE("Spectra shift-invert agrees with a dense solve on a small mesh") {
   CHECK(residual(op.W, B, b) < 1e-8);
 }
 
+TEST_CASE("seqsim's Lanczos agrees with a dense solve and with Spectra on a mesh") {
+  const CotanLaplacian op = cotan_laplacian(ellipsoid(3));  // 642 vertices
+  Eigen::VectorXd density(op.mass.size());
+  for (Eigen::Index v = 0; v < density.size(); ++v) density[v] = 0.5 + 0.4 * std::sin(3.0 * v);
+  const Eigen::VectorXd B = op.mass.cwiseProduct(density);
+  EigenSolveOptions lanczos, spectra, dense;
+  lanczos.eigenpairs = spectra.eigenpairs = dense.eigenpairs = 60;
+  lanczos.method = EigenMethod::Lanczos;
+  spectra.method = EigenMethod::Sparse;
+  dense.method = EigenMethod::Dense;
+  const Eigenpairs a = smallest_eigenpairs(op.W, B, lanczos);
+  const Eigenpairs s = smallest_eigenpairs(op.W, B, spectra);
+  const Eigenpairs d = smallest_eigenpairs(op.W, B, dense);
+  CHECK(a.report.method == "lanczos-shift-invert");
+  CHECK(a.report.reorthogonalizations > 0);
+  CHECK(a.report.reorthogonalizations < a.report.operations);
+  REQUIRE(a.values.size() == 60);
+  for (Eigen::Index j = 1; j < 60; ++j) CHECK(a.values[j] >= a.values[j - 1]);
+  CHECK((a.values - d.values).cwiseAbs().maxCoeff() < 1e-8 * d.values.maxCoeff());
+  CHECK((a.values - s.values).cwiseAbs().maxCoeff() < 1e-9 * s.values.maxCoeff());
+  const Eigen::MatrixXd gram = a.vectors.transpose() * B.asDiagonal() * a.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(60, 60)).cwiseAbs().maxCoeff() < 1e-8);
+  for (Eigen::Index j = 0; j < 60; ++j) {
+    const double overlap = std::abs(a.vectors.col(j).dot(B.cwiseProduct(d.vectors.col(j))));
+    CHECK(overlap == Approx(1.0).epsilon(1e-7));
+  }
+  CHECK(residual(op.W, B, a) < 1e-8);
+}
+
+TEST_CASE("seqsim's Lanczos returns a sphere's repeated eigenvalues in full") {
+  // Bands of 1, 3, 5, 7, 9, 11 equal eigenvalues (up to discretisation): single-vector Lanczos
+  // finds the copies only through rounding, and the inertia check (or Spectra) must make up for it.
+  const CotanLaplacian op = cotan_laplacian(icosphere(3, 1.0));
+  EigenSolveOptions lanczos, dense;
+  lanczos.eigenpairs = dense.eigenpairs = 36;
+  lanczos.method = EigenMethod::Lanczos;
+  dense.method = EigenMethod::Dense;
+  const Eigenpairs a = smallest_eigenpairs(op.W, op.mass, lanczos);
+  const Eigenpairs d = smallest_eigenpairs(op.W, op.mass, dense);
+  CHECK((a.values - d.values).cwiseAbs().maxCoeff() < 1e-8 * d.values.maxCoeff());
+  const Eigen::MatrixXd gram = a.vectors.transpose() * op.mass.asDiagonal() * a.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(36, 36)).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK(residual(op.W, op.mass, a) < 1e-8);
+}
+
 TEST_CASE("Eigen and CHOLMOD factorisations give the same eigenpairs") {
   if (!have_cholmod()) {
     const CotanLaplacian op = cotan_laplacian(ellipsoid(2));
@@ -117,14 +162,17 @@ TEST_CASE("the KLBO eigenproblem stays solvable with near-zero density on concav
   const CotanLaplacian op = cotan_laplacian(mesh);
   const Eigen::VectorXd density = kinetic_density(principal_curvatures(mesh).mean, op.mass.sum(), 1e-8);
   CHECK((density.array() == 1e-8).count() > 100);
-  EigenSolveOptions options;
-  options.eigenpairs = 30;
-  const OperatorEigenbasis basis = operator_eigenbasis(op, density, options);
-  CHECK(basis.values.allFinite());
-  CHECK(std::abs(basis.values[0]) < 1e-8 * basis.values[29]);
-  CHECK(basis.values[1] > 0.0);
-  const Eigen::MatrixXd gram = basis.vectors.transpose() * basis.B.asDiagonal() * basis.vectors;
-  CHECK((gram - Eigen::MatrixXd::Identity(30, 30)).cwiseAbs().maxCoeff() < 1e-8);
+  for (const EigenMethod method : {EigenMethod::Automatic, EigenMethod::Lanczos}) {
+    EigenSolveOptions options;
+    options.eigenpairs = 30;
+    options.method = method;
+    const OperatorEigenbasis basis = operator_eigenbasis(op, density, options);
+    CHECK(basis.values.allFinite());
+    CHECK(std::abs(basis.values[0]) < 1e-8 * basis.values[29]);
+    CHECK(basis.values[1] > 0.0);
+    const Eigen::MatrixXd gram = basis.vectors.transpose() * basis.B.asDiagonal() * basis.vectors;
+    CHECK((gram - Eigen::MatrixXd::Identity(30, 30)).cwiseAbs().maxCoeff() < 1e-8);
+  }
 }
 
 TEST_CASE("the eigen solver rejects a bad inner product") {

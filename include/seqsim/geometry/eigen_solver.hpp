@@ -1,9 +1,12 @@
 #pragma once
 /// \file
 /// The k smallest eigenpairs of the generalised symmetric problem W phi = lambda B phi, B a
-/// positive diagonal: Spectra (Qiu, libspectra) Lanczos in shift-invert mode,
-/// (W - sigma B)^-1 B phi = phi / (lambda - sigma), over a sparse Cholesky factorisation of
-/// W - sigma B (Eigen's SimplicialLDLT; CHOLMOD's supernodal LLT on request when built with it).
+/// positive diagonal: Lanczos in shift-invert mode, (W - sigma B)^-1 B phi = phi / (lambda - sigma),
+/// over a sparse Cholesky factorisation of W - sigma B (Eigen's SimplicialLDLT; CHOLMOD's
+/// supernodal LLT on request when built with it). The Lanczos iteration is Spectra's (Qiu,
+/// libspectra: implicitly restarted, every vector reorthogonalised), or on request seqsim's own
+/// (lanczos.hpp: no restarts, reorthogonalised only when Simon's estimates ask; Spectra's where
+/// it does not converge), which does the same solves with much less memory traffic.
 ///
 /// This is the one spectral solver of seqsim: the spectral signatures (descriptors/spectral_*)
 /// and the template descriptors (Laplace-Beltrami eigenbasis of a template) both use it, the
@@ -21,6 +24,11 @@ namespace seqsim {
 enum class EigenMethod {
   Automatic,  ///< dense for small problems (n <= 400 or k >= n / 2), else sparse shift-invert
   Sparse,     ///< Spectra shift-invert over a sparse Cholesky factorisation
+  /// As Automatic, but the sparse path runs seqsim's Lanczos (partial reorthogonalisation, no
+  /// restarts) first, and Spectra's only when it does not converge in 3 k + 16 steps or the
+  /// inertia check finds a missing eigenvalue. The same eigenpairs to the tolerance, not bit for
+  /// bit; within an exactly repeated eigenvalue another basis.
+  Lanczos,
   Dense,      ///< Eigen's dense symmetric solver on B^-1/2 W B^-1/2 (exact; O(n^3), tests)
 };
 
@@ -48,12 +56,13 @@ struct EigenSolveOptions {
 
 /// How a solve went (for reports and benchmarks).
 struct EigenSolveReport {
-  std::string method;         ///< "dense" or "spectra-shift-invert"
+  std::string method;         ///< "dense", "spectra-shift-invert" or "lanczos-shift-invert"
   std::string factorization;  ///< "eigen-ldlt", "cholmod-llt" or "" (dense)
   double shift = 0.0;
   int subspace = 0;
   int iterations = 0;          ///< Spectra restarts
   int operations = 0;          ///< factorised solves
+  int reorthogonalizations = 0;  ///< of seqsim's Lanczos (every step in Spectra's)
   /// The count of eigenvalues below the k-th was verified by Sylvester's inertia (sparse path).
   bool inertia_checked = false;
   double factor_seconds = 0.0;
