@@ -2,11 +2,89 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 #include "seqsim/core/error.hpp"
 
 namespace seqsim {
+namespace {
+
+constexpr int lanes = 8;
+typedef double Lanes __attribute__((vector_size(lanes * sizeof(double))));
+
+/// \p x as computed, not fused into a later addition: the one-point path's squared distance
+/// (Eigen's squaredNorm) rounds dx^2 and dy^2 and fuses only dz^2 into the sum, and GCC would
+/// fuse dx^2 here too. An empty asm that takes the value in a register (its widest vector
+/// register: the 8 lanes whole with AVX-512, in parts below) is what stops the fusion.
+inline Lanes rounded(Lanes x) {
+#if defined(__GNUC__) && defined(__x86_64__)
+#if defined(__AVX512F__)
+  asm("" : "+v"(x));
+#else
+#if defined(__AVX__)
+  typedef double Part __attribute__((vector_size(32)));
+#else
+  typedef double Part __attribute__((vector_size(16)));
+#endif
+  Part parts[sizeof(Lanes) / sizeof(Part)];
+  std::memcpy(parts, &x, sizeof x);
+  for (Part& part : parts) asm("" : "+x"(part));
+  std::memcpy(&x, parts, sizeof x);
+#endif
+#endif
+  return x;
+}
+
+/// The interpolant at points(q) one point at a time: w_i = |p - p_i|^-alpha, and a point on a
+/// sample takes its value.
+Eigen::RowVectorXd interpolate_at(const Vertices& samples, const Eigen::MatrixXd& values, const Eigen::RowVector3d& x,
+                                  double alpha, double coincident) {
+  Eigen::RowVectorXd total = Eigen::RowVectorXd::Zero(values.cols());
+  double total_weight = 0.0;
+  for (Eigen::Index i = 0; i < samples.rows(); ++i) {
+    const double squared = (samples.row(i) - x).squaredNorm();
+    if (squared <= coincident * coincident) return values.row(i);
+    // |p - p_i|^-alpha = (|p - p_i|^2)^(-alpha / 2); alpha = 2 needs no pow.
+    const double w = alpha == 2.0 ? 1.0 / squared : std::pow(squared, -0.5 * alpha);
+    total += w * values.row(i);
+    total_weight += w;
+  }
+  return total / total_weight;
+}
+
+/// The same for one value column and alpha = 2 at up to eight points at once, one lane a point:
+/// each lane sums over the samples in the same order with the same operations, so its result is
+/// interpolate_at's bit for bit. A lane cannot stop at a coincident sample; its smallest squared
+/// distance is kept, and a lane that met one is done again by interpolate_at.
+void inverse_square_lanes(const Vertices& samples, const Eigen::MatrixXd& values, const Vertices& points,
+                          Eigen::Index first, Eigen::Index count, double coincident, Eigen::MatrixXd& out) {
+  Lanes px, py, pz;
+  for (int l = 0; l < lanes; ++l) {
+    const Eigen::Index q = first + std::min<Eigen::Index>(l, count - 1);
+    px[l] = points(q, 0), py[l] = points(q, 1), pz[l] = points(q, 2);
+  }
+  Lanes total = {}, weight = {}, nearest = {};
+  nearest += std::numeric_limits<double>::infinity();
+  const double* v = values.data();
+  for (Eigen::Index i = 0; i < samples.rows(); ++i) {
+    const Lanes dx = samples(i, 0) - px, dy = samples(i, 1) - py, dz = samples(i, 2) - pz;
+    const Lanes squared = (rounded(dx * dx) + rounded(dy * dy)) + dz * dz;
+    const Lanes w = 1.0 / squared;
+    total += w * v[i];
+    weight += w;
+    nearest = squared < nearest ? squared : nearest;
+  }
+  for (int l = 0; l < count; ++l) {
+    const Eigen::Index q = first + l;
+    out(q, 0) = nearest[l] <= coincident * coincident ? interpolate_at(samples, values, points.row(q), 2.0, coincident)[0]
+                                                      : total[l] / weight[l];
+  }
+}
+
+}  // namespace
 
 Eigen::MatrixXd shepard_interpolate(const Vertices& samples, const Eigen::MatrixXd& values, const Vertices& points,
                                     double alpha) {
@@ -16,25 +94,18 @@ Eigen::MatrixXd shepard_interpolate(const Vertices& samples, const Eigen::Matrix
   const Eigen::Vector3d lo = samples.colwise().minCoeff().transpose(), hi = samples.colwise().maxCoeff().transpose();
   const double coincident = 1e-12 * std::max((hi - lo).norm(), 1e-300);
   Eigen::MatrixXd out(points.rows(), values.cols());
+  if (alpha == 2.0 && values.cols() == 1) {  // the template descriptors' case
+    const Eigen::Index blocks = (points.rows() + lanes - 1) / lanes;
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, blocks, 2), [&](const tbb::blocked_range<Eigen::Index>& r) {
+      for (Eigen::Index b = r.begin(); b != r.end(); ++b)
+        inverse_square_lanes(samples, values, points, b * lanes, std::min<Eigen::Index>(lanes, points.rows() - b * lanes),
+                             coincident, out);
+    });
+    return out;
+  }
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 16), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    for (Eigen::Index q = r.begin(); q != r.end(); ++q) {
-      const Eigen::RowVector3d x = points.row(q);
-      Eigen::RowVectorXd total = Eigen::RowVectorXd::Zero(values.cols());
-      double total_weight = 0.0;
-      Eigen::Index at_sample = -1;
-      for (Eigen::Index i = 0; i < samples.rows(); ++i) {
-        const double squared = (samples.row(i) - x).squaredNorm();
-        if (squared <= coincident * coincident) {
-          at_sample = i;
-          break;
-        }
-        // |p - p_i|^-alpha = (|p - p_i|^2)^(-alpha / 2); alpha = 2 needs no pow.
-        const double w = alpha == 2.0 ? 1.0 / squared : std::pow(squared, -0.5 * alpha);
-        total += w * values.row(i);
-        total_weight += w;
-      }
-      out.row(q) = at_sample >= 0 ? Eigen::RowVectorXd(values.row(at_sample)) : Eigen::RowVectorXd(total / total_weight);
-    }
+    for (Eigen::Index q = r.begin(); q != r.end(); ++q)
+      out.row(q) = interpolate_at(samples, values, points.row(q), alpha, coincident);
   });
   return out;
 }

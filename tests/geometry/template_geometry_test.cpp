@@ -141,6 +141,32 @@ TEST_CASE("template Shepard interpolation reproduces constants and takes sample 
   }
 }
 
+TEST_CASE("template Shepard interpolation of one column with alpha 2 is the one-point-at-a-time sum bit for bit") {
+  // The eight-lane path against the definition, evaluated here one point at a time, in the same
+  // order: a point count that is no multiple of 8, a point on a sample, one next to it.
+  Rng rng(11);
+  Vertices samples(1000, 3), points(61, 3);
+  for (Eigen::Index i = 0; i < samples.rows(); ++i)
+    samples.row(i) = Eigen::RowVector3d(rng.uniform(), rng.uniform(), rng.uniform());
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    points.row(i) = Eigen::RowVector3d(rng.uniform(), rng.uniform(), rng.uniform()) * 1.5;
+  points.row(9) = samples.row(400);
+  points.row(10) = samples.row(400) + Eigen::RowVector3d(1e-9, 0.0, 0.0);
+  Eigen::MatrixXd values(samples.rows(), 1);
+  for (Eigen::Index i = 0; i < samples.rows(); ++i) values(i, 0) = std::sin(7.0 * samples(i, 0)) + samples(i, 2);
+  const Eigen::MatrixXd out = shepard_interpolate(samples, values, points, 2.0);
+  REQUIRE(out.rows() == points.rows());
+  CHECK(out(9, 0) == values(400, 0));
+  // Two columns take the one-point-at-a-time path.
+  Eigen::MatrixXd twice(samples.rows(), 2);
+  twice << values, values;
+  const Eigen::MatrixXd reference = shepard_interpolate(samples, twice, points, 2.0);
+  for (Eigen::Index q = 0; q < points.rows(); ++q) {
+    INFO("point " << q);
+    CHECK(out(q, 0) == reference(q, 0));
+  }
+}
+
 TEST_CASE("template decimation keeps input vertices and a closed genus-0 surface") {
   const TriangleSoup sphere = icosphere(4);  // 2562 vertices
   const TriangleSoup small = decimated(sphere, 500);
