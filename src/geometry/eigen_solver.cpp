@@ -10,6 +10,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 #ifdef SEQSIM_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -28,6 +29,8 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+Eigen::Index eigenvalues_below(const SparseMatrix& W, const Eigen::VectorXd& B, double tau);
+
 /// y = (W - sigma B)^-1 x through a sparse Cholesky factorisation (Spectra's OpType interface).
 template <class Solver>
 class ShiftInvertOperator {
@@ -42,17 +45,33 @@ class ShiftInvertOperator {
   void set_shift(double sigma) {
     if (factored_ && sigma == sigma_) return;
     const auto start = Clock::now();
-    SparseMatrix diagonal(W_.rows(), W_.cols());
-    diagonal.setIdentity();
-    diagonal.diagonal() = B_;
-    const SparseMatrix shifted = W_ - sigma * diagonal;
-    solver_.compute(shifted);
+    if (analyzed_)
+      solver_.factorize(shifted(sigma));  // the same pattern: the ordering made before
+    else
+      solver_.compute(shifted(sigma));
+    analyzed_ = true;
     if (solver_.info() != Eigen::Success)
       throw NumericalError("eigen solve: the Cholesky factorisation of W - sigma B failed (W not positive "
                            "semidefinite, or non-finite entries)");
     sigma_ = sigma;
     factored_ = true;
     report_.factor_seconds += seconds_since(start);
+  }
+
+  /// The number of eigenvalues below \p tau (eigenvalues_below), from an LDL^T of W - tau B
+  /// that reuses this operator's ordering when its solver is an LDL^T; set_shift factorises at
+  /// sigma again after it.
+  Eigen::Index count_below(double tau) {
+    using LDLT = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
+    if constexpr (std::is_same_v<Solver, LDLT>) {
+      if (analyzed_) {
+        factored_ = false;
+        solver_.factorize(shifted(tau));
+        if (solver_.info() != Eigen::Success || !solver_.vectorD().allFinite()) return -1;
+        return (solver_.vectorD().array() < 0.0).count();
+      }
+    }
+    return eigenvalues_below(W_, B_, tau);
   }
 
   void perform_op(const double* x_in, double* y_out) const {
@@ -66,9 +85,17 @@ class ShiftInvertOperator {
   const SparseMatrix& W_;
   const Eigen::VectorXd& B_;
   EigenSolveReport& report_;
+  SparseMatrix shifted(double sigma) const {
+    SparseMatrix diagonal(W_.rows(), W_.cols());
+    diagonal.setIdentity();
+    diagonal.diagonal() = B_;
+    return W_ - sigma * diagonal;
+  }
+
   Solver solver_;
   double sigma_ = 0.0;
-  bool factored_ = false;
+  bool analyzed_ = false;  // the ordering and symbolic factorisation exist
+  bool factored_ = false;  // solver_ holds the factorisation at sigma_
 };
 
 /// y = B x for the diagonal B (Spectra's BOpType interface).
@@ -218,7 +245,7 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
     const double kth = pairs.values[k - 1];
     const double tau = kth + 1e-6 * std::abs(kth) + 1e-9 * std::abs(pairs.values[nev - 1]);
     const Eigen::Index found = (pairs.values.array() < tau).count();
-    const Eigen::Index below = eigenvalues_below(W, B, tau);
+    const Eigen::Index below = op.count_below(tau);
     report.inertia_checked = below >= 0;
     if (below < 0 || below <= found) {
       pairs.values.conservativeResize(k);

@@ -24,6 +24,9 @@ bool tridiagonal_eigenvalues_and_last_components(const Eigen::VectorXd& diagonal
   double* d = values.data();
   double* z = last_components.data();
   const double eps = std::numeric_limits<double>::epsilon();
+  // sqrt(a^2 + b^2) without hypot's care for overflow, which costs several times as much: the
+  // entries of a Lanczos matrix are far from 1e154 (an underflow to 0 takes the split below).
+  const auto norm2 = [](double a, double b) { return std::sqrt(a * a + b * b); };
   // Implicit QL with Wilkinson shifts (tqli of Numerical Recipes, the rotations kept for one row).
   for (Eigen::Index l = 0; l < m; ++l) {
     int sweeps = 0;
@@ -34,14 +37,14 @@ bool tridiagonal_eigenvalues_and_last_components(const Eigen::VectorXd& diagonal
       if (k == l) break;
       if (sweeps++ == 30) return false;
       double g = (d[l + 1] - d[l]) / (2.0 * e[l]);
-      double r = std::hypot(g, 1.0);
+      double r = norm2(g, 1.0);
       g = d[k] - d[l] + e[l] / (g + std::copysign(r, g));
       double s = 1.0, c = 1.0, p = 0.0;
       Eigen::Index i = k - 1;
       for (; i >= l; --i) {
         double f = s * e[i];
         const double b = c * e[i];
-        e[i + 1] = r = std::hypot(f, g);
+        e[i + 1] = r = norm2(f, g);
         if (r == 0.0) {  // underflow: split the matrix here and start the sweep again
           d[i + 1] -= p;
           e[k] = 0.0;
