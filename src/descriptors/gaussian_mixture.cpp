@@ -58,22 +58,28 @@ Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& XX)
 
 /// Turns log joints into posteriors in place; returns each row's log-sum-exp.
 Eigen::VectorXd normalise_rows(Eigen::MatrixXd& log_p) {
-  Eigen::VectorXd lse(log_p.rows());
-  for (Eigen::Index t = 0; t < log_p.rows(); ++t) {
-    const double top = log_p.row(t).maxCoeff();
-    if (!std::isfinite(top)) throw NumericalError("gmm: a sample has zero or non-finite likelihood under every component");
-    double sum = 0.0;
-    for (Eigen::Index c = 0; c < log_p.cols(); ++c) {
+  // Column by column (the matrix is column-major: a row's entries are a column apart), each
+  // row's sum still taken over its components in order.
+  const Eigen::Index rows = log_p.rows();
+  const Eigen::VectorXd top = rows > 0 && log_p.cols() > 0 ? Eigen::VectorXd(log_p.rowwise().maxCoeff())
+                                                           : Eigen::VectorXd::Constant(rows, minus_infinity);
+  for (Eigen::Index t = 0; t < rows; ++t)
+    if (!std::isfinite(top[t])) throw NumericalError("gmm: a sample has zero or non-finite likelihood under every component");
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(rows);
+  for (Eigen::Index c = 0; c < log_p.cols(); ++c) {
+    double* column = log_p.col(c).data();
+    for (Eigen::Index t = 0; t < rows; ++t) {
       // exp underflows to exactly 0 below -745.2; libm's underflow path costs several times a
       // normal exp, and most of a sample's components are that far below its best one.
-      const double x = log_p(t, c) - top;
+      const double x = column[t] - top[t];
       const double e = x < -746.0 ? 0.0 : std::exp(x);
-      log_p(t, c) = e;
-      sum += e;
+      column[t] = e;
+      sum[t] += e;
     }
-    log_p.row(t) /= sum;
-    lse[t] = top + std::log(sum);
   }
+  log_p.array().colwise() /= sum.array();
+  Eigen::VectorXd lse(rows);
+  for (Eigen::Index t = 0; t < rows; ++t) lse[t] = top[t] + std::log(sum[t]);
   return lse;
 }
 
