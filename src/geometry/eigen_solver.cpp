@@ -196,9 +196,9 @@ Eigenpairs spectra_solve(ShiftInvertOperator<Solver>& op, DiagonalOperator& b_op
                        ", n = " + std::to_string(n) + ")");
 }
 
-/// seqsim's Lanczos (lanczos.hpp) on nev pairs; nothing when it does not converge.
+/// seqsim's Lanczos (lanczos.hpp) on the \p wanted smallest pairs; nothing when it does not converge.
 template <class Solver>
-std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const Eigen::VectorXd& B, Eigen::Index nev,
+std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const Eigen::VectorXd& B, Eigen::Index wanted,
                                         const EigenSolveOptions& options, EigenSolveReport& report) {
   op.set_shift(report.shift);
   Eigen::VectorXd scaled(B.size());
@@ -207,7 +207,7 @@ std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const E
     op.perform_op(scaled.data(), y);
   };
   LanczosOptions lanczos;
-  lanczos.wanted = nev;
+  lanczos.wanted = wanted;
   lanczos.tolerance = options.tolerance;
   LanczosResult result = lanczos_largest(apply, B, lanczos);
   report.reorthogonalizations += result.reorthogonalizations;
@@ -237,13 +237,15 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
   for (int attempt = 0;; ++attempt) {
     const Eigen::Index nev = std::min(k + margin, n - 1);
     // seqsim's Lanczos on request, first; Spectra's when it does not converge and for the retries.
+    // Without restarts no margin is needed to keep the wanted pairs in the subspace: it converges
+    // the k pairs, and the inertia check below still finds any eigenvalue it missed.
     std::optional<Eigenpairs> fast;
-    if (options.method == EigenMethod::Lanczos && attempt == 0) fast = lanczos_solve(op, B, nev, options, report);
+    if (options.method == EigenMethod::Lanczos && attempt == 0) fast = lanczos_solve(op, B, k, options, report);
     report.method = fast ? "lanczos-shift-invert" : "spectra-shift-invert";
     Eigenpairs pairs = fast ? std::move(*fast) : spectra_solve(op, b_op, n, nev, options, report);
     // tau just above the k-th eigenvalue; every eigenvalue below it must have been found.
     const double kth = pairs.values[k - 1];
-    const double tau = kth + 1e-6 * std::abs(kth) + 1e-9 * std::abs(pairs.values[nev - 1]);
+    const double tau = kth + 1e-6 * std::abs(kth) + 1e-9 * std::abs(pairs.values[pairs.values.size() - 1]);
     const Eigen::Index found = (pairs.values.array() < tau).count();
     const Eigen::Index below = op.count_below(tau);
     report.inertia_checked = below >= 0;

@@ -76,9 +76,10 @@ struct Eigenpairs {
 };
 
 /// The k smallest eigenpairs of W phi = lambda B phi. The sparse path computes k + max(8, k/10)
-/// pairs and checks with Sylvester's law of inertia (an LDL^T of W - tau B, tau just above the
-/// k-th) that none below the k-th is missing: single-vector Lanczos can miss a copy of an exactly
-/// repeated eigenvalue (symmetric meshes); on a miss it retries with a larger margin.
+/// pairs with Spectra (k with seqsim's Lanczos, which does not restart) and checks with
+/// Sylvester's law of inertia (an LDL^T of W - tau B, tau just above the k-th) that none below
+/// the k-th is missing: single-vector Lanczos can miss a copy of an exactly repeated eigenvalue
+/// (symmetric meshes); on a miss it retries with Spectra and a larger margin.
 /// \param W n x n symmetric positive semidefinite; \param B n positive entries (the diagonal).
 /// \throw NumericalError when B has a non-positive entry, the factorisation fails or the
 /// Lanczos iteration does not converge (after one retry with a doubled subspace).
