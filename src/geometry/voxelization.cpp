@@ -249,6 +249,9 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
   };
   std::vector<Eigen::Vector3d> points;
   std::vector<double> weights;
+  const auto sampled = static_cast<std::size_t>(std::count_if(depth.begin(), depth.end(), [](float d) { return d >= -1.0f; }));
+  points.reserve(sampled * static_cast<std::size_t>(k * k * k));
+  weights.reserve(points.capacity());
   Eigen::Index inside = 0;
   for (std::size_t v = 0; v < depth.size(); ++v) {
     if (depth[v] < -1.0f) continue;
