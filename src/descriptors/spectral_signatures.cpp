@@ -90,11 +90,14 @@ Eigen::MatrixXd scale_invariant_heat_kernel_signature(const OperatorEigenbasis& 
       cosines(j, f) = std::cos(angle);
       sines(j, f) = std::sin(angle);
     }
-  Eigen::MatrixXd differences = Eigen::MatrixXd::Zero(n, m);
-  for (Eigen::Index v = 0; v < n; ++v) {
-    if (!(heat.row(v).minCoeff() > 0.0)) continue;  // inactive vertex: no heat, signature 0
-    for (Eigen::Index j = 0; j < m; ++j) differences(v, j) = std::log(heat(v, j + 1)) - std::log(heat(v, j));
-  }
+  // One std::log per value (each is used twice), column by column as the matrices are stored.
+  Eigen::MatrixXd logs(n, t);
+  for (Eigen::Index j = 0; j < t; ++j)
+    for (Eigen::Index v = 0; v < n; ++v) logs(v, j) = std::log(heat(v, j));
+  Eigen::MatrixXd differences = logs.rightCols(m) - logs.leftCols(m);
+  const Eigen::VectorXd coldest = heat.rowwise().minCoeff();
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (!(coldest[v] > 0.0)) differences.row(v).setZero();  // inactive vertex: no heat, signature 0
   const Eigen::MatrixXd re = differences * cosines, im = differences * sines;
   return (re.cwiseAbs2() + im.cwiseAbs2()).cwiseSqrt();
 }
