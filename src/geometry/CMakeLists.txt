@@ -22,3 +22,7 @@ target_sources(seqsim PRIVATE
   vertex_kdtree.hpp
   voxelization.cpp
 )
+
+# Shepard interpolation sums eight points at once in vector lanes and must give the one-point
+# loop's bits; without contraction both are the same IEEE operations whatever the build flags.
+set_source_files_properties(shepard_interpolation.cpp TARGET_DIRECTORY seqsim PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "seqsim/core/error.hpp"
@@ -15,29 +14,6 @@ namespace {
 constexpr int lanes = 8;
 typedef double Lanes __attribute__((vector_size(lanes * sizeof(double))));
 
-/// \p x as computed, not fused into a later addition: the one-point path's squared distance
-/// (Eigen's squaredNorm) rounds dx^2 and dy^2 and fuses only dz^2 into the sum, and GCC would
-/// fuse dx^2 here too. An empty asm that takes the value in a register (its widest vector
-/// register: the 8 lanes whole with AVX-512, in parts below) is what stops the fusion.
-inline Lanes rounded(Lanes x) {
-#if defined(__GNUC__) && defined(__x86_64__)
-#if defined(__AVX512F__)
-  asm("" : "+v"(x));
-#else
-#if defined(__AVX__)
-  typedef double Part __attribute__((vector_size(32)));
-#else
-  typedef double Part __attribute__((vector_size(16)));
-#endif
-  Part parts[sizeof(Lanes) / sizeof(Part)];
-  std::memcpy(parts, &x, sizeof x);
-  for (Part& part : parts) asm("" : "+x"(part));
-  std::memcpy(&x, parts, sizeof x);
-#endif
-#endif
-  return x;
-}
-
 /// The interpolant at points(q) one point at a time: w_i = |p - p_i|^-alpha, and a point on a
 /// sample takes its value.
 Eigen::RowVectorXd interpolate_at(const Vertices& samples, const Eigen::MatrixXd& values, const Eigen::RowVector3d& x,
@@ -45,7 +21,8 @@ Eigen::RowVectorXd interpolate_at(const Vertices& samples, const Eigen::MatrixXd
   Eigen::RowVectorXd total = Eigen::RowVectorXd::Zero(values.cols());
   double total_weight = 0.0;
   for (Eigen::Index i = 0; i < samples.rows(); ++i) {
-    const double squared = (samples.row(i) - x).squaredNorm();
+    const double dx = samples(i, 0) - x[0], dy = samples(i, 1) - x[1], dz = samples(i, 2) - x[2];
+    const double squared = dx * dx + dy * dy + dz * dz;
     if (squared <= coincident * coincident) return values.row(i);
     // |p - p_i|^-alpha = (|p - p_i|^2)^(-alpha / 2); alpha = 2 needs no pow.
     const double w = alpha == 2.0 ? 1.0 / squared : std::pow(squared, -0.5 * alpha);
@@ -57,8 +34,9 @@ Eigen::RowVectorXd interpolate_at(const Vertices& samples, const Eigen::MatrixXd
 
 /// The same for one value column and alpha = 2 at up to eight points at once, one lane a point:
 /// each lane sums over the samples in the same order with the same operations, so its result is
-/// interpolate_at's bit for bit. A lane cannot stop at a coincident sample; its smallest squared
-/// distance is kept, and a lane that met one is done again by interpolate_at.
+/// interpolate_at's bit for bit (this file is compiled without fused multiply-adds, which a
+/// compiler would form differently in the two loops). A lane cannot stop at a coincident sample;
+/// its smallest squared distance is kept, and a lane that met one is done again by interpolate_at.
 void inverse_square_lanes(const Vertices& samples, const Eigen::MatrixXd& values, const Vertices& points,
                           Eigen::Index first, Eigen::Index count, double coincident, Eigen::MatrixXd& out) {
   Lanes px, py, pz;
@@ -71,7 +49,7 @@ void inverse_square_lanes(const Vertices& samples, const Eigen::MatrixXd& values
   const double* v = values.data();
   for (Eigen::Index i = 0; i < samples.rows(); ++i) {
     const Lanes dx = samples(i, 0) - px, dy = samples(i, 1) - py, dz = samples(i, 2) - pz;
-    const Lanes squared = (rounded(dx * dx) + rounded(dy * dy)) + dz * dz;
+    const Lanes squared = dx * dx + dy * dy + dz * dz;
     const Lanes w = 1.0 / squared;
     total += w * v[i];
     weight += w;
