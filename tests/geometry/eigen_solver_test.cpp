@@ -108,6 +108,11 @@ TEST_CASE("seqsim's Lanczos returns a sphere's repeated eigenvalues in full") {
   const Eigen::MatrixXd gram = a.vectors.transpose() * op.mass.asDiagonal() * a.vectors;
   CHECK((gram - Eigen::MatrixXd::Identity(36, 36)).cwiseAbs().maxCoeff() < 1e-8);
   CHECK(residual(op.W, op.mass, a) < 1e-8);
+  // Here seqsim's Lanczos ran and missed a copy, which the inertia check found: the pairs are
+  // Spectra's. (Should the Lanczos one day find every copy, this mesh no longer tests the fallback.)
+  CHECK(a.report.reorthogonalizations > 0);
+  CHECK(a.report.inertia_checked);
+  CHECK(a.report.method == "spectra-shift-invert");
 }
 
 TEST_CASE("Eigen and CHOLMOD factorisations give the same eigenpairs") {
