@@ -29,7 +29,14 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-Eigen::Index eigenvalues_below(const SparseMatrix& W, const Eigen::VectorXd& B, double tau);
+using LDLT = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
+
+/// The negative pivots of an LDL^T of W - tau B: by Sylvester's law of inertia, the number of
+/// eigenvalues of W phi = lambda B phi below tau; -1 when the factorisation broke down.
+Eigen::Index negative_pivots(const LDLT& factor) {
+  if (factor.info() != Eigen::Success || !factor.vectorD().allFinite()) return -1;
+  return (factor.vectorD().array() < 0.0).count();
+}
 
 /// y = (W - sigma B)^-1 x through a sparse Cholesky factorisation (Spectra's OpType interface).
 template <class Solver>
@@ -58,20 +65,18 @@ class ShiftInvertOperator {
     report_.factor_seconds += seconds_since(start);
   }
 
-  /// The number of eigenvalues below \p tau (eigenvalues_below), from an LDL^T of W - tau B
-  /// that reuses this operator's ordering when its solver is an LDL^T; set_shift factorises at
-  /// sigma again after it.
+  /// The number of eigenvalues below \p tau (negative_pivots), from an LDL^T of W - tau B that
+  /// reuses this operator's ordering when its solver is an LDL^T (set_shift factorises at sigma
+  /// again after it); -1 when the factorisation breaks down.
   Eigen::Index count_below(double tau) {
-    using LDLT = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
     if constexpr (std::is_same_v<Solver, LDLT>) {
       if (analyzed_) {
         factored_ = false;
         solver_.factorize(shifted(tau));
-        if (solver_.info() != Eigen::Success || !solver_.vectorD().allFinite()) return -1;
-        return (solver_.vectorD().array() < 0.0).count();
+        return negative_pivots(solver_);
       }
     }
-    return eigenvalues_below(W_, B_, tau);
+    return negative_pivots(LDLT(shifted(tau)));
   }
 
   void perform_op(const double* x_in, double* y_out) const {
@@ -157,17 +162,6 @@ Eigenpairs dense_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::I
   return pairs;
 }
 
-/// Number of eigenvalues of W phi = lambda B phi below \p tau, by Sylvester's law of inertia on
-/// an LDL^T factorisation of W - tau B; -1 when the factorisation breaks down.
-Eigen::Index eigenvalues_below(const SparseMatrix& W, const Eigen::VectorXd& B, double tau) {
-  SparseMatrix diagonal(W.rows(), W.cols());
-  diagonal.setIdentity();
-  diagonal.diagonal() = B;
-  const Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> factor(W - tau * diagonal);
-  if (factor.info() != Eigen::Success || !factor.vectorD().allFinite()) return -1;
-  return (factor.vectorD().array() < 0.0).count();
-}
-
 /// Spectra on nev eigenpairs (nev > k, see below).
 template <class Solver>
 Eigenpairs spectra_solve(ShiftInvertOperator<Solver>& op, DiagonalOperator& b_op, Eigen::Index n, Eigen::Index nev,
@@ -233,28 +227,38 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
   report.shift = -options.relative_shift / B.sum();
   ShiftInvertOperator<Solver> op(W, B, report);
   DiagonalOperator b_op(B);
+  // tau just above the k-th eigenvalue; every eigenvalue below it must have been found. When
+  // they were, \p pairs is cut to the k asked for and given the report.
+  double tau = 0.0;
+  Eigen::Index found = 0, below = 0;
+  const auto complete = [&](Eigenpairs& pairs) {
+    const double kth = pairs.values[k - 1];
+    tau = kth + 1e-6 * std::abs(kth) + 1e-9 * std::abs(pairs.values[pairs.values.size() - 1]);
+    found = (pairs.values.array() < tau).count();
+    below = op.count_below(tau);
+    report.inertia_checked = below >= 0;
+    if (below >= 0 && below > found) return false;
+    pairs.values.conservativeResize(k);
+    pairs.vectors.conservativeResize(Eigen::NoChange, k);
+    pairs.report = report;
+    return true;
+  };
+  // seqsim's Lanczos on request, first; Spectra's when it does not converge or misses an
+  // eigenvalue, with the same margins and retries as without it. Without restarts no margin is
+  // needed to keep the wanted pairs in the subspace: it converges the k pairs, and the inertia
+  // check still finds any eigenvalue it missed.
+  if (options.method == EigenMethod::Lanczos) {
+    if (std::optional<Eigenpairs> pairs = lanczos_solve(op, B, k, options, report)) {
+      report.method = "lanczos-shift-invert";
+      if (complete(*pairs)) return std::move(*pairs);
+    }
+  }
+  report.method = "spectra-shift-invert";
   Eigen::Index margin = std::max<Eigen::Index>(8, k / 10);
   for (int attempt = 0;; ++attempt) {
     const Eigen::Index nev = std::min(k + margin, n - 1);
-    // seqsim's Lanczos on request, first; Spectra's when it does not converge and for the retries.
-    // Without restarts no margin is needed to keep the wanted pairs in the subspace: it converges
-    // the k pairs, and the inertia check below still finds any eigenvalue it missed.
-    std::optional<Eigenpairs> fast;
-    if (options.method == EigenMethod::Lanczos && attempt == 0) fast = lanczos_solve(op, B, k, options, report);
-    report.method = fast ? "lanczos-shift-invert" : "spectra-shift-invert";
-    Eigenpairs pairs = fast ? std::move(*fast) : spectra_solve(op, b_op, n, nev, options, report);
-    // tau just above the k-th eigenvalue; every eigenvalue below it must have been found.
-    const double kth = pairs.values[k - 1];
-    const double tau = kth + 1e-6 * std::abs(kth) + 1e-9 * std::abs(pairs.values[pairs.values.size() - 1]);
-    const Eigen::Index found = (pairs.values.array() < tau).count();
-    const Eigen::Index below = op.count_below(tau);
-    report.inertia_checked = below >= 0;
-    if (below < 0 || below <= found) {
-      pairs.values.conservativeResize(k);
-      pairs.vectors.conservativeResize(Eigen::NoChange, k);
-      pairs.report = report;
-      return pairs;
-    }
+    Eigenpairs pairs = spectra_solve(op, b_op, n, nev, options, report);
+    if (complete(pairs)) return pairs;
     if (attempt == 2 || nev == n - 1)
       throw NumericalError("eigen solve: " + std::to_string(below) + " eigenvalues lie below " + std::to_string(tau) +
                            " but Lanczos found " + std::to_string(found) + " (repeated eigenvalues); try more eigenpairs");
@@ -301,8 +305,7 @@ Eigenpairs smallest_eigenpairs(const SparseMatrix& W, const Eigen::VectorXd& B, 
       throw NumericalError("eigen solve: this seqsim was built without CHOLMOD (install libsuitesparse-dev and reconfigure)");
 #endif
     } else {
-      pairs = sparse_solve<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>>(W, B, k, options,
-                                                                                                         "eigen-ldlt");
+      pairs = sparse_solve<LDLT>(W, B, k, options, "eigen-ldlt");
     }
   }
   // Spectra returns the shift-invert order (descending): sorted above. Normalise in the B inner product.
