@@ -29,3 +29,7 @@ target_sources(seqsim PRIVATE
   template_descriptors.cpp
   template_mapping.cpp
 )
+
+# The spherical binner keeps eight points in the lanes of one vector; a square root that may set
+# errno would keep the compiler from vectorising it (no result changes: errno is never read).
+set_source_files_properties(shape_histogram.cpp TARGET_DIRECTORY seqsim PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -1,11 +1,14 @@
 #include "seqsim/descriptors/shape_histogram.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -137,39 +140,93 @@ SphericalBinner::SphericalBinner(const SphericalGrid& grid) : grid_(grid) {
 }
 
 Eigen::Index SphericalBinner::bin(const Eigen::Vector3d& p) const {
-  const double r = p.norm();
-  if (!(r > 0.0)) return 0;
-  const int shell = clamped_bin(r, grid_.outer_radius, grid_.shells);
-  // acos is decreasing: the polar bin counts the edges whose cosine is at least p_z / r. From a
-  // table's count for z's cell, corrected by the edges next to it either way: exact whatever
-  // the rounding of the cell (and without a binary search's unpredictable branches).
-  const double z = std::clamp(p[2] / r, -1.0, 1.0);
+  double x[lanes] = {p[0]}, y[lanes] = {p[1]}, z[lanes] = {p[2]};
+  Eigen::Index out[lanes];
+  bin_lanes(x, y, z, out);
+  return out[0];
+}
+
+namespace {
+// GCC's vector extensions: one value per lane, compiled to the widest vectors the target has
+// (one AVX-512 register, two AVX2 registers, ...). A comparison gives -1 (true) or 0 per lane.
+using LaneDoubles = double __attribute__((vector_size(SphericalBinner::lanes * sizeof(double))));
+using LaneMasks = std::int64_t __attribute__((vector_size(SphericalBinner::lanes * sizeof(std::int64_t))));
+using LaneInts = std::int32_t __attribute__((vector_size(SphericalBinner::lanes * sizeof(std::int32_t))));
+
+LaneDoubles clamp_lanes(LaneDoubles v, double lo, double hi) {  // std::clamp in each lane
+  v = v < lo ? lo : v;
+  return hi < v ? hi : v;
+}
+}  // namespace
+
+void SphericalBinner::bin_lanes(const double* px, const double* py, const double* pz, Eigen::Index* out) const {
+  // Selects instead of branches on the values; a lane whose offset is 0 (or not a number) gets bin 0.
+  LaneDoubles x, y, z;
+  std::memcpy(&x, px, sizeof x);
+  std::memcpy(&y, py, sizeof y);
+  std::memcpy(&z, pz, sizeof z);
+  LaneDoubles r = x * x + y * y + z * z;
+  for (int l = 0; l < lanes; ++l) r[l] = std::sqrt(r[l]);
+  const LaneMasks valid = r > 0.0;
+  r = valid ? r : 1.0;
+  // clamped_bin(r, outer_radius, shells) for a positive r (+inf goes to the last shell).
+  const LaneInts shell = __builtin_convertvector(
+      clamp_lanes(r / grid_.outer_radius * static_cast<double>(grid_.shells), 0.0, grid_.shells - 1.0), LaneInts);
+  const LaneDoubles cosine = clamp_lanes(z / r, -1.0, 1.0);
+  // acos is decreasing: the polar bin is the number of edges whose cosine is at least p_z / r.
+  // With few edges count them all; with many start from the table's count for the cosine's cell
+  // and correct it.
   const int edges = static_cast<int>(polar_edges_.size());
-  int polar = polar_start_[static_cast<std::size_t>(std::clamp(static_cast<int>((z + 1.0) * (0.5 * polar_cells)), 0, polar_cells - 1))];
-  while (polar < edges && polar_edges_[static_cast<std::size_t>(polar)] >= z) ++polar;
-  while (polar > 0 && polar_edges_[static_cast<std::size_t>(polar - 1)] < z) --polar;
-  const int n = grid_.azimuth_bins;
-  const double x = p[0], y = p[1];
-  if (x == 0.0 && y == 0.0) return grid_.index(shell, polar, 0);  // atan2(0, 0) = 0
-  if (n <= 2) {  // edges half a turn apart or more: the sector test below needs less
-    double angle = std::atan2(y, x);
-    if (angle < 0.0) angle += 2.0 * M_PI;
-    return grid_.index(shell, polar, std::clamp(static_cast<int>(angle * (n / (2.0 * M_PI))), 0, n - 1));
+  LaneInts polar;
+  if (edges <= 32) {
+    LaneMasks count = {};
+    for (int e = 0; e < edges; ++e) count -= polar_edges_[static_cast<std::size_t>(e)] >= cosine;
+    polar = __builtin_convertvector(count, LaneInts);
+  } else {
+    for (int l = 0; l < lanes; ++l) {
+      int count = polar_start_[static_cast<std::size_t>(
+          std::clamp(static_cast<int>((cosine[l] + 1.0) * (0.5 * polar_cells)), 0, polar_cells - 1))];
+      while (count < edges && polar_edges_[static_cast<std::size_t>(count)] >= cosine[l]) ++count;
+      while (count > 0 && polar_edges_[static_cast<std::size_t>(count - 1)] < cosine[l]) --count;
+      polar[l] = count;
+    }
   }
-  // Estimate: atan of the smaller over the larger magnitude by a cubic-in-t^2 polynomial (error
-  // below 1e-4 rad), unfolded to [0, 2 pi); any error under a bin width is corrected below.
-  const double ax = std::abs(x), ay = std::abs(y);
-  const double t = std::min(ax, ay) / std::max(ax, ay), s = t * t;
-  double angle = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * t + t;
-  if (ay > ax) angle = 0.5 * M_PI - angle;
-  if (x < 0.0) angle = M_PI - angle;
-  if (y < 0.0) angle = 2.0 * M_PI - angle;
-  int k = std::clamp(static_cast<int>(angle * (n / (2.0 * M_PI))), 0, n - 1);
-  // p is in sector k when it is on or left of edge k and right of edge k + 1.
-  const auto left_of = [&](int edge) { return edge_x_[static_cast<std::size_t>(edge)] * y - edge_y_[static_cast<std::size_t>(edge)] * x >= 0.0; };
-  if (!left_of(k)) k = k == 0 ? n - 1 : k - 1;
-  else if (left_of(k + 1)) k = k + 1 == n ? 0 : k + 1;
-  return grid_.index(shell, polar, k);
+  const int n = grid_.azimuth_bins;
+  const LaneInts on_axis = __builtin_convertvector(x == 0.0 && y == 0.0, LaneInts);  // azimuth 0, as atan2(0, 0)
+  LaneInts azimuth;
+  if (n <= 2) {  // edges half a turn apart or more: the sector test below needs less
+    for (int l = 0; l < lanes; ++l) {
+      double angle = on_axis[l] ? 0.0 : std::atan2(y[l], x[l]);
+      if (angle < 0.0) angle += 2.0 * M_PI;
+      azimuth[l] = std::clamp(static_cast<int>(angle * (n / (2.0 * M_PI))), 0, n - 1);
+    }
+  } else {
+    // Estimate: atan of the smaller over the larger magnitude by a cubic-in-t^2 polynomial (error
+    // below 1e-4 rad), unfolded to [0, 2 pi); any error under a bin width is corrected below.
+    const LaneDoubles ax = x < 0.0 ? -x : x, ay = y < 0.0 ? -y : y;
+    const LaneDoubles larger = ax < ay ? ay : ax, smaller = ay < ax ? ay : ax;
+    const LaneDoubles t = smaller / (larger > 0.0 ? larger : 1.0), s = t * t;
+    LaneDoubles angle = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * t + t;
+    angle = ay > ax ? 0.5 * M_PI - angle : angle;
+    angle = x < 0.0 ? M_PI - angle : angle;
+    angle = y < 0.0 ? 2.0 * M_PI - angle : angle;
+    LaneInts k = __builtin_convertvector(angle * (n / (2.0 * M_PI)), LaneInts);
+    k = k < 0 ? 0 : k;
+    k = k > n - 1 ? n - 1 : k;
+    // p is in sector k when it is on or left of edge k and right of edge k + 1.
+    LaneDoubles ex, ey, ex_next, ey_next;
+    for (int l = 0; l < lanes; ++l) {
+      const auto edge = static_cast<std::size_t>(k[l]);
+      ex[l] = edge_x_[edge], ey[l] = edge_y_[edge], ex_next[l] = edge_x_[edge + 1], ey_next[l] = edge_y_[edge + 1];
+    }
+    const LaneInts left_of_k = __builtin_convertvector(ex * y - ey * x >= 0.0, LaneInts);
+    const LaneInts left_of_next = __builtin_convertvector(ex_next * y - ey_next * x >= 0.0, LaneInts);
+    const LaneInts before = k == 0 ? n - 1 : k - 1, after = k + 1 == n ? 0 : k + 1;
+    azimuth = left_of_k ? (left_of_next ? after : k) : before;
+    azimuth = on_axis ? 0 : azimuth;
+  }
+  for (int l = 0; l < lanes; ++l)
+    out[l] = valid[l] ? grid_.index(shell[l], polar[l], azimuth[l]) : 0;
 }
 
 namespace {
@@ -195,7 +252,33 @@ Eigen::VectorXd accumulate(const WeightedPoints& points, Eigen::Index bins, BinO
 Eigen::VectorXd spherical_histogram(const WeightedPoints& points, const SphericalAxes& axes,
                                     const SphericalGrid& grid) {
   const SphericalBinner binner(grid);
-  return accumulate(points, grid.size(), [&](const Eigen::Vector3d& d) { return binner.bin(axes * d); });
+  constexpr int lanes = SphericalBinner::lanes;
+  const Eigen::Index n = points.points.rows();
+  std::vector<Eigen::Index> bin(static_cast<std::size_t>(n));
+  // Bins in groups of `lanes` points (the last group padded with offset 0, bin 0, not counted).
+  const Eigen::Index groups = (n + lanes - 1) / lanes;
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, groups, 512), [&](const tbb::blocked_range<Eigen::Index>& range) {
+    double x[lanes], y[lanes], z[lanes];
+    Eigen::Index out[lanes];
+    for (Eigen::Index g = range.begin(); g < range.end(); ++g) {
+      const Eigen::Index first = g * lanes, count = std::min<Eigen::Index>(lanes, n - first);
+      for (int l = 0; l < lanes; ++l) {
+        Eigen::Vector3d p = Eigen::Vector3d::Zero();
+        if (l < count) {
+          const Eigen::Vector3d d = points.points.row(first + l).transpose() - points.centre;
+          p = axes * d;
+        }
+        x[l] = p[0], y[l] = p[1], z[l] = p[2];
+      }
+      binner.bin_lanes(x, y, z, out);
+      for (Eigen::Index l = 0; l < count; ++l) bin[static_cast<std::size_t>(first + l)] = out[l];
+    }
+  });
+  Eigen::VectorXd histogram = Eigen::VectorXd::Zero(grid.size());
+  for (Eigen::Index i = 0; i < n; ++i) histogram[bin[static_cast<std::size_t>(i)]] += points.weights[i];
+  const double total = histogram.sum();
+  if (!(total > 0.0)) throw NumericalError("shape histogram: no samples");
+  return histogram / total;
 }
 
 Eigen::VectorXd shell_histogram(const WeightedPoints& points, double outer, int shells) {

@@ -243,6 +243,28 @@ TEST_CASE("the spherical binner finds the bins of the acos and atan2 definition"
     }
     INFO(grid.azimuth_bins << " azimuth bins");
     CHECK(mismatches == 0);
+    // Eight points at a time, each lane its own point: random ones mixed with the special ones
+    // (centre, poles, axes, -0), so that a lane's selects never leak into another lane.
+    const std::vector<Eigen::Vector3d> special = {
+        Eigen::Vector3d(0, 0, 0),  Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0, 0, -0.5), Eigen::Vector3d(-0.0, -0.0, 0.2),
+        Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(-0.5, 0, 0), Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(-0.0, 0.3, 0)};
+    constexpr int lanes = SphericalBinner::lanes;
+    int lane_mismatches = 0;
+    for (int group = 0; group < 20'000; ++group) {
+      std::vector<Eigen::Vector3d> p(lanes);
+      double x[lanes], y[lanes], z[lanes];
+      Eigen::Index out[lanes];
+      for (int l = 0; l < lanes; ++l) {
+        p[l] = rng.uniform() < 0.2 ? special[static_cast<std::size_t>(rng.uniform() * special.size()) % special.size()]
+                                   : Eigen::Vector3d(2.0 * rng.uniform() - 1.0, 2.0 * rng.uniform() - 1.0,
+                                                     2.0 * rng.uniform() - 1.0);
+        x[l] = p[l][0], y[l] = p[l][1], z[l] = p[l][2];
+      }
+      binner.bin_lanes(x, y, z, out);
+      for (int l = 0; l < lanes; ++l)
+        if (out[l] != grid.bin(p[l], identity)) ++lane_mismatches;
+    }
+    CHECK(lane_mismatches == 0);
     // The special points: the centre, the poles, the positive and negative axes.
     for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0, 0, -0.5),
                                     Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(-0.5, 0, 0), Eigen::Vector3d(0, 0.5, 0),

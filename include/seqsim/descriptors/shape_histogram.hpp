@@ -107,9 +107,15 @@ struct SphericalGrid {
 /// (tested on random points).
 class SphericalBinner {
  public:
+  /// Points binned together, one per vector lane.
+  static constexpr int lanes = 8;
+
   explicit SphericalBinner(const SphericalGrid& grid);
   /// Bin of \p p, an offset from the centre already in the histogram's axes.
   Eigen::Index bin(const Eigen::Vector3d& p) const;
+  /// The bins of `lanes` offsets at once (coordinates x[l], y[l], z[l] in the histogram's axes),
+  /// without branches on the values; bin() is this with one lane used, so the two agree.
+  void bin_lanes(const double* x, const double* y, const double* z, Eigen::Index* out) const;
 
  private:
   SphericalGrid grid_;
