@@ -48,7 +48,7 @@ const std::vector<BenchFrame>& frames() {
   return list;
 }
 
-/// Voxelization alone (OpenVDB distances, flood fill, 3^3 samples per voxel), 64 voxels across.
+/// Voxelization alone (narrow-band distances, flood fill, 3^3 samples per voxel), 64 voxels across.
 void voxelize(benchmark::State& state, const BenchFrame* frame) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
   seqsim::VoxelizationOptions options;

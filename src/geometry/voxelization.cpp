@@ -1,7 +1,5 @@
 #include "seqsim/geometry/voxelization.hpp"
 
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
@@ -9,8 +7,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
-#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -27,35 +25,163 @@ Eigen::Vector3d VolumeSamples::centroid() const { return (points.transpose() * w
 
 namespace {
 
-void initialize_openvdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { openvdb::initialize(); });
+// GCC's vector extensions: sixteen voxels of a row, one per lane, compiled to the widest vectors
+// the target has. A comparison gives -1 (true) or 0 per lane.
+constexpr int distance_lanes = 16;
+using LaneFloats = float __attribute__((vector_size(distance_lanes * sizeof(float))));
+using LaneMasks = std::int32_t __attribute__((vector_size(distance_lanes * sizeof(std::int32_t))));
+
+LaneFloats clamp01(LaneFloats t) {
+  t = t < 0.0f ? 0.0f : t;
+  return t > 1.0f ? 1.0f : t;
 }
 
-/// Unsigned distance (world units) to the mesh within \p band voxels, background band x voxel.
-openvdb::FloatGrid::Ptr unsigned_distance(const TriangleSoup& mesh, double voxel_size, float band) {
-  initialize_openvdb();
-  // meshToVolume's adapter reads index-space points: world / voxel_size (world points would give
-  // a nearly empty grid without any error).
-  std::vector<openvdb::Vec3s> points(static_cast<std::size_t>(mesh.V.rows()));
-  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i)
-    points[static_cast<std::size_t>(i)] =
-        openvdb::Vec3s(static_cast<float>(mesh.V(i, 0) / voxel_size), static_cast<float>(mesh.V(i, 1) / voxel_size),
-                       static_cast<float>(mesh.V(i, 2) / voxel_size));
-  std::vector<openvdb::Vec3I> triangles(static_cast<std::size_t>(mesh.F.rows()));
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    triangles[static_cast<std::size_t>(f)] =
-        openvdb::Vec3I(static_cast<openvdb::Index32>(mesh.F(f, 0)), static_cast<openvdb::Index32>(mesh.F(f, 1)),
-                       static_cast<openvdb::Index32>(mesh.F(f, 2)));
-  const openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points, triangles);
-  const openvdb::math::Transform::Ptr transform = openvdb::math::Transform::createLinearTransform(voxel_size);
-  return openvdb::tools::meshToVolume<openvdb::FloatGrid>(adapter, *transform, band, band,
-                                                          openvdb::tools::UNSIGNED_DISTANCE_FIELD);
+/// One triangle in grid coordinates, with what the distance kernel needs.
+struct GridTriangle {
+  float a[3], b[3], c[3];
+  float e[3][3];         // edges b - a, c - b, a - c
+  float inverse[3];      // 1 / |edge|^2, 0 for an edge of zero length
+  float inward[3][3];    // normal x edge: towards the inside of the triangle from each edge
+  float unit_normal[3];  // zero for a triangle of zero area
+  bool flat;             // zero area: only the edges count
+  float centre[3], radius;
+};
+
+GridTriangle grid_triangle(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vector3d& C) {
+  GridTriangle t{};
+  const Eigen::Vector3d corners[3] = {A, B, C};
+  const Eigen::Vector3d edges[3] = {B - A, C - B, A - C};
+  const Eigen::Vector3d normal = edges[0].cross(C - A);
+  const double area2 = normal.norm();
+  t.flat = !(area2 > 0.0);
+  const Eigen::Vector3d centre = (A + B + C) / 3.0;
+  double radius = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    radius = std::max(radius, (corners[k] - centre).norm());
+    const double squared = edges[k].squaredNorm();
+    t.inverse[k] = squared > 0.0 ? static_cast<float>(1.0 / squared) : 0.0f;
+    const Eigen::Vector3d inward = t.flat ? Eigen::Vector3d::Zero() : Eigen::Vector3d(normal.cross(edges[k]));
+    for (int d = 0; d < 3; ++d) {
+      t.e[k][d] = static_cast<float>(edges[k][d]);
+      t.inward[k][d] = static_cast<float>(inward[d]);
+    }
+  }
+  for (int d = 0; d < 3; ++d) {
+    t.a[d] = static_cast<float>(A[d]);
+    t.b[d] = static_cast<float>(B[d]);
+    t.c[d] = static_cast<float>(C[d]);
+    t.unit_normal[d] = t.flat ? 0.0f : static_cast<float>(normal[d] / area2);
+    t.centre[d] = static_cast<float>(centre[d]);
+  }
+  t.radius = static_cast<float>(radius);
+  return t;
+}
+
+/// Squared distances from the points (x[l], y, z) to the triangle: the distance to its plane where
+/// the point projects inside it, else the least distance to its three edges.
+LaneFloats squared_distance(const GridTriangle& t, LaneFloats x, float y, float z) {
+  const float* corner[3] = {t.a, t.b, t.c};
+  LaneFloats nearest_edge;
+  LaneMasks inside = t.flat ? LaneMasks{} : LaneMasks{} - 1;
+  for (int k = 0; k < 3; ++k) {
+    const LaneFloats px = x - corner[k][0];
+    const float py = y - corner[k][1], pz = z - corner[k][2];
+    const LaneFloats s = clamp01((px * t.e[k][0] + (py * t.e[k][1] + pz * t.e[k][2])) * t.inverse[k]);
+    const LaneFloats qx = px - s * t.e[k][0], qy = py - s * t.e[k][1], qz = pz - s * t.e[k][2];
+    const LaneFloats edge = qx * qx + qy * qy + qz * qz;
+    nearest_edge = k == 0 ? edge : (edge < nearest_edge ? edge : nearest_edge);
+    inside &= px * t.inward[k][0] + (py * t.inward[k][1] + pz * t.inward[k][2]) >= 0.0f;
+  }
+  const LaneFloats px = x - t.a[0];
+  const float py = y - t.a[1], pz = z - t.a[2];
+  const LaneFloats height = px * t.unit_normal[0] + (py * t.unit_normal[1] + pz * t.unit_normal[2]);
+  const LaneFloats plane = height * height;
+  return inside ? (plane < nearest_edge ? plane : nearest_edge) : nearest_edge;
 }
 
 enum Label : std::uint8_t { Unknown = 0, Wall = 1, Exterior = 2 };
 
 }  // namespace
+
+std::vector<float> unsigned_distance_band(const TriangleSoup& mesh, const VoxelGrid& grid, float band) {
+  const Eigen::Vector3i n = grid.size;
+  const long total = static_cast<long>(n.x()) * n.y() * n.z();
+  std::vector<float> distance(static_cast<std::size_t>(std::max(total, 0L)), band);
+  if (total <= 0 || mesh.F.rows() == 0) return distance;
+  // Triangles in grid coordinates (voxel units from the grid's first voxel centre), where float
+  // keeps about 1e-5 voxel on any grid the voxelization accepts.
+  std::vector<GridTriangle> triangles(static_cast<std::size_t>(mesh.F.rows()));
+  const Eigen::Vector3d origin = grid.origin.cast<double>();
+  const auto corner = [&](Eigen::Index f, int k) -> Eigen::Vector3d {
+    return mesh.V.row(mesh.F(f, k)).transpose() / grid.voxel_size - origin;
+  };
+  tbb::parallel_for(Eigen::Index{0}, mesh.F.rows(), [&](Eigen::Index f) {
+    triangles[static_cast<std::size_t>(f)] = grid_triangle(corner(f, 0), corner(f, 1), corner(f, 2));
+  });
+  // Squared distances in rows padded by a vector's width, so that the last lanes of a row's last
+  // vector land in the padding (their values are true distances of points beyond the row, and
+  // are dropped) and never in the next row.
+  const long stride = n.x() + distance_lanes;
+  std::vector<float> squared(static_cast<std::size_t>(stride * n.y() * n.z()), band * band);
+  // Slabs of z layers in parallel, each with the triangles whose ball reaches it: no two threads
+  // write one voxel.
+  constexpr int slab = 4;
+  const int slabs = (n.z() + slab - 1) / slab;
+  std::vector<std::vector<int>> in_slab(static_cast<std::size_t>(slabs));
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const GridTriangle& t = triangles[f];
+    const float reach = t.radius + band;
+    const int low = std::max(0, static_cast<int>(std::ceil(t.centre[2] - reach)));
+    const int high = std::min(n.z() - 1, static_cast<int>(std::floor(t.centre[2] + reach)));
+    for (int s = low / slab; s <= high / slab && low <= high; ++s) in_slab[static_cast<std::size_t>(s)].push_back(static_cast<int>(f));
+  }
+  LaneFloats lane_offset;
+  for (int l = 0; l < distance_lanes; ++l) lane_offset[l] = static_cast<float>(l);
+  tbb::parallel_for(0, slabs, [&](int s) {
+    const int z_first = s * slab, z_last = std::min(n.z() - 1, z_first + slab - 1);
+    for (const int f : in_slab[static_cast<std::size_t>(s)]) {
+      const GridTriangle& t = triangles[static_cast<std::size_t>(f)];
+      // The voxels within band of the triangle lie in the ball of radius radius + band about its
+      // centre (every point of the triangle is within radius of the centre).
+      const float reach = t.radius + band, reach2 = reach * reach;
+      const int k_low = std::max(z_first, static_cast<int>(std::ceil(t.centre[2] - reach)));
+      const int k_high = std::min(z_last, static_cast<int>(std::floor(t.centre[2] + reach)));
+      for (int k = k_low; k <= k_high; ++k) {
+        const float dz = static_cast<float>(k) - t.centre[2];
+        const float across = reach2 - dz * dz;
+        if (!(across >= 0.0f)) continue;
+        const float ry = std::sqrt(across);
+        const int j_low = std::max(0, static_cast<int>(std::ceil(t.centre[1] - ry)));
+        const int j_high = std::min(n.y() - 1, static_cast<int>(std::floor(t.centre[1] + ry)));
+        for (int j = j_low; j <= j_high; ++j) {
+          const float dy = static_cast<float>(j) - t.centre[1];
+          const float along = across - dy * dy;
+          if (!(along >= 0.0f)) continue;
+          const float rx = std::sqrt(along);
+          const int i_low = std::max(0, static_cast<int>(std::ceil(t.centre[0] - rx)));
+          const int i_high = std::min(n.x() - 1, static_cast<int>(std::floor(t.centre[0] + rx)));
+          float* row = squared.data() + (static_cast<long>(k) * n.y() + j) * stride;
+          for (int i = i_low; i <= i_high; i += distance_lanes) {
+            const LaneFloats d2 = squared_distance(t, lane_offset + static_cast<float>(i), static_cast<float>(j),
+                                                   static_cast<float>(k));
+            LaneFloats current;
+            std::memcpy(&current, row + i, sizeof current);
+            current = d2 < current ? d2 : current;
+            std::memcpy(row + i, &current, sizeof current);
+          }
+        }
+      }
+    }
+  });
+  tbb::parallel_for(0, n.z(), [&](int k) {
+    for (int j = 0; j < n.y(); ++j) {
+      const float* row = squared.data() + (static_cast<long>(k) * n.y() + j) * stride;
+      float* out = distance.data() + (static_cast<long>(k) * n.y() + j) * n.x();
+      for (int i = 0; i < n.x(); ++i) out[i] = std::min(band, std::sqrt(row[i]));
+    }
+  });
+  return distance;
+}
 
 VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOptions& options) {
   const double dx = options.voxel_size;
@@ -74,8 +200,8 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
     throw NumericalError(message.str());
   }
 
-  // OpenVDB addresses voxels with 32-bit coordinates: a frame far from the origin in voxel units
-  // (a stray coordinate of 1e9 against a voxel of a few centimetres) has no valid index.
+  // Voxels are addressed with 32-bit coordinates: a frame far from the origin in voxel units (a
+  // stray coordinate of 1e9 against a voxel of a few centimetres) has no valid index.
   constexpr double max_index = 1 << 28;
   if (!((lo / dx).cwiseAbs().maxCoeff() < max_index && (hi / dx).cwiseAbs().maxCoeff() < max_index))
     throw NumericalError("voxelization: the frame lies more than 2^28 voxels from the origin; it is far from the "
@@ -96,23 +222,14 @@ VolumeSamples voxelize_interior(const TriangleSoup& mesh, const VoxelizationOpti
     throw NumericalError("voxelization: a grid of " + std::to_string(total) + " voxels is too large (limit " +
                          std::to_string(options.max_grid_voxels) + "); use fewer voxels across");
 
-  // Dense copy of the unsigned distances, in voxel units; x fastest.
-  const openvdb::FloatGrid::Ptr grid = unsigned_distance(mesh, dx, band);
+  // Unsigned distances in voxel units; x fastest.
   const auto at = [&](int i, int j, int k) {
     return static_cast<std::size_t>((static_cast<long>(k) * n.y() + j) * n.x() + i);
   };
-  std::vector<float> distance(static_cast<std::size_t>(total));
+  const std::vector<float> distance = unsigned_distance_band(mesh, VoxelGrid{dx, first, n}, band);
   std::vector<std::uint8_t> label(static_cast<std::size_t>(total), Unknown);
-  tbb::parallel_for(0, n.z(), [&](int k) {
-    openvdb::FloatGrid::ConstAccessor accessor = grid->getConstAccessor();
-    for (int j = 0; j < n.y(); ++j)
-      for (int i = 0; i < n.x(); ++i) {
-        const float d =
-            accessor.getValue(openvdb::Coord(first.x() + i, first.y() + j, first.z() + k)) / static_cast<float>(dx);
-        distance[at(i, j, k)] = d;
-        if (d <= r) label[at(i, j, k)] = Wall;
-      }
-  });
+  for (std::size_t v = 0; v < label.size(); ++v)
+    if (distance[v] <= r) label[v] = Wall;
 
   // Exterior: 6-connected flood fill from the border (which the margin keeps clear of the wall).
   std::vector<std::size_t> queue;

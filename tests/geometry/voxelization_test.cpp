@@ -1,10 +1,15 @@
 #include <tbb/global_control.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "descriptor_checks.hpp"
 #include "seqsim/core/error.hpp"
+#include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/frame_volume.hpp"
 #include "seqsim/descriptors/registry.hpp"
 #include "seqsim/geometry/primitives.hpp"
@@ -73,7 +78,89 @@ double hole_reach(const TriangleSoup& mesh, int vertex) {
   return reach;
 }
 
+/// Distance from p to the segment [a, b] (a point when a = b).
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d e = b - a;
+  const double squared = e.squaredNorm();
+  const double t = squared > 0.0 ? std::clamp((p - a).dot(e) / squared, 0.0, 1.0) : 0.0;
+  return (p - a - t * e).norm();
+}
+
+/// Distance from p to the triangle abc by the regions of its closest point (Ericson, Real-Time
+/// Collision Detection, 5.1.5); a triangle of zero area is the union of its edges.
+double triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Eigen::Vector3d& c) {
+  if (!((b - a).cross(c - a).norm() > 0.0))
+    return std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a, bp = p - b, cp = p - c;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap), d3 = ab.dot(bp), d4 = ac.dot(bp), d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d1 <= 0.0 && d2 <= 0.0) return ap.norm();
+  if (d3 >= 0.0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+  if (d6 >= 0.0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
+    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  const double denominator = 1.0 / (va + vb + vc);
+  return (p - (a + ab * (vb * denominator) + ac * (vc * denominator))).norm();
+}
+
 }  // namespace
+
+TEST_CASE("narrow-band distances are the exact distances to the nearest triangle") {
+  // A sphere, and a soup of random triangles with degenerate ones among them (a repeated corner,
+  // three collinear corners, a point), on grids whose rows are not a multiple of the vector width.
+  Rng rng(derive_seed(5, 0, 1));
+  TriangleSoup soup;
+  soup.V.resize(60, 3);
+  for (Eigen::Index i = 0; i < soup.V.rows(); ++i)
+    soup.V.row(i) = Eigen::RowVector3d(rng.uniform() * 2.0 - 1.0, rng.uniform() * 1.4 - 0.7, rng.uniform() - 0.5);
+  soup.V.row(57) = 0.5 * (soup.V.row(55) + soup.V.row(56));  // collinear with 55 and 56
+  soup.F.resize(23, 3);
+  for (Eigen::Index f = 0; f < 20; ++f) soup.F.row(f) = Eigen::RowVector3i(3 * f, 3 * f + 1, 3 * f + 2);
+  soup.F.row(20) = Eigen::RowVector3i(0, 0, 1);
+  soup.F.row(21) = Eigen::RowVector3i(55, 56, 57);
+  soup.F.row(22) = Eigen::RowVector3i(58, 58, 58);
+  struct Case {
+    std::string name;
+    TriangleSoup mesh;
+    VoxelGrid grid;
+  };
+  const std::vector<Case> cases = {
+      {"sphere", icosphere(3, 1.0), VoxelGrid{0.07, Eigen::Vector3i(-17, -18, -19), Eigen::Vector3i(37, 35, 33)}},
+      // The grid ends inside the sphere: vectors run past the end of rows next to the surface.
+      {"sphere cut by the grid", icosphere(3, 1.0),
+       VoxelGrid{0.07, Eigen::Vector3i(-17, -18, -19), Eigen::Vector3i(22, 35, 33)}},
+      {"triangle soup", soup, VoxelGrid{0.05, Eigen::Vector3i(-23, -16, -12), Eigen::Vector3i(47, 31, 25)}}};
+  for (const Case& c : cases)
+    for (const float band : {1.0f, 3.0f}) {
+      INFO(c.name << ", band " << band);
+      const std::vector<float> distance = unsigned_distance_band(c.mesh, c.grid, band);
+      const Eigen::Vector3i n = c.grid.size;
+      REQUIRE(distance.size() == static_cast<std::size_t>(n.x() * n.y() * n.z()));
+      double worst = 0.0;
+      int in_band = 0;
+      for (int k = 0; k < n.z(); ++k)
+        for (int j = 0; j < n.y(); ++j)
+          for (int i = 0; i < n.x(); ++i) {
+            const Eigen::Vector3d p = c.grid.voxel_size * (c.grid.origin + Eigen::Vector3i(i, j, k)).cast<double>();
+            double exact = std::numeric_limits<double>::infinity();
+            for (Eigen::Index f = 0; f < c.mesh.F.rows(); ++f)
+              exact = std::min(exact, triangle_distance(p, c.mesh.V.row(c.mesh.F(f, 0)), c.mesh.V.row(c.mesh.F(f, 1)),
+                                                        c.mesh.V.row(c.mesh.F(f, 2))));
+            exact /= c.grid.voxel_size;
+            if (exact < band) ++in_band;
+            const double got = distance[static_cast<std::size_t>((k * n.y() + j) * n.x() + i)];
+            worst = std::max(worst, std::abs(got - std::min(exact, static_cast<double>(band))));
+          }
+      INFO(in_band << " voxels within the band");
+      CHECK(in_band > 500);
+      CHECK(worst < 1e-4);
+    }
+}
 
 TEST_CASE("voxelized volumes of a sphere, a cube and a torus match their exact volumes") {
   struct Case {

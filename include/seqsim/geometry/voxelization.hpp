@@ -1,10 +1,7 @@
 #pragma once
 /// \file
-/// The interior of a triangle mesh as weighted voxel samples: OpenVDB's mesh-to-volume conversion
-/// for the distances (Museth, "VDB: high-resolution sparse volumes with dynamic topology", ACM TOG
-/// 2013; openvdb::tools::meshToVolume, unsigned) and a flood fill from outside for the sign.
-/// OpenVDB stays inside src/geometry/voxelization.cpp: its headers take 10-30 s and up to 2 GB
-/// to compile.
+/// The interior of a triangle mesh as weighted voxel samples: exact unsigned distances to the
+/// surface in a narrow band (unsigned_distance_band) and a flood fill from outside for the sign.
 ///
 /// Robust interior (the method of OpenVDB's own signed conversion, with a hole-closing radius):
 ///  1. The wall: every voxel whose centre lies within r = (sqrt(3)/2 + hole_closing) voxels of the
@@ -27,6 +24,7 @@
 /// throws instead of returning an empty or nearly empty volume.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "seqsim/geometry/triangle_soup.hpp"
 
@@ -79,6 +77,22 @@ struct VoxelizationOptions {
   /// Largest dense work grid accepted, in voxels.
   long max_grid_voxels = 1L << 26;
 };
+
+/// A dense grid of voxel centres: voxel (i, j, k) is centred at voxel_size (origin + (i, j, k)),
+/// and stored at (k size.y + j) size.x + i (x fastest).
+struct VoxelGrid {
+  double voxel_size = 1.0;
+  Eigen::Vector3i origin = Eigen::Vector3i::Zero();
+  Eigen::Vector3i size = Eigen::Vector3i::Zero();
+};
+
+/// Unsigned distance, in voxels, from every voxel centre of \p grid to the nearest triangle of
+/// \p mesh where it is below \p band, and \p band elsewhere: the exact point-to-triangle
+/// distance (computed in single precision in coordinates relative to the grid, so to about 1e-5
+/// voxel), of every triangle within band of the voxel. Each triangle is measured against the
+/// voxels of the ball of radius band about its bounding sphere, sixteen voxels of a row at once.
+/// Deterministic (a minimum does not depend on the order). \pre band > 0.
+std::vector<float> unsigned_distance_band(const TriangleSoup& mesh, const VoxelGrid& grid, float band);
 
 /// Voxelizes the interior of \p mesh on a grid of cubes aligned with the world axes.
 /// Deterministic: the same mesh gives the same samples in the same order on any thread count.
