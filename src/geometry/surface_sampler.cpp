@@ -37,17 +37,4 @@ SurfaceSampler::SurfaceSampler(const TriangleSoup& mesh, const Eigen::VectorXd& 
   for (int i : large) keep_probability_[static_cast<std::size_t>(i)] = 1.0, alias_[static_cast<std::size_t>(i)] = i;
 }
 
-Eigen::Vector3d SurfaceSampler::sample(Rng& rng) const {
-  const double u = rng.uniform() * static_cast<double>(alias_.size());
-  const std::size_t slot = std::min(static_cast<std::size_t>(u), alias_.size() - 1);
-  const Eigen::Index f = (u - static_cast<double>(slot) < keep_probability_[slot]) ? static_cast<Eigen::Index>(slot)
-                                                                                   : alias_[slot];
-  const double s = std::sqrt(rng.uniform());
-  const double r2 = rng.uniform();
-  const Eigen::Vector3d a = mesh_.V.row(mesh_.F(f, 0));
-  const Eigen::Vector3d b = mesh_.V.row(mesh_.F(f, 1));
-  const Eigen::Vector3d c = mesh_.V.row(mesh_.F(f, 2));
-  return (1.0 - s) * a + s * (1.0 - r2) * b + s * r2 * c;
-}
-
 }  // namespace seqsim

@@ -2,6 +2,8 @@
 /// \file
 /// Area-weighted uniform random points on a triangle mesh (Osada et al. 2002, section 4.1).
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "seqsim/core/random.hpp"
@@ -17,7 +19,19 @@ class SurfaceSampler {
  public:
   /// \pre the mesh has positive total area. Keeps a reference to \p mesh.
   SurfaceSampler(const TriangleSoup& mesh, const Eigen::VectorXd& areas);
-  Eigen::Vector3d sample(Rng& rng) const;
+  /// One point; inline, so that a loop drawing from several generators keeps their draws in flight together.
+  Eigen::Vector3d sample(Rng& rng) const {
+    const double u = rng.uniform() * static_cast<double>(alias_.size());
+    const std::size_t slot = std::min(static_cast<std::size_t>(u), alias_.size() - 1);
+    const Eigen::Index f = (u - static_cast<double>(slot) < keep_probability_[slot]) ? static_cast<Eigen::Index>(slot)
+                                                                                     : alias_[slot];
+    const double s = std::sqrt(rng.uniform());
+    const double r2 = rng.uniform();
+    const Eigen::Vector3d a = mesh_.V.row(mesh_.F(f, 0));
+    const Eigen::Vector3d b = mesh_.V.row(mesh_.F(f, 1));
+    const Eigen::Vector3d c = mesh_.V.row(mesh_.F(f, 2));
+    return (1.0 - s) * a + s * (1.0 - r2) * b + s * r2 * c;
+  }
 
  private:
   const TriangleSoup& mesh_;
