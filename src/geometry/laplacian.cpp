@@ -49,8 +49,12 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
   op.active = Eigen::VectorXi::Zero(n);
   op.component = Eigen::VectorXi::Constant(n, -1);
 
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<std::size_t>(12 * m));
+  // Each used face's three half cotangents (the edge opposite corner k joins corners k + 1 and
+  // k + 2), summed into W after its pattern is known.
+  std::vector<int> used_faces;
+  used_faces.reserve(static_cast<std::size_t>(m));
+  std::vector<double> half_cots;
+  half_cots.reserve(static_cast<std::size_t>(3 * m));
   std::vector<std::pair<int, int>> edges;
   edges.reserve(static_cast<std::size_t>(3 * m));
   DisjointSets sets(n);
@@ -84,14 +88,11 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
     if (area < area_floor) ++op.report.regularized_faces;
     // dot[k] = (edge vectors leaving corner k) dotted; cot of the angle at k = dot[k] / (2 area).
     const double dot[3] = {-e[1].dot(e[2]), -e[2].dot(e[0]), -e[0].dot(e[1])};
+    used_faces.push_back(static_cast<int>(f));
     for (int k = 0; k < 3; ++k) {
       // Edge opposite k joins corners i and j: the element matrix entry is e_i . e_j / (4 area).
       const int i = c[(k + 1) % 3], j = c[(k + 2) % 3];
-      const double half_cot = dot[k] / (4.0 * weight_area);
-      entries.emplace_back(i, j, -half_cot);
-      entries.emplace_back(j, i, -half_cot);
-      entries.emplace_back(i, i, half_cot);
-      entries.emplace_back(j, j, half_cot);
+      half_cots.push_back(dot[k] / (4.0 * weight_area));
       edges.emplace_back(std::min(i, j), std::max(i, j));
     }
     // Mixed Voronoi area (Meyer et al. 2002, figure 4), with the true area.
@@ -150,9 +151,53 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
     op.component[v] = static_cast<int>(root_label);
   }
 
-  op.W.resize(n, n);
-  op.W.setFromTriplets(entries.begin(), entries.end());
-  op.W.makeCompressed();
+  // W in compressed columns, assembled directly: the pattern is the used edges both ways and the
+  // diagonal of the used vertices, rows ascending in each column. Each entry sums its
+  // contributions in face order, corner by corner, (i, j), (j, i), (i, i), (j, j): the order
+  // setFromTriplets would sum the same triplets in, so the same bits (a sum starts from -0, which
+  // adds exactly). Without the 12 triplets per face and their sort this is several times faster.
+  std::vector<int> outer(static_cast<std::size_t>(n) + 1, 0);
+  for (std::size_t a = 0; a < edges.size(); ++a) {
+    if (a > 0 && edges[a] == edges[a - 1]) continue;
+    ++outer[static_cast<std::size_t>(edges[a].first) + 1];
+    ++outer[static_cast<std::size_t>(edges[a].second) + 1];
+  }
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (op.active[v]) ++outer[static_cast<std::size_t>(v) + 1];
+  std::partial_sum(outer.begin(), outer.end(), outer.begin());
+  std::vector<int> rows(static_cast<std::size_t>(outer.back()));
+  {
+    std::vector<int> fill(outer.begin(), outer.end() - 1);
+    for (Eigen::Index v = 0; v < n; ++v)
+      if (op.active[v]) rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = static_cast<int>(v);
+    for (std::size_t a = 0; a < edges.size(); ++a) {
+      if (a > 0 && edges[a] == edges[a - 1]) continue;
+      const auto [low, high] = edges[a];
+      rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(low)]++)] = high;
+      rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(high)]++)] = low;
+    }
+    for (Eigen::Index v = 0; v < n; ++v)
+      std::sort(rows.begin() + outer[static_cast<std::size_t>(v)], rows.begin() + outer[static_cast<std::size_t>(v) + 1]);
+  }
+  std::vector<double> values(rows.size(), -0.0);
+  const auto add = [&](int row, int column, double value) {
+    int at = outer[static_cast<std::size_t>(column)];
+    while (rows[static_cast<std::size_t>(at)] != row) ++at;  // in the pattern by construction
+    values[static_cast<std::size_t>(at)] += value;
+  };
+  for (std::size_t u = 0; u < used_faces.size(); ++u) {
+    const Eigen::Index f = used_faces[u];
+    for (int k = 0; k < 3; ++k) {
+      const int i = mesh.F(f, (k + 1) % 3), j = mesh.F(f, (k + 2) % 3);
+      const double half_cot = half_cots[3 * u + static_cast<std::size_t>(k)];
+      add(i, j, -half_cot);
+      add(j, i, -half_cot);
+      add(i, i, half_cot);
+      add(j, j, half_cot);
+    }
+  }
+  op.W = Eigen::Map<const Eigen::SparseMatrix<double>>(n, n, static_cast<Eigen::Index>(rows.size()), outer.data(),
+                                                       rows.data(), values.data());
   return op;
 }
 
