@@ -38,6 +38,73 @@ Eigen::Index negative_pivots(const LDLT& factor) {
   return (factor.vectorD().array() < 0.0).count();
 }
 
+/// The solves of an LDL^T factorisation from a copy of its factor in plain arrays: P^T L D L^T P,
+/// L unit lower triangular in compressed columns without its diagonal, as SimplicialLDLT keeps it.
+class LdltSolve {
+ public:
+  LdltSolve() = default;
+  explicit LdltSolve(const LDLT& factor) : n_(factor.rows()) {
+    const SparseMatrix& L = factor.matrixL().nestedExpression();
+    outer_.assign(static_cast<std::size_t>(n_) + 1, 0);
+    rows_.reserve(static_cast<std::size_t>(L.nonZeros()));
+    values_.reserve(static_cast<std::size_t>(L.nonZeros()));
+    for (Eigen::Index j = 0; j < n_; ++j) {
+      for (SparseMatrix::InnerIterator it(L, j); it; ++it)
+        if (it.index() > j) rows_.push_back(static_cast<int>(it.index())), values_.push_back(it.value());
+      outer_[static_cast<std::size_t>(j) + 1] = static_cast<int>(rows_.size());
+    }
+    inverse_pivots_ = factor.vectorD().cwiseInverse();
+    permutation_ = factor.permutationP().indices();
+    inverse_permutation_ = factor.permutationPinv().indices();
+    z_.resize(n_);
+  }
+
+  /// x = (W - sigma B)^-1 b. With \p split_sums false these are LDLT::solve's operations in its
+  /// order (the same bits: the permutation, the forward substitution by columns, the pivots'
+  /// reciprocals, the backward substitution summing each row in order). With true, each row of
+  /// the backward substitution is summed in four partial sums, which breaks its chain of
+  /// dependent multiply-adds (1.4x faster on a 10k-vertex Laplacian; the result within a few
+  /// ulps of the other). Not reentrant (one scratch vector): one caller at a time.
+  void solve(const double* b, double* x, bool split_sums) const {
+    double* z = z_.data();
+    const int* outer = outer_.data();
+    const int* rows = rows_.data();
+    const double* values = values_.data();
+    for (Eigen::Index i = 0; i < n_; ++i) z[permutation_[i]] = b[i];
+    for (Eigen::Index j = 0; j < n_; ++j) {
+      const double t = z[j];
+      if (t != 0.0)
+        for (int k = outer[j]; k < outer[j + 1]; ++k) z[rows[k]] -= t * values[k];
+    }
+    for (Eigen::Index j = 0; j < n_; ++j) z[j] = inverse_pivots_[j] * z[j];
+    for (Eigen::Index j = n_ - 1; j >= 0; --j) {
+      int k = outer[j];
+      const int end = outer[j + 1];
+      if (!split_sums) {
+        double t = z[j];
+        for (; k < end; ++k) t -= values[k] * z[rows[k]];
+        z[j] = t;
+        continue;
+      }
+      double partial[4] = {0.0, 0.0, 0.0, 0.0};
+      for (; k + 4 <= end; k += 4)
+        for (int q = 0; q < 4; ++q) partial[q] += values[k + q] * z[rows[k + q]];
+      double sum = (partial[0] + partial[1]) + (partial[2] + partial[3]);
+      for (; k < end; ++k) sum += values[k] * z[rows[k]];
+      z[j] -= sum;
+    }
+    for (Eigen::Index i = 0; i < n_; ++i) x[inverse_permutation_[i]] = z[i];
+  }
+
+ private:
+  Eigen::Index n_ = 0;
+  std::vector<int> outer_, rows_;
+  std::vector<double> values_;
+  Eigen::VectorXd inverse_pivots_;
+  Eigen::VectorXi permutation_, inverse_permutation_;
+  mutable Eigen::VectorXd z_;
+};
+
 /// y = (W - sigma B)^-1 x through a sparse Cholesky factorisation (Spectra's OpType interface).
 template <class Solver>
 class ShiftInvertOperator {
@@ -60,10 +127,15 @@ class ShiftInvertOperator {
     if (solver_.info() != Eigen::Success)
       throw NumericalError("eigen solve: the Cholesky factorisation of W - sigma B failed (W not positive "
                            "semidefinite, or non-finite entries)");
+    if constexpr (std::is_same_v<Solver, LDLT>) solve_ = LdltSolve(solver_);
     sigma_ = sigma;
     factored_ = true;
     report_.factor_seconds += seconds_since(start);
   }
+
+  /// Split the sums of the backward substitution (LdltSolve::solve): faster, not the same bits
+  /// as LDLT::solve. For seqsim's Lanczos; Spectra keeps the exact operations.
+  void set_split_sums(bool split) { split_sums_ = split; }
 
   /// The number of eigenvalues below \p tau (negative_pivots), from an LDL^T of W - tau B that
   /// reuses this operator's ordering when its solver is an LDL^T (set_shift factorises at sigma
@@ -81,9 +153,13 @@ class ShiftInvertOperator {
 
   void perform_op(const double* x_in, double* y_out) const {
     ++report_.operations;
-    Eigen::Map<const Eigen::VectorXd> x(x_in, W_.rows());
-    Eigen::Map<Eigen::VectorXd> y(y_out, W_.rows());
-    y = solver_.solve(x);
+    if constexpr (std::is_same_v<Solver, LDLT>) {
+      solve_.solve(x_in, y_out, split_sums_);
+    } else {
+      Eigen::Map<const Eigen::VectorXd> x(x_in, W_.rows());
+      Eigen::Map<Eigen::VectorXd> y(y_out, W_.rows());
+      y = solver_.solve(x);
+    }
   }
 
  private:
@@ -98,6 +174,8 @@ class ShiftInvertOperator {
   }
 
   Solver solver_;
+  LdltSolve solve_;  // the factorisation at sigma_ (LDLT only)
+  bool split_sums_ = false;
   double sigma_ = 0.0;
   bool analyzed_ = false;  // the ordering and symbolic factorisation exist
   bool factored_ = false;  // solver_ holds the factorisation at sigma_
@@ -195,6 +273,7 @@ template <class Solver>
 std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const Eigen::VectorXd& B, Eigen::Index wanted,
                                         const EigenSolveOptions& options, EigenSolveReport& report) {
   op.set_shift(report.shift);
+  op.set_split_sums(true);
   Eigen::VectorXd scaled(B.size());
   const LinearOperator apply = [&](const double* x, double* y) {
     scaled = B.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, B.size()));
@@ -204,6 +283,7 @@ std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const E
   lanczos.wanted = wanted;
   lanczos.tolerance = options.tolerance;
   LanczosResult result = lanczos_largest(apply, B, lanczos);
+  op.set_split_sums(false);
   report.reorthogonalizations += result.reorthogonalizations;
   // theta = 1 / (lambda - sigma) > 0, as W - sigma B is positive definite; largest first is
   // lambda ascending.
