@@ -136,6 +136,12 @@ Eigen::Index SphericalGrid::bin(const Eigen::Vector3d& d, const SphericalAxes& a
 }
 
 SphericalBinner::SphericalBinner(const SphericalGrid& grid) : grid_(grid) {
+  // The lanes convert scaled radii to shells without a NaN check: the radius must be a number.
+  if (!(grid.outer_radius > 0.0 && std::isfinite(grid.outer_radius)))
+    throw NumericalError("spherical histogram: the outer radius must be positive and finite (got " +
+                         std::to_string(grid.outer_radius) + ")");
+  if (grid.shells < 1 || grid.polar_bins < 1 || grid.azimuth_bins < 1)
+    throw NumericalError("spherical histogram: shells, polar and azimuth bins must be at least 1");
   for (int k = 1; k < grid.polar_bins; ++k) polar_edges_.push_back(std::cos(k * M_PI / grid.polar_bins));
   for (int c = 0; c < polar_cells; ++c) {
     const double upper = -1.0 + 2.0 * (c + 1) / polar_cells;
@@ -182,7 +188,8 @@ void SphericalBinner::bin_lanes(const double* px, const double* py, const double
   // clamped_bin(r, outer_radius, shells) for a positive r (+inf goes to the last shell).
   const LaneInts shell = __builtin_convertvector(
       clamp_lanes(r / grid_.outer_radius * static_cast<double>(grid_.shells), 0.0, grid_.shells - 1.0), LaneInts);
-  const LaneDoubles cosine = clamp_lanes(z / r, -1.0, 1.0);
+  LaneDoubles cosine = clamp_lanes(z / r, -1.0, 1.0);
+  cosine = cosine == cosine ? cosine : 0.0;  // not a number only for an infinite offset
   // acos is decreasing: the polar bin is the number of edges whose cosine is at least p_z / r.
   // With few edges count them all; with many start from the table's count for the cosine's cell
   // and correct it.
@@ -220,6 +227,7 @@ void SphericalBinner::bin_lanes(const double* px, const double* py, const double
     angle = ay > ax ? 0.5 * M_PI - angle : angle;
     angle = x < 0.0 ? M_PI - angle : angle;
     angle = y < 0.0 ? 2.0 * M_PI - angle : angle;
+    angle = angle == angle ? angle : 0.0;  // not a number only for infinite x and y: no UB below
     LaneInts k = __builtin_convertvector(angle * (n / (2.0 * M_PI)), LaneInts);
     k = k < 0 ? 0 : k;
     k = k > n - 1 ? n - 1 : k;

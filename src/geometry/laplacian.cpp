@@ -180,10 +180,10 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
       std::sort(rows.begin() + outer[static_cast<std::size_t>(v)], rows.begin() + outer[static_cast<std::size_t>(v) + 1]);
   }
   std::vector<double> values(rows.size(), -0.0);
-  const auto add = [&](int row, int column, double value) {
-    int at = outer[static_cast<std::size_t>(column)];
-    while (rows[static_cast<std::size_t>(at)] != row) ++at;  // in the pattern by construction
-    values[static_cast<std::size_t>(at)] += value;
+  const auto add = [&](int row, int column, double value) {  // (row, column) is in the pattern
+    const auto first = rows.begin() + outer[static_cast<std::size_t>(column)];
+    const auto last = rows.begin() + outer[static_cast<std::size_t>(column) + 1];
+    values[static_cast<std::size_t>(std::lower_bound(first, last, row) - rows.begin())] += value;
   };
   for (std::size_t u = 0; u < used_faces.size(); ++u) {
     const Eigen::Index f = used_faces[u];

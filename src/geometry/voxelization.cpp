@@ -53,14 +53,20 @@ GridTriangle grid_triangle(const Eigen::Vector3d& A, const Eigen::Vector3d& B, c
   const Eigen::Vector3d edges[3] = {B - A, C - B, A - C};
   const Eigen::Vector3d normal = edges[0].cross(C - A);
   const double area2 = normal.norm();
-  t.flat = !(area2 > 0.0);
+  const double longest2 = std::max({edges[0].squaredNorm(), edges[1].squaredNorm(), edges[2].squaredNorm()});
+  // A sliver narrower than 1e-6 of its longest edge is measured by its edges alone (exact to its
+  // width); this also keeps the unit vectors below away from cancellation.
+  t.flat = !(area2 > 1e-12 * longest2);
   const Eigen::Vector3d centre = (A + B + C) / 3.0;
   double radius = 0.0;
   for (int k = 0; k < 3; ++k) {
     radius = std::max(radius, (corners[k] - centre).norm());
     const double squared = edges[k].squaredNorm();
     t.inverse[k] = squared > 0.0 ? static_cast<float>(1.0 / squared) : 0.0f;
-    const Eigen::Vector3d inward = t.flat ? Eigen::Vector3d::Zero() : Eigen::Vector3d(normal.cross(edges[k]));
+    // Unit vectors (normal x edge has length 2 area |edge|, which underflows float for a
+    // triangle of tiny edges).
+    const Eigen::Vector3d inward =
+        t.flat ? Eigen::Vector3d::Zero() : Eigen::Vector3d((normal / area2).cross(edges[k] / std::sqrt(squared)));
     for (int d = 0; d < 3; ++d) {
       t.e[k][d] = static_cast<float>(edges[k][d]);
       t.inward[k][d] = static_cast<float>(inward[d]);
@@ -109,7 +115,7 @@ std::vector<float> unsigned_distance_band(const TriangleSoup& mesh, const VoxelG
   std::vector<float> distance(static_cast<std::size_t>(std::max(total, 0L)), band);
   if (total <= 0 || mesh.F.rows() == 0) return distance;
   // Triangles in grid coordinates (voxel units from the grid's first voxel centre), where float
-  // keeps about 1e-5 voxel on any grid the voxelization accepts.
+  // keeps about 1e-5 voxel at 64 voxels across and 1e-4 at the largest grids accepted.
   std::vector<GridTriangle> triangles(static_cast<std::size_t>(mesh.F.rows()));
   const Eigen::Vector3d origin = grid.origin.cast<double>();
   const auto corner = [&](Eigen::Index f, int k) -> Eigen::Vector3d {
@@ -158,8 +164,18 @@ std::vector<float> unsigned_distance_band(const TriangleSoup& mesh, const VoxelG
           const float along = across - dy * dy;
           if (!(along >= 0.0f)) continue;
           const float rx = std::sqrt(along);
-          const int i_low = std::max(0, static_cast<int>(std::ceil(t.centre[0] - rx)));
-          const int i_high = std::min(n.x() - 1, static_cast<int>(std::floor(t.centre[0] + rx)));
+          int i_low = std::max(0, static_cast<int>(std::ceil(t.centre[0] - rx)));
+          int i_high = std::min(n.x() - 1, static_cast<int>(std::floor(t.centre[0] + rx)));
+          // And within band of the triangle's plane (a voxel farther from the plane is farther
+          // from the triangle): for a large triangle a slab much thinner than its ball.
+          if (!t.flat && std::abs(t.unit_normal[0]) > 1e-3f) {
+            const float offset = t.unit_normal[0] * t.a[0] - t.unit_normal[1] * (static_cast<float>(j) - t.a[1]) -
+                                 t.unit_normal[2] * (static_cast<float>(k) - t.a[2]);
+            const float slack = (band + 1e-3f) / std::abs(t.unit_normal[0]);
+            const float centre_x = offset / t.unit_normal[0];
+            i_low = std::max(i_low, static_cast<int>(std::ceil(centre_x - slack)));
+            i_high = std::min(i_high, static_cast<int>(std::floor(centre_x + slack)));
+          }
           float* row = squared.data() + (static_cast<long>(k) * n.y() + j) * stride;
           for (int i = i_low; i <= i_high; i += distance_lanes) {
             const LaneFloats d2 = squared_distance(t, lane_offset + static_cast<float>(i), static_cast<float>(j),

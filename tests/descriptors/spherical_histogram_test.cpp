@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "descriptor_checks.hpp"
@@ -225,6 +226,20 @@ TEST_CASE("spherical histogram parameters are checked") {
   const auto a = make_descriptor("volume-spherical-rotation");
   const Eigen::VectorXd v = test::describe_frame(*a, icosphere(3, 1.0));
   CHECK_THROWS_AS(rotation->distance(v, v), NumericalError);
+}
+
+TEST_CASE("the spherical binner refuses an outer radius that is not a positive number") {
+  for (const double radius : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    CHECK_THROWS_AS(SphericalBinner(SphericalGrid{10, 20, 40, radius}), NumericalError);
+  // Points at infinity or not a number still get a bin inside the histogram.
+  const SphericalGrid grid{10, 20, 40, 1.0};
+  const SphericalBinner binner(grid);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(inf, inf, inf), Eigen::Vector3d(-inf, 0, 1), Eigen::Vector3d(nan, 0, 0)}) {
+    const Eigen::Index bin = binner.bin(p);
+    CHECK(bin >= 0);
+    CHECK(bin < grid.size());
+  }
 }
 
 TEST_CASE("the spherical binner finds the bins of the acos and atan2 definition") {

@@ -112,7 +112,8 @@ double triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, con
 
 TEST_CASE("narrow-band distances are the exact distances to the nearest triangle") {
   // A sphere, and a soup of random triangles with degenerate ones among them (a repeated corner,
-  // three collinear corners, a point), on grids whose rows are not a multiple of the vector width.
+  // three collinear corners, a point), and a tiny triangle, on grids whose rows are not a
+  // multiple of the vector width.
   Rng rng(derive_seed(5, 0, 1));
   TriangleSoup soup;
   soup.V.resize(60, 3);
@@ -124,6 +125,15 @@ TEST_CASE("narrow-band distances are the exact distances to the nearest triangle
   soup.F.row(20) = Eigen::RowVector3i(0, 0, 1);
   soup.F.row(21) = Eigen::RowVector3i(55, 56, 57);
   soup.F.row(22) = Eigen::RowVector3i(58, 58, 58);
+  // A triangle of edges 1e-18 that is not flat, alone, next to the grid's first voxel (so that
+  // its edges survive in grid coordinates): products of its edges underflow float.
+  TriangleSoup tiny;
+  tiny.V.resize(3, 3);
+  tiny.V.row(0) = Eigen::RowVector3d(0.001, 0.0005, 0.0002);
+  tiny.V.row(1) = tiny.V.row(0) + Eigen::RowVector3d(1e-18, 0.0, 0.0);
+  tiny.V.row(2) = tiny.V.row(0) + Eigen::RowVector3d(0.0, 1e-18, 0.0);
+  tiny.F = Faces(1, 3);
+  tiny.F << 0, 1, 2;
   struct Case {
     std::string name;
     TriangleSoup mesh;
@@ -134,7 +144,8 @@ TEST_CASE("narrow-band distances are the exact distances to the nearest triangle
       // The grid ends inside the sphere: vectors run past the end of rows next to the surface.
       {"sphere cut by the grid", icosphere(3, 1.0),
        VoxelGrid{0.07, Eigen::Vector3i(-17, -18, -19), Eigen::Vector3i(22, 35, 33)}},
-      {"triangle soup", soup, VoxelGrid{0.05, Eigen::Vector3i(-23, -16, -12), Eigen::Vector3i(47, 31, 25)}}};
+      {"triangle soup", soup, VoxelGrid{0.05, Eigen::Vector3i(-23, -16, -12), Eigen::Vector3i(47, 31, 25)}},
+      {"tiny triangle", tiny, VoxelGrid{0.05, Eigen::Vector3i(0, 0, 0), Eigen::Vector3i(19, 17, 13)}}};
   for (const Case& c : cases)
     for (const float band : {1.0f, 3.0f}) {
       INFO(c.name << ", band " << band);
@@ -157,7 +168,7 @@ TEST_CASE("narrow-band distances are the exact distances to the nearest triangle
             worst = std::max(worst, std::abs(got - std::min(exact, static_cast<double>(band))));
           }
       INFO(in_band << " voxels within the band");
-      CHECK(in_band > 500);
+      CHECK(in_band > (c.name == "tiny triangle" ? 2 : 500));
       CHECK(worst < 1e-4);
     }
 }

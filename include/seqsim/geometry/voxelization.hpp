@@ -88,9 +88,10 @@ struct VoxelGrid {
 
 /// Unsigned distance, in voxels, from every voxel centre of \p grid to the nearest triangle of
 /// \p mesh where it is below \p band, and \p band elsewhere: the exact point-to-triangle
-/// distance (computed in single precision in coordinates relative to the grid, so to about 1e-5
-/// voxel), of every triangle within band of the voxel. Each triangle is measured against the
-/// voxels of the ball of radius band about its bounding sphere, sixteen voxels of a row at once.
+/// distance (computed in single precision in coordinates relative to the grid: about 1e-5 voxel
+/// at 64 voxels across, 1e-4 at 2048), of every triangle within band of the voxel. Each triangle
+/// is measured against the voxels within band of its bounding sphere and of its plane, sixteen
+/// voxels of a row at once; a sliver narrower than 1e-6 of its longest edge by its edges alone.
 /// Deterministic (a minimum does not depend on the order). \pre band > 0.
 std::vector<float> unsigned_distance_band(const TriangleSoup& mesh, const VoxelGrid& grid, float band);
 
