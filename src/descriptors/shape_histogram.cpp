@@ -249,8 +249,18 @@ void SphericalBinner::bin_lanes(const double* px, const double* py, const double
 
 namespace {
 
-/// Sums weights into bins found by \p bin_of in parallel; summation in point order keeps the
-/// result independent of scheduling.
+/// The weights summed into their points' bins in point order (independent of how the bins were
+/// found), normalised.
+Eigen::VectorXd weighted_histogram(const std::vector<Eigen::Index>& bin, const Eigen::VectorXd& weights,
+                                   Eigen::Index bins) {
+  Eigen::VectorXd histogram = Eigen::VectorXd::Zero(bins);
+  for (std::size_t i = 0; i < bin.size(); ++i) histogram[bin[i]] += weights[static_cast<Eigen::Index>(i)];
+  const double total = histogram.sum();
+  if (!(total > 0.0)) throw NumericalError("shape histogram: no samples");
+  return histogram / total;
+}
+
+/// Sums weights into bins found by \p bin_of in parallel.
 template <class BinOf>
 Eigen::VectorXd accumulate(const WeightedPoints& points, Eigen::Index bins, BinOf bin_of) {
   const Eigen::Index n = points.points.rows();
@@ -258,11 +268,7 @@ Eigen::VectorXd accumulate(const WeightedPoints& points, Eigen::Index bins, BinO
   tbb::parallel_for(Eigen::Index{0}, n, [&](Eigen::Index i) {
     bin[static_cast<std::size_t>(i)] = bin_of(points.points.row(i).transpose() - points.centre);
   });
-  Eigen::VectorXd histogram = Eigen::VectorXd::Zero(bins);
-  for (Eigen::Index i = 0; i < n; ++i) histogram[bin[static_cast<std::size_t>(i)]] += points.weights[i];
-  const double total = histogram.sum();
-  if (!(total > 0.0)) throw NumericalError("shape histogram: no samples");
-  return histogram / total;
+  return weighted_histogram(bin, points.weights, bins);
 }
 
 }  // namespace
@@ -292,11 +298,7 @@ Eigen::VectorXd spherical_histogram(const WeightedPoints& points, const Spherica
       for (Eigen::Index l = 0; l < count; ++l) bin[static_cast<std::size_t>(first + l)] = out[l];
     }
   });
-  Eigen::VectorXd histogram = Eigen::VectorXd::Zero(grid.size());
-  for (Eigen::Index i = 0; i < n; ++i) histogram[bin[static_cast<std::size_t>(i)]] += points.weights[i];
-  const double total = histogram.sum();
-  if (!(total > 0.0)) throw NumericalError("shape histogram: no samples");
-  return histogram / total;
+  return weighted_histogram(bin, points.weights, grid.size());
 }
 
 Eigen::VectorXd shell_histogram(const WeightedPoints& points, double outer, int shells) {

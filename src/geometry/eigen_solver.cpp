@@ -133,17 +133,12 @@ class ShiftInvertOperator {
     report_.factor_seconds += seconds_since(start);
   }
 
-  /// Split the sums of the backward substitution (LdltSolve::solve): faster, not the same bits
-  /// as LDLT::solve. For seqsim's Lanczos; Spectra keeps the exact operations.
-  void set_split_sums(bool split) { split_sums_ = split; }
-
   /// The number of eigenvalues below \p tau (negative_pivots), from an LDL^T of W - tau B that
-  /// reuses this operator's ordering when its solver is an LDL^T (set_shift factorises at sigma
-  /// again after it); -1 when the factorisation breaks down.
+  /// reuses this operator's ordering when its solver is an LDL^T (the solves keep the
+  /// factorisation at sigma: solve_ is a copy of it); -1 when the factorisation breaks down.
   Eigen::Index count_below(double tau) {
     if constexpr (std::is_same_v<Solver, LDLT>) {
       if (analyzed_) {
-        factored_ = false;
         solver_.factorize(shifted(tau));
         return negative_pivots(solver_);
       }
@@ -151,10 +146,17 @@ class ShiftInvertOperator {
     return negative_pivots(LDLT(shifted(tau)));
   }
 
-  void perform_op(const double* x_in, double* y_out) const {
+  /// y = (W - sigma B)^-1 x, LDLT::solve's operations (Spectra's interface).
+  void perform_op(const double* x_in, double* y_out) const { apply(x_in, y_out, false); }
+  /// The same with the backward substitution's sums split (LdltSolve::solve): faster, not the
+  /// same bits. For seqsim's Lanczos.
+  void perform_op_split(const double* x_in, double* y_out) const { apply(x_in, y_out, true); }
+
+ private:
+  void apply(const double* x_in, double* y_out, bool split_sums) const {
     ++report_.operations;
     if constexpr (std::is_same_v<Solver, LDLT>) {
-      solve_.solve(x_in, y_out, split_sums_);
+      solve_.solve(x_in, y_out, split_sums);
     } else {
       Eigen::Map<const Eigen::VectorXd> x(x_in, W_.rows());
       Eigen::Map<Eigen::VectorXd> y(y_out, W_.rows());
@@ -162,7 +164,6 @@ class ShiftInvertOperator {
     }
   }
 
- private:
   const SparseMatrix& W_;
   const Eigen::VectorXd& B_;
   EigenSolveReport& report_;
@@ -174,11 +175,10 @@ class ShiftInvertOperator {
   }
 
   Solver solver_;
-  LdltSolve solve_;  // the factorisation at sigma_ (LDLT only)
-  bool split_sums_ = false;
+  LdltSolve solve_;  // the factorisation at sigma_ (LDLT only; solver_ may hold another since)
   double sigma_ = 0.0;
   bool analyzed_ = false;  // the ordering and symbolic factorisation exist
-  bool factored_ = false;  // solver_ holds the factorisation at sigma_
+  bool factored_ = false;  // the solves use the factorisation at sigma_
 };
 
 /// y = B x for the diagonal B (Spectra's BOpType interface).
@@ -273,17 +273,15 @@ template <class Solver>
 std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const Eigen::VectorXd& B, Eigen::Index wanted,
                                         const EigenSolveOptions& options, EigenSolveReport& report) {
   op.set_shift(report.shift);
-  op.set_split_sums(true);
   Eigen::VectorXd scaled(B.size());
   const LinearOperator apply = [&](const double* x, double* y) {
     scaled = B.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, B.size()));
-    op.perform_op(scaled.data(), y);
+    op.perform_op_split(scaled.data(), y);
   };
   LanczosOptions lanczos;
   lanczos.wanted = wanted;
   lanczos.tolerance = options.tolerance;
   LanczosResult result = lanczos_largest(apply, B, lanczos);
-  op.set_split_sums(false);
   report.reorthogonalizations += result.reorthogonalizations;
   // theta = 1 / (lambda - sigma) > 0, as W - sigma B is positive definite; largest first is
   // lambda ascending.

@@ -127,6 +127,7 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
     if (b - a >= 3) ++op.report.nonmanifold_edges;
     a = b;
   }
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());  // W's off-diagonal pattern
 
   double positive_mass = 0.0;
   Eigen::Index positive_count = 0;
@@ -157,10 +158,9 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
   // setFromTriplets would sum the same triplets in, so the same bits (a sum starts from -0, which
   // adds exactly). Without the 12 triplets per face and their sort this is several times faster.
   std::vector<int> outer(static_cast<std::size_t>(n) + 1, 0);
-  for (std::size_t a = 0; a < edges.size(); ++a) {
-    if (a > 0 && edges[a] == edges[a - 1]) continue;
-    ++outer[static_cast<std::size_t>(edges[a].first) + 1];
-    ++outer[static_cast<std::size_t>(edges[a].second) + 1];
+  for (const auto& [low, high] : edges) {
+    ++outer[static_cast<std::size_t>(low) + 1];
+    ++outer[static_cast<std::size_t>(high) + 1];
   }
   for (Eigen::Index v = 0; v < n; ++v)
     if (op.active[v]) ++outer[static_cast<std::size_t>(v) + 1];
@@ -170,9 +170,7 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
     std::vector<int> fill(outer.begin(), outer.end() - 1);
     for (Eigen::Index v = 0; v < n; ++v)
       if (op.active[v]) rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = static_cast<int>(v);
-    for (std::size_t a = 0; a < edges.size(); ++a) {
-      if (a > 0 && edges[a] == edges[a - 1]) continue;
-      const auto [low, high] = edges[a];
+    for (const auto& [low, high] : edges) {
       rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(low)]++)] = high;
       rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(high)]++)] = low;
     }
