@@ -102,8 +102,8 @@ void describe(ParameterList& list, ShapeDiameterOptions& o) {
 }
 
 void describe(ParameterList& list, CentricityOptions& o) {
-  list.boolean("exact", o.exact, "true: all-pairs geodesics (exact, slow); false: mean over sampled sources (unbiased)");
-  list.integer("sources", o.sources, Range::at_least(1), "sampled source vertices when exact is false (error measured in docs)");
+  list.boolean("exact", o.exact, "true: all-pairs geodesics (exact, slow); false: a midpoint rule over compact cells of the surface");
+  list.integer("sources", o.sources, Range::at_least(1), "cells of the midpoint rule when exact is false, one shortest-path source per connected piece of a cell (error measured in docs)");
   list.boolean("shortcut_edges", o.shortcut_edges, "short-cut edges across adjacent triangles (Hilaga et al. 2001)");
 }
 

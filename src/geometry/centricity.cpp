@@ -86,23 +86,54 @@ CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions&
     });
     for (char b : bad) unreachable = unreachable || b;
   } else {
-    // Fast: stratified sources. The surface vertices are split into `sources` compact cells
-    // (farthest-point centres, nearest-centre cells); one source is drawn uniformly from each cell
-    // and weighted by the cell's share of the vertices. Each vertex u then enters with expected
-    // weight 1 / N, so the weighted sum is unbiased for the mean of d(u, v) over all u, which is
-    // v's mean distance by symmetry; as the sources cover the surface evenly, the variance is far
-    // below that of independent draws. Sums run in fixed chunks added in chunk order.
+    // Fast: a midpoint rule over compact pieces of the surface. The surface vertices are split
+    // into `sources` cells (farthest-point centres, nearest-centre cells), each cell into its
+    // connected pieces (a Euclidean cell can take in parts that are near in space but far apart
+    // on the surface, such as two legs); each piece contributes its share of the vertices times
+    // the distance from its central vertex, which by symmetry stands for the mean distance from
+    // v to the piece's vertices. With the source at the piece's centre the first-order error of
+    // the distance across the piece cancels (measured: half the cells of random sources drawn
+    // in each cell, for a smaller histogram error, docs/descriptors-pose-oblivious.md). Sums run
+    // in fixed chunks added in chunk order.
     Rng rng(derive_seed(seed, 0, 0, 0));
     const auto count = static_cast<std::size_t>(options.sources);
     const std::vector<int> cell = farthest_point_cells(graph.positions(), surface, count, rng);
+    std::vector<int> cell_of(n, -1);
+    for (std::size_t k = 0; k < surface.size(); ++k) cell_of[static_cast<std::size_t>(surface[k])] = cell[k];
     std::vector<std::vector<int>> members(count);
     for (std::size_t k = 0; k < surface.size(); ++k) members[static_cast<std::size_t>(cell[k])].push_back(surface[k]);
     std::vector<int> sources;
     std::vector<double> weights;
-    for (const auto& m : members) {
-      if (m.empty()) continue;  // only with coincident vertices
-      sources.push_back(m[std::min(m.size() - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(m.size())))]);
-      weights.push_back(static_cast<double>(m.size()) / surface_count);
+    std::vector<char> reached(n, 0);
+    std::vector<int> piece;
+    for (std::size_t c = 0; c < count; ++c) {
+      for (const int start : members[c]) {
+        if (reached[static_cast<std::size_t>(start)]) continue;
+        piece.assign(1, start);  // breadth first over the arcs that stay in the cell
+        reached[static_cast<std::size_t>(start)] = 1;
+        for (std::size_t i = 0; i < piece.size(); ++i) {
+          const auto [first, last] = graph.neighbors(piece[i]);
+          for (const int* u = first; u != last; ++u)
+            if (!reached[static_cast<std::size_t>(*u)] && cell_of[static_cast<std::size_t>(*u)] == static_cast<int>(c)) {
+              reached[static_cast<std::size_t>(*u)] = 1;
+              piece.push_back(*u);
+            }
+        }
+        Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+        for (const int v : piece) centroid += graph.positions().row(v);
+        centroid /= static_cast<double>(piece.size());
+        int central = piece.front();
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const int v : piece) {
+          const double d = (graph.positions().row(v) - centroid).squaredNorm();
+          if (d < nearest || (d == nearest && v < central)) {
+            nearest = d;
+            central = v;
+          }
+        }
+        sources.push_back(central);
+        weights.push_back(static_cast<double>(piece.size()) / surface_count);
+      }
     }
     result.exact = false;
     result.sources = static_cast<int>(sources.size());

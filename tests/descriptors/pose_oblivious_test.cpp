@@ -75,16 +75,19 @@ TEST_CASE("CF fast mode estimates the exact histogram with a small error on a fe
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const CentricityValues sampled = centricity(graph, fast, seed);
     CHECK_FALSE(sampled.exact);
-    CHECK(sampled.sources == fast.sources);
+    CHECK(sampled.sources >= fast.sources);  // one per connected piece of a cell
     const Eigen::VectorXd h = weighted_unit_histogram(sampled.normalized, weights, 64);
     const double l1 = metric_distance(Metric::L1, h, exact_histogram);
     const double worst = (sampled.normalized - exact.normalized).cwiseAbs().maxCoeff();
     WARN("CF fast (" << fast.sources << " sources) vs exact on " << mesh.V.rows() << " vertices, seed " << seed
                      << ": histogram L1 " << l1 << ", chi2 " << chi2(h, exact_histogram)
                      << ", largest per-vertex error " << worst);
-    CHECK(l1 < 0.2);  // histogram L1 is sensitive: a 0.5% shift of smooth CF values moves a third of a bin
+    // Histogram L1 is sensitive: a 0.5% shift of smooth CF values moves a third of a bin.
+    // Measured with 128 cells: L1 0.039-0.086, chi2 0.009-0.024, worst 0.14-0.28% (the former
+    // 256 random sources: worst up to 0.6%).
+    CHECK(l1 < 0.12);
     CHECK(chi2(h, exact_histogram) < 0.04);
-    CHECK(worst < 0.015);
+    CHECK(worst < 0.006);
   }
 }
 
@@ -117,9 +120,23 @@ TEST_CASE("DF, CF and CDF are invariant to rigid motion, uniform scale, relabell
       const double distance = chi2(x, y);
       INFO(c.name << ", " << descriptors[k]->name() << ": chi2 " << distance << ", two bodies " << different[k]);
       CHECK(x.allFinite());
+      if (descriptors[k] == &cf && c.name == "re-tessellated torus") continue;  // below
       CHECK(distance < 0.2 * different[k]);
     }
   }
+  // CF on a torus lies in [0.78, 1], 14 of the 64 bins, and its vertices sit on rings of equal
+  // value (48 rings of the minor circle against 30), so even the exact all-pairs CF histograms
+  // of the two tessellations are chi2 0.19 apart. The estimate must add no more than that.
+  const Case& torus_case = cases.back();
+  CFHistogramParameters all_pairs;
+  all_pairs.centricity.exact = true;
+  const CFHistogram exact_cf(all_pairs);
+  const FrameContext a = frame_of(torus_case.a), b = frame_of(torus_case.b);
+  const double exact_distance = chi2(exact_cf.compute(a), exact_cf.compute(b));
+  const double fast_distance = chi2(cf.compute(a), cf.compute(b));
+  INFO("torus, cf: chi2 " << fast_distance << ", exact all-pairs " << exact_distance);
+  CHECK(exact_distance > 0.1);
+  CHECK(fast_distance < exact_distance + 0.02);
 }
 
 TEST_CASE("pose-obliviousness: one body in two poses is much closer in CDF than two different bodies") {

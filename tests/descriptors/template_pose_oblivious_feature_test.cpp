@@ -51,8 +51,8 @@ TEST_CASE("template shape diameter and centricity features: the template's own d
     INFO("feature " << feature);
     // The icosphere as a frame, on the sphere template (its normalised self): mapped f = f_T at
     // every template vertex up to DF's float rays and cone orientation in the normalised
-    // coordinates (measured 2.6e-5) and CF's sampled sources (fast mode, 256 of 642 vertices),
-    // which the symmetric icosphere's ties let rounding pick differently (measured 2.3e-3).
+    // coordinates (measured 2.6e-5) and CF's fast mode (128 cells of 642 vertices), whose cells
+    // the symmetric icosphere's ties let rounding pick differently.
     for (const char* name : {"template-sphere-mvc", "template-sphere-nearest", "template-sphere-projection"}) {
       INFO(name);
       const Eigen::VectorXd c = test::describe_frame(*with_feature(name, feature), sphere, template_seed);
@@ -64,13 +64,15 @@ TEST_CASE("template shape diameter and centricity features: the template's own d
     CHECK((other_seed - unit_vector(20)).cwiseAbs().maxCoeff() < 5e-3);  // measured 2.5e-5, 1.5e-3
     // The run's first frame as the template, kept whole (template_vertices=0): the same; DF's
     // cones follow a tangent frame of the normal, which the normalising rotation does not carry
-    // along (measured 6.1e-4 on the blob, 3.0e-4 on the torus); CF exact (1e-14).
+    // along (measured 6.1e-4 on the blob, 3.0e-4 on the torus); CF's fast mode takes each cell
+    // piece's member nearest its centroid, and where members tie (the blob is a deformed
+    // icosphere) the rounding of the normalised copy can pick another (measured 4.5e-4).
     for (const auto& [shape, mesh] : smooth_shapes()) {
       INFO(shape);
       auto own = with_feature("template-frame-mvc", feature);
       own->set_parameter("template_vertices", "0");
       const Eigen::VectorXd c = test::describe_frame(*own, mesh, template_seed);
-      CHECK((c - unit_vector(20)).cwiseAbs().maxCoeff() < (is_diameter(feature) ? 2e-3 : 1e-10));
+      CHECK((c - unit_vector(20)).cwiseAbs().maxCoeff() < 2e-3);
       // ... and another shape mapped to the sphere is far from it.
       const Eigen::VectorXd other =
           test::describe_frame(*with_feature("template-sphere-mvc", feature), mesh, template_seed);

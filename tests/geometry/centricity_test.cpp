@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "body_test_shapes.hpp"
 #include "seqsim/geometry/centricity.hpp"
 #include "seqsim/geometry/primitives.hpp"
 
@@ -28,4 +29,35 @@ TEST_CASE("CF on a sphere is constant at pi R / 2 and short-cut edges bring grap
   CHECK(with.exact);
   CHECK(with.components == 1);
   CHECK(with.linking_edges == 0);
+}
+
+TEST_CASE("CF fast mode gives each connected piece of a cell its own central source") {
+  // A U: two parallel arms 0.3 apart (surfaces 0.1 apart) joined by a half circle. With few
+  // cells, most Euclidean cells take in both arms, which are up to 4 apart along the surface.
+  constexpr double pi = 3.14159265358979323846;
+  const double arm = 2.0, bend = 0.15, length = 2.0 * arm + pi * bend;
+  const auto curve = [&](double s) -> Eigen::Vector3d {
+    const double t = s * length;
+    if (t < arm) return {arm - t, 0.0, 0.0};
+    if (t < arm + pi * bend) {
+      const double a = (t - arm) / bend;
+      return {-bend * std::sin(a), 0.0, bend - bend * std::cos(a)};
+    }
+    return {t - arm - pi * bend, 0.0, 2.0 * bend};
+  };
+  const TriangleSoup u = test::tube(curve, [](double) { return 0.1; }, 200, 16);
+  const GeodesicGraph graph(u);
+  CentricityOptions exact;
+  exact.exact = true;
+  const CentricityValues truth = centricity(graph, exact, 1);
+  CentricityOptions fast;
+  fast.sources = 12;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const CentricityValues estimate = centricity(graph, fast, seed);
+    CHECK_FALSE(estimate.exact);
+    CHECK(estimate.sources > fast.sources);  // cells straddling both arms were split
+    const double worst = (estimate.normalized - truth.normalized).cwiseAbs().maxCoeff();
+    INFO("seed " << seed << ": " << estimate.sources << " sources, largest per-vertex error " << worst);
+    CHECK(worst < 0.02);
+  }
 }

@@ -25,7 +25,7 @@ enum class TemplateFeature {
   /// the `.normalized` vertex values in (0, 1], with the pose-oblivious family's default options.
   ShapeDiameter,
   /// Centricity (CF, geometry/centricity.hpp; same paper, section V): `.normalized`, in (0, 1],
-  /// default options (fast mode, 256 sources).
+  /// default options (fast mode, 128 cells).
   Centricity,
 };
 

@@ -14,15 +14,17 @@ namespace seqsim {
 
 struct CentricityOptions {
   /// true: exact, every vertex a Dijkstra source (all pairs, O(V^2 log V); the paper computes it
-  /// exactly). false: fast, the weighted mean of the distances from `sources` stratified random
-  /// sources (one drawn in each of `sources` compact cells of vertices around farthest-point
-  /// centres, weighted by the cell's share of the vertices): an unbiased estimate of the same
-  /// mean because geodesic distance is symmetric, with far less variance than independent draws.
+  /// exactly). false: fast, a quadrature of the same mean: the surface vertices are split into
+  /// `sources` compact cells (farthest-point centres, each vertex in its nearest centre's cell),
+  /// each cell into its connected pieces, and the mean is the sum over the pieces of the piece's
+  /// share of the vertices times the distance from its central vertex (the member nearest the
+  /// members' centroid), which is symmetric to the distance to it. A midpoint rule: the
+  /// first-order error of a source off the centre cancels over the piece.
   bool exact = false;
-  /// Sampled sources in fast mode; a mesh with no more surface vertices than this is done exactly.
-  /// The default's histogram error against exact mode is measured in
-  /// docs/descriptors-pose-oblivious.md, "Measured".
-  int sources = 256;
+  /// Cells in fast mode (at least this many Dijkstra runs, one per connected piece of a cell); a
+  /// mesh with no more surface vertices than this is done exactly. The default's error against
+  /// exact mode is measured in docs/descriptors-pose-oblivious.md, "Measured".
+  int sources = 128;
   /// Short-cut edges across adjacent triangles (Hilaga et al. 2001, 4.2; used by the paper).
   bool shortcut_edges = true;
 };
@@ -36,7 +38,7 @@ struct CentricityValues {
   Eigen::VectorXd mean_distance;
   /// #V mean_distance / max(mean_distance), in (0, 1]: the CF of the paper.
   Eigen::VectorXd normalized;
-  int sources = 0;  ///< Dijkstra runs made
+  int sources = 0;  ///< Dijkstra runs made (fast mode: the cells' connected pieces)
   bool exact = false;
   int components = 0;           ///< connected components of the mesh
   std::size_t linking_edges = 0;  ///< edges added to connect them

@@ -51,6 +51,11 @@ class GeodesicGraph {
   /// of their arc lengths added in path order (label-correcting with a bucket queue, see the
   /// source).
   void distances_from(int source, std::vector<double>& distances, Scratch& scratch) const;
+  /// The targets of the arcs leaving vertex \p v, as the range [first, second).
+  std::pair<const int*, const int*> neighbors(int v) const {
+    const auto i = static_cast<std::size_t>(v);
+    return {targets_.data() + offsets_[i], targets_.data() + offsets_[i + 1]};
+  }
   /// The arcs leaving mesh vertex \p v: (mesh vertex, length), for tests.
   std::vector<std::pair<int, double>> arcs(int v) const;
 
