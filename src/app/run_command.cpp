@@ -220,7 +220,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
        "descriptor parameter, e.g. d2.samples=200000 (repeatable; see --list-descriptors); settings for descriptors not selected are ignored")
       ("threads,j", po::value(&threads)->default_value(0),
        "worker threads, 0 = all cores, at most 1024 (results do not depend on it)")
-      ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it and the frame index")
+      ("seed", po::value(&seed)->default_value(1), "run seed; every random choice derives from it, the same for every frame")
       ("on-error", po::value(&on_error)->default_value("fail"),
        "a frame that cannot be read: fail = stop there, keep what finished, exit 1; skip = record it and go "
        "on. A descriptor that cannot describe a frame never stops the run: NaN in its matrix row")

@@ -39,8 +39,11 @@ void compute_descriptors(FrameWork& work, const RunConfig& config, bool bound_ke
   work.record.descriptor_milliseconds.assign(count, 0.0);
   if (work.record.status != FrameStatus::Ok) return;
   try {
-    const FrameContext frame(*work.mesh, work.record.index,
-                             derive_seed(config.seed, work.record.index, 0), work.run);
+    // Every frame draws from the same seed (common random numbers): a mesh gives the same vector
+    // wherever it stands in the input, and frames that share their connectivity keep their
+    // samples, cones and cells on the same places of the surface, so that their distances measure
+    // the shapes, not the draws (docs/architecture.md, "Determinism").
+    const FrameContext frame(*work.mesh, work.record.index, derive_seed(config.seed, 0, 0), work.run);
     work.record.area = frame.total_area();
     for (std::size_t d = 0; d < count; ++d) {
       const Descriptor& descriptor = *config.descriptors[d];

@@ -139,7 +139,8 @@ TEST_CASE("exported walks travel along the floor: no snapping back, no tilt, hea
     CHECK((out.V.col(1) - source.V.col(1)).cwiseAbs().maxCoeff() < 1e-6);
     z.push_back(frames[k]["centroid"][2].get<double>());
     CHECK(std::abs(frames[k]["centroid"][0].get<double>()) < 0.01);  // no sideways drift
-    if (frames[k]["via_transition"].get<bool>()) {
+    // A transition out of the clip's last frame has no playback to compare its heading with.
+    if (frames[k]["via_transition"].get<bool>() && frames[k - 1]["frame"].get<int>() + 1 < 60) {
       ++hops;
       // Heading carries on: this frame lies where uninterrupted playback would have put the
       // frame after the outgoing one (the same phase of the gait), turned by about nothing.

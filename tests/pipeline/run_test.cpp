@@ -69,6 +69,22 @@ TEST_CASE("results are identical bit for bit for 1 and 2 threads and across runs
   CHECK(run_sequence(reseeded).features[0] != a.features[0]);
 }
 
+TEST_CASE("a frame repeated in the input gets the same vector and distance 0 to its copy") {
+  // Every frame draws from the run's one seed: where a mesh stands in the input does not change
+  // its samples, DF's cones or CF's cells.
+  const auto paths = test::write_breathing_sequence(test::fresh_directory("run-repeated"), 4);
+  RunConfig config = small_config({paths[0], paths[1], paths[2], paths[0], paths[3]});
+  for (const std::string name : {"df", "cf", "template-sphere-shepard"}) config.descriptors.push_back(make_descriptor(name));
+  const RunResult result = run_sequence(config);
+  REQUIRE(result.failed_frames == 0);
+  for (std::size_t d = 0; d < result.distances.size(); ++d) {
+    INFO(result.descriptor_names[d]);
+    CHECK(result.features[d].row(0) == result.features[d].row(3));
+    CHECK(result.distances[d](0, 3) == 0.0f);
+    CHECK(result.distances[d](0, 1) > 0.0f);
+  }
+}
+
 TEST_CASE("a failed frame stops the run under on_error fail and is skipped under skip") {
   const std::string dir = test::fresh_directory("run-errors");
   auto paths = test::write_breathing_sequence(dir, 6);

@@ -78,7 +78,8 @@ class RunContext {
 /// first use, at most once, so that many descriptors share one computation (thread-safe).
 class FrameContext {
  public:
-  /// \param seed this frame's seed, derived from the run seed and the frame index.
+  /// \param seed this frame's seed; the pipeline gives every frame of a run the same one,
+  /// derive_seed(run seed, 0, 0).
   FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed,
                std::shared_ptr<const RunContext> run);
   /// For one-off use: a run of its own, with length \p reference_length, up = y, whose first

@@ -59,7 +59,7 @@ struct RunConfig {
   int transition_min_gap_frames = 1;
   /// Worker threads; 0 = all cores. Results do not depend on it.
   int threads = 0;
-  /// Run seed: every random choice derives its seed from it and the frame index.
+  /// Run seed: every random choice derives its seed from it, with the same seed for every frame.
   std::uint64_t seed = 1;
   OnError on_error = OnError::Fail;
   /// Up axis for descriptors that need one.
