@@ -92,9 +92,9 @@ CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions&
     // on the surface, such as two legs); each piece contributes its share of the vertices times
     // the distance from its central vertex, which by symmetry stands for the mean distance from
     // v to the piece's vertices. With the source at the piece's centre the first-order error of
-    // the distance across the piece cancels (measured: half the cells of random sources drawn
-    // in each cell, for a smaller histogram error, docs/descriptors-pose-oblivious.md). Sums run
-    // in fixed chunks added in chunk order.
+    // the distance across the piece cancels (measured: with half as many cells, a smaller
+    // histogram error than one random source per cell, docs/descriptors-pose-oblivious.md). Sums
+    // run in fixed chunks added in chunk order.
     Rng rng(derive_seed(seed, 0, 0, 0));
     const auto count = static_cast<std::size_t>(options.sources);
     const std::vector<int> cell = farthest_point_cells(graph.positions(), surface, count, rng);
@@ -104,12 +104,38 @@ CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions&
     for (std::size_t k = 0; k < surface.size(); ++k) members[static_cast<std::size_t>(cell[k])].push_back(surface[k]);
     std::vector<int> sources;
     std::vector<double> weights;
+    // The source of a set of vertices: the member nearest their centroid. Members within a
+    // relative 1e-9 of the nearest tie and the smallest index wins, so that a rotated or scaled
+    // copy of the mesh, whose distances round differently, picks the same vertex (the two
+    // members of a two-vertex piece always tie).
+    const auto add_source = [&](const std::vector<int>& set) {
+      Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+      for (const int v : set) centroid += graph.positions().row(v);
+      centroid /= static_cast<double>(set.size());
+      double nearest = std::numeric_limits<double>::infinity(), farthest = 0.0;
+      for (const int v : set) {
+        const double d = (graph.positions().row(v) - centroid).squaredNorm();
+        nearest = std::min(nearest, d);
+        farthest = std::max(farthest, d);
+      }
+      const double tie = nearest + 1e-9 * farthest;
+      int central = -1;
+      for (const int v : set)
+        if ((graph.positions().row(v) - centroid).squaredNorm() <= tie && (central < 0 || v < central)) central = v;
+      sources.push_back(central);
+      weights.push_back(static_cast<double>(set.size()) / surface_count);
+    };
+    // At most this many pieces per cell: a cell of a fragmented mesh (a soup of separate
+    // triangles, joined only by the graph's linking edges) could otherwise split into hundreds.
+    // Past it, the largest keep their own source and the rest share one.
+    constexpr std::size_t most_pieces = 4;
     std::vector<char> reached(n, 0);
-    std::vector<int> piece;
+    std::vector<std::vector<int>> pieces;
     for (std::size_t c = 0; c < count; ++c) {
+      pieces.clear();
       for (const int start : members[c]) {
         if (reached[static_cast<std::size_t>(start)]) continue;
-        piece.assign(1, start);  // breadth first over the arcs that stay in the cell
+        std::vector<int>& piece = pieces.emplace_back(1, start);  // breadth first over the arcs that stay in the cell
         reached[static_cast<std::size_t>(start)] = 1;
         for (std::size_t i = 0; i < piece.size(); ++i) {
           const auto [first, last] = graph.neighbors(piece[i]);
@@ -119,21 +145,15 @@ CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions&
               piece.push_back(*u);
             }
         }
-        Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
-        for (const int v : piece) centroid += graph.positions().row(v);
-        centroid /= static_cast<double>(piece.size());
-        int central = piece.front();
-        double nearest = std::numeric_limits<double>::infinity();
-        for (const int v : piece) {
-          const double d = (graph.positions().row(v) - centroid).squaredNorm();
-          if (d < nearest || (d == nearest && v < central)) {
-            nearest = d;
-            central = v;
-          }
-        }
-        sources.push_back(central);
-        weights.push_back(static_cast<double>(piece.size()) / surface_count);
       }
+      if (pieces.size() > most_pieces) {
+        // Largest first (ties: the piece found first), the rest into the last.
+        std::stable_sort(pieces.begin(), pieces.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
+        for (std::size_t k = most_pieces; k < pieces.size(); ++k)
+          pieces[most_pieces - 1].insert(pieces[most_pieces - 1].end(), pieces[k].begin(), pieces[k].end());
+        pieces.resize(most_pieces);
+      }
+      for (const auto& piece : pieces) add_source(piece);
     }
     result.exact = false;
     result.sources = static_cast<int>(sources.size());

@@ -76,6 +76,7 @@ TEST_CASE("CF fast mode estimates the exact histogram with a small error on a fe
     const CentricityValues sampled = centricity(graph, fast, seed);
     CHECK_FALSE(sampled.exact);
     CHECK(sampled.sources >= fast.sources);  // one per connected piece of a cell
+    CHECK(sampled.sources < 2 * fast.sources);
     const Eigen::VectorXd h = weighted_unit_histogram(sampled.normalized, weights, 64);
     const double l1 = metric_distance(Metric::L1, h, exact_histogram);
     const double worst = (sampled.normalized - exact.normalized).cwiseAbs().maxCoeff();

@@ -51,8 +51,9 @@ TEST_CASE("template shape diameter and centricity features: the template's own d
     INFO("feature " << feature);
     // The icosphere as a frame, on the sphere template (its normalised self): mapped f = f_T at
     // every template vertex up to DF's float rays and cone orientation in the normalised
-    // coordinates (measured 2.6e-5) and CF's fast mode (128 cells of 642 vertices), whose cells
-    // the symmetric icosphere's ties let rounding pick differently.
+    // coordinates (measured 4.6e-5) and CF's fast mode (128 cells of 642 vertices), whose
+    // farthest-point cells the symmetric icosphere's ties let rounding pick differently
+    // (measured 6.7e-4).
     for (const char* name : {"template-sphere-mvc", "template-sphere-nearest", "template-sphere-projection"}) {
       INFO(name);
       const Eigen::VectorXd c = test::describe_frame(*with_feature(name, feature), sphere, template_seed);
@@ -61,18 +62,18 @@ TEST_CASE("template shape diameter and centricity features: the template's own d
     }
     // With another frame seed DF's cones turn and CF's sources move: close, not exact.
     const Eigen::VectorXd other_seed = test::describe_frame(*with_feature("template-sphere-mvc", feature), sphere, 7);
-    CHECK((other_seed - unit_vector(20)).cwiseAbs().maxCoeff() < 5e-3);  // measured 2.5e-5, 1.5e-3
+    CHECK((other_seed - unit_vector(20)).cwiseAbs().maxCoeff() < 5e-3);  // measured 2.5e-5, 9.7e-4
     // The run's first frame as the template, kept whole (template_vertices=0): the same; DF's
     // cones follow a tangent frame of the normal, which the normalising rotation does not carry
-    // along (measured 6.1e-4 on the blob, 3.0e-4 on the torus); CF's fast mode takes each cell
-    // piece's member nearest its centroid, and where members tie (the blob is a deformed
-    // icosphere) the rounding of the normalised copy can pick another (measured 4.5e-4).
+    // along (measured 6.1e-4 on the blob, 3.0e-4 on the torus); CF the same (0; its cells'
+    // sources are chosen with a tolerance for ties, so the rounding of the normalised copy does
+    // not pick others).
     for (const auto& [shape, mesh] : smooth_shapes()) {
       INFO(shape);
       auto own = with_feature("template-frame-mvc", feature);
       own->set_parameter("template_vertices", "0");
       const Eigen::VectorXd c = test::describe_frame(*own, mesh, template_seed);
-      CHECK((c - unit_vector(20)).cwiseAbs().maxCoeff() < 2e-3);
+      CHECK((c - unit_vector(20)).cwiseAbs().maxCoeff() < (is_diameter(feature) ? 2e-3 : 1e-10));
       // ... and another shape mapped to the sphere is far from it.
       const Eigen::VectorXd other =
           test::describe_frame(*with_feature("template-sphere-mvc", feature), mesh, template_seed);

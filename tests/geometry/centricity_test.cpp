@@ -61,3 +61,27 @@ TEST_CASE("CF fast mode gives each connected piece of a cell its own central sou
     CHECK(worst < 0.02);
   }
 }
+
+TEST_CASE("CF fast mode keeps at most four sources per cell on a soup of separate triangles") {
+  // Every triangle its own component: the graph joins them only by linking edges, and a cell
+  // can split into many pieces. The largest three keep their sources, the rest share one.
+  const TriangleSoup sphere = icosphere(2);
+  TriangleSoup soup;
+  soup.V.resize(3 * sphere.F.rows(), 3);
+  soup.F.resize(sphere.F.rows(), 3);
+  for (Eigen::Index f = 0; f < sphere.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      soup.V.row(3 * f + c) = sphere.V.row(sphere.F(f, c));
+      soup.F(f, c) = static_cast<int>(3 * f + c);
+    }
+  const GeodesicGraph graph(soup);
+  REQUIRE(graph.components() == sphere.F.rows());
+  CentricityOptions fast;
+  fast.sources = 16;
+  const CentricityValues estimate = centricity(graph, fast, 1);
+  CHECK_FALSE(estimate.exact);
+  CHECK(estimate.sources > fast.sources);
+  CHECK(estimate.sources <= 4 * fast.sources);
+  CHECK(estimate.normalized.allFinite());
+  CHECK(estimate.normalized.maxCoeff() == 1.0);
+}

@@ -10,7 +10,7 @@
 namespace seqsim {
 
 struct CFHistogramParameters {
-  /// Exact or sampled sources, short-cut edges (see CentricityOptions).
+  /// Exact or the midpoint rule over cells, short-cut edges (see CentricityOptions).
   CentricityOptions centricity;
   /// Histogram bins over CF in [0, 1]. The paper gives 64 entries for its 1-D signatures
   /// (section V, shape distributions and DF) and 32 for the CF axis of the 2-D CDF only; 64 here.

@@ -21,7 +21,8 @@ struct CentricityOptions {
   /// members' centroid), which is symmetric to the distance to it. A midpoint rule: the
   /// first-order error of a source off the centre cancels over the piece.
   bool exact = false;
-  /// Cells in fast mode (at least this many Dijkstra runs, one per connected piece of a cell); a
+  /// Cells in fast mode (one Dijkstra run per connected piece of a non-empty cell, so usually a
+  /// few more runs than cells: 131 on average for 128 cells on a 10k-vertex capture); a
   /// mesh with no more surface vertices than this is done exactly. The default's error against
   /// exact mode is measured in docs/descriptors-pose-oblivious.md, "Measured".
   int sources = 128;
@@ -44,7 +45,8 @@ struct CentricityValues {
   std::size_t linking_edges = 0;  ///< edges added to connect them
 };
 
-/// The CF of \p mesh; sources in fast mode are drawn with derive_seed(seed, 0, 0, 0). Sums run in
+/// The CF of \p mesh; in fast mode the first farthest-point centre is drawn with
+/// derive_seed(seed, 0, 0, 0), the rest of the cells and sources follow from it. Sums run in
 /// a fixed order, so the result does not depend on the thread count.
 /// \throw NumericalError for a mesh with no face.
 CentricityValues centricity(const TriangleSoup& mesh, const CentricityOptions& options, std::uint64_t seed);
