@@ -41,7 +41,7 @@ void describe_first_frame(benchmark::State& state, const std::string& name) {
   const auto descriptor = seqsim::make_descriptor(name);
   for (auto _ : state) {
     const auto run = seqsim::RunContext::from_first_frame(mesh, seqsim::Axis::Y);
-    const seqsim::FrameContext frame(mesh, 0, seqsim::derive_seed(1, 0, 0), run);
+    const seqsim::FrameContext frame(mesh, 0, seqsim::frame_seed(1), run);
     benchmark::DoNotOptimize(descriptor->compute(frame).data());
   }
 }

@@ -635,7 +635,7 @@ PYBIND11_MODULE(_seqsim, m) {
           py::gil_scoped_release release;
           if (!(face_areas(loaded.mesh).sum() > 0.0)) throw InputError("<array>", 0, "the surface has zero area");
           const auto run = RunContext::from_first_frame(loaded.mesh, parse_axis(up));
-          const FrameContext frame(loaded.mesh, 0, derive_seed(seed, 0, 0), run);
+          const FrameContext frame(loaded.mesh, 0, frame_seed(seed), run);
           v = descriptors.front()->compute(frame);
         }
         return to_numpy(v);

@@ -73,6 +73,11 @@ void check_settings(const std::string& directory, const json& run, const RunInde
       if (!earlier.contains(key) || earlier[key] != value)
         differs(directory, name + "." + key + " =", earlier.contains(key) ? earlier[key].dump() : "(none)", value.dump());
   }
+  const json sampling = run.value("sampling", json());
+  if (sampling != json(sampling_scheme))
+    differs(directory, "the draws of",
+            sampling.is_null() ? "an earlier seqsim (a seed per frame, random CF sources)" : sampling.dump(),
+            "\"" + std::string(sampling_scheme) + "\"");
   const json seed = run.value("seed", json());
   if (seed != json(config.seed)) differs(directory, "--seed", seed.dump(), std::to_string(config.seed));
   if (index.up && *index.up != config.up_axis)

@@ -147,6 +147,7 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
           {"working_directory", working_directory()},
           {"keep_order", provenance.keep_order},
           {"seed", config.seed},
+          {"sampling", sampling_scheme},
           {"neighbors", config.neighbors > 0 ? json(config.neighbors) : json(nullptr)},
           {"neighbors_approximate",
            config.neighbors > 0 && config.neighbor_candidates > 0 ? json(config.neighbor_candidates) : json(nullptr)},

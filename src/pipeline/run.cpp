@@ -43,7 +43,7 @@ void compute_descriptors(FrameWork& work, const RunConfig& config, bool bound_ke
     // wherever it stands in the input, and frames that share their connectivity keep their
     // samples, cones and cells on the same places of the surface, so that their distances measure
     // the shapes, not the draws (docs/architecture.md, "Determinism").
-    const FrameContext frame(*work.mesh, work.record.index, derive_seed(config.seed, 0, 0), work.run);
+    const FrameContext frame(*work.mesh, work.record.index, frame_seed(config.seed), work.run);
     work.record.area = frame.total_area();
     for (std::size_t d = 0; d < count; ++d) {
       const Descriptor& descriptor = *config.descriptors[d];

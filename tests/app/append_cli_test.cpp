@@ -121,6 +121,15 @@ TEST_CASE("appending refuses other settings, a missing run and a changed first f
     CHECK_THAT(log, Contains(expected));
   }
   std::string log;
+  // A run of an earlier seqsim, which drew with a seed per frame, records no "sampling".
+  const std::string earlier = test::fresh_directory("cli-append-refused-earlier");
+  fs::copy(run, earlier, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  nlohmann::json earlier_json = nlohmann::json::parse(test::read_text(earlier + "/run.json"));
+  REQUIRE(earlier_json.contains("sampling"));
+  earlier_json.erase("sampling");
+  test::write_text(earlier + "/run.json", earlier_json.dump(2));
+  CHECK(test::run_cli(joined(paths, 4, 6) + " -o " + earlier + descriptors + " --append", &log) == 2);
+  CHECK_THAT(log, Contains("the draws of an earlier seqsim (a seed per frame, random CF sources)"));
   CHECK(test::run_cli(joined(paths, 4, 6) + " -o " + run + " -q -d d2 -p d2.samples=20000 --append", &log) == 2);
   CHECK_THAT(log, Contains("descriptors d2,surface-spherical-rotation, this run has d2"));
   CHECK(test::run_cli(joined(paths, 4, 6) + " -o " + run + "-nowhere" + descriptors + " --append", &log) == 2);

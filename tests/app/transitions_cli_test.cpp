@@ -107,12 +107,17 @@ TEST_CASE("blending refuses frames of different topology and copies them with --
 
 namespace {
 
-/// A generated straight walk (5 exact gait cycles, 60 frames) and a run on it whose transitions
-/// join frames of the same phase (template-frame-shepard tells left from right foot forward).
+constexpr int walk_frames = 60;
+
+/// A generated straight walk (5 exact gait cycles, walk_frames frames) and a run on it whose
+/// transitions join frames of the same phase (template-frame-shepard tells left from right foot
+/// forward).
 std::string walk_run(const std::string& name) {
   const std::string root = test::fresh_directory(name);
   std::string log;
-  REQUIRE(test::run_cli("generate --motion walk --frames 60 --vertices 1500 -q -o " + root + "/walk", &log) == 0);
+  REQUIRE(test::run_cli("generate --motion walk --frames " + std::to_string(walk_frames) + " --vertices 1500 -q -o " + root +
+                            "/walk",
+                        &log) == 0);
   REQUIRE(test::run_cli(root + "/walk -o " + root + "/run -d template-frame-shepard -q", &log) == 0);
   return root;
 }
@@ -140,7 +145,7 @@ TEST_CASE("exported walks travel along the floor: no snapping back, no tilt, hea
     z.push_back(frames[k]["centroid"][2].get<double>());
     CHECK(std::abs(frames[k]["centroid"][0].get<double>()) < 0.01);  // no sideways drift
     // A transition out of the clip's last frame has no playback to compare its heading with.
-    if (frames[k]["via_transition"].get<bool>() && frames[k - 1]["frame"].get<int>() + 1 < 60) {
+    if (frames[k]["via_transition"].get<bool>() && frames[k - 1]["frame"].get<int>() + 1 < walk_frames) {
       ++hops;
       // Heading carries on: this frame lies where uninterrupted playback would have put the
       // frame after the outgoing one (the same phase of the gait), turned by about nothing.

@@ -86,7 +86,7 @@ TEST_CASE("every registered descriptor is finite, relabelling-invariant, thread-
         const Eigen::VectorXd one = describe(*descriptor, shape, run, 1);
         REQUIRE(one.size() > 0);
         CHECK(one.allFinite());
-        // Bit for bit on any thread count: seeds derive from the frame, not from the schedule.
+        // Bit for bit on any thread count: seeds derive from the frame seed, not from the schedule.
         const Eigen::VectorXd two = describe(*descriptor, shape, run, 2);
         CHECK(one == two);
 

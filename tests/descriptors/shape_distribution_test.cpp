@@ -157,7 +157,7 @@ TEST_CASE("D1 and D2 and the surface shell histogram bin the one shared surface 
     expected[clamped_bin((points.row(k) - own.row(k)).norm(), upper, 64)] += 1.0;
   CHECK(d2.compute(frame) == expected / static_cast<double>(points.rows()));
 
-  // Another frame (its own seed) draws another sample.
+  // Another seed draws another sample.
   const FrameContext other(mesh, 3, 6, RunContext::from_first_frame(mesh));
   CHECK(shared_surface_points(other, 1000).points != shared_surface_points(frame, 1000).points);
   // A smaller sample is the same stream's first points (fixed chunks, one generator each).

@@ -29,6 +29,11 @@ constexpr std::uint64_t derive_seed(std::uint64_t run_seed, std::uint64_t frame_
   return splitmix64(splitmix64(splitmix64(run_seed ^ splitmix64(frame_index)) ^ stream) ^ chunk);
 }
 
+/// The seed of every frame of a run of seed \p run_seed: one for all frames (common random
+/// numbers), so a mesh draws the same wherever it stands in the input
+/// (docs/architecture.md, "Determinism").
+constexpr std::uint64_t frame_seed(std::uint64_t run_seed) { return derive_seed(run_seed, 0, 0); }
+
 /// xoshiro256** 1.0 (Blackman and Vigna 2018), seeded through SplitMix64.
 class Rng {
  public:

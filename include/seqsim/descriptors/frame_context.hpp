@@ -79,7 +79,7 @@ class RunContext {
 class FrameContext {
  public:
   /// \param seed this frame's seed; the pipeline gives every frame of a run the same one,
-  /// derive_seed(run seed, 0, 0).
+  /// frame_seed(run seed) (core/random.hpp).
   FrameContext(const TriangleSoup& mesh, std::size_t frame_index, std::uint64_t seed,
                std::shared_ptr<const RunContext> run);
   /// For one-off use: a run of its own, with length \p reference_length, up = y, whose first

@@ -82,7 +82,7 @@ struct MappingOptions {
   double shepard_alpha = 2.0;
   /// Shepard: area-uniform samples of the model surface (the paper does not give a count).
   int shepard_samples = 10000;
-  /// Shepard: seed of the samples (a frame's own seed in the pipeline).
+  /// Shepard: seed of the samples (the run's frame seed in the pipeline, frame_seed()).
   std::uint64_t seed = 1;
 };
 
