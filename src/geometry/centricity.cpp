@@ -108,20 +108,18 @@ CentricityValues centricity(const GeodesicGraph& graph, const CentricityOptions&
     // relative 1e-9 of the nearest tie and the smallest index wins, so that a rotated or scaled
     // copy of the mesh, whose distances round differently, picks the same vertex (the two
     // members of a two-vertex piece always tie).
+    std::vector<double> distance;  // of a set's members to its centroid, squared
     const auto add_source = [&](const std::vector<int>& set) {
       Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
       for (const int v : set) centroid += graph.positions().row(v);
       centroid /= static_cast<double>(set.size());
-      double nearest = std::numeric_limits<double>::infinity(), farthest = 0.0;
-      for (const int v : set) {
-        const double d = (graph.positions().row(v) - centroid).squaredNorm();
-        nearest = std::min(nearest, d);
-        farthest = std::max(farthest, d);
-      }
-      const double tie = nearest + 1e-9 * farthest;
+      distance.resize(set.size());
+      for (std::size_t k = 0; k < set.size(); ++k) distance[k] = (graph.positions().row(set[k]) - centroid).squaredNorm();
+      const auto [nearest, farthest] = std::minmax_element(distance.begin(), distance.end());
+      const double tie = *nearest + 1e-9 * *farthest;
       int central = -1;
-      for (const int v : set)
-        if ((graph.positions().row(v) - centroid).squaredNorm() <= tie && (central < 0 || v < central)) central = v;
+      for (std::size_t k = 0; k < set.size(); ++k)
+        if (distance[k] <= tie && (central < 0 || set[k] < central)) central = set[k];
       sources.push_back(central);
       weights.push_back(static_cast<double>(set.size()) / surface_count);
     };
