@@ -12,6 +12,7 @@ target_sources(seqsim PRIVATE
   lanczos.cpp
   laplacian.cpp
   mean_value_coordinates.cpp
+  mesh_repair.cpp
   primitives.cpp
   ray_scene.cpp
   shape_diameter.cpp

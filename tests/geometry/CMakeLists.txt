@@ -6,6 +6,7 @@ seqsim_module_tests(geometry
   geodesic_graph_test.cpp
   laplacian_test.cpp
   mean_value_coordinates_test.cpp
+  mesh_repair_test.cpp
   primitives_test.cpp
   ray_scene_test.cpp
   shape_diameter_test.cpp
