@@ -37,6 +37,69 @@ class DisjointSets {
   std::vector<Eigen::Index> parent_;
 };
 
+/// Below this share of a face's largest |e_i . e_j| a weight does not join two corners into one
+/// piece: near the rounding of the elimination, where a piece held on by such weights alone
+/// makes W - sigma B numerically singular (its constant mode has no stiffness to the rest).
+constexpr double detached_coupling = 1e-8;
+/// A piece of the weight graph with less than this share of the mass is no surface: a sliver
+/// folded onto its own corner (smoothing can make one), dangling from the mesh by one corner.
+constexpr double detached_mass_share = 1e-10;
+
+/// Removes from the operator the pieces of the weight graph (\p coupled) with almost no mass:
+/// their faces are dropped (from \p used_faces and their \p half_cots and \p edges), their
+/// vertices become inactive (counted as detached_vertices), and \p sets is rebuilt from the faces
+/// left. Meshes without such pieces are not touched.
+void drop_detached_pieces(const Faces& F, CotanLaplacian& op, DisjointSets& coupled, DisjointSets& sets,
+                          std::vector<int>& used_faces, std::vector<double>& half_cots,
+                          std::vector<std::pair<int, int>>& edges) {
+  const Eigen::Index n = op.mass.size();
+  std::vector<double> piece_mass(static_cast<std::size_t>(n), 0.0);
+  double total = 0.0;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (op.active[v]) {
+      piece_mass[static_cast<std::size_t>(coupled.find(v))] += op.mass[v];
+      total += op.mass[v];
+    }
+  std::vector<char> detached(static_cast<std::size_t>(n), 0);
+  bool any = false;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (op.active[v] && piece_mass[static_cast<std::size_t>(coupled.find(v))] < detached_mass_share * total) {
+      detached[static_cast<std::size_t>(v)] = 1;
+      any = true;
+    }
+  if (!any) return;
+  // The faces left, in order; their corners are what stays active.
+  std::size_t kept = 0;
+  sets = DisjointSets(n);
+  const Eigen::VectorXi was_active = op.active;
+  op.active.setZero();
+  for (std::size_t u = 0; u < used_faces.size(); ++u) {
+    const int f = used_faces[u];
+    const int c[3] = {F(f, 0), F(f, 1), F(f, 2)};
+    if (detached[static_cast<std::size_t>(c[0])] || detached[static_cast<std::size_t>(c[1])] ||
+        detached[static_cast<std::size_t>(c[2])])
+      continue;
+    used_faces[kept] = f;
+    for (int k = 0; k < 3; ++k) {
+      half_cots[3 * kept + static_cast<std::size_t>(k)] = half_cots[3 * u + static_cast<std::size_t>(k)];
+      edges[3 * kept + static_cast<std::size_t>(k)] = edges[3 * u + static_cast<std::size_t>(k)];
+      op.active[c[k]] = 1;
+    }
+    sets.unite(c[0], c[1]);
+    sets.unite(c[1], c[2]);
+    ++kept;
+  }
+  used_faces.resize(kept);
+  half_cots.resize(3 * kept);
+  edges.resize(3 * kept);
+  // The detached vertices, and any whose every face touched them.
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (was_active[v] && !op.active[v]) {
+      op.mass[v] = 0.0;
+      ++op.report.detached_vertices;
+    }
+}
+
 }  // namespace
 
 CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions& options) {
@@ -58,6 +121,10 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
   std::vector<std::pair<int, int>> edges;
   edges.reserve(static_cast<std::size_t>(3 * m));
   DisjointSets sets(n);
+  // Corners joined by a non-negligible weight: a needle glued to the surface at one corner only
+  // (two corners nearly coincident) couples to it by about (short edge / long edge) of its own
+  // weight, and a piece held on by such faces alone is detached below.
+  DisjointSets coupled(n);
   double used_area = 0.0;
 
   for (Eigen::Index f = 0; f < m; ++f) {
@@ -89,11 +156,13 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
     // dot[k] = (edge vectors leaving corner k) dotted; cot of the angle at k = dot[k] / (2 area).
     const double dot[3] = {-e[1].dot(e[2]), -e[2].dot(e[0]), -e[0].dot(e[1])};
     used_faces.push_back(static_cast<int>(f));
+    const double largest_dot = std::max({std::abs(dot[0]), std::abs(dot[1]), std::abs(dot[2])});
     for (int k = 0; k < 3; ++k) {
       // Edge opposite k joins corners i and j: the element matrix entry is e_i . e_j / (4 area).
       const int i = c[(k + 1) % 3], j = c[(k + 2) % 3];
       half_cots.push_back(dot[k] / (4.0 * weight_area));
       edges.emplace_back(std::min(i, j), std::max(i, j));
+      if (std::abs(dot[k]) > detached_coupling * largest_dot) coupled.unite(i, j);
     }
     // Mixed Voronoi area (Meyer et al. 2002, figure 4), with the true area.
     if (area > 0.0) {
@@ -118,6 +187,8 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
   if (!(used_area > 0.0))
     throw NumericalError("laplacian: no face has positive area (" + std::to_string(m) + " faces, " +
                          std::to_string(op.report.collapsed_faces) + " collapsed)");
+
+  drop_detached_pieces(mesh.F, op, coupled, sets, used_faces, half_cots, edges);
 
   std::sort(edges.begin(), edges.end());
   for (std::size_t a = 0; a < edges.size();) {
@@ -151,6 +222,7 @@ CotanLaplacian cotan_laplacian(const TriangleSoup& mesh, const LaplacianOptions&
     if (root_label < 0) root_label = op.report.components++;
     op.component[v] = static_cast<int>(root_label);
   }
+  op.report.unreferenced_vertices -= op.report.detached_vertices;  // counted apart
 
   // W in compressed columns, assembled directly: the pattern is the used edges both ways and the
   // diagonal of the used vertices, rows ascending in each column. Each entry sums its

@@ -181,6 +181,43 @@ TEST_CASE("degenerate, unreferenced, non-manifold and disconnected input: finite
   CHECK(basis.vectors.row(base + 7).isZero());
 }
 
+TEST_CASE("a needle folded onto its own corner, dangling by the third, is detached, not a spurious component") {
+  // A sphere and one sliver glued to it at vertex 0 only, whose other two corners nearly
+  // coincide (as smoothing can leave a fin of a 3D-video frame): its weight to the sphere is
+  // 1e-14 of its own, so W - sigma B would be singular to rounding.
+  const TriangleSoup sphere = icosphere(3, 1.0);
+  const auto n = static_cast<int>(sphere.V.rows());
+  TriangleSoup mesh;
+  mesh.V.resize(n + 2, 3);
+  mesh.V.topRows(n) = sphere.V;
+  const Eigen::RowVector3d tip = sphere.V.row(0) * 1.5;
+  mesh.V.row(n) = tip;
+  mesh.V.row(n + 1) = tip + Eigen::RowVector3d(0.0, 0.0, 1e-14);
+  mesh.F.resize(sphere.F.rows() + 1, 3);
+  mesh.F.topRows(sphere.F.rows()) = sphere.F;
+  mesh.F.row(sphere.F.rows()) << 0, n, n + 1;
+  const CotanLaplacian op = cotan_laplacian(mesh);
+  CHECK(op.report.detached_vertices == 2);
+  CHECK(op.report.unreferenced_vertices == 0);
+  CHECK(op.report.components == 1);
+  CHECK(op.active[n] == 0);
+  CHECK(op.active[n + 1] == 0);
+  CHECK(op.mass[n] == 0.0);
+  // The sphere's own operator, to the needle's share of vertex 0's mass.
+  const CotanLaplacian alone = cotan_laplacian(sphere);
+  CHECK(Eigen::MatrixXd(op.W).topLeftCorner(n, n).isApprox(Eigen::MatrixXd(alone.W)));
+  CHECK((op.mass.head(n) - alone.mass).cwiseAbs().maxCoeff() < 1e-12);
+  EigenSolveOptions options;
+  options.eigenpairs = 10;
+  const OperatorEigenbasis basis = operator_eigenbasis(op, Eigen::VectorXd(), options);
+  const OperatorEigenbasis expected = operator_eigenbasis(alone, Eigen::VectorXd(), options);
+  CHECK(basis.zero_modes == 1);
+  CHECK((basis.values - expected.values).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK(basis.vectors.row(n).isZero());
+  // A sphere alone loses nothing.
+  CHECK(alone.report.detached_vertices == 0);
+}
+
 TEST_CASE("the operator rejects what it cannot handle with a clear error") {
   TriangleSoup mesh = icosphere(1);
   mesh.F(3, 1) = static_cast<int>(mesh.V.rows());

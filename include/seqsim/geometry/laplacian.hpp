@@ -47,6 +47,13 @@ struct LaplacianReport {
   /// Vertices whose faces all have zero area: given a mass floor of 1e-8 x the mean vertex mass,
   /// which only adds eigenvalues far above the low spectrum.
   Eigen::Index zero_mass_vertices = 0;
+  /// Vertices of pieces of the weight graph with almost no area (below 1e-10 of the mass), held
+  /// to the surface only by weights below 1e-8 of their faces' largest: a needle folded onto its
+  /// own corner and dangling from the mesh by the third. Such a piece would be a spurious
+  /// component with no stiffness to the rest, and W - sigma B numerically singular; its faces are
+  /// dropped and its vertices excluded (zero row, zero mass, inactive). The faces' share of the
+  /// mass of the vertices that stay (less than the piece's) is kept.
+  Eigen::Index detached_vertices = 0;
   /// Connected components of the active vertices: the operator has that many zero eigenvalues.
   Eigen::Index components = 0;
 };
