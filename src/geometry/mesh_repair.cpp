@@ -12,31 +12,54 @@ struct DirectedEdge {
   int to = 0;
 };
 
-/// The edges of exactly one face, each in the direction its face runs along it, sorted.
-std::vector<DirectedEdge> boundary_edges(const Faces& F) {
-  struct Entry {
-    int low, high, from, to;
-  };
-  std::vector<Entry> edges;
-  edges.reserve(static_cast<std::size_t>(F.rows()) * 3);
+/// Vertex-indexed lists in compressed rows: the entries of vertex v are items[first[v] .. first[v + 1]).
+struct VertexLists {
+  std::vector<std::size_t> first;
+  std::vector<int> items;
+  std::size_t begin(Eigen::Index v) const { return first[static_cast<std::size_t>(v)]; }
+  std::size_t end(Eigen::Index v) const { return first[static_cast<std::size_t>(v) + 1]; }
+};
+
+/// Each vertex's half-edges (the next corner of each face it is a corner of), in face order;
+/// with \p both, also the previous corner (every neighbour, some twice).
+VertexLists half_edges(const Faces& F, Eigen::Index n, bool both) {
+  VertexLists lists;
+  lists.first.assign(static_cast<std::size_t>(n) + 1, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int c = 0; c < 3; ++c) {
       const int a = F(f, c), b = F(f, (c + 1) % 3);
       if (a == b) continue;
-      edges.push_back({std::min(a, b), std::max(a, b), a, b});
+      ++lists.first[static_cast<std::size_t>(a) + 1];
+      if (both) ++lists.first[static_cast<std::size_t>(b) + 1];
     }
-  std::sort(edges.begin(), edges.end(), [](const Entry& x, const Entry& y) {
-    return x.low != y.low ? x.low < y.low : x.high < y.high;
-  });
+  for (std::size_t v = 0; v < static_cast<std::size_t>(n); ++v) lists.first[v + 1] += lists.first[v];
+  lists.items.resize(lists.first.back());
+  std::vector<std::size_t> fill(lists.first.begin(), lists.first.end() - 1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = F(f, c), b = F(f, (c + 1) % 3);
+      if (a == b) continue;
+      lists.items[fill[static_cast<std::size_t>(a)]++] = b;
+      if (both) lists.items[fill[static_cast<std::size_t>(b)]++] = a;
+    }
+  return lists;
+}
+
+/// The edges of exactly one face, each in the direction its face runs along it, ordered by
+/// their first vertex (then by face order).
+std::vector<DirectedEdge> boundary_edges(const Faces& F, Eigen::Index n) {
+  const VertexLists out = half_edges(F, n, false);
+  const auto count = [&](int from, int to) {
+    int k = 0;
+    for (std::size_t i = out.begin(from); i < out.end(from); ++i) k += out.items[i] == to;
+    return k;
+  };
   std::vector<DirectedEdge> boundary;
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i + 1;
-    while (j < edges.size() && edges[j].low == edges[i].low && edges[j].high == edges[i].high) ++j;
-    if (j == i + 1) boundary.push_back({edges[i].from, edges[i].to});
-    i = j;
-  }
-  std::sort(boundary.begin(), boundary.end(),
-            [](const DirectedEdge& x, const DirectedEdge& y) { return x.from != y.from ? x.from < y.from : x.to < y.to; });
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (std::size_t i = out.begin(a); i < out.end(a); ++i) {
+      const int b = out.items[i];
+      if (count(static_cast<int>(a), b) + count(b, static_cast<int>(a)) == 1) boundary.push_back({static_cast<int>(a), b});
+    }
   return boundary;
 }
 
@@ -44,11 +67,11 @@ std::vector<DirectedEdge> boundary_edges(const Faces& F) {
 
 MeshRepairReport fill_holes(TriangleSoup& mesh, int max_hole_edges) {
   MeshRepairReport report;
-  const std::vector<DirectedEdge> boundary = boundary_edges(mesh.F);
-  if (boundary.empty()) return report;
-  // Outgoing boundary edges of each vertex: boundary is sorted by `from`, so each vertex's run
-  // starts at first[v].
   const Eigen::Index n = mesh.V.rows();
+  const std::vector<DirectedEdge> boundary = boundary_edges(mesh.F, n);
+  if (boundary.empty()) return report;
+  // Outgoing boundary edges of each vertex: boundary is ordered by `from`, so each vertex's run
+  // starts at first[v].
   std::vector<std::size_t> first(static_cast<std::size_t>(n) + 1, 0);
   for (const DirectedEdge& e : boundary) ++first[static_cast<std::size_t>(e.from) + 1];
   for (std::size_t v = 0; v < static_cast<std::size_t>(n); ++v) first[v + 1] += first[v];
@@ -126,35 +149,42 @@ MeshRepairReport fill_holes(TriangleSoup& mesh, int max_hole_edges) {
 void taubin_smooth(TriangleSoup& mesh, int iterations, double lambda, double mu) {
   if (iterations <= 0 || mesh.F.rows() == 0) return;
   const Eigen::Index n = mesh.V.rows();
-  // The edge graph in compressed rows, each neighbour once.
-  std::vector<std::pair<int, int>> pairs;
-  pairs.reserve(static_cast<std::size_t>(mesh.F.rows()) * 6);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = mesh.F(f, c), b = mesh.F(f, (c + 1) % 3);
-      if (a == b) continue;
-      pairs.emplace_back(a, b);
-      pairs.emplace_back(b, a);
-    }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  // The edge graph, each neighbour once, in ascending order.
+  VertexLists graph = half_edges(mesh.F, n, true);
   std::vector<std::size_t> first(static_cast<std::size_t>(n) + 1, 0);
-  for (const auto& p : pairs) ++first[static_cast<std::size_t>(p.first) + 1];
-  for (std::size_t v = 0; v < static_cast<std::size_t>(n); ++v) first[v + 1] += first[v];
+  std::size_t kept = 0;
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const auto begin = graph.items.begin() + static_cast<std::ptrdiff_t>(graph.begin(v));
+    const auto end = graph.items.begin() + static_cast<std::ptrdiff_t>(graph.end(v));
+    std::sort(begin, end);
+    const auto last = std::unique(begin, end);
+    first[static_cast<std::size_t>(v)] = kept;
+    for (auto it = begin; it != last; ++it) graph.items[kept++] = *it;
+  }
+  first[static_cast<std::size_t>(n)] = kept;
 
   Vertices moved(n, 3);
   for (int step = 0; step < 2 * iterations; ++step) {
     const double factor = step % 2 == 0 ? lambda : mu;
+    const double* from = mesh.V.data();
+    double* to = moved.data();
     for (Eigen::Index v = 0; v < n; ++v) {
       const std::size_t begin = first[static_cast<std::size_t>(v)], end = first[static_cast<std::size_t>(v) + 1];
+      const double* p = from + 3 * v;
+      double* q = to + 3 * v;
       if (begin == end) {
-        moved.row(v) = mesh.V.row(v);
+        q[0] = p[0], q[1] = p[1], q[2] = p[2];
         continue;
       }
-      Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
-      for (std::size_t i = begin; i < end; ++i) sum += mesh.V.row(pairs[i].second);
-      const Eigen::RowVector3d umbrella = sum / static_cast<double>(end - begin) - mesh.V.row(v);
-      moved.row(v) = mesh.V.row(v) + factor * umbrella;
+      double sx = 0.0, sy = 0.0, sz = 0.0;
+      for (std::size_t i = begin; i < end; ++i) {
+        const double* r = from + 3 * static_cast<std::ptrdiff_t>(graph.items[i]);
+        sx += r[0], sy += r[1], sz += r[2];
+      }
+      const double inverse = 1.0 / static_cast<double>(end - begin);
+      q[0] = p[0] + factor * (sx * inverse - p[0]);
+      q[1] = p[1] + factor * (sy * inverse - p[1]);
+      q[2] = p[2] + factor * (sz * inverse - p[2]);
     }
     mesh.V.swap(moved);
   }
