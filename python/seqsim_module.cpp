@@ -314,7 +314,8 @@ RunTransitions transitions_of(const PyRun& run, const std::string& descriptors, 
 std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clips, const std::vector<std::string>& names,
                                   const py::dict& parameters, const py::dict& metrics, int threads, std::uint64_t seed,
                                   const std::string& up, const std::string& on_error, const std::string& output,
-                                  bool transitions, int neighbors, int neighbors_approximate, const py::object& progress) {
+                                  bool transitions, int neighbors, int neighbors_approximate, int fill_holes, int smooth,
+                                  const py::object& progress) {
   auto run = std::make_shared<PyRun>();
   RunConfig& config = run->config;
   if (neighbors < 0 || neighbors > 10000) throw OptionError("neighbors must be in [0, 10000], not " + std::to_string(neighbors));
@@ -323,6 +324,10 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
                       std::to_string(neighbors_approximate));
   config.neighbors = neighbors;
   config.neighbor_candidates = neighbors_approximate;
+  if (fill_holes < 0) throw OptionError("fill_holes must be >= 0, not " + std::to_string(fill_holes));
+  if (smooth < 0 || smooth > 10000) throw OptionError("smooth must be in [0, 10000], not " + std::to_string(smooth));
+  config.repair.max_hole_edges = fill_holes;
+  config.repair.smoothing_iterations = smooth;
   if (threads < 0 || threads > 1024) throw OptionError("threads must be in [0, 1024], not " + std::to_string(threads));
   config.threads = threads;
   config.seed = seed;
@@ -828,5 +833,5 @@ PYBIND11_MODULE(_seqsim, m) {
   m.def("_run", &run_frames, py::arg("frames"), py::arg("clips"), py::arg("descriptors"), py::arg("parameters"),
         py::arg("metrics"), py::arg("threads"), py::arg("seed"), py::arg("up"), py::arg("on_error"), py::arg("output"),
         py::arg("transitions"), py::arg("neighbors") = 0, py::arg("neighbors_approximate") = 0,
-        py::arg("progress") = py::none());
+        py::arg("fill_holes") = 0, py::arg("smooth") = 0, py::arg("progress") = py::none());
 }

@@ -64,7 +64,8 @@ def descriptors():
 
 
 def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, threads=0, seed=1, up="y",
-        on_error="fail", output=None, transitions=True, progress=None, neighbors=0, neighbors_approximate=0):
+        on_error="fail", output=None, transitions=True, progress=None, neighbors=0, neighbors_approximate=0,
+        fill_holes=0, smooth=0):
     """Runs seqsim on ``frames`` and returns a :class:`Result`.
 
     frames: paths (str or os.PathLike) of mesh files and/or ``(V, F)`` pairs of arrays, in order.
@@ -74,13 +75,16 @@ def run(frames, descriptors=None, parameters=None, metrics=None, clips=None, thr
     depend on it. on_error: "fail" or "skip" for frames that cannot be read. output: a directory
     to write what the CLI writes (frames.csv, matrices, features, transitions with the default
     search, run.json). progress: a callable ``progress(described, total)``, called on this thread
-    as frames are described (an exception it raises stops the run and propagates). The GIL is
+    as frames are described (an exception it raises stops the run and propagates). fill_holes,
+    smooth: repairs of every frame before any descriptor, as ``--fill-holes EDGES --smooth N``
+    (3D video; 0 = none). The GIL is
     released while the run computes; Ctrl-C stops it cleanly (the outputs keep the finished
     frames) and raises KeyboardInterrupt.
     """
     return _seqsim._run(list(frames), clips, list(descriptors or []), dict(parameters or {}), dict(metrics or {}),
                         int(threads), int(seed), str(up), str(on_error), os.fspath(output) if output is not None else "",
-                        bool(transitions), int(neighbors), int(neighbors_approximate), progress)
+                        bool(transitions), int(neighbors), int(neighbors_approximate), int(fill_holes), int(smooth),
+                        progress)
 
 
 class Run:

@@ -59,5 +59,5 @@ class Result:
 
 def _run(frames: Sequence[Union[str, Tuple[npt.ArrayLike, npt.ArrayLike]]], clips: Optional[Sequence[Optional[str]]],
          descriptors: List[str], parameters: Dict[str, Any], metrics: Dict[str, str], threads: int, seed: int, up: str,
-         on_error: str, output: str, transitions: bool, neighbors: int = 0,
-         progress: Optional[Callable[[int, int], Any]] = None) -> Result: ...
+         on_error: str, output: str, transitions: bool, neighbors: int = 0, neighbors_approximate: int = 0,
+         fill_holes: int = 0, smooth: int = 0, progress: Optional[Callable[[int, int], Any]] = None) -> Result: ...

@@ -40,6 +40,9 @@ namespace {
 constexpr int max_threads = 1024;
 constexpr int max_frames_in_flight = 100'000;
 constexpr int max_neighbors = 10'000;
+/// A hole of more edges than a frame has is a typo; smoothing beyond this has erased the shape.
+constexpr int max_hole_edges = 100'000'000;
+constexpr int max_smoothing_iterations = 10'000;
 /// A dense run's budget for the earlier frames' vectors (RunConfig::dense_vector_memory_bytes).
 constexpr double dense_vector_memory_bytes = 512.0 * (1 << 20);
 
@@ -204,7 +207,7 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
   std::string output_directory, descriptor_list, on_error, up;
   std::vector<std::string> metric_specs, parameter_specs, inputs, clip_specs, clip_manifests;
   std::vector<FamilyOptionValues> family_values = family_options();
-  int threads = 0, max_in_flight = 0, neighbors = 0, neighbor_candidates = 0;
+  int threads = 0, max_in_flight = 0, neighbors = 0, neighbor_candidates = 0, fill_holes = 0, smoothing = 0;
   double max_memory_gib = 0.0;
   std::uint64_t seed = 1;
   options.add_options()
@@ -231,10 +234,15 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
        "clips listed in a manifest, one 'NAME PATTERN' a line, patterns relative to the manifest's directory "
        "(see sequences/README.md); repeatable. Same as a --clip for each line; --clip clips come after them")
       ("up", po::value(&up)->default_value("y"), "up axis of the frames: x, y or z (for descriptors that need one)")
+      ("fill-holes", po::value(&fill_holes)->default_value(0)->value_name("EDGES"),
+       "close every hole (boundary loop) of at most EDGES edges with a fan of triangles before any descriptor "
+       "sees the frame (3D video; see docs/evaluation.md); 0 = none")
+      ("smooth", po::value(&smoothing)->default_value(0)->value_name("N"),
+       "N iterations of Taubin lambda|mu smoothing of every frame after --fill-holes (noisy 3D video); 0 = none")
       ("keep-order", "keep frames in the order given instead of natural file-name order")
       ("append", "continue the finished run in --output with these further frames, computing only theirs and the "
        "new rows: the result is that of one run over all the frames in that order. Its settings (descriptors, "
-       "metrics, parameters, --seed, --up, --neighbors, --neighbors-approximate) must be the run's; frames it already has are skipped, so "
+       "metrics, parameters, --seed, --up, --fill-holes, --smooth, --neighbors, --neighbors-approximate) must be the run's; frames it already has are skipped, so "
        "the same command resumes an interrupted run")
       ("neighbors", po::value(&neighbors)->default_value(0)->value_name("K"),
        "K > 0: per descriptor, each frame's K nearest frames (<descriptor>.neighbors.npy and "
@@ -313,6 +321,13 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
   else throw OptionError("--on-error must be fail or skip, not '" + on_error + "'");
   if (up != "x" && up != "y" && up != "z") throw OptionError("--up must be x, y or z, not '" + up + "'");
   config.up_axis = parse_axis(up);
+  if (fill_holes < 0 || fill_holes > max_hole_edges)
+    throw OptionError("--fill-holes must be in [0, " + std::to_string(max_hole_edges) + "], not " + std::to_string(fill_holes));
+  if (smoothing < 0 || smoothing > max_smoothing_iterations)
+    throw OptionError("--smooth must be in [0, " + std::to_string(max_smoothing_iterations) + "], not " +
+                      std::to_string(smoothing));
+  config.repair.max_hole_edges = fill_holes;
+  config.repair.smoothing_iterations = smoothing;
   const std::vector<std::string> names =
       descriptor_list == "all" ? descriptor_names() : option_list_items("descriptors", {descriptor_list});
   for (const std::string& name : names) {

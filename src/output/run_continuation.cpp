@@ -82,6 +82,13 @@ void check_settings(const std::string& directory, const json& run, const RunInde
   if (seed != json(config.seed)) differs(directory, "--seed", seed.dump(), std::to_string(config.seed));
   if (index.up && *index.up != config.up_axis)
     differs(directory, "--up", axis_name(*index.up), axis_name(config.up_axis));
+  // Runs before the repairs existed repaired nothing.
+  const json repair = run.value("repair", json::object());
+  const int holes_then = repair.value("fill_holes_max_edges", 0), smoothing_then = repair.value("smoothing_iterations", 0);
+  if (holes_then != config.repair.max_hole_edges)
+    differs(directory, "--fill-holes", std::to_string(holes_then), std::to_string(config.repair.max_hole_edges));
+  if (smoothing_then != config.repair.smoothing_iterations)
+    differs(directory, "--smooth", std::to_string(smoothing_then), std::to_string(config.repair.smoothing_iterations));
   const json neighbors = run.value("neighbors", json());
   const json now = config.neighbors > 0 ? json(config.neighbors) : json(nullptr);
   if (neighbors != now)
@@ -150,6 +157,7 @@ std::vector<FrameRecord> read_records(const RunIndex& index, const json& run, co
     record.read_stats.duplicate_faces_dropped = number_field<std::size_t>(table, row, "duplicate_faces_dropped");
     record.read_stats.unreferenced_vertices_dropped =
         number_field<std::size_t>(table, row, "unreferenced_vertices_dropped");
+    if (table.column("holes_filled")) record.repair.holes_filled = number_field<std::size_t>(table, row, "holes_filled");
     record.read_milliseconds = real_field(table, row, "read_ms");
     for (const auto& descriptor : config.descriptors)
       record.descriptor_milliseconds.push_back(real_field(table, row, std::string(descriptor->name()) + "_ms"));

@@ -31,7 +31,7 @@ std::string frames_csv(const RunResult& result) {
   std::ostringstream out;
   out << std::setprecision(9);
   out << "index,path,clip,frame_in_clip,vertices,faces,area,status,message,failed_descriptors,matrix_row,"
-         "degenerate_faces_dropped,duplicate_faces_dropped,unreferenced_vertices_dropped,read_ms";
+         "degenerate_faces_dropped,duplicate_faces_dropped,unreferenced_vertices_dropped,holes_filled,read_ms";
   for (const auto& name : result.descriptor_names) out << "," << name << "_ms";
   out << "\n";
   for (const FrameRecord& frame : result.frames) {
@@ -47,7 +47,7 @@ std::string frames_csv(const RunResult& result) {
         << frame_status_name(frame.status) << "," << csv_field(message) << "," << csv_field(failed) << ","
         << frame.matrix_row << ","
         << frame.read_stats.degenerate_faces_dropped << "," << frame.read_stats.duplicate_faces_dropped << ","
-        << frame.read_stats.unreferenced_vertices_dropped << ","
+        << frame.read_stats.unreferenced_vertices_dropped << "," << frame.repair.holes_filled << ","
         << std::fixed << std::setprecision(3) << frame.read_milliseconds;
     for (std::size_t d = 0; d < result.descriptor_names.size(); ++d)
       out << "," << (d < frame.descriptor_milliseconds.size() ? frame.descriptor_milliseconds[d] : 0.0);
@@ -169,6 +169,9 @@ nlohmann::json run_json(const RunConfig& config, const RunResult& result, const 
            {result.reference.first_frame_extent.x(), result.reference.first_frame_extent.y(),
             result.reference.first_frame_extent.z()}},
           {"up_axis", axis_name(config.up_axis)},
+          {"repair",
+           {{"fill_holes_max_edges", config.repair.max_hole_edges},
+            {"smoothing_iterations", config.repair.smoothing_iterations}}},
           {"frames_total", result.frames.size()},
           {"frames_ok", ok},
           {"frames_failed", result.failed_frames},

@@ -183,6 +183,7 @@ void put_record(Bytes& out, const FrameRecord& record) {
   out.put<std::uint64_t>(record.faces);
   out.put(record.area);
   out.put(record.read_stats);
+  out.put(record.repair);
   out.put(record.read_milliseconds);
   out.put_array(record.descriptor_milliseconds.data(), record.descriptor_milliseconds.size());
   out.put<std::uint64_t>(record.descriptor_failures.size());
@@ -204,6 +205,7 @@ FrameRecord get_record(ByteReader& in) {
   record.faces = in.get<std::uint64_t>();
   record.area = in.get<double>();
   record.read_stats = in.get<MeshReadStats>();
+  record.repair = in.get<MeshRepairReport>();
   record.read_milliseconds = in.get<double>();
   record.descriptor_milliseconds = in.get_array<double>();
   const auto failures = in.get<std::uint64_t>();

@@ -49,6 +49,18 @@ using FramePtr = std::shared_ptr<FrameWork>;
 /// ignored: compute() reports them for the frame).
 void prepare_run(const RunConfig& config, const RunContext& run);
 
+/// RunConfig::repair on a frame as read. Smoothing can fold a sliver onto itself, so what the
+/// repairs leave goes through the reader's last check again: faces of exactly zero area are
+/// dropped (counted in the read statistics; their vertices stay, unused).
+/// \throw InputError naming \p path when no face is left.
+inline MeshRepairReport repair_frame(LoadedMesh& loaded, const MeshRepairOptions& options, const std::string& path) {
+  if (!options.any()) return {};
+  const MeshRepairReport report = repair_mesh(loaded.mesh, options);
+  drop_degenerate_and_duplicate_faces(loaded.mesh, loaded.stats);
+  if (loaded.mesh.F.rows() == 0) throw InputError(path, 0, "every face is degenerate (zero area) after --smooth");
+  return report;
+}
+
 /// Serial reader state: where paths come from and the run's reference length.
 class FrameSource {
  public:
@@ -67,8 +79,8 @@ class FrameSource {
     for (const FrameRecord& frame : earlier.frames) frames_in_clip_[frame.clip] = frame.frame_in_clip + 1;
     reference_frame_ = earlier.reference_frame;
     if (earlier.first_frame_path.empty()) return;  // no frame of it read
-    LoadedMesh loaded =
-        config.read_frame ? config.read_frame(earlier.first_frame_path) : read_mesh(earlier.first_frame_path);
+    LoadedMesh loaded = config.read_frame ? config.read_frame(earlier.first_frame_path) : read_mesh(earlier.first_frame_path);
+    repair_frame(loaded, config.repair, earlier.first_frame_path);
     run_ = RunContext::from_first_frame(loaded.mesh, config.up_axis);
     const RunReference& now = run_->reference();
     if (now.length != earlier.reference.length || now.first_frame_extent != earlier.reference.first_frame_extent) {
@@ -116,6 +128,7 @@ class FrameSource {
     const auto start = Clock::now();
     try {
       LoadedMesh loaded = config_.read_frame ? config_.read_frame(path) : read_mesh(path);
+      work->record.repair = repair_frame(loaded, config_.repair, path);
       work->record.read_stats = loaded.stats;
       work->record.vertices = static_cast<std::size_t>(loaded.mesh.V.rows());
       work->record.faces = static_cast<std::size_t>(loaded.mesh.F.rows());

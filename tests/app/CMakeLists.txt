@@ -9,6 +9,7 @@ seqsim_module_tests(app
   sigkill_cli_test.cpp
   fusion_cli_test.cpp
   perturb_cli_test.cpp
+  repair_cli_test.cpp
   neighbors_cli_test.cpp
   append_cli_test.cpp
   view_cli_test.cpp

@@ -113,6 +113,8 @@ TEST_CASE("appending refuses other settings, a missing run and a changed first f
       {" -m d2=l1", "d2 metric \"l2\", this run has \"l1\""},
       {" --seed 7", "--seed 1, this run has 7"},
       {" --neighbors 2", "--neighbors 0 (dense matrices), this run has 2"},
+      {" --smooth 2", "--smooth 0, this run has 2"},
+      {" --fill-holes 50", "--fill-holes 0, this run has 50"},
   };
   for (const auto& [extra, expected] : cases) {
     INFO(extra);

@@ -355,3 +355,21 @@ def test_neighbour_lists_equal_the_cli_and_the_dense_ranking(walk, tmp_path):
     for name in names:
         assert sparse_roc[name]["auc"] == dense_roc[name]["auc"]
         assert sparse_roc[name]["average_precision"] == dense_roc[name]["average_precision"]
+
+
+def test_frame_repairs_equal_the_cli(walk, tmp_path):
+    holed = tmp_path / "holed"
+    cli("perturb", pathlib.Path(walk[0]).parent, holed, "--holes", 0.02, "--noise", 0.002, "--seed", 4, "-q")
+    frames = sorted(str(p) for p in holed.glob("*.obj"))[:4]
+    out = tmp_path / "cli"
+    cli(*frames, "-o", out, "-d", "d2,volume-shell", "--param", "d2.samples=20000", "--fill-holes", 500, "--smooth", 3,
+        "--no-transitions", "-q")
+    result = seqsim.run(frames, descriptors=["d2", "volume-shell"], parameters={"d2.samples": 20000}, fill_holes=500,
+                        smooth=3, transitions=False)
+    for name in ("d2", "volume-shell"):
+        np.testing.assert_array_equal(result.distances(name), np.load(out / f"{name}.npy"))
+    assert np.isfinite(result.distances("volume-shell")).all()
+    plain = seqsim.run(frames, descriptors=["d2"], parameters={"d2.samples": 20000}, transitions=False)
+    assert not np.array_equal(plain.distances("d2"), result.distances("d2"))
+    with pytest.raises(seqsim.OptionError):
+        seqsim.run(frames, descriptors=["d2"], smooth=-1)

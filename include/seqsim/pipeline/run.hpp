@@ -17,6 +17,8 @@
 #include "seqsim/core/axis.hpp"
 #include "seqsim/core/frame_status.hpp"
 #include "seqsim/descriptors/descriptor.hpp"
+#include "seqsim/geometry/mesh_repair.hpp"
+#include "seqsim/geometry/mesh_repair.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/npy.hpp"
 #include "seqsim/pipeline/nearest_neighbors.hpp"
@@ -64,6 +66,9 @@ struct RunConfig {
   OnError on_error = OnError::Fail;
   /// Up axis for descriptors that need one.
   Axis up_axis = Axis::Y;
+  /// Repairs made to every frame as it is read, before the first frame fixes the run's units and
+  /// before any descriptor (`--fill-holes`, `--smooth`; geometry/mesh_repair.hpp).
+  MeshRepairOptions repair;
   /// Frames read but not yet through the last stage; bounds memory. 0 = 2 x threads + 2.
   int max_frames_in_flight = 0;
   /// A progress line on stderr (the CLI enables it only on a terminal).
@@ -127,7 +132,8 @@ struct FrameRecord {
   std::size_t faces = 0;
   double area = 0.0;
   MeshReadStats read_stats;
-  double read_milliseconds = 0.0;
+  MeshRepairReport repair;  ///< what RunConfig::repair did to the frame
+  double read_milliseconds = 0.0;  ///< reading and repairing
   std::vector<double> descriptor_milliseconds;  ///< one per descriptor, in config order
   std::vector<DescriptorFailure> descriptor_failures;  ///< of a frame with status ok
 };
