@@ -11,7 +11,7 @@
 using namespace seqsim;
 using Catch::Matchers::Contains;
 
-TEST_CASE("--fill-holes closes the holes of 3D-video frames so that the volume family describes them") {
+TEST_CASE("seqsim --fill-holes closes the holes of 3D-video frames so that the volume family describes them") {
   const std::string source = test::fresh_directory("repair-source");
   test::write_breathing_sequence(source, 4);
   const std::string holed = test::fresh_directory("repair-holed");
