@@ -27,8 +27,8 @@ struct FrameVertexWeights {
 
 std::string key_of(const ShapeDiameterOptions& o) {
   char text[160];
-  std::snprintf(text, sizeof text, "%.17g|%d|%.17g|%.17g|%d|%d", o.cone_angle, o.rays, o.trim_low, o.trim_high,
-                o.smoothing_passes, o.refit);
+  std::snprintf(text, sizeof text, "%.17g|%d|%.17g|%.17g|%d|%d|%.17g", o.cone_angle, o.rays, o.trim_low, o.trim_high,
+                o.smoothing_passes, o.refit, o.normalization_quantile);
   return text;
 }
 
@@ -97,6 +97,8 @@ void describe(ParameterList& list, ShapeDiameterOptions& o) {
             "fraction of the shortest hits discarded (paper IV: bottom 10%; trim_low + trim_high < 1)");
   list.real("trim_high", o.trim_high, {0.0, 1.0, false, true}, "fraction of the longest hits discarded (paper IV: top 30%)");
   list.integer("smoothing_passes", o.smoothing_passes, Range::between(0, 1000), "passes of one-ring averaging (paper IV: one)");
+  list.real("normalization_quantile", o.normalization_quantile, {0.0, 1.0, true, false},
+            "values divided by this area-weighted quantile of the surface and clamped to 1 (paper: 1, the largest value; see docs)");
   list.boolean("refit", o.refit,
                "refit a pooled Embree scene of the same topology instead of a new BVH per frame (measured slower, see docs)");
 }

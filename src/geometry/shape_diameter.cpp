@@ -56,6 +56,8 @@ void validate(const ShapeDiameterOptions& o, const char* prefix) {
   if (!(o.trim_low >= 0.0 && o.trim_high >= 0.0 && o.trim_low + o.trim_high < 1.0))
     throw OptionError(p + "trim_low and trim_high must be non-negative with a sum below 1");
   if (o.smoothing_passes < 0 || o.smoothing_passes > 1000) throw OptionError(p + "smoothing_passes must be in [0, 1000]");
+  if (!(o.normalization_quantile > 0.0 && o.normalization_quantile <= 1.0))
+    throw OptionError(p + "normalization_quantile must be in (0, 1]");
 }
 
 std::vector<Eigen::Vector3d> cone_directions(const ShapeDiameterOptions& options, double azimuth) {
@@ -204,6 +206,30 @@ Eigen::VectorXd shape_diameter_at_points(const RayScene& scene, const TriangleSo
   return values;
 }
 
+double area_weighted_quantile(const TriangleSoup& mesh, const Eigen::VectorXd& values, double q) {
+  const Eigen::Index n = mesh.V.rows();
+  Eigen::VectorXd weight = Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd areas = face_areas(mesh);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) weight[mesh.F(f, k)] += areas[f];
+  std::vector<int> order;
+  order.reserve(static_cast<std::size_t>(n));
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (weight[i] > 0.0) {
+      order.push_back(static_cast<int>(i));
+      total += weight[i];
+    }
+  if (order.empty()) return 0.0;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return values[a] != values[b] ? values[a] < values[b] : a < b; });
+  double below = 0.0;
+  for (int i : order) {
+    below += weight[i];
+    if (below >= q * total) return values[i];
+  }
+  return values[order.back()];
+}
+
 ShapeDiameterValues shape_diameter(const TriangleSoup& mesh, const RayScene& scene,
                                    const ShapeDiameterOptions& options, std::uint64_t seed) {
   validate(options, "");
@@ -278,8 +304,12 @@ ShapeDiameterValues shape_diameter(const TriangleSoup& mesh, const RayScene& sce
   const double maximum = smoothed.maxCoeff();
   if (!(maximum > 0.0) || !std::isfinite(maximum))
     throw NumericalError("shape diameter: the largest diameter is not positive");
+  const double scale = options.normalization_quantile >= 1.0
+                           ? maximum
+                           : area_weighted_quantile(mesh, smoothed, options.normalization_quantile);
+  if (!(scale > 0.0)) throw NumericalError("shape diameter: the normalising quantile of the diameters is not positive");
   result.raw = std::move(raw);
-  result.normalized = smoothed / maximum;
+  result.normalized = (smoothed / scale).cwiseMin(1.0);
   result.smoothed = std::move(smoothed);
   return result;
 }

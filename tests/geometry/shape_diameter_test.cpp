@@ -89,3 +89,54 @@ TEST_CASE("DF of a long cylinder away from the caps is the trimmed mean of its c
   REQUIRE(count > 1000);
   CHECK(mean / count == Approx(reference).epsilon(0.01));
 }
+
+TEST_CASE("the area-weighted quantile: each vertex weighted by its faces' area, ties by index") {
+  // Two triangles of areas 0.5 and 1.5 sharing the edge 1-2: weights 0.5, 2, 2, 1.5 (of 6).
+  TriangleSoup strip;
+  strip.V.resize(5, 3);
+  strip.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 2, 2, 0, 9, 9, 9;  // vertex 4 in no face
+  strip.F.resize(2, 3);
+  strip.F << 0, 1, 2, 1, 3, 2;
+  REQUIRE(face_areas(strip).sum() == Approx(2.0));
+  Eigen::VectorXd values(5);
+  values << 4.0, 1.0, 3.0, 2.0, 100.0;  // ascending: v1 (to 2/6), v3 (3.5/6), v2 (5.5/6), v0
+  CHECK(area_weighted_quantile(strip, values, 0.3) == 1.0);
+  CHECK(area_weighted_quantile(strip, values, 0.55) == 2.0);
+  CHECK(area_weighted_quantile(strip, values, 0.6) == 3.0);
+  CHECK(area_weighted_quantile(strip, values, 0.9) == 3.0);
+  CHECK(area_weighted_quantile(strip, values, 1.0) == 4.0);  // the unreferenced 100 does not count
+}
+
+TEST_CASE("DF divided by a quantile: clamped above it, and one outlier vertex no longer moves every value") {
+  const TriangleSoup tube_mesh = cylinder(0.5, 6.0, 48, 48);
+  ShapeDiameterOptions paper;
+  paper.normalization_quantile = 1.0;
+  const ShapeDiameterValues by_max = shape_diameter(tube_mesh, RayScene(tube_mesh), paper, 5);
+  CHECK(by_max.normalized.maxCoeff() == 1.0);
+  CHECK((by_max.normalized - by_max.smoothed / by_max.smoothed.maxCoeff()).cwiseAbs().maxCoeff() == 0.0);
+
+  ShapeDiameterOptions robust;
+  robust.normalization_quantile = 0.9;
+  const ShapeDiameterValues by_quantile = shape_diameter(tube_mesh, RayScene(tube_mesh), robust, 5);
+  const double q = area_weighted_quantile(tube_mesh, by_quantile.smoothed, 0.9);
+  CHECK(q < by_quantile.smoothed.maxCoeff());
+  for (Eigen::Index i = 0; i < tube_mesh.V.rows(); ++i)
+    CHECK(by_quantile.normalized[i] == std::min(by_quantile.smoothed[i] / q, 1.0));
+  // The same rays: only the scale differs.
+  CHECK(by_quantile.smoothed == by_max.smoothed);
+
+  // One vertex ten times thicker moves the largest value tenfold, the 0.99 quantile hardly at all.
+  Eigen::VectorXd outlier = by_max.smoothed;
+  Eigen::Index middle = 0;
+  for (Eigen::Index i = 0; i < tube_mesh.V.rows(); ++i)
+    if (std::abs(tube_mesh.V(i, 2)) < std::abs(tube_mesh.V(middle, 2))) middle = i;
+  outlier[middle] *= 10.0;
+  CHECK(outlier.maxCoeff() > 5.0 * by_max.smoothed.maxCoeff());
+  const double before = area_weighted_quantile(tube_mesh, by_max.smoothed, 0.99);
+  const double after = area_weighted_quantile(tube_mesh, outlier, 0.99);
+  CHECK(std::abs(after - before) < 0.01 * before);
+  ShapeDiameterOptions zero;
+  zero.normalization_quantile = 0.0;
+  CHECK_THROWS_WITH(validate(zero, "df."),
+                    Catch::Matchers::Contains("df.normalization_quantile must be in (0, 1]"));
+}

@@ -28,6 +28,12 @@ struct ShapeDiameterOptions {
   /// smooth the function values on the mesh by averaging the value of each vertex with its
   /// neighbors" (one pass).
   int smoothing_passes = 1;
+  /// The values are divided by this area-weighted quantile of the smoothed diameters and clamped
+  /// to 1 (the share 1 - q of the surface above it). Not in the paper, which divides by the
+  /// largest value (1 here): that is one vertex's, and moves with the noise of a few rays, with
+  /// holes and with the fans that close them, and every value of the frame moves with it
+  /// (docs/descriptors-pose-oblivious.md, "Normalising DF").
+  double normalization_quantile = 0.99;
   /// Not in the paper: the frame's ray scene. 0: a new BVH (SAH) for every frame. 1: a pooled scene
   /// of the same topology gets the frame's vertices and its BVH refitted (about 20x cheaper than a
   /// build), but a BVH refitted far from the pose it was built for casts rays more slowly; the
@@ -68,6 +74,10 @@ Eigen::VectorXd shape_diameter_at_points(const RayScene& scene, const TriangleSo
                                          const Vertices& normals, const ShapeDiameterOptions& options,
                                          std::uint64_t seed, RayCounts* counts = nullptr);
 
+/// The value below which the share \p q of the surface lies: each vertex weighted by the area of
+/// its faces, values ascending (ties by index). Vertices in no face do not count; 0 if none.
+double area_weighted_quantile(const TriangleSoup& mesh, const Eigen::VectorXd& values, double q);
+
 /// The local diameter function of every vertex (section IV).
 struct ShapeDiameterValues {
   /// #V robust mean ray length at each vertex, in mesh units; gaps (no accepted ray) filled from
@@ -75,7 +85,8 @@ struct ShapeDiameterValues {
   Eigen::VectorXd raw;
   /// #V after smoothing_passes of one-ring averaging, in mesh units.
   Eigen::VectorXd smoothed;
-  /// #V smoothed / max(smoothed), in [0, 1]: the DF of the paper (scale invariant).
+  /// #V smoothed / (its normalization_quantile), clamped to [0, 1]: the DF of the paper (scale
+  /// invariant) when that is the maximum.
   Eigen::VectorXd normalized;
   RayCounts counts;
 };
