@@ -1,6 +1,7 @@
 #include "seqsim/geometry/decimation.hpp"
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <array>
@@ -18,6 +19,14 @@ TriangleSoup decimated(const TriangleSoup& mesh, int vertices, std::vector<int>*
     }
     return mesh;
   }
+  // OpenMesh reports each face it cannot add ("complex edge": non-manifold, e.g. around the pinch
+  // of a closed hole) on stderr; those faces are left out on purpose, and a run's output stays
+  // seqsim's own. Once, for the process (thread-safe static initialisation).
+  static const bool quiet = [] {
+    omerr().disable();
+    return true;
+  }();
+  (void)quiet;
   using Mesh = OpenMesh::TriMesh_ArrayKernelT<>;
   Mesh m;
   std::vector<Mesh::VertexHandle> handles;
