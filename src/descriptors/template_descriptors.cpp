@@ -56,12 +56,13 @@ const NormalizedFrame& normalized_frame(const FrameContext& frame, const Templat
       // also computes df, cf or cdf with the default options casts its rays and runs its Dijkstra
       // sources once. They are computed on the original frame, not on the normalised one: the
       // normalisation is a translation, a rotation and a uniform scale, and the normalised DF
-      // (ray lengths / their maximum) and CF (mean geodesic distance / its maximum) are invariant
+      // (ray lengths / their maximum, as the template paper has it; the df descriptor's own scale
+      // is a quantile, but the rays are shared) and CF (mean geodesic distance / its maximum) are invariant
       // to rigid motion and uniform scale; normalised() keeps the vertex order, so the values
       // are the normalised mesh's vertex values.
       made.feature.kind = kind;
       made.feature.at_vertices = kind == TemplateFeature::ShapeDiameter
-                                     ? frame_shape_diameter(frame, ShapeDiameterOptions{}).normalized
+                                     ? by_largest(frame_shape_diameter(frame, ShapeDiameterOptions{}))
                                      : frame_centricity(frame, CentricityOptions{}).normalized;
     } else {
       made.feature = feature_function(made.mesh, kind);

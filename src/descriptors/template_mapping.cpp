@@ -224,7 +224,7 @@ FeatureFunction feature_function(const TriangleSoup& mesh, TemplateFeature kind,
   }
   if (kind == TemplateFeature::ShapeDiameter) {
     const RayScene scene(mesh, false);
-    f.at_vertices = shape_diameter(mesh, scene, ShapeDiameterOptions{}, shape_diameter_seed(seed)).normalized;
+    f.at_vertices = by_largest(shape_diameter(mesh, scene, ShapeDiameterOptions{}, shape_diameter_seed(seed)));
     return f;
   }
   if (kind == TemplateFeature::Centricity) {

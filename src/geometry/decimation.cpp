@@ -19,9 +19,10 @@ TriangleSoup decimated(const TriangleSoup& mesh, int vertices, std::vector<int>*
     }
     return mesh;
   }
-  // OpenMesh reports each face it cannot add ("complex edge": non-manifold, e.g. around the pinch
-  // of a closed hole) on stderr; those faces are left out on purpose, and a run's output stays
-  // seqsim's own. Once, for the process (thread-safe static initialisation).
+  // OpenMesh reports each face it cannot add ("complex edge": a non-manifold edge or vertex, as
+  // 3D-video frames have) on stderr; those faces are left out on purpose, and a run's output
+  // stays seqsim's own. Once, for the process (thread-safe static initialisation); this silences
+  // OpenMesh's error stream for a host process (Python) too, which has no other use of it here.
   static const bool quiet = [] {
     omerr().disable();
     return true;

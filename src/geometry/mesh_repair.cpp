@@ -84,39 +84,22 @@ MeshRepairReport fill_holes(TriangleSoup& mesh, int max_hole_edges) {
 
   std::vector<Eigen::RowVector3d> new_vertices;
   std::vector<std::array<int, 3>> new_faces;
-  std::vector<int> loop;
-  for (std::size_t start = 0; start < boundary.size(); ++start) {
-    if (used[start]) continue;
-    used[start] = 1;
-    loop.assign(1, boundary[start].from);
-    int current = boundary[start].to;
-    bool closed = true;
-    while (current != boundary[start].from) {
-      loop.push_back(current);
-      const long next = next_unused(current);
-      if (next < 0) {
-        closed = false;  // the chain ends: its faces disagree in orientation
-        break;
-      }
-      used[static_cast<std::size_t>(next)] = 1;
-      current = boundary[static_cast<std::size_t>(next)].to;
-    }
-    const int edges = static_cast<int>(loop.size());
-    if (!closed || edges > max_hole_edges) {
+  // Closes the loop v[0] -> v[1] -> ... -> v[size - 1] -> v[0] (the direction of its faces),
+  // the fill running against it.
+  const auto close_loop = [&](const int* v, int edges) {
+    if (edges < 3 || edges > max_hole_edges) {
       ++report.holes_left_open;
-      continue;
+      return;
     }
     ++report.holes_filled;
-    // The loop runs v0 -> v1 -> ... -> v0 along its faces; the fill runs against it.
     if (edges == 3) {
-      new_faces.push_back({loop[0], loop[2], loop[1]});
-      continue;
+      new_faces.push_back({v[0], v[2], v[1]});
+      return;
     }
     Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
     double length = 0.0;
     for (int i = 0; i < edges; ++i) {
-      const Eigen::RowVector3d a = mesh.V.row(loop[static_cast<std::size_t>(i)]);
-      const Eigen::RowVector3d b = mesh.V.row(loop[static_cast<std::size_t>((i + 1) % edges)]);
+      const Eigen::RowVector3d a = mesh.V.row(v[i]), b = mesh.V.row(v[(i + 1) % edges]);
       const double l = (b - a).norm();
       centre += 0.5 * l * (a + b);
       length += l;
@@ -125,13 +108,46 @@ MeshRepairReport fill_holes(TriangleSoup& mesh, int max_hole_edges) {
       centre /= length;
     } else {
       centre.setZero();
-      for (int v : loop) centre += mesh.V.row(v);
+      for (int i = 0; i < edges; ++i) centre += mesh.V.row(v[i]);
       centre /= edges;
     }
     const int apex = static_cast<int>(n + static_cast<Eigen::Index>(new_vertices.size()));
     new_vertices.push_back(centre);
-    for (int i = 0; i < edges; ++i)
-      new_faces.push_back({loop[static_cast<std::size_t>((i + 1) % edges)], loop[static_cast<std::size_t>(i)], apex});
+    for (int i = 0; i < edges; ++i) new_faces.push_back({v[(i + 1) % edges], v[i], apex});
+  };
+
+  // A walk along boundary edges; where it comes back to a vertex it passed (a vertex two holes
+  // share, or the start), the part since then is one simple loop, closed on its own, and the
+  // walk goes on from there. So two holes that touch at a vertex get a fan each.
+  std::vector<int> walk;
+  std::vector<long> position(static_cast<std::size_t>(n), -1);  // of each vertex in the walk
+  for (std::size_t start = 0; start < boundary.size(); ++start) {
+    if (used[start]) continue;
+    used[start] = 1;
+    walk.assign(1, boundary[start].from);
+    position[static_cast<std::size_t>(boundary[start].from)] = 0;
+    int current = boundary[start].to;
+    while (true) {
+      const long seen = position[static_cast<std::size_t>(current)];
+      if (seen >= 0) {
+        close_loop(walk.data() + seen, static_cast<int>(walk.size()) - static_cast<int>(seen));
+        for (std::size_t i = static_cast<std::size_t>(seen) + 1; i < walk.size(); ++i)
+          position[static_cast<std::size_t>(walk[i])] = -1;
+        walk.resize(static_cast<std::size_t>(seen) + 1);
+        if (seen == 0) break;  // back at the start: the walk is used up
+      } else {
+        position[static_cast<std::size_t>(current)] = static_cast<long>(walk.size());
+        walk.push_back(current);
+      }
+      const long next = next_unused(current);
+      if (next < 0) {
+        ++report.holes_left_open;  // the chain ends: its faces disagree in orientation
+        break;
+      }
+      used[static_cast<std::size_t>(next)] = 1;
+      current = boundary[static_cast<std::size_t>(next)].to;
+    }
+    for (int v : walk) position[static_cast<std::size_t>(v)] = -1;
   }
   report.faces_added = new_faces.size();
   if (new_faces.empty()) return report;

@@ -2,7 +2,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
+#include <numeric>
 #include <random>
 #include <utility>
 
@@ -191,4 +193,40 @@ TEST_CASE("repair_mesh fills, then smooths the fans with the rest", "[mesh_repai
   repair_mesh(untouched, MeshRepairOptions{});
   CHECK(untouched.V == holed.V);
   CHECK(untouched.F == holed.F);
+}
+
+TEST_CASE("fill_holes gives two holes that touch at a vertex a fan each, whatever the order", "[mesh_repair]") {
+  const TriangleSoup cube = box(Eigen::Vector3d(1, 1, 1), 8);
+  // Two cells of the top side, diagonal neighbours: square holes sharing one corner.
+  const TriangleSoup holed = without_faces(cube, [](const TriangleSoup& m, Eigen::Index f) {
+    const Eigen::Vector3d c = face_centre(m, f);
+    if (c.y() < 0.499) return false;
+    const bool a = c.x() > 0.0 && c.x() < 0.125 && c.z() > 0.0 && c.z() < 0.125;
+    const bool b = c.x() > 0.125 && c.x() < 0.25 && c.z() > 0.125 && c.z() < 0.25;
+    return a || b;
+  });
+  REQUIRE(count_boundary_edges(holed.F) == 8);
+  // The walk's order follows the vertex and face numbering: try many.
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    INFO("seed " << seed);
+    std::vector<int> order(static_cast<std::size_t>(holed.V.rows()));
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 random(seed);
+    std::shuffle(order.begin(), order.end(), random);
+    TriangleSoup mesh;
+    mesh.V.resize(holed.V.rows(), 3);
+    for (Eigen::Index v = 0; v < holed.V.rows(); ++v) mesh.V.row(order[static_cast<std::size_t>(v)]) = holed.V.row(v);
+    std::vector<Eigen::Index> faces(static_cast<std::size_t>(holed.F.rows()));
+    std::iota(faces.begin(), faces.end(), Eigen::Index{0});
+    std::shuffle(faces.begin(), faces.end(), random);
+    mesh.F.resize(holed.F.rows(), 3);
+    for (Eigen::Index f = 0; f < holed.F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) mesh.F(f, c) = order[static_cast<std::size_t>(holed.F(faces[static_cast<std::size_t>(f)], c))];
+    const MeshRepairReport report = fill_holes(mesh, 4);
+    CHECK(report.holes_filled == 2);
+    CHECK(report.faces_added == 8);
+    CHECK(report.holes_left_open == 0);
+    CHECK(closed_and_oriented(mesh.F));
+    CHECK(signed_volume(mesh) == Approx(1.0).epsilon(1e-12));
+  }
 }

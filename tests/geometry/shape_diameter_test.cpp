@@ -90,7 +90,7 @@ TEST_CASE("DF of a long cylinder away from the caps is the trimmed mean of its c
   CHECK(mean / count == Approx(reference).epsilon(0.01));
 }
 
-TEST_CASE("the area-weighted quantile: each vertex weighted by its faces' area, ties by index") {
+TEST_CASE("the area-weighted quantile: each vertex weighted by its faces' area") {
   // Two triangles of areas 0.5 and 1.5 sharing the edge 1-2: weights 0.5, 2, 2, 1.5 (of 6).
   TriangleSoup strip;
   strip.V.resize(5, 3);

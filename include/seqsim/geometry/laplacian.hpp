@@ -52,7 +52,8 @@ struct LaplacianReport {
   /// own corner and dangling from the mesh by the third. Such a piece would be a spurious
   /// component with no stiffness to the rest, and W - sigma B numerically singular; its faces are
   /// dropped and its vertices excluded (zero row, zero mass, inactive). The faces' share of the
-  /// mass of the vertices that stay (less than the piece's) is kept.
+  /// mass of the vertices that stay (less than the piece's) is kept. A separate component with
+  /// less than 1e-10 of the mass (a speck a millionth of the body's size) goes the same way.
   Eigen::Index detached_vertices = 0;
   /// Connected components of the active vertices: the operator has that many zero eigenvalues.
   Eigen::Index components = 0;

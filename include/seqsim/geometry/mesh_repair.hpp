@@ -8,13 +8,15 @@
 /// no interior, every sampled distribution loses the missing area in other places in every
 /// frame) and noise wrinkles it (on the shared captures 0.2% of the extent adds 17-68% to the
 /// area). Both change from frame to frame, and so they become distance between frames that are
-/// alike. docs/evaluation.md ("Repairing 3D-video frames") measures what each repair gives back.
+/// alike. docs/evaluation.md ("Repairing the frames") measures what the repairs give back.
 ///
 /// - Hole filling closes every boundary loop of at most `max_hole_edges` edges with a fan of
 ///   triangles around one new vertex at the loop's length-weighted centre (a loop of three edges
 ///   with one triangle), oriented against the loop's faces, so a consistently oriented surface
 ///   stays so. Loops are walked along boundary edges (edges of exactly one face) in the direction
-///   of that face; a chain that does not close (faces of inconsistent orientation) is left open.
+///   of that face; where a walk comes back to a vertex it passed (two holes touching at a vertex),
+///   the part since then is closed as a loop of its own. A chain that does not close (faces of
+///   inconsistent orientation) is left open.
 /// - Smoothing is Taubin's lambda|mu filter ("A signal processing approach to fair surface
 ///   design", SIGGRAPH 1995): each iteration moves every vertex by lambda = 0.5 of its umbrella
 ///   vector (mean of its neighbours minus itself), then by mu = -0.53, which removes the short
@@ -36,11 +38,11 @@ struct MeshRepairOptions {
   bool any() const { return max_hole_edges > 0 || smoothing_iterations > 0; }
 };
 
-/// What repair_mesh did to one frame (frames.csv reports it).
+/// What repair_mesh did to one frame (frames.csv reports holes_filled).
 struct MeshRepairReport {
   std::size_t holes_filled = 0;      ///< boundary loops closed
   std::size_t faces_added = 0;       ///< triangles of their fans
-  std::size_t holes_left_open = 0;   ///< loops longer than the bound, and chains that do not close
+  std::size_t holes_left_open = 0;   ///< loops longer than the bound, and each walk that ended in a chain
 };
 
 /// Closes the boundary loops of at most \p max_hole_edges edges of \p mesh (file comment).

@@ -99,6 +99,10 @@ struct ShapeDiameterValues {
 ShapeDiameterValues shape_diameter(const TriangleSoup& mesh, const RayScene& scene,
                                    const ShapeDiameterOptions& options, std::uint64_t seed);
 
+/// The smoothed values over their maximum: the paper's DF, whatever normalization_quantile the
+/// values were made with (the template descriptors' feature keeps it).
+inline Eigen::VectorXd by_largest(const ShapeDiameterValues& values) { return values.smoothed / values.smoothed.maxCoeff(); }
+
 /// #V area-weighted unit vertex normals (zero for a vertex in no face or with zero area).
 Vertices vertex_normals(const TriangleSoup& mesh);
 

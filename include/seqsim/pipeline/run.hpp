@@ -18,7 +18,6 @@
 #include "seqsim/core/frame_status.hpp"
 #include "seqsim/descriptors/descriptor.hpp"
 #include "seqsim/geometry/mesh_repair.hpp"
-#include "seqsim/geometry/mesh_repair.hpp"
 #include "seqsim/io/mesh_reader.hpp"
 #include "seqsim/io/npy.hpp"
 #include "seqsim/pipeline/nearest_neighbors.hpp"
