@@ -118,9 +118,11 @@ TEST_CASE("template shape diameter and centricity features use the frame's share
     const auto& t = dynamic_cast<const TemplateDescriptor&>(*d);
     const std::vector<Eigen::VectorXd> g = t.mapped_functions(frame);
     REQUIRE(g.size() == 1);
-    const Eigen::VectorXd& shared = std::string(feature) == "shape-diameter"
-                                        ? frame_shape_diameter(frame, ShapeDiameterOptions{}).normalized
-                                        : frame_centricity(frame, CentricityOptions{}).normalized;
+    // The template paper's DF is over its largest value (the df descriptor's over a quantile of
+    // the same shared rays).
+    const Eigen::VectorXd shared = std::string(feature) == "shape-diameter"
+                                       ? by_largest(frame_shape_diameter(frame, ShapeDiameterOptions{}))
+                                       : frame_centricity(frame, CentricityOptions{}).normalized;
     REQUIRE(g[0].size() == shared.size());
     CHECK((g[0] - shared).cwiseAbs().maxCoeff() < 1e-9);
     // Normalised values in (0, 1]: the template's own f has no zero, so divide=1 is defined.
