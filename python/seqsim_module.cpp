@@ -324,11 +324,9 @@ std::shared_ptr<PyRun> run_frames(const py::list& frames, const py::object& clip
                       std::to_string(neighbors_approximate));
   config.neighbors = neighbors;
   config.neighbor_candidates = neighbors_approximate;
-  if (fill_holes < 0 || fill_holes > 100'000'000)
-    throw OptionError("fill_holes must be in [0, 100000000], not " + std::to_string(fill_holes));
-  if (smooth < 0 || smooth > 10000) throw OptionError("smooth must be in [0, 10000], not " + std::to_string(smooth));
   config.repair.max_hole_edges = fill_holes;
   config.repair.smoothing_iterations = smooth;
+  validate(config.repair, "fill_holes", "smooth");
   if (threads < 0 || threads > 1024) throw OptionError("threads must be in [0, 1024], not " + std::to_string(threads));
   config.threads = threads;
   config.seed = seed;

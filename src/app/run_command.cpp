@@ -40,9 +40,6 @@ namespace {
 constexpr int max_threads = 1024;
 constexpr int max_frames_in_flight = 100'000;
 constexpr int max_neighbors = 10'000;
-/// A hole of more edges than a frame has is a typo; smoothing beyond this has erased the shape.
-constexpr int max_hole_edges = 100'000'000;
-constexpr int max_smoothing_iterations = 10'000;
 /// A dense run's budget for the earlier frames' vectors (RunConfig::dense_vector_memory_bytes).
 constexpr double dense_vector_memory_bytes = 512.0 * (1 << 20);
 
@@ -321,13 +318,9 @@ int run_command(const std::vector<std::string>& args, int argc, char** argv, con
   else throw OptionError("--on-error must be fail or skip, not '" + on_error + "'");
   if (up != "x" && up != "y" && up != "z") throw OptionError("--up must be x, y or z, not '" + up + "'");
   config.up_axis = parse_axis(up);
-  if (fill_holes < 0 || fill_holes > max_hole_edges)
-    throw OptionError("--fill-holes must be in [0, " + std::to_string(max_hole_edges) + "], not " + std::to_string(fill_holes));
-  if (smoothing < 0 || smoothing > max_smoothing_iterations)
-    throw OptionError("--smooth must be in [0, " + std::to_string(max_smoothing_iterations) + "], not " +
-                      std::to_string(smoothing));
   config.repair.max_hole_edges = fill_holes;
   config.repair.smoothing_iterations = smoothing;
+  validate(config.repair, "--fill-holes", "--smooth");
   const std::vector<std::string> names =
       descriptor_list == "all" ? descriptor_names() : option_list_items("descriptors", {descriptor_list});
   for (const std::string& name : names) {

@@ -1,5 +1,8 @@
 #include "seqsim/geometry/mesh_repair.hpp"
 
+#include "seqsim/core/error.hpp"
+#include "seqsim/geometry/shape_diameter.hpp"
+
 #include <algorithm>
 #include <array>
 #include <vector>
@@ -20,9 +23,8 @@ struct VertexLists {
   std::size_t end(Eigen::Index v) const { return first[static_cast<std::size_t>(v) + 1]; }
 };
 
-/// Each vertex's half-edges (the next corner of each face it is a corner of), in face order;
-/// with \p both, also the previous corner (every neighbour, some twice).
-VertexLists half_edges(const Faces& F, Eigen::Index n, bool both) {
+/// Each vertex's half-edges (the next corner of each face it is a corner of), in face order.
+VertexLists half_edges(const Faces& F, Eigen::Index n) {
   VertexLists lists;
   lists.first.assign(static_cast<std::size_t>(n) + 1, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -30,7 +32,6 @@ VertexLists half_edges(const Faces& F, Eigen::Index n, bool both) {
       const int a = F(f, c), b = F(f, (c + 1) % 3);
       if (a == b) continue;
       ++lists.first[static_cast<std::size_t>(a) + 1];
-      if (both) ++lists.first[static_cast<std::size_t>(b) + 1];
     }
   for (std::size_t v = 0; v < static_cast<std::size_t>(n); ++v) lists.first[v + 1] += lists.first[v];
   lists.items.resize(lists.first.back());
@@ -40,7 +41,6 @@ VertexLists half_edges(const Faces& F, Eigen::Index n, bool both) {
       const int a = F(f, c), b = F(f, (c + 1) % 3);
       if (a == b) continue;
       lists.items[fill[static_cast<std::size_t>(a)]++] = b;
-      if (both) lists.items[fill[static_cast<std::size_t>(b)]++] = a;
     }
   return lists;
 }
@@ -48,7 +48,7 @@ VertexLists half_edges(const Faces& F, Eigen::Index n, bool both) {
 /// The edges of exactly one face, each in the direction its face runs along it, ordered by
 /// their first vertex (then by face order).
 std::vector<DirectedEdge> boundary_edges(const Faces& F, Eigen::Index n) {
-  const VertexLists out = half_edges(F, n, false);
+  const VertexLists out = half_edges(F, n);
   const auto count = [&](int from, int to) {
     int k = 0;
     for (std::size_t i = out.begin(from); i < out.end(from); ++i) k += out.items[i] == to;
@@ -165,45 +165,41 @@ MeshRepairReport fill_holes(TriangleSoup& mesh, int max_hole_edges) {
 void taubin_smooth(TriangleSoup& mesh, int iterations, double lambda, double mu) {
   if (iterations <= 0 || mesh.F.rows() == 0) return;
   const Eigen::Index n = mesh.V.rows();
-  // The edge graph, each neighbour once, in ascending order.
-  VertexLists graph = half_edges(mesh.F, n, true);
-  std::vector<std::size_t> first(static_cast<std::size_t>(n) + 1, 0);
-  std::size_t kept = 0;
-  for (Eigen::Index v = 0; v < n; ++v) {
-    const auto begin = graph.items.begin() + static_cast<std::ptrdiff_t>(graph.begin(v));
-    const auto end = graph.items.begin() + static_cast<std::ptrdiff_t>(graph.end(v));
-    std::sort(begin, end);
-    const auto last = std::unique(begin, end);
-    first[static_cast<std::size_t>(v)] = kept;
-    for (auto it = begin; it != last; ++it) graph.items[kept++] = *it;
-  }
-  first[static_cast<std::size_t>(n)] = kept;
-
+  const std::vector<std::vector<int>> graph = vertex_neighbours(mesh);  // sorted, each once
   Vertices moved(n, 3);
   for (int step = 0; step < 2 * iterations; ++step) {
     const double factor = step % 2 == 0 ? lambda : mu;
     const double* from = mesh.V.data();
     double* to = moved.data();
     for (Eigen::Index v = 0; v < n; ++v) {
-      const std::size_t begin = first[static_cast<std::size_t>(v)], end = first[static_cast<std::size_t>(v) + 1];
+      const std::vector<int>& ring = graph[static_cast<std::size_t>(v)];
       const double* p = from + 3 * v;
       double* q = to + 3 * v;
-      if (begin == end) {
+      if (ring.empty()) {
         q[0] = p[0], q[1] = p[1], q[2] = p[2];
         continue;
       }
       double sx = 0.0, sy = 0.0, sz = 0.0;
-      for (std::size_t i = begin; i < end; ++i) {
-        const double* r = from + 3 * static_cast<std::ptrdiff_t>(graph.items[i]);
+      for (int u : ring) {
+        const double* r = from + 3 * static_cast<std::ptrdiff_t>(u);
         sx += r[0], sy += r[1], sz += r[2];
       }
-      const double inverse = 1.0 / static_cast<double>(end - begin);
+      const double inverse = 1.0 / static_cast<double>(ring.size());
       q[0] = p[0] + factor * (sx * inverse - p[0]);
       q[1] = p[1] + factor * (sy * inverse - p[1]);
       q[2] = p[2] + factor * (sz * inverse - p[2]);
     }
     mesh.V.swap(moved);
   }
+}
+
+void validate(const MeshRepairOptions& options, const std::string& holes_name, const std::string& smoothing_name) {
+  if (options.max_hole_edges < 0 || options.max_hole_edges > max_hole_edges_limit)
+    throw OptionError(holes_name + " must be in [0, " + std::to_string(max_hole_edges_limit) + "], not " +
+                      std::to_string(options.max_hole_edges));
+  if (options.smoothing_iterations < 0 || options.smoothing_iterations > max_smoothing_iterations)
+    throw OptionError(smoothing_name + " must be in [0, " + std::to_string(max_smoothing_iterations) + "], not " +
+                      std::to_string(options.smoothing_iterations));
 }
 
 MeshRepairReport repair_mesh(TriangleSoup& mesh, const MeshRepairOptions& options) {

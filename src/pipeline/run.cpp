@@ -114,6 +114,7 @@ namespace run_stages {
 void check_config(const RunConfig& config) {
   if (config.descriptors.empty()) throw OptionError("no descriptors selected");
   if (config.neighbors < 0) throw OptionError("neighbors must be 0 (dense matrices) or positive");
+  validate(config.repair, "repair.max_hole_edges", "repair.smoothing_iterations");
   if (!config.frame_clips.empty() && config.frame_clips.size() != config.frame_paths.size())
     throw OptionError("frame_clips must name one clip per frame path");
 }

@@ -25,6 +25,7 @@
 ///   vertex order.
 
 #include <cstddef>
+#include <string>
 
 #include "seqsim/geometry/triangle_soup.hpp"
 
@@ -37,6 +38,14 @@ struct MeshRepairOptions {
   int smoothing_iterations = 0;
   bool any() const { return max_hole_edges > 0 || smoothing_iterations > 0; }
 };
+
+/// A hole of more edges than any frame has is a typo; smoothing beyond this has erased the shape.
+constexpr int max_hole_edges_limit = 100'000'000;
+constexpr int max_smoothing_iterations = 10'000;
+
+/// \throw OptionError naming \p holes_name or \p smoothing_name (the option as the caller
+/// spells it: "--fill-holes", "fill_holes") when a field is out of its range.
+void validate(const MeshRepairOptions& options, const std::string& holes_name, const std::string& smoothing_name);
 
 /// What repair_mesh did to one frame (frames.csv reports holes_filled).
 struct MeshRepairReport {
