@@ -7,6 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/SparseCholesky>
+
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -16,6 +18,7 @@
 #include "seqsim/descriptors/spectral_signatures.hpp"
 #include "seqsim/geometry/curvature.hpp"
 #include "seqsim/geometry/eigen_solver.hpp"
+#include "seqsim/geometry/lanczos.hpp"
 #include "seqsim/geometry/laplacian.hpp"
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/io/mesh_reader.hpp"
@@ -79,6 +82,33 @@ BENCHMARK(spectral_eigen_solve)
     ->Args({100, 0, 1, 1})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+
+/// seqsim's Lanczos alone on the LBO's shift-invert operator (k = 100, Eigen's LDL^T solves),
+/// reorthogonalising against every earlier vector (arg 0) or selectively (arg 1, the default).
+void spectral_lanczos_reorthogonalization(benchmark::State& state) {
+  const CotanLaplacian op = cotan_laplacian(bench_mesh());
+  const Eigen::Index n = op.W.rows();
+  Eigen::SparseMatrix<double> mass(n, n);
+  mass.setIdentity();
+  mass.diagonal() = op.mass;
+  const Eigen::SparseMatrix<double> shifted = op.W + (1e-2 / op.mass.sum()) * mass;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(shifted);
+  Eigen::VectorXd scaled(n);
+  const LinearOperator apply = [&](const double* x, double* y) {
+    scaled = op.mass.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, n));
+    Eigen::Map<Eigen::VectorXd>(y, n) = factor.solve(scaled);
+  };
+  LanczosOptions options;
+  options.wanted = 100;
+  options.selective = state.range(0) != 0;
+  LanczosResult result;
+  for (auto _ : state) result = lanczos_largest(apply, op.mass, options);
+  label(state);
+  state.counters["steps"] = result.steps;
+  state.counters["reorthogonalised"] = result.reorthogonalizations;
+  state.counters["columns"] = static_cast<double>(result.reorthogonalized_columns);
+}
+BENCHMARK(spectral_lanczos_reorthogonalization)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 /// One frame's LBO eigenbasis with k = 100, for the signature and encoding benchmarks.
 const OperatorEigenbasis& bench_basis() {

@@ -111,6 +111,7 @@ LanczosResult lanczos_largest(const LinearOperator& apply, const Eigen::VectorXd
   V.col(0) /= std::sqrt(inner(V.col(0), V.col(0)));
   omega[0] = 1.0;
   bool reorthogonalize_next = false;
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> intervals;  // [first, last) of the vectors reorthogonalised against
   double norm_estimate = 0.0;  // of T, for the breakdown test
   Eigen::VectorXd values, last;
   for (Eigen::Index j = 0; j < max_steps; ++j) {
@@ -137,17 +138,45 @@ LanczosResult lanczos_largest(const LinearOperator& apply, const Eigen::VectorXd
     omega_next[j] = local_noise;
     omega_next[j + 1] = 1.0;
     if (reorthogonalize_next || worst > semi_orthogonal) {
-      // Classical Gram-Schmidt against every earlier vector, once more when it cancels most of w.
+      if (!reorthogonalize_next) {
+        // The vectors to orthogonalise against: every earlier one, or (selective) the runs of
+        // consecutive ones whose estimate passes eta around those that passed sqrt(eps)
+        // (Larsen's modified partial reorthogonalisation, PROPACK); the next vector takes the same.
+        intervals.clear();
+        if (!options.selective) {
+          intervals.emplace_back(0, j + 1);
+        } else {
+          const double eta = std::pow(eps, 0.75);
+          for (Eigen::Index k = 0; k <= j; ++k) {
+            if (!(std::abs(omega_next[k]) > semi_orthogonal)) continue;
+            Eigen::Index first = k, last = k + 1;
+            while (first > 0 && std::abs(omega_next[first - 1]) > eta) --first;
+            while (last <= j && std::abs(omega_next[last]) > eta) ++last;
+            if (!intervals.empty() && first <= intervals.back().second)
+              intervals.back().second = std::max(intervals.back().second, last);
+            else
+              intervals.emplace_back(first, last);
+            k = last - 1;
+          }
+        }
+      } else if (!intervals.empty()) {
+        intervals.back().second = std::max(intervals.back().second, j + 1);  // and the vector just made
+      }
+      // Classical Gram-Schmidt against them, once more when it cancels most of w.
       for (int pass = 0; pass < 2; ++pass) {
         bw = b.cwiseProduct(w);
-        h.head(j + 1).noalias() = V.leftCols(j + 1).transpose() * bw;
-        w.noalias() -= V.leftCols(j + 1) * h.head(j + 1);
+        for (const auto& [first, last] : intervals) {
+          const auto block = V.middleCols(first, last - first);
+          h.head(last - first).noalias() = block.transpose() * bw;
+          w.noalias() -= block * h.head(last - first);
+          result.reorthogonalized_columns += last - first;
+        }
         const double before = norm;
         norm = std::sqrt(inner(w, w));
         if (norm > 0.7071 * before) break;
       }
       ++result.reorthogonalizations;
-      omega_next.head(j + 1).setConstant(local_noise);
+      for (const auto& [first, last] : intervals) omega_next.segment(first, last - first).setConstant(local_noise);
       reorthogonalize_next = !reorthogonalize_next;  // the next vector too: both rows are then reset
     }
     norm_estimate = std::max(norm_estimate, std::abs(a) + norm + (j > 0 ? beta[j - 1] : 0.0));

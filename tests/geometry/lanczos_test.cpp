@@ -81,6 +81,8 @@ TEST_CASE("Lanczos finds the largest eigenpairs of a shift-invert-like operator 
   const DenseOperator op = shift_invert_like(n, theta);
   LanczosOptions options;
   options.wanted = wanted;
+  options.selective = GENERATE(false, true);
+  INFO("selective reorthogonalisation: " << options.selective);
   const LanczosResult result = lanczos_largest(op.apply(), op.b, options);
   REQUIRE(result.converged);
   CHECK(result.steps <= 3 * wanted + 16);
@@ -125,4 +127,24 @@ TEST_CASE("Lanczos reports no convergence on an invariant subspace or too few st
   options.wanted = 300;
   options.max_steps = 0;
   CHECK_FALSE(lanczos_largest(slow.apply(), slow.b, options).converged);
+}
+
+TEST_CASE("selective reorthogonalisation touches fewer vectors for the same eigenpairs") {
+  const Eigen::Index n = 600, wanted = 60;
+  Eigen::VectorXd theta;
+  const DenseOperator op = shift_invert_like(n, theta);
+  LanczosOptions options;
+  options.wanted = wanted;
+  options.selective = false;
+  const LanczosResult all = lanczos_largest(op.apply(), op.b, options);
+  options.selective = true;
+  const LanczosResult selective = lanczos_largest(op.apply(), op.b, options);
+  REQUIRE(all.converged);
+  REQUIRE(selective.converged);
+  CHECK(selective.reorthogonalized_columns < all.reorthogonalized_columns);
+  CHECK(selective.reorthogonalized_columns > 0);
+  for (Eigen::Index i = 0; i < wanted; ++i) CHECK(std::abs(selective.values[i] - all.values[i]) < 1e-10 * theta[0]);
+  // The same eigenvectors up to sign.
+  const Eigen::MatrixXd overlap = all.vectors.transpose() * op.b.asDiagonal() * selective.vectors;
+  for (Eigen::Index i = 0; i < wanted; ++i) CHECK(std::abs(std::abs(overlap(i, i)) - 1.0) < 1e-8);
 }
