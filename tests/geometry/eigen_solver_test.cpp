@@ -187,3 +187,23 @@ TEST_CASE("the eigen solver rejects a bad inner product") {
   CHECK_THROWS_WITH(smallest_eigenpairs(op.W, B), Catch::Matchers::Contains("positive"));
   CHECK_THROWS_AS(smallest_eigenpairs(op.W, op.mass.head(5)), NumericalError);
 }
+
+TEST_CASE("seqsim's Lanczos with selective reorthogonalisation converges on 100 pairs of a larger mesh") {
+  // Where the loss of orthogonality is spread over the basis, as on captured frames: a
+  // reorthogonalisation that leaves out vectors which still need it (between the runs it found
+  // and the vector just made) no longer converges in 3 k + 16 steps and would fall back to Spectra.
+  const CotanLaplacian op = cotan_laplacian(ellipsoid(4));  // 2,562 vertices
+  Eigen::VectorXd density(op.mass.size());
+  for (Eigen::Index v = 0; v < density.size(); ++v) density[v] = 0.5 + 0.4 * std::sin(3.0 * v);
+  const Eigen::VectorXd B = op.mass.cwiseProduct(density);
+  EigenSolveOptions lanczos, spectra;
+  lanczos.eigenpairs = spectra.eigenpairs = 100;
+  lanczos.method = EigenMethod::Lanczos;
+  spectra.method = EigenMethod::Sparse;
+  const Eigenpairs a = smallest_eigenpairs(op.W, B, lanczos);
+  const Eigenpairs s = smallest_eigenpairs(op.W, B, spectra);
+  CHECK(a.report.method == "lanczos-shift-invert");
+  CHECK(a.report.operations < 3 * 100 + 16);
+  CHECK((a.values - s.values).cwiseAbs().maxCoeff() < 1e-9 * s.values.maxCoeff());
+  CHECK(residual(op.W, B, a) < 1e-8);
+}
