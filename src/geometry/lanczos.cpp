@@ -1,5 +1,6 @@
 #include "seqsim/geometry/lanczos.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -210,6 +211,12 @@ LanczosResult lanczos_largest(const LinearOperator& apply, const Eigen::VectorXd
       result.values[i] = T.eigenvalues()[top[static_cast<std::size_t>(i)]];
     }
     result.vectors.noalias() = V.leftCols(m) * S;
+    // Semi-orthogonal Lanczos vectors give Ritz vectors orthonormal only to about sqrt(eps) (2.5e-8
+    // on a torus whose inner product has entries of 1e-8 relative): one Cholesky QR step in the
+    // inner product, X <- X L^-T with L L^T = X^T diag(b) X, makes them orthonormal to rounding.
+    const Eigen::MatrixXd gram = result.vectors.transpose() * b.asDiagonal() * result.vectors;
+    const Eigen::LLT<Eigen::MatrixXd> cholesky(gram);
+    if (cholesky.info() == Eigen::Success) cholesky.matrixU().solveInPlace<Eigen::OnTheRight>(result.vectors);
     result.converged = true;
     return result;
   }

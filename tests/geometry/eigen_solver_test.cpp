@@ -176,7 +176,10 @@ TEST_CASE("the KLBO eigenproblem stays solvable with near-zero density on concav
     CHECK(std::abs(basis.values[0]) < 1e-8 * basis.values[29]);
     CHECK(basis.values[1] > 0.0);
     const Eigen::MatrixXd gram = basis.vectors.transpose() * basis.B.asDiagonal() * basis.vectors;
-    CHECK((gram - Eigen::MatrixXd::Identity(30, 30)).cwiseAbs().maxCoeff() < 1e-8);
+    // Orthonormal to rounding, although the inner product has entries of 1e-8 relative (seqsim's
+    // Lanczos: its Ritz vectors alone are orthonormal to about sqrt(eps) only, 2.5e-8 here in a
+    // sanitizer build; the Cholesky QR step at its end gives the rest).
+    CHECK((gram - Eigen::MatrixXd::Identity(30, 30)).cwiseAbs().maxCoeff() < 1e-13);
   }
 }
 

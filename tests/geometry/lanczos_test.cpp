@@ -92,7 +92,7 @@ TEST_CASE("Lanczos finds the largest eigenpairs of a shift-invert-like operator 
   for (Eigen::Index i = 0; i < wanted; ++i) CHECK(std::abs(result.values[i] - theta[i]) < 1e-10 * theta[0]);
   // Orthonormal in the inner product, each vector an eigenvector: || A x - theta x ||_b small.
   const Eigen::MatrixXd gram = result.vectors.transpose() * op.b.asDiagonal() * result.vectors;
-  CHECK((gram - Eigen::MatrixXd::Identity(wanted, wanted)).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK((gram - Eigen::MatrixXd::Identity(wanted, wanted)).cwiseAbs().maxCoeff() < 1e-13);
   for (Eigen::Index i = 0; i < wanted; ++i) {
     const Eigen::VectorXd x = result.vectors.col(i);
     const Eigen::VectorXd r = op.M * x - result.values[i] * op.b.cwiseProduct(x);  // b (A x - theta x)

@@ -52,7 +52,9 @@ struct LanczosResult {
   /// Whether all wanted pairs converged; when false, values and vectors are empty.
   bool converged = false;
   Eigen::VectorXd values;   ///< wanted eigenvalues, largest first
-  Eigen::MatrixXd vectors;  ///< n x wanted, orthonormal in the inner product (up to semi-orthogonality)
+  /// n x wanted, orthonormal in the inner product: the Ritz vectors of the semi-orthogonal basis
+  /// (orthonormal to about sqrt(eps)) after one Cholesky QR step (to rounding).
+  Eigen::MatrixXd vectors;
   int steps = 0;            ///< operator applications
   int reorthogonalizations = 0;
   /// Earlier vectors orthogonalised against, summed over the reorthogonalisations and their passes.
