@@ -23,6 +23,14 @@ TriangleSoup ellipsoid(int subdivisions) {
   return mesh;
 }
 
+/// The mass matrix of \p op times a density between 0.1 and 0.9 that varies from vertex to
+/// vertex: a non-uniform inner product like the kinetic operator's.
+Eigen::VectorXd varying_inner_product(const CotanLaplacian& op) {
+  Eigen::VectorXd density(op.mass.size());
+  for (Eigen::Index v = 0; v < density.size(); ++v) density[v] = 0.5 + 0.4 * std::sin(3.0 * v);
+  return op.mass.cwiseProduct(density);
+}
+
 /// max_j || W phi_j - lambda_j B phi_j || / (lambda_j + 1), the residual of each eigenpair.
 double residual(const Eigen::SparseMatrix<double>& W, const Eigen::VectorXd& B, const Eigenpairs& pairs) {
   double worst = 0.0;
@@ -38,9 +46,7 @@ double residual(const Eigen::SparseMatrix<double>& W, const Eigen::VectorXd& B, 
 TEST_CASE("Spectra shift-invert agrees with a dense solve on a small mesh") {
   const CotanLaplacian op = cotan_laplacian(ellipsoid(2));  // 162 vertices
   // A positive, non-constant B: the general generalised problem, not only the LBO.
-  Eigen::VectorXd density(op.mass.size());
-  for (Eigen::Index v = 0; v < density.size(); ++v) density[v] = 0.5 + 0.4 * std::sin(3.0 * v);
-  const Eigen::VectorXd B = op.mass.cwiseProduct(density);
+  const Eigen::VectorXd B = varying_inner_product(op);
   EigenSolveOptions sparse, dense;
   sparse.eigenpairs = dense.eigenpairs = 20;
   sparse.method = EigenMethod::Sparse;
@@ -67,9 +73,7 @@ TEST_CASE("Spectra shift-invert agrees with a dense solve on a small mesh") {
 
 TEST_CASE("seqsim's Lanczos agrees with a dense solve and with Spectra on a mesh") {
   const CotanLaplacian op = cotan_laplacian(ellipsoid(3));  // 642 vertices
-  Eigen::VectorXd density(op.mass.size());
-  for (Eigen::Index v = 0; v < density.size(); ++v) density[v] = 0.5 + 0.4 * std::sin(3.0 * v);
-  const Eigen::VectorXd B = op.mass.cwiseProduct(density);
+  const Eigen::VectorXd B = varying_inner_product(op);
   EigenSolveOptions lanczos, spectra, dense;
   lanczos.eigenpairs = spectra.eigenpairs = dense.eigenpairs = 60;
   lanczos.method = EigenMethod::Lanczos;
@@ -196,9 +200,7 @@ TEST_CASE("seqsim's Lanczos with selective reorthogonalisation converges on 100 
   // reorthogonalisation that leaves out vectors which still need it (between the runs it found
   // and the vector just made) no longer converges in 3 k + 16 steps and would fall back to Spectra.
   const CotanLaplacian op = cotan_laplacian(ellipsoid(4));  // 2,562 vertices
-  Eigen::VectorXd density(op.mass.size());
-  for (Eigen::Index v = 0; v < density.size(); ++v) density[v] = 0.5 + 0.4 * std::sin(3.0 * v);
-  const Eigen::VectorXd B = op.mass.cwiseProduct(density);
+  const Eigen::VectorXd B = varying_inner_product(op);
   EigenSolveOptions lanczos, spectra;
   lanczos.eigenpairs = spectra.eigenpairs = 100;
   lanczos.method = EigenMethod::Lanczos;
