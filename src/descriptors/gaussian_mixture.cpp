@@ -34,30 +34,45 @@ Eigen::MatrixXd with_squares(const Eigen::MatrixXd& X) {
   return out;
 }
 
-/// T x K log(w_k N(x_t; mu_k, Sigma_k)) from \p XX = with_squares(X).
-Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& XX) {
+/// log(w_k N(x; mu_k, Sigma_k)) = [x, x^2] coefficients + constant: -1/2 sum_d (x^2 - 2 x mu +
+/// mu^2) / sigma^2 with the mu^2 part, the weight and the normaliser in the constant.
+struct LogJointTerms {
+  Eigen::MatrixXd coefficients;  // 2D x K: [mu / sigma^2; -1/2 sigma^2]
+  Eigen::RowVectorXd constant;   // K
+};
+
+LogJointTerms log_joint_terms(const GaussianMixture& gmm) {
   const Eigen::Index k = gmm.components(), d = gmm.dimensions();
-  if (XX.cols() != 2 * d)
-    throw NumericalError("gmm: samples have " + std::to_string(XX.cols() / 2) + " dimensions, the mixture " +
-                         std::to_string(d));
   const Eigen::MatrixXd inverse = gmm.variances.cwiseInverse();  // K x D
-  Eigen::RowVectorXd constant(k);
+  LogJointTerms terms;
+  terms.constant.resize(k);
   for (Eigen::Index c = 0; c < k; ++c) {
     const double log_det = (2.0 * M_PI * gmm.variances.row(c).array()).log().sum();
     const double quadratic = (gmm.means.row(c).array().square() * inverse.row(c).array()).sum();
-    constant[c] = (gmm.weights[c] > 0.0 ? std::log(gmm.weights[c]) : minus_infinity) - 0.5 * (log_det + quadratic);
+    terms.constant[c] = (gmm.weights[c] > 0.0 ? std::log(gmm.weights[c]) : minus_infinity) - 0.5 * (log_det + quadratic);
   }
-  // -1/2 sum_d (x^2 - 2 x mu + mu^2) / sigma^2, the mu^2 part in the constant: [x, x^2] times
-  // [mu / sigma^2, -1/2 sigma^2].
-  Eigen::MatrixXd coefficients(2 * d, k);
-  coefficients << gmm.means.cwiseProduct(inverse).transpose(), -0.5 * inverse.transpose();
-  Eigen::MatrixXd out = XX * coefficients;
-  out.rowwise() += constant;
+  terms.coefficients.resize(2 * d, k);
+  terms.coefficients << gmm.means.cwiseProduct(inverse).transpose(), -0.5 * inverse.transpose();
+  return terms;
+}
+
+void check_dimensions(const GaussianMixture& gmm, Eigen::Index sample_dimensions) {
+  if (sample_dimensions != gmm.dimensions())
+    throw NumericalError("gmm: samples have " + std::to_string(sample_dimensions) + " dimensions, the mixture " +
+                         std::to_string(gmm.dimensions()));
+}
+
+/// T x K log(w_k N(x_t; mu_k, Sigma_k)) from \p XX = with_squares(X).
+Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& XX) {
+  check_dimensions(gmm, XX.cols() / 2);
+  const LogJointTerms terms = log_joint_terms(gmm);
+  Eigen::MatrixXd out = XX * terms.coefficients;
+  out.rowwise() += terms.constant;
   return out;
 }
 
 /// Turns log joints into posteriors in place; returns each row's log-sum-exp.
-Eigen::VectorXd normalise_rows(Eigen::MatrixXd& log_p) {
+Eigen::VectorXd normalise_rows(Eigen::Ref<Eigen::MatrixXd> log_p) {
   // Column by column (the matrix is column-major: a row's entries are a column apart), each
   // row's sum still taken over its components in order.
   const Eigen::Index rows = log_p.rows();
@@ -208,15 +223,37 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
 }
 
 PosteriorMoments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights) {
+  check_dimensions(gmm, X.cols());
   const Eigen::VectorXd p = normalised_weights(X, weights);
-  const Eigen::MatrixXd g = gmm_posteriors(gmm, X).array().colwise() * p.array();  // T x K
+  const Eigen::Index t = X.rows(), d = X.cols(), k = gmm.components();
+  const LogJointTerms terms = log_joint_terms(gmm);
   const Eigen::RowVectorXd m = p.transpose() * X;
-  const Eigen::MatrixXd centred = X.rowwise() - m;
-  const Eigen::MatrixXd statistics = g.transpose() * with_squares(centred);  // K x 2D
+  // In blocks of rows, so that [x, x^2], the posteriors and [x - m, (x - m)^2] of a block stay in
+  // cache between the two products (on a 10k x 100 signature 1.5x faster than whole T x 2D
+  // temporaries); the statistics are summed over the blocks in order.
+  constexpr Eigen::Index block = 128;
+  Eigen::MatrixXd squares(std::min(block, t), 2 * d), posterior(std::min(block, t), k);
+  Eigen::MatrixXd statistics = Eigen::MatrixXd::Zero(k, 2 * d);  // K x 2D
   PosteriorMoments out;
-  out.s0 = g.colwise().sum().transpose();
-  out.s1 = statistics.leftCols(X.cols());
-  out.s2 = statistics.rightCols(X.cols());
+  out.s0 = Eigen::VectorXd::Zero(k);
+  for (Eigen::Index start = 0; start < t; start += block) {
+    const Eigen::Index rows = std::min(block, t - start);
+    const auto x = X.middleRows(start, rows);
+    auto xx = squares.topRows(rows);
+    auto g = posterior.topRows(rows);
+    xx.leftCols(d) = x;
+    xx.rightCols(d) = x.cwiseAbs2();
+    g.noalias() = xx * terms.coefficients;
+    g.rowwise() += terms.constant;
+    normalise_rows(g);
+    g.array().colwise() *= p.segment(start, rows).array();
+    xx.leftCols(d) = x.rowwise() - m;
+    xx.rightCols(d) = xx.leftCols(d).cwiseAbs2();
+    statistics.noalias() += g.transpose() * xx;
+    out.s0 += g.colwise().sum().transpose();
+  }
+  out.s1 = statistics.leftCols(d);
+  out.s2 = statistics.rightCols(d);
   out.centred_means = gmm.means.rowwise() - m;
   return out;
 }

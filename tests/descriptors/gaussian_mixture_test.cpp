@@ -1,5 +1,5 @@
 // GMM EM, Fisher Vector and Super Vector: monotone likelihood, recovery of known mixtures,
-// sizes 2DK and K(D+1), a hand-computed tiny example, weights, determinism.
+// sizes 2DK and K(D+1), a hand-computed tiny example, weights, determinism, the moments' blocked sums.
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -131,6 +131,36 @@ TEST_CASE("a sample weight of 2 is the same as the sample given twice") {
   doubled << X, X.row(0);
   CHECK((fisher_vector(g, X, w, false) - fisher_vector(g, doubled, Eigen::VectorXd(), false)).norm() < 1e-12);
   CHECK((super_vector(g, X, w, 1.0, false) - super_vector(g, doubled, Eigen::VectorXd(), 1.0, false)).norm() < 1e-12);
+}
+
+TEST_CASE("posterior moments, summed over blocks of samples, equal their definition") {
+  // More samples than one block of the summation (128) and a partial last block.
+  const int n = 1037;
+  const Eigen::MatrixXd X = two_gaussians(n, 21);
+  GmmOptions options;
+  options.components = 4;
+  const GaussianMixture g = fit_gaussian_mixture(X, Eigen::VectorXd(), options).mixture;
+  Rng rng(5);
+  Eigen::VectorXd w(n);
+  for (int t = 0; t < n; ++t) w[t] = 0.5 + rng.uniform();
+  const Eigen::VectorXd p = w / w.sum();
+  const Eigen::MatrixXd gamma = gmm_posteriors(g, X);
+  const Eigen::RowVectorXd m = p.transpose() * X;
+  Eigen::VectorXd s0 = Eigen::VectorXd::Zero(4);
+  Eigen::MatrixXd s1 = Eigen::MatrixXd::Zero(4, 2), s2 = s1;
+  for (int t = 0; t < n; ++t)
+    for (int k = 0; k < 4; ++k) {
+      const double weight = p[t] * gamma(t, k);
+      s0[k] += weight;
+      s1.row(k) += weight * (X.row(t) - m);
+      s2.row(k) += weight * (X.row(t) - m).cwiseAbs2();
+    }
+  const PosteriorMoments moments = posterior_moments(g, X, w);
+  CHECK((moments.s0 - s0).cwiseAbs().maxCoeff() < 1e-13);
+  CHECK((moments.s1 - s1).cwiseAbs().maxCoeff() < 1e-12 * s1.cwiseAbs().maxCoeff());
+  CHECK((moments.s2 - s2).cwiseAbs().maxCoeff() < 1e-12 * s2.cwiseAbs().maxCoeff());
+  CHECK((moments.centred_means - (g.means.rowwise() - m)).cwiseAbs().maxCoeff() == 0.0);
+  CHECK_THROWS_AS(posterior_moments(g, Eigen::MatrixXd::Ones(10, 3), Eigen::VectorXd()), NumericalError);
 }
 
 TEST_CASE("the GMM rejects bad input") {
