@@ -277,12 +277,25 @@ std::shared_ptr<const std::vector<PreparedTemplate>> TemplateDescriptor::templat
     items = {sphere_word, first_frame_word};
   }
   // Everything the prepared templates depend on: this descriptor (its mapping) and its settings.
-  std::string key = "templates:" + name_;
-  for (const ParameterValue& value : parameters()) key += ";" + value.name + "=" + value.value;
+  std::string key = "templates:" + name_, settings;
+  for (const ParameterValue& value : parameters()) {
+    key += ";" + value.name + "=" + value.value;
+    if (value.name != "template") settings += ";" + value.name + "=" + value.value;
+  }
   using Prepared = std::shared_ptr<const std::vector<PreparedTemplate>>;
+  const TriangleSoup* first_frame = &frame.run().first_frame().mesh();
   return frame.run().product<Prepared>(key, [&] {
-    return std::make_shared<const std::vector<PreparedTemplate>>(
-        prepare_templates(items, mapping_, params_, &frame.run().first_frame().mesh()));
+    if (params_.basis == TemplateBasisKind::pca)  // learned from mapped functions: this mapping's own
+      return std::make_shared<const std::vector<PreparedTemplate>>(prepare_templates(items, mapping_, params_, first_frame));
+    // An eigen or wavelet basis does not depend on the mapping: each template is prepared once for
+    // the run (decimation, own feature, basis), shared by the four mappings and the combined
+    // descriptors (one first-frame preparation instead of eight).
+    std::vector<PreparedTemplate> prepared;
+    for (const std::string& item : items)
+      prepared.push_back(frame.run().product<PreparedTemplate>("template:" + item + settings, [&] {
+        return prepare_templates({item}, mapping_, params_, first_frame).front();
+      }));
+    return std::make_shared<const std::vector<PreparedTemplate>>(std::move(prepared));
   });
 }
 

@@ -196,6 +196,11 @@ TEST_CASE("template descriptors: several templates concatenate, and the basis is
   CHECK((c.tail(20) - own.compute(frame1)).norm() < 1e-12);
   CHECK(combined.templates(frame0) == combined.templates(frame1));  // the same prepared templates
   CHECK((*combined.templates(frame0))[1].mesh.V.rows() <= 500);
+  // Each template is prepared once for the run, whatever the mapping and for combined descriptors
+  // too: the sphere and the first frame, two preparations for the three descriptors above.
+  for (const TemplateMapping mapping : {TemplateMapping::Projection, TemplateMapping::Shepard, TemplateMapping::Nearest})
+    TemplateDescriptor(TemplateDescriptor::Source::Combined, mapping).compute(frame1);
+  CHECK(reference->made_products<PreparedTemplate>().size() == 2);
 }
 
 TEST_CASE("template descriptors: parameters, the weighted distance and errors naming the file") {
