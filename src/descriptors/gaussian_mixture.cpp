@@ -28,9 +28,17 @@ Eigen::VectorXd normalised_weights(const Eigen::MatrixXd& X, const Eigen::Vector
 
 /// [X, X^2]: T x 2D, the samples and their squares side by side, so that each EM step is one
 /// matrix product for the log joints and one for the statistics.
+/// Writes them into \p out (rows x 2D, e.g. a block of rows of a buffer); \p X may be an expression.
+template <class Samples>
+void write_with_squares(const Samples& X, Eigen::Ref<Eigen::MatrixXd> out) {
+  const Eigen::Index d = X.cols();
+  out.leftCols(d) = X;
+  out.rightCols(d) = out.leftCols(d).cwiseAbs2();
+}
+
 Eigen::MatrixXd with_squares(const Eigen::MatrixXd& X) {
   Eigen::MatrixXd out(X.rows(), 2 * X.cols());
-  out << X, X.cwiseAbs2();
+  write_with_squares(X, out);
   return out;
 }
 
@@ -56,18 +64,25 @@ LogJointTerms log_joint_terms(const GaussianMixture& gmm) {
   return terms;
 }
 
-void check_dimensions(const GaussianMixture& gmm, Eigen::Index sample_dimensions) {
-  if (sample_dimensions != gmm.dimensions())
-    throw NumericalError("gmm: samples have " + std::to_string(sample_dimensions) + " dimensions, the mixture " +
+/// \throw NumericalError unless \p columns is \p per_dimension columns for each of the mixture's dimensions.
+void check_dimensions(const GaussianMixture& gmm, Eigen::Index columns, Eigen::Index per_dimension) {
+  if (columns != per_dimension * gmm.dimensions())
+    throw NumericalError("gmm: samples have " + std::to_string(columns / per_dimension) + " dimensions, the mixture " +
                          std::to_string(gmm.dimensions()));
+}
+
+/// \p out = log(w_k N(x_t; mu_k, Sigma_k)) for the rows of \p XX = [x, x^2] (rows x K).
+void write_log_joint(const LogJointTerms& terms, const Eigen::Ref<const Eigen::MatrixXd>& XX,
+                     Eigen::Ref<Eigen::MatrixXd> out) {
+  out.noalias() = XX * terms.coefficients;
+  out.rowwise() += terms.constant;
 }
 
 /// T x K log(w_k N(x_t; mu_k, Sigma_k)) from \p XX = with_squares(X).
 Eigen::MatrixXd log_joint(const GaussianMixture& gmm, const Eigen::MatrixXd& XX) {
-  check_dimensions(gmm, XX.cols() / 2);
-  const LogJointTerms terms = log_joint_terms(gmm);
-  Eigen::MatrixXd out = XX * terms.coefficients;
-  out.rowwise() += terms.constant;
+  check_dimensions(gmm, XX.cols(), 2);
+  Eigen::MatrixXd out(XX.rows(), gmm.components());
+  write_log_joint(log_joint_terms(gmm), XX, out);
   return out;
 }
 
@@ -223,7 +238,7 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
 }
 
 PosteriorMoments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights) {
-  check_dimensions(gmm, X.cols());
+  check_dimensions(gmm, X.cols(), 1);
   const Eigen::VectorXd p = normalised_weights(X, weights);
   const Eigen::Index t = X.rows(), d = X.cols(), k = gmm.components();
   const LogJointTerms terms = log_joint_terms(gmm);
@@ -241,14 +256,11 @@ PosteriorMoments posterior_moments(const GaussianMixture& gmm, const Eigen::Matr
     const auto x = X.middleRows(start, rows);
     auto xx = squares.topRows(rows);
     auto g = posterior.topRows(rows);
-    xx.leftCols(d) = x;
-    xx.rightCols(d) = x.cwiseAbs2();
-    g.noalias() = xx * terms.coefficients;
-    g.rowwise() += terms.constant;
+    write_with_squares(x, xx);
+    write_log_joint(terms, xx, g);
     normalise_rows(g);
     g.array().colwise() *= p.segment(start, rows).array();
-    xx.leftCols(d) = x.rowwise() - m;
-    xx.rightCols(d) = xx.leftCols(d).cwiseAbs2();
+    write_with_squares(x.rowwise() - m, xx);
     statistics.noalias() += g.transpose() * xx;
     out.s0 += g.colwise().sum().transpose();
   }
