@@ -113,6 +113,56 @@ Eigen::VectorXd normalise_rows(Eigen::Ref<Eigen::MatrixXd> log_p) {
   return lse;
 }
 
+/// Rows per block of the passes below: a block's [x, x^2] and posteriors (128 x 2D and 128 x K)
+/// stay in cache between the product that makes the log joints and the one that sums the
+/// statistics, where whole-sample temporaries (46 MB for 10k samples of 100 dimensions and K =
+/// 38) would stream through memory twice per pass.
+constexpr Eigen::Index posterior_block = 128;
+
+/// One pass over the samples in blocks of rows, in order: for each block, \p accumulate(x, xx,
+/// g) with x the block's samples, xx = [x, x^2] (a buffer it may overwrite) and g the block's
+/// posteriors times the sample weights \p p. Returns sum_t p_t log sum_k w_k N(x_t; mu_k, Sigma_k),
+/// the mean log-likelihood.
+template <class Accumulate>
+double weighted_posterior_blocks(const LogJointTerms& terms, const Eigen::MatrixXd& X, const Eigen::VectorXd& p,
+                                 Accumulate&& accumulate) {
+  const Eigen::Index t = X.rows();
+  const Eigen::Index rows_per_block = std::min(posterior_block, t);
+  Eigen::MatrixXd squares(rows_per_block, 2 * X.cols()), posterior(rows_per_block, terms.coefficients.cols());
+  double log_likelihood = 0.0;
+  for (Eigen::Index start = 0; start < t; start += posterior_block) {
+    const Eigen::Index rows = std::min(posterior_block, t - start);
+    const auto x = X.middleRows(start, rows);
+    auto xx = squares.topRows(rows);
+    auto g = posterior.topRows(rows);
+    write_with_squares(x, xx);
+    write_log_joint(terms, xx, g);
+    log_likelihood += normalise_rows(g).dot(p.segment(start, rows));
+    g.array().colwise() *= p.segment(start, rows).array();
+    accumulate(x, xx, g);
+  }
+  return log_likelihood;
+}
+
+/// The weighted log-likelihood of \p gmm on the samples and, for its M-step (Sanchez et al. 2013,
+/// appendix A), each component's posterior mass and the K x 2D statistics [sum p g x, sum p g x^2].
+struct ExpectationStep {
+  double log_likelihood = 0.0;
+  Eigen::VectorXd mass;
+  Eigen::MatrixXd statistics;
+};
+
+ExpectationStep expectation(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& p) {
+  ExpectationStep step;
+  step.mass = Eigen::VectorXd::Zero(gmm.components());
+  step.statistics = Eigen::MatrixXd::Zero(gmm.components(), 2 * X.cols());
+  step.log_likelihood = weighted_posterior_blocks(log_joint_terms(gmm), X, p, [&](const auto&, const auto& xx, const auto& g) {
+    step.statistics.noalias() += g.transpose() * xx;
+    step.mass += g.colwise().sum().transpose();
+  });
+  return step;
+}
+
 /// Seeded k-means++ (Arthur, Vassilvitskii 2007) on weighted samples, then Lloyd iterations:
 /// the initial means; the hard assignment gives initial weights and variances.
 GaussianMixture kmeans_initialisation(const Eigen::MatrixXd& X, const Eigen::VectorXd& p, Eigen::Index k,
@@ -206,26 +256,22 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
 
   GmmFit fit;
   fit.mixture = kmeans_initialisation(X, p, k, floor, options.seed);
-  const Eigen::MatrixXd XX = with_squares(X);
-  Eigen::MatrixXd posterior = log_joint(fit.mixture, XX);
-  double current = normalise_rows(posterior).dot(p);
+  // Each pass gives the current mixture's log-likelihood and the statistics of its M-step.
+  ExpectationStep step = expectation(fit.mixture, X, p);
+  double current = step.log_likelihood;
   fit.log_likelihood.push_back(current);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    // M-step (Sanchez et al. 2013, appendix A), weighted by p.
-    const Eigen::MatrixXd responsibility = posterior.array().colwise() * p.array();  // T x K
-    const Eigen::VectorXd mass = responsibility.colwise().sum().transpose();
-    const Eigen::MatrixXd statistics = responsibility.transpose() * XX;  // K x 2D: [sum r x, sum r x^2]
-    const auto first = statistics.leftCols(d), second = statistics.rightCols(d);
+    const auto first = step.statistics.leftCols(d), second = step.statistics.rightCols(d);
     for (Eigen::Index c = 0; c < k; ++c) {
-      fit.mixture.weights[c] = mass[c];
-      if (!(mass[c] > 1e-300)) continue;  // no samples: the component is dead, its parameters unused
-      fit.mixture.means.row(c) = first.row(c) / mass[c];
-      const Eigen::RowVectorXd variance = second.row(c) / mass[c] - fit.mixture.means.row(c).cwiseAbs2();
+      fit.mixture.weights[c] = step.mass[c];
+      if (!(step.mass[c] > 1e-300)) continue;  // no samples: the component is dead, its parameters unused
+      fit.mixture.means.row(c) = first.row(c) / step.mass[c];
+      const Eigen::RowVectorXd variance = second.row(c) / step.mass[c] - fit.mixture.means.row(c).cwiseAbs2();
       fit.mixture.variances.row(c) = variance.cwiseMax(floor);
     }
     fit.mixture.weights /= fit.mixture.weights.sum();
-    posterior = log_joint(fit.mixture, XX);
-    const double next = normalise_rows(posterior).dot(p);
+    step = expectation(fit.mixture, X, p);
+    const double next = step.log_likelihood;
     fit.log_likelihood.push_back(next);
     fit.iterations = iteration;
     if (next - current < options.tolerance) {
@@ -240,30 +286,16 @@ GmmFit fit_gaussian_mixture(const Eigen::MatrixXd& X, const Eigen::VectorXd& wei
 PosteriorMoments posterior_moments(const GaussianMixture& gmm, const Eigen::MatrixXd& X, const Eigen::VectorXd& weights) {
   check_dimensions(gmm, X.cols(), 1);
   const Eigen::VectorXd p = normalised_weights(X, weights);
-  const Eigen::Index t = X.rows(), d = X.cols(), k = gmm.components();
-  const LogJointTerms terms = log_joint_terms(gmm);
+  const Eigen::Index d = X.cols(), k = gmm.components();
   const Eigen::RowVectorXd m = p.transpose() * X;
-  // In blocks of rows, so that [x, x^2], the posteriors and [x - m, (x - m)^2] of a block stay in
-  // cache between the two products (on a 10k x 100 signature 1.5x faster than whole T x 2D
-  // temporaries); the statistics are summed over the blocks in order.
-  constexpr Eigen::Index block = 128;
-  Eigen::MatrixXd squares(std::min(block, t), 2 * d), posterior(std::min(block, t), k);
   Eigen::MatrixXd statistics = Eigen::MatrixXd::Zero(k, 2 * d);  // K x 2D
   PosteriorMoments out;
   out.s0 = Eigen::VectorXd::Zero(k);
-  for (Eigen::Index start = 0; start < t; start += block) {
-    const Eigen::Index rows = std::min(block, t - start);
-    const auto x = X.middleRows(start, rows);
-    auto xx = squares.topRows(rows);
-    auto g = posterior.topRows(rows);
-    write_with_squares(x, xx);
-    write_log_joint(terms, xx, g);
-    normalise_rows(g);
-    g.array().colwise() *= p.segment(start, rows).array();
+  weighted_posterior_blocks(log_joint_terms(gmm), X, p, [&](const auto& x, auto& xx, const auto& g) {
     write_with_squares(x.rowwise() - m, xx);
     statistics.noalias() += g.transpose() * xx;
     out.s0 += g.colwise().sum().transpose();
-  }
+  });
   out.s1 = statistics.leftCols(d);
   out.s2 = statistics.rightCols(d);
   out.centred_means = gmm.means.rowwise() - m;

@@ -1,5 +1,6 @@
 // GMM EM, Fisher Vector and Super Vector: monotone likelihood, recovery of known mixtures,
-// sizes 2DK and K(D+1), a hand-computed tiny example, weights, determinism, the moments' blocked sums.
+// sizes 2DK and K(D+1), a hand-computed tiny example, weights, determinism, the blocked sums of
+// the moments and of the EM statistics.
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -161,6 +162,41 @@ TEST_CASE("posterior moments, summed over blocks of samples, equal their definit
   CHECK((moments.s2 - s2).cwiseAbs().maxCoeff() < 1e-12 * s2.cwiseAbs().maxCoeff());
   CHECK((moments.centred_means - (g.means.rowwise() - m)).cwiseAbs().maxCoeff() == 0.0);
   CHECK_THROWS_AS(posterior_moments(g, Eigen::MatrixXd::Ones(10, 3), Eigen::VectorXd()), NumericalError);
+}
+
+TEST_CASE("an EM step, its statistics summed over blocks of samples, is the M-step of its definition") {
+  // More samples than one block of the summation (128) and a partial last block.
+  const int n = 1037, k = 3;
+  const Eigen::MatrixXd X = two_gaussians(n, 8);
+  Rng rng(9);
+  Eigen::VectorXd w(n);
+  for (int t = 0; t < n; ++t) w[t] = 0.5 + rng.uniform();
+  const Eigen::VectorXd p = w / w.sum();
+  GmmOptions options;
+  options.components = k;
+  options.max_iterations = 0;
+  const GmmFit start = fit_gaussian_mixture(X, w, options);
+  options.max_iterations = 1;
+  const GmmFit step = fit_gaussian_mixture(X, w, options);
+  REQUIRE(step.log_likelihood.size() == 2);
+  CHECK(step.log_likelihood[0] == Approx(gmm_mean_log_likelihood(start.mixture, X, w)).epsilon(1e-13));
+  CHECK(step.log_likelihood[1] == Approx(gmm_mean_log_likelihood(step.mixture, X, w)).epsilon(1e-13));
+
+  const Eigen::MatrixXd gamma = gmm_posteriors(start.mixture, X);
+  for (int c = 0; c < k; ++c) {
+    double mass = 0.0;
+    Eigen::RowVector2d first = Eigen::RowVector2d::Zero(), second = Eigen::RowVector2d::Zero();
+    for (int t = 0; t < n; ++t) {
+      const double r = p[t] * gamma(t, c);
+      mass += r;
+      first += r * X.row(t);
+      second += r * X.row(t).cwiseAbs2();
+    }
+    const Eigen::RowVector2d mean = first / mass, variance = second / mass - mean.cwiseAbs2();
+    CHECK(step.mixture.weights[c] == Approx(mass).epsilon(1e-12));  // the masses sum to 1
+    CHECK((step.mixture.means.row(c) - mean).cwiseAbs().maxCoeff() < 1e-12 * mean.cwiseAbs().maxCoeff());
+    CHECK((step.mixture.variances.row(c) - variance).cwiseAbs().maxCoeff() < 1e-11 * variance.maxCoeff());
+  }
 }
 
 TEST_CASE("the GMM rejects bad input") {
