@@ -428,7 +428,10 @@ const Eigen::MatrixXd& frame_signature(const FrameContext& frame, SpectralOperat
     switch (signature) {
       case SpectralSignature::HKS: return mass * heat_kernel_signature(basis, heat_kernel_times(range, p.samples));
       case SpectralSignature::SIHKS:
-        return scale_invariant_heat_kernel_signature(basis, heat_kernel_times(range, p.samples), p.frequencies);
+        // From the frame's HKS at the same times (shared with the HKS descriptors; its mass
+        // factor cancels in the differences of logs).
+        return scale_invariant_heat_kernel_signature(frame_signature(frame, op, SpectralSignature::HKS, p, range),
+                                                     p.frequencies);
       case SpectralSignature::WKS: {
         const Eigen::VectorXd e = wave_kernel_log_energies(range, p.samples);
         return mass * wave_kernel_signature(basis, e, p.wks_variance * (e[1] - e[0]));

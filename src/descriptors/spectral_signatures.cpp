@@ -77,10 +77,14 @@ Eigen::MatrixXd heat_kernel_signature(const OperatorEigenbasis& basis, const Eig
 
 Eigen::MatrixXd scale_invariant_heat_kernel_signature(const OperatorEigenbasis& basis, const Eigen::VectorXd& times,
                                                       int frequencies) {
-  const Eigen::Index t = times.size();
+  if (times.size() < 2) throw NumericalError("sihks: need at least two times and 1 .. times - 1 frequencies");
+  return scale_invariant_heat_kernel_signature(heat_kernel_signature(basis, times), frequencies);
+}
+
+Eigen::MatrixXd scale_invariant_heat_kernel_signature(const Eigen::MatrixXd& heat, int frequencies) {
+  const Eigen::Index t = heat.cols();
   if (t < 2 || frequencies < 1 || frequencies > t - 1)
     throw NumericalError("sihks: need at least two times and 1 .. times - 1 frequencies");
-  const Eigen::MatrixXd heat = heat_kernel_signature(basis, times);
   const Eigen::Index n = heat.rows(), m = t - 1;
   // DFT of the m differences of log h, as real and imaginary parts.
   Eigen::MatrixXd cosines(m, frequencies), sines(m, frequencies);

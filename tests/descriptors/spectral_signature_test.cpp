@@ -153,6 +153,11 @@ TEST_CASE("SIHKS is unchanged by a uniform scaling of the mesh") {
   const Eigen::MatrixXd sa = scale_invariant_heat_kernel_signature(a, heat_kernel_times(spectral_range(a), 100), 15);
   const Eigen::MatrixXd sb = scale_invariant_heat_kernel_signature(b, heat_kernel_times(spectral_range(b), 100), 15);
   CHECK(relative_difference(sa, sb) < 1e-6);
+  // From the HKS matrix itself at any positive scale (the descriptors take the mass-scaled HKS):
+  // the same up to rounding.
+  const Eigen::MatrixXd heat = heat_kernel_signature(a, heat_kernel_times(spectral_range(a), 100));
+  CHECK(relative_difference(scale_invariant_heat_kernel_signature(37.5 * heat, 15), sa) < 1e-12);
+  CHECK_THROWS_AS(scale_invariant_heat_kernel_signature(heat, 100), NumericalError);
   // The plain HKS is not scale invariant: its values drop by 2.5^2.
   const Eigen::MatrixXd ha = heat_kernel_signature(a, heat_kernel_times(spectral_range(a), 20));
   const Eigen::MatrixXd hb = heat_kernel_signature(b, heat_kernel_times(spectral_range(b), 20));

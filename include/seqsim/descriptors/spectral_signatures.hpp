@@ -54,6 +54,11 @@ Eigen::MatrixXd heat_kernel_signature(const OperatorEigenbasis& basis, const Eig
 Eigen::MatrixXd scale_invariant_heat_kernel_signature(const OperatorEigenbasis& basis, const Eigen::VectorXd& times,
                                                       int frequencies);
 
+/// The same from a heat kernel signature \p heat (#V x T, at log-spaced times) at any positive
+/// scale (a constant factor cancels in the differences of logs), e.g. the HKS descriptors' own.
+/// \pre 1 <= frequencies <= T - 1.
+Eigen::MatrixXd scale_invariant_heat_kernel_signature(const Eigen::MatrixXd& heat, int frequencies);
+
 /// #V x E wave kernel signature; \p energies are log energies, \p sigma the Gaussian width in them.
 /// The eigenvalue term is f(lambda) = log lambda for the WKS.
 Eigen::MatrixXd wave_kernel_signature(const OperatorEigenbasis& basis, const Eigen::VectorXd& log_energies,
