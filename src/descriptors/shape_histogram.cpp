@@ -20,28 +20,13 @@
 
 namespace seqsim {
 
+void throw_zero_area_sampling() { throw NumericalError("surface sampling: the surface has zero area"); }
+
 WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint64_t stream) {
-  if (!(frame.total_area() > 0.0)) throw NumericalError("surface sampling: the surface has zero area");
-  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
   WeightedPoints out;
   out.points.resize(samples, 3);
-  constexpr int chunk_size = 1 << 15;  // fixed chunks, one generator each
-  const int chunks = (samples + chunk_size - 1) / chunk_size;
-  // Two chunks per task, their draws interleaved: each generator is a chain of dependent steps,
-  // and two chains keep the core busier than one (the same points as one chunk at a time).
-  tbb::parallel_for(0, (chunks + 1) / 2, [&](int pair) {
-    const int chunk = 2 * pair;
-    Rng rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk)));
-    Rng next_rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk + 1)));
-    const int first = chunk * chunk_size, last = std::min(samples, first + chunk_size);
-    const int next_first = last, next_last = std::min(samples, next_first + chunk_size);
-    const int together = std::min(last - first, next_last - next_first);
-    for (int i = 0; i < together; ++i) {
-      out.points.row(first + i) = sampler.sample(rng).transpose();
-      out.points.row(next_first + i) = sampler.sample(next_rng).transpose();
-    }
-    for (int k = first + together; k < last; ++k) out.points.row(k) = sampler.sample(rng).transpose();
-  });
+  visit_surface_points(frame, samples, stream,
+                       [&](int k, const Eigen::Vector3d& point) { out.points.row(k) = point.transpose(); });
   out.weights = Eigen::VectorXd::Constant(samples, 1.0 / samples);
   out.centre = frame.surface_centroid();
   return out;

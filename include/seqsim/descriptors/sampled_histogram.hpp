@@ -31,6 +31,15 @@ inline int clamped_bin(double value, double upper, int bins) {
   return static_cast<int>(scaled);
 }
 
+/// The normalised histogram of \p count values from integer counts kept per chunk of values
+/// (chunk-major, \p bins per chunk); exact for any chunk order.
+inline Eigen::VectorXd histogram_of_counts(const std::vector<std::int64_t>& counts, int bins, Eigen::Index count) {
+  Eigen::VectorXd histogram = Eigen::VectorXd::Zero(bins);
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    histogram[static_cast<Eigen::Index>(i % static_cast<std::size_t>(bins))] += static_cast<double>(counts[i]);
+  return histogram / static_cast<double>(count);
+}
+
 /// The normalised histogram of \p count values whose bins (in [0, bins)) \p bin_of gives by
 /// index, counted in parallel in fixed chunks with integer counts: the result does not depend
 /// on the thread count. \throw NumericalError when \p count is 0.
@@ -45,10 +54,7 @@ Eigen::VectorXd counted_histogram(Eigen::Index count, int bins, const BinOf& bin
     const Eigen::Index last = std::min(count, (chunk + 1) * chunk_size);
     for (Eigen::Index k = chunk * chunk_size; k < last; ++k) ++local[bin_of(k)];
   });
-  Eigen::VectorXd histogram = Eigen::VectorXd::Zero(bins);
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    histogram[static_cast<Eigen::Index>(i % static_cast<std::size_t>(bins))] += static_cast<double>(counts[i]);
-  return histogram / static_cast<double>(count);
+  return histogram_of_counts(counts, bins, count);
 }
 
 }  // namespace seqsim
