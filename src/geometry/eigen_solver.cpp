@@ -54,6 +54,7 @@ class LdltSolve {
       outer_[static_cast<std::size_t>(j) + 1] = static_cast<int>(rows_.size());
     }
     inverse_pivots_ = factor.vectorD().cwiseInverse();
+    for (const double value : values_) largest_multiplier_ = std::max(largest_multiplier_, std::abs(value));
     permutation_ = factor.permutationP().indices();
     inverse_permutation_ = factor.permutationPinv().indices();
     z_.resize(n_);
@@ -96,8 +97,13 @@ class LdltSolve {
     for (Eigen::Index i = 0; i < n_; ++i) x[inverse_permutation_[i]] = z[i];
   }
 
+  /// max |L_ij|: without pivoting, an LDL^T of an indefinite matrix is stable while it stays
+  /// small (the backward error grows with |L| |D| |L^T|).
+  double largest_multiplier() const { return largest_multiplier_; }
+
  private:
   Eigen::Index n_ = 0;
+  double largest_multiplier_ = 0.0;
   std::vector<int> outer_, rows_;
   std::vector<double> values_;
   Eigen::VectorXd inverse_pivots_;
@@ -144,6 +150,13 @@ class ShiftInvertOperator {
       }
     }
     return negative_pivots(LDLT(shifted(tau)));
+  }
+
+  /// max |L_ij| of the factorisation the solves use (0 for CHOLMOD's LLT, which is only used
+  /// positive definite).
+  double largest_multiplier() const {
+    if constexpr (std::is_same_v<Solver, LDLT>) return solve_.largest_multiplier();
+    return 0.0;
   }
 
   /// y = (W - sigma B)^-1 x, LDLT::solve's operations (Spectra's interface).
@@ -268,11 +281,62 @@ Eigenpairs spectra_solve(ShiftInvertOperator<Solver>& op, DiagonalOperator& b_op
                        ", n = " + std::to_string(n) + ")");
 }
 
-/// seqsim's Lanczos (lanczos.hpp) on the \p wanted smallest pairs; nothing when it does not converge.
+/// Largest max |L_ij| accepted from an LDL^T of W - sigma B with sigma inside the spectrum: on
+/// the shared captures' frames the solves' componentwise backward error stayed below 1e-12 up to
+/// it, and reached 4e-11 beyond (docs/descriptors-spectral.md).
+constexpr double max_inside_multiplier = 1e3;
+
+/// A shift inside the wanted spectrum, \p fraction of Weyl's estimate 4 pi k / sum(B) of the k-th
+/// eigenvalue, or 0.9 or 0.8 times it where the LDL^T there breaks down or grows beyond
+/// max_inside_multiplier (one operator in ten at 0.5 on the shared captures' frames, none at all
+/// three); \p op is left factorised at it. Nothing when all three fail. (Lower, not higher: the
+/// higher sigma, the closer together the lowest eigenvalues lie in theta, and the less accurate
+/// their vectors.)
 template <class Solver>
-std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const Eigen::VectorXd& B, Eigen::Index wanted,
-                                        const EigenSolveOptions& options, EigenSolveReport& report) {
-  op.set_shift(report.shift);
+std::optional<double> inside_shift(ShiftInvertOperator<Solver>& op, const Eigen::VectorXd& B, Eigen::Index k,
+                                   double fraction) {
+  const double weyl = 4.0 * M_PI * static_cast<double>(k) / B.sum();
+  for (const double factor : {1.0, 0.9, 0.8}) {
+    const double shift = factor * fraction * weyl;
+    try {
+      op.set_shift(shift);
+    } catch (const NumericalError&) {
+      continue;  // a zero pivot
+    }
+    if (op.largest_multiplier() <= max_inside_multiplier) return shift;
+  }
+  return std::nullopt;
+}
+
+/// Rayleigh-Ritz for W phi = lambda B phi in the span of those of \p pairs' vectors whose
+/// eigenvalue is below \p limit. From a shift sigma inside the spectrum the eigenvalues far below
+/// it lie close together in theta = 1 / (lambda - sigma), and their Ritz vectors come out mixed
+/// with each other at about 1e-8 (the constant mode of a crane frame off constant by 9e-9); the
+/// projected problem separates them again (1e-11). The vectors are B-orthonormal
+/// (lanczos_largest's last step), so the projected problem is a standard one. (Over all k pairs
+/// it cost more, 1.27x faster solves than from below on captured frames instead of 1.38x, and
+/// the tests saw no difference.)
+void rayleigh_ritz_below(const SparseMatrix& W, Eigenpairs& pairs, double limit) {
+  const Eigen::Index m = (pairs.values.array() < limit).count();  // values ascending
+  if (m < 2) return;
+  const auto X = pairs.vectors.leftCols(m);
+  const Eigen::MatrixXd WX = W * X;
+  Eigen::MatrixXd G = X.transpose() * WX;
+  G = 0.5 * (G + G.transpose());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> projected(G);
+  if (projected.info() != Eigen::Success) return;  // keep the Ritz pairs as they are
+  pairs.values.head(m) = projected.eigenvalues();
+  pairs.vectors.leftCols(m) = Eigen::MatrixXd(X * projected.eigenvectors());
+}
+
+/// seqsim's Lanczos (lanczos.hpp) on the \p wanted smallest pairs at \p shift (below the
+/// spectrum, or inside it from inside_shift); nothing when it does not converge.
+template <class Solver>
+std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const SparseMatrix& W, const Eigen::VectorXd& B,
+                                        Eigen::Index wanted, double shift, const EigenSolveOptions& options,
+                                        EigenSolveReport& report) {
+  const bool inside = shift > 0.0;
+  op.set_shift(shift);
   Eigen::VectorXd scaled(B.size());
   const LinearOperator apply = [&](const double* x, double* y) {
     scaled = B.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x, B.size()));
@@ -281,14 +345,27 @@ std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const E
   LanczosOptions lanczos;
   lanczos.wanted = wanted;
   lanczos.tolerance = options.tolerance;
+  if (inside) {
+    // theta = 1 / (lambda - sigma) on both sides of 0; ranked by -1/theta, the smallest lambda
+    // first. Converging in about 1.6 to 1.8 wanted steps on captured frames, so tested from 1.25
+    // wanted on, every 5, and given up after 2 wanted + 16 (a few in a hundred solves, which then
+    // start again from below the spectrum).
+    lanczos.by_inverse = true;
+    lanczos.first_check = wanted + wanted / 4 + 1;
+    lanczos.check_interval = 5;
+    lanczos.max_steps = 2 * wanted + 16;
+  }
   LanczosResult result = lanczos_largest(apply, B, lanczos);
   report.reorthogonalizations += result.reorthogonalizations;
-  // theta = 1 / (lambda - sigma) > 0, as W - sigma B is positive definite; largest first is
-  // lambda ascending.
-  if (!result.converged || !(result.values.minCoeff() > 0.0)) return std::nullopt;
+  // From below the spectrum theta = 1 / (lambda - sigma) > 0, as W - sigma B is positive
+  // definite; largest first is lambda ascending.
+  if (!result.converged || (!inside && !(result.values.minCoeff() > 0.0))) return std::nullopt;
   Eigenpairs pairs;
-  pairs.values = (report.shift + result.values.array().inverse()).matrix();
+  pairs.values = (shift + result.values.array().inverse()).matrix();
   pairs.vectors = std::move(result.vectors);
+  // Those below sigma: limited to half of it, the KLBO's heat kernel tests still saw the mixing.
+  if (inside) rayleigh_ritz_below(W, pairs, shift);
+  report.shift = shift;
   return pairs;
 }
 
@@ -302,10 +379,11 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
   const Eigen::Index n = W.rows();
   EigenSolveReport report;
   report.factorization = factorization;
-  report.shift = -options.relative_shift / B.sum();
+  const double below_spectrum = -options.relative_shift / B.sum();
+  report.shift = below_spectrum;
   ShiftInvertOperator<Solver> op(W, B, report);
   DiagonalOperator b_op(B);
-  // tau just above the k-th eigenvalue; every eigenvalue below it must have been found. When
+  // tau just above the k-th eigenvalue; exactly the eigenvalues below it must have been found. When
   // they were, \p pairs is cut to the k asked for and given the report.
   double tau = 0.0;
   Eigen::Index found = 0, below = 0;
@@ -315,7 +393,9 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
     found = (pairs.values.array() < tau).count();
     below = op.count_below(tau);
     report.inertia_checked = below >= 0;
-    if (below >= 0 && below > found) return false;
+    // Fewer below tau than found: a spurious copy (a Lanczos ghost; seen from a shift inside the
+    // spectrum, a second constant mode). More: a missed one.
+    if (below >= 0 && below != found) return false;
     pairs.values.conservativeResize(k);
     pairs.vectors.conservativeResize(Eigen::NoChange, k);
     pairs.report = report;
@@ -326,12 +406,19 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
   // needed to keep the wanted pairs in the subspace: it converges the k pairs, and the inertia
   // check still finds any eigenvalue it missed.
   if (options.method == EigenMethod::Lanczos) {
-    if (std::optional<Eigenpairs> pairs = lanczos_solve(op, B, k, options, report)) {
-      report.method = "lanczos-shift-invert";
-      if (complete(*pairs)) return std::move(*pairs);
-    }
+    // Inside the wanted spectrum first (fewer steps; see lanczos_shift), then from below it.
+    std::vector<double> shifts;
+    if (options.lanczos_shift > 0.0)
+      if (const std::optional<double> shift = inside_shift(op, B, k, options.lanczos_shift)) shifts.push_back(*shift);
+    shifts.push_back(below_spectrum);
+    for (const double shift : shifts)
+      if (std::optional<Eigenpairs> pairs = lanczos_solve(op, W, B, k, shift, options, report)) {
+        report.method = "lanczos-shift-invert";
+        if (complete(*pairs)) return std::move(*pairs);
+      }
   }
   report.method = "spectra-shift-invert";
+  report.shift = below_spectrum;
   Eigen::Index margin = std::max<Eigen::Index>(8, k / 10);
   for (int attempt = 0;; ++attempt) {
     const Eigen::Index nev = std::min(k + margin, n - 1);
@@ -365,6 +452,8 @@ Eigenpairs smallest_eigenpairs(const SparseMatrix& W, const Eigen::VectorXd& B, 
     throw NumericalError("eigen solve: the inner product B must be positive and finite everywhere");
   if (options.eigenpairs < 1) throw NumericalError("eigen solve: eigenpairs must be at least 1");
   if (!(options.relative_shift > 0.0)) throw NumericalError("eigen solve: relative_shift must be positive");
+  if (!(options.lanczos_shift >= 0.0) || !std::isfinite(options.lanczos_shift))
+    throw NumericalError("eigen solve: lanczos_shift must be finite and not negative");
   const Eigen::Index k = std::min<Eigen::Index>(options.eigenpairs, n);
   const bool dense = options.method == EigenMethod::Dense || k >= n ||
                      ((options.method == EigenMethod::Automatic || options.method == EigenMethod::Lanczos) &&

@@ -73,11 +73,17 @@ bool tridiagonal_eigenvalues_and_last_components(const Eigen::VectorXd& diagonal
 
 namespace {
 
-/// The indices of the \p count largest of \p values, largest first (ties by index).
-std::vector<Eigen::Index> largest(const Eigen::VectorXd& values, Eigen::Index count) {
+/// Largest |X^T diag(b) X - I| of the Ritz vectors accepted: semi-orthogonality leaves about
+/// sqrt(eps) (1.5e-8; 2.5e-8 measured on a torus), a ghost copy about 1.
+constexpr double max_gram_error = 1e-5;
+
+/// The indices of the \p count largest of \p values, or of -1/value with \p by_inverse, largest
+/// first (ties by index).
+std::vector<Eigen::Index> largest(const Eigen::VectorXd& values, Eigen::Index count, bool by_inverse) {
   std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
-  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return values[a] > values[b]; });
+  const auto key = [&](Eigen::Index i) { return by_inverse ? -1.0 / values[i] : values[i]; };
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return key(a) > key(b); });
   order.resize(static_cast<std::size_t>(count));
   return order;
 }
@@ -128,11 +134,18 @@ LanczosResult lanczos_largest(const LinearOperator& apply, const Eigen::VectorXd
     double norm = std::sqrt(inner(w, w));
 
     // omega(j + 1, k) by Simon's recurrence, from beta_j v_{j+1} = A v_j - alpha_j v_j - beta_{j-1} v_{j-1}.
+    // Its rounding term scales with beta_k + beta_j; by_inverse (an indefinite operator, whose
+    // largest |theta| can be far above the betas) with the estimate of ||T|| instead, as in
+    // Simon's analysis: with beta_k + beta_j, 10 of 118 solves of crane frames from inside the
+    // spectrum did not converge in 2 k + 16 steps or returned a ghost, with ||T|| none did.
+    const auto rounding_scale = [&](Eigen::Index k) {
+      return options.by_inverse ? std::max(norm_estimate, beta[k] + norm) : beta[k] + norm;
+    };
     double worst = 0.0;
     for (Eigen::Index k = 0; k + 1 <= j; ++k) {
       double t = beta[k] * omega[k + 1] + (alpha[k] - a) * omega[k] - beta[j - 1] * omega_previous[k];
       if (k > 0) t += beta[k - 1] * omega[k - 1];
-      t += std::copysign(rounding_factor * eps * (beta[k] + norm), t);
+      t += std::copysign(rounding_factor * eps * rounding_scale(k), t);
       omega_next[k] = norm > 0.0 ? t / norm : std::numeric_limits<double>::infinity();
       worst = std::max(worst, std::abs(omega_next[k]));
     }
@@ -196,12 +209,12 @@ LanczosResult lanczos_largest(const LinearOperator& apply, const Eigen::VectorXd
       return true;
     };
     if (!tridiagonal_eigenvalues_and_last_components(alpha.head(m), beta.head(m - 1), values, last)) continue;
-    if (!converged(values, last, largest(values, wanted))) continue;
+    if (!converged(values, last, largest(values, wanted, options.by_inverse))) continue;
     // The Ritz vectors from the whole eigendecomposition of T, tested again with its vectors.
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> T;
     T.computeFromTridiagonal(alpha.head(m), beta.head(m - 1), Eigen::ComputeEigenvectors);
     if (T.info() != Eigen::Success) continue;
-    const std::vector<Eigen::Index> top = largest(T.eigenvalues(), wanted);
+    const std::vector<Eigen::Index> top = largest(T.eigenvalues(), wanted, options.by_inverse);
     const Eigen::VectorXd last_row = T.eigenvectors().row(m - 1).transpose();
     if (!converged(T.eigenvalues(), last_row, top)) continue;
     Eigen::MatrixXd S(m, wanted);
@@ -215,6 +228,14 @@ LanczosResult lanczos_largest(const LinearOperator& apply, const Eigen::VectorXd
     // on a torus whose inner product has entries of 1e-8 relative): one Cholesky QR step in the
     // inner product, X <- X L^-T with L L^T = X^T diag(b) X, makes them orthonormal to rounding.
     const Eigen::MatrixXd gram = result.vectors.transpose() * b.asDiagonal() * result.vectors;
+    // Far from orthonormal: two Ritz vectors are copies of one eigenvector (a ghost, which
+    // semi-orthogonality should prevent but a shift inside the spectrum was seen to produce),
+    // standing in for an eigenpair the iteration missed. Not converged.
+    if (!((gram - Eigen::MatrixXd::Identity(wanted, wanted)).cwiseAbs().maxCoeff() <= max_gram_error)) {
+      result.values.resize(0);
+      result.vectors.resize(0, 0);
+      return result;
+    }
     const Eigen::LLT<Eigen::MatrixXd> cholesky(gram);
     if (cholesky.info() == Eigen::Success) cholesky.matrixU().solveInPlace<Eigen::OnTheRight>(result.vectors);
     result.converged = true;

@@ -41,6 +41,18 @@ double residual(const Eigen::SparseMatrix<double>& W, const Eigen::VectorXd& B, 
   return worst;
 }
 
+/// max_j || W phi_j - lambda_j B phi_j ||_{B^-1} / lambda_k: the residual in the norm in which an
+/// exact pair's B phi has norm 1, relative to the largest eigenvalue asked for (scale-free, and
+/// not dominated by the pairs near lambda = 0 as the residual above is).
+double relative_residual(const Eigen::SparseMatrix<double>& W, const Eigen::VectorXd& B, const Eigenpairs& pairs) {
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j < pairs.values.size(); ++j) {
+    const Eigen::VectorXd r = W * pairs.vectors.col(j) - pairs.values[j] * B.cwiseProduct(pairs.vectors.col(j));
+    worst = std::max(worst, std::sqrt(r.cwiseAbs2().dot(B.cwiseInverse())));
+  }
+  return worst / pairs.values[pairs.values.size() - 1];
+}
+
 }  // namespace
 
 TEST_CASE("Spectra shift-invert agrees with a dense solve on a small mesh") {
@@ -77,6 +89,7 @@ TEST_CASE("seqsim's Lanczos agrees with a dense solve and with Spectra on a mesh
   EigenSolveOptions lanczos, spectra, dense;
   lanczos.eigenpairs = spectra.eigenpairs = dense.eigenpairs = 60;
   lanczos.method = EigenMethod::Lanczos;
+  lanczos.lanczos_shift = 0.0;  // from below the spectrum; from inside it: the next test
   spectra.method = EigenMethod::Sparse;
   dense.method = EigenMethod::Dense;
   const Eigenpairs a = smallest_eigenpairs(op.W, B, lanczos);
@@ -98,6 +111,46 @@ TEST_CASE("seqsim's Lanczos agrees with a dense solve and with Spectra on a mesh
   CHECK(residual(op.W, B, a) < 1e-8);
 }
 
+TEST_CASE("seqsim's Lanczos from inside the wanted spectrum gives the pairs it gives from below, in fewer steps") {
+  const CotanLaplacian op = cotan_laplacian(ellipsoid(4));  // 2,562 vertices
+  const Eigen::VectorXd B = varying_inner_product(op);
+  EigenSolveOptions below;
+  below.eigenpairs = 100;
+  below.method = EigenMethod::Lanczos;
+  below.lanczos_shift = 0.0;
+  const Eigenpairs b = smallest_eigenpairs(op.W, B, below);
+  REQUIRE(b.report.method == "lanczos-shift-invert");
+  CHECK(b.report.shift < 0.0);
+  CHECK(relative_residual(op.W, B, b) < 1e-9);
+  // The default (half of Weyl's estimate of the k-th eigenvalue), a shift half as high, and one
+  // above the k-th eigenvalue, from which it converges too slowly and starts again from below.
+  for (const double fraction : {0.5, 0.25, 3.0}) {
+    INFO("lanczos_shift " << fraction);
+    EigenSolveOptions inside = below;
+    inside.lanczos_shift = fraction;
+    const Eigenpairs a = smallest_eigenpairs(op.W, B, inside);
+    if (fraction < 1.0) {
+      CHECK(a.report.method == "lanczos-shift-invert");
+      CHECK(a.report.shift > 0.0);
+    }
+    CHECK(a.report.inertia_checked);
+    REQUIRE(a.values.size() == 100);
+    for (Eigen::Index j = 1; j < 100; ++j) CHECK(a.values[j] >= a.values[j - 1]);
+    CHECK((a.values - b.values).cwiseAbs().maxCoeff() < 1e-9 * b.values.maxCoeff());
+    double worst_overlap = 1.0;
+    for (Eigen::Index j = 0; j < 100; ++j)
+      worst_overlap = std::min(worst_overlap, std::abs(a.vectors.col(j).dot(B.cwiseProduct(b.vectors.col(j)))));
+    CHECK(worst_overlap == Approx(1.0).epsilon(1e-7));
+    // Less accurate than from below (3.5e-11 here): the indefinite factor's solves carry a larger
+    // backward error. Measured 9e-10 at 0.5 and 6e-8 at 0.25 on this mesh.
+    CHECK(relative_residual(op.W, B, a) < 2e-7);
+    if (fraction == 0.5) CHECK(a.report.operations < b.report.operations);
+  }
+  EigenSolveOptions bad = below;
+  bad.lanczos_shift = -1.0;
+  CHECK_THROWS_AS(smallest_eigenpairs(op.W, B, bad), NumericalError);
+}
+
 TEST_CASE("seqsim's Lanczos returns a sphere's repeated eigenvalues in full") {
   // Bands of 1, 3, 5, 7, 9, 11 equal eigenvalues (up to discretisation): single-vector Lanczos
   // finds the copies only through rounding, and the inertia check (or Spectra) must make up for it.
@@ -106,8 +159,14 @@ TEST_CASE("seqsim's Lanczos returns a sphere's repeated eigenvalues in full") {
   lanczos.eigenpairs = dense.eigenpairs = 36;
   lanczos.method = EigenMethod::Lanczos;
   dense.method = EigenMethod::Dense;
-  const Eigenpairs a = smallest_eigenpairs(op.W, op.mass, lanczos);
   const Eigenpairs d = smallest_eigenpairs(op.W, op.mass, dense);
+  // From inside the spectrum (the default) the Lanczos finds every copy on this mesh.
+  const Eigenpairs inside = smallest_eigenpairs(op.W, op.mass, lanczos);
+  CHECK((inside.values - d.values).cwiseAbs().maxCoeff() < 1e-8 * d.values.maxCoeff());
+  CHECK(relative_residual(op.W, op.mass, inside) < 2e-7);
+  // From below it, it misses one: the fallback's test.
+  lanczos.lanczos_shift = 0.0;
+  const Eigenpairs a = smallest_eigenpairs(op.W, op.mass, lanczos);
   CHECK((a.values - d.values).cwiseAbs().maxCoeff() < 1e-8 * d.values.maxCoeff());
   const Eigen::MatrixXd gram = a.vectors.transpose() * op.mass.asDiagonal() * a.vectors;
   CHECK((gram - Eigen::MatrixXd::Identity(36, 36)).cwiseAbs().maxCoeff() < 1e-8);

@@ -104,6 +104,38 @@ TEST_CASE("Lanczos finds the largest eigenpairs of a shift-invert-like operator 
   CHECK(again.vectors == result.vectors);
 }
 
+TEST_CASE("ranked by -1/theta, Lanczos finds the smallest lambda of a shift-invert operator with the shift inside the spectrum") {
+  // theta_i = 1 / (lambda_i - sigma) for lambda_i = i + 1 + 0.3 sin i and sigma = 20.5: the 40
+  // smallest lambda lie on both sides of sigma, at both ends of the operator's spectrum.
+  const Eigen::Index n = 400, wanted = 40;
+  const double sigma = 20.5;
+  Eigen::VectorXd shifted_theta;
+  DenseOperator op = shift_invert_like(n, shifted_theta);  // theta_i = 1 / (lambda_i - 0)
+  Eigen::VectorXd lambda = shifted_theta.cwiseInverse();   // ascending
+  // M = B^1/2 Q diag(theta) Q^T B^1/2: the same eigenvectors with theta_i = 1 / (lambda_i - sigma).
+  const Eigen::VectorXd root = op.b.cwiseSqrt();
+  const Eigen::MatrixXd K = root.cwiseInverse().asDiagonal() * op.M * root.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (K + K.transpose()));
+  const Eigen::VectorXd theta = (eig.eigenvalues().cwiseInverse().array() - sigma).inverse().matrix();
+  op.M = root.asDiagonal() * eig.eigenvectors() * theta.asDiagonal() * eig.eigenvectors().transpose() * root.asDiagonal();
+  op.M = 0.5 * (op.M + op.M.transpose());
+  std::sort(lambda.data(), lambda.data() + n);
+  LanczosOptions options;
+  options.wanted = wanted;
+  options.by_inverse = true;
+  const LanczosResult result = lanczos_largest(op.apply(), op.b, options);
+  REQUIRE(result.converged);
+  REQUIRE(result.values.size() == wanted);
+  CHECK(result.values.minCoeff() < 0.0);  // both sides of sigma
+  CHECK(result.values.maxCoeff() > 0.0);
+  for (Eigen::Index i = 0; i < wanted; ++i) CHECK(std::abs(sigma + 1.0 / result.values[i] - lambda[i]) < 1e-9 * lambda[i]);
+  // Ranked by theta instead, the wanted pairs are those nearest above sigma: others.
+  options.by_inverse = false;
+  const LanczosResult by_theta = lanczos_largest(op.apply(), op.b, options);
+  REQUIRE(by_theta.converged);
+  CHECK(by_theta.values.minCoeff() > 0.0);
+}
+
 TEST_CASE("Lanczos reports no convergence on an invariant subspace or too few steps") {
   // Three distinct eigenvalues: the Krylov space is three-dimensional, so five pairs never converge.
   const Eigen::Index n = 60;

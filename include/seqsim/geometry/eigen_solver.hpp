@@ -45,6 +45,15 @@ struct EigenSolveOptions {
   /// definite although W is singular) and, in units of the spectrum, far below lambda_2
   /// (lambda_2 sum(B) is about 25 on a sphere, near 1 on long thin shapes).
   double relative_shift = 1e-2;
+  /// seqsim's Lanczos (EigenMethod::Lanczos) shifts into the wanted spectrum first, to sigma =
+  /// lanczos_shift x 4 pi k / sum(B): by Weyl's law the k-th eigenvalue of a surface is near
+  /// 4 pi k / area (within 6% on the shared captures at k = 100), so 0.5 puts sigma about half
+  /// way up the wanted eigenvalues. They then lie at both ends of the shift-invert spectrum, and
+  /// converge in about 30% fewer steps than from below the spectrum (docs/descriptors-spectral.md).
+  /// W - sigma B is then indefinite, and its LDL^T (no pivoting) is used only while max |L_ij| <=
+  /// 1e3; otherwise 0.9 and then 0.8 times that sigma are tried. When all three fail, or the solve
+  /// does not converge, it starts again from below the spectrum. 0 = only from below.
+  double lanczos_shift = 0.5;
   /// Lanczos subspace size; 0 = min(n, max(2k + 1, k + 32)) (Spectra advises ncv >= 2k).
   int subspace = 0;
   int max_iterations = 1000;
@@ -58,7 +67,7 @@ struct EigenSolveOptions {
 struct EigenSolveReport {
   std::string method;         ///< "dense", "spectra-shift-invert" or "lanczos-shift-invert"
   std::string factorization;  ///< "eigen-ldlt", "cholmod-llt" or "" (dense)
-  double shift = 0.0;
+  double shift = 0.0;         ///< of the factorisation whose solves gave the pairs
   int subspace = 0;
   int iterations = 0;          ///< Spectra restarts
   int operations = 0;          ///< factorised solves

@@ -46,12 +46,18 @@ struct LanczosOptions {
   /// PROPACK), instead of against all of them: the same semi-orthogonality at less memory traffic
   /// (a 42k-vertex Laplacian's solve 1.3x faster). false: against all.
   bool selective = true;
+  /// Rank the Ritz values by -1/theta instead of by theta. For a shift-invert operator
+  /// (A - sigma B)^-1 B with sigma inside the spectrum, the wanted smallest eigenvalues
+  /// lambda = sigma + 1/theta lie on both sides of sigma (theta < 0 below it), at both ends of
+  /// the operator's spectrum; ranked by -1/theta, they come in ascending lambda. When
+  /// every theta is positive this is the same ranking as by theta.
+  bool by_inverse = false;
 };
 
 struct LanczosResult {
   /// Whether all wanted pairs converged; when false, values and vectors are empty.
   bool converged = false;
-  Eigen::VectorXd values;   ///< wanted eigenvalues, largest first
+  Eigen::VectorXd values;   ///< wanted eigenvalues, largest first (by_inverse: largest -1/theta first)
   /// n x wanted, orthonormal in the inner product: the Ritz vectors of the semi-orthogonal basis
   /// (orthonormal to about sqrt(eps)) after one Cholesky QR step (to rounding).
   Eigen::MatrixXd vectors;
@@ -64,7 +70,7 @@ struct LanczosResult {
 /// y = A x for n-vectors, A self-adjoint in the inner product diag(\p b).
 using LinearOperator = std::function<void(const double* x, double* y)>;
 
-/// The options.wanted largest eigenpairs of \p apply. Deterministic: the same operator and
+/// The options.wanted largest eigenpairs of \p apply (by_inverse: of largest -1/theta). Deterministic: the same operator and
 /// options give the same result bit for bit. Does not converge (converged == false) when the
 /// Krylov space becomes invariant before enough pairs have converged or max_steps is reached.
 /// \pre \p b positive, options.wanted < b.size().
