@@ -363,7 +363,8 @@ std::optional<Eigenpairs> lanczos_solve(ShiftInvertOperator<Solver>& op, const S
   Eigenpairs pairs;
   pairs.values = (shift + result.values.array().inverse()).matrix();
   pairs.vectors = std::move(result.vectors);
-  // Those below sigma: limited to half of it, the KLBO's heat kernel tests still saw the mixing.
+  // Those below sigma (limited to those below half of it, the heat kernel's large-time limit and
+  // the spectral invariance tests still saw the mixing).
   if (inside) rayleigh_ritz_below(W, pairs, shift);
   report.shift = shift;
   return pairs;

@@ -25,8 +25,9 @@ enum class EigenMethod {
   Automatic,  ///< dense for small problems (n <= 400 or k >= n / 2), else sparse shift-invert
   Sparse,     ///< Spectra shift-invert over a sparse Cholesky factorisation
   /// As Automatic, but the sparse path runs seqsim's Lanczos (partial reorthogonalisation, no
-  /// restarts) first, and Spectra's only when it does not converge in 3 k + 16 steps or the
-  /// inertia check finds a missing eigenvalue. The same eigenpairs to the tolerance, not bit for
+  /// restarts) first, shifted inside the wanted spectrum (lanczos_shift) and then, if that fails,
+  /// below it, and Spectra's only when neither converges (in 2 k + 16 and 3 k + 16 steps) with
+  /// the inertia check's exact count. The same eigenpairs to the tolerance, not bit for
   /// bit; within an exactly repeated eigenvalue another basis.
   Lanczos,
   Dense,      ///< Eigen's dense symmetric solver on B^-1/2 W B^-1/2 (exact; O(n^3), tests)

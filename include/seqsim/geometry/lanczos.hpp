@@ -70,9 +70,11 @@ struct LanczosResult {
 /// y = A x for n-vectors, A self-adjoint in the inner product diag(\p b).
 using LinearOperator = std::function<void(const double* x, double* y)>;
 
-/// The options.wanted largest eigenpairs of \p apply (by_inverse: of largest -1/theta). Deterministic: the same operator and
-/// options give the same result bit for bit. Does not converge (converged == false) when the
-/// Krylov space becomes invariant before enough pairs have converged or max_steps is reached.
+/// The options.wanted largest eigenpairs of \p apply (by_inverse: of largest -1/theta).
+/// Deterministic: the same operator and options give the same result bit for bit. Does not
+/// converge (converged == false) when the Krylov space becomes invariant before enough pairs have
+/// converged, max_steps is reached, or the converged Ritz vectors are more than 1e-5 from
+/// orthonormal (a ghost copy of an eigenvector standing in for a missed one).
 /// \pre \p b positive, options.wanted < b.size().
 LanczosResult lanczos_largest(const LinearOperator& apply, const Eigen::VectorXd& b, const LanczosOptions& options);
 
