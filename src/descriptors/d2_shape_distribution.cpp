@@ -1,8 +1,5 @@
 #include "seqsim/descriptors/d2_shape_distribution.hpp"
 
-#include <cstdint>
-#include <vector>
-
 #include "seqsim/core/error.hpp"
 #include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/sampled_histogram.hpp"
@@ -32,18 +29,13 @@ Eigen::VectorXd D2ShapeDistribution::compute(const FrameContext& frame) const {
   // N independent pairs, as Osada et al. draw them: point k of the frame's shared sample with
   // point k of a second sample of D2's own. (Pairing the shared sample with itself, k with
   // k + 1, would save the second sample, but neighbouring pairs would share a point.) The second
-  // sample is binned as it is drawn, never stored, its counts kept per chunk of its draws.
+  // sample is binned as it is drawn, never stored.
   const Vertices& first = shared_surface_points(frame, params_.samples).points;
   const double upper = params_.range * frame.reference_length();
-  const int bins = params_.bins;
-  const std::size_t chunks = (static_cast<std::size_t>(params_.samples) + surface_point_chunk - 1) / surface_point_chunk;
-  std::vector<std::int64_t> counts(chunks * static_cast<std::size_t>(bins), 0);
-  visit_surface_points(frame, params_.samples, hash_name(name()), [&](int k, const Eigen::Vector3d& point) {
-    const auto chunk = static_cast<std::size_t>(k / surface_point_chunk);
-    ++counts[chunk * static_cast<std::size_t>(bins) +
-             static_cast<std::size_t>(clamped_bin((first.row(k) - point.transpose()).norm(), upper, bins))];
-  });
-  return histogram_of_counts(counts, bins, params_.samples);
+  return counted_surface_histogram(frame, params_.samples, hash_name(name()), params_.bins,
+                                   [&](int k, const Eigen::Vector3d& point) {
+                                     return clamped_bin((first.row(k) - point.transpose()).norm(), upper, params_.bins);
+                                   });
 }
 
 }  // namespace seqsim

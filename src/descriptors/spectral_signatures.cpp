@@ -77,7 +77,6 @@ Eigen::MatrixXd heat_kernel_signature(const OperatorEigenbasis& basis, const Eig
 
 Eigen::MatrixXd scale_invariant_heat_kernel_signature(const OperatorEigenbasis& basis, const Eigen::VectorXd& times,
                                                       int frequencies) {
-  if (times.size() < 2) throw NumericalError("sihks: need at least two times and 1 .. times - 1 frequencies");
   return scale_invariant_heat_kernel_signature(heat_kernel_signature(basis, times), frequencies);
 }
 

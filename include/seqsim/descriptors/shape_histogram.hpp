@@ -18,6 +18,7 @@
 #include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/descriptor.hpp"
 #include "seqsim/descriptors/frame_context.hpp"
+#include "seqsim/descriptors/sampled_histogram.hpp"
 #include "seqsim/geometry/surface_sampler.hpp"
 
 namespace seqsim {
@@ -45,6 +46,14 @@ constexpr int surface_point_chunk = 1 << 15;
 /// surface_point_chunk, without locks). \throw NumericalError on a zero-area surface.
 template <class Visit>
 void visit_surface_points(const FrameContext& frame, int samples, std::uint64_t stream, const Visit& visit);
+
+/// The normalised histogram of \p bin_of(k, point) (in [0, bins)) over the points of
+/// visit_surface_points, counted per chunk of draws as counted_histogram counts: the result does
+/// not depend on the thread count, and no point is stored. \throw NumericalError when \p samples
+/// is not positive or the surface has zero area.
+template <class BinOf>
+Eigen::VectorXd counted_surface_histogram(const FrameContext& frame, int samples, std::uint64_t stream, int bins,
+                                          const BinOf& bin_of);
 
 /// The frame's one surface sample of \p samples points (surface_points with the stream
 /// "surface-points"), drawn once per frame and count as a per-frame product: d1, d2, the surface
@@ -199,6 +208,19 @@ void visit_surface_points(const FrameContext& frame, int samples, std::uint64_t 
     }
     for (int k = first + together; k < last; ++k) visit(k, sampler.sample(rng));
   });
+}
+
+template <class BinOf>
+Eigen::VectorXd counted_surface_histogram(const FrameContext& frame, int samples, std::uint64_t stream, int bins,
+                                          const BinOf& bin_of) {
+  if (samples <= 0) throw_histogram_empty();
+  const auto chunks = (static_cast<std::size_t>(samples) + surface_point_chunk - 1) / surface_point_chunk;
+  const auto width = static_cast<std::size_t>(bins);
+  std::vector<std::int64_t> counts(chunks * width, 0);
+  visit_surface_points(frame, samples, stream, [&](int k, const Eigen::Vector3d& point) {
+    ++counts[static_cast<std::size_t>(k / surface_point_chunk) * width + static_cast<std::size_t>(bin_of(k, point))];
+  });
+  return histogram_of_counts(counts, bins, samples);
 }
 
 }  // namespace seqsim
