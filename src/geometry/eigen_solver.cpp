@@ -153,7 +153,7 @@ class ShiftInvertOperator {
   }
 
   /// max |L_ij| of the factorisation the solves use (0 for CHOLMOD's LLT, which is only used
-  /// positive definite).
+  /// positive definite: no shift inside the spectrum is tried over it).
   double largest_multiplier() const {
     if constexpr (std::is_same_v<Solver, LDLT>) return solve_.largest_multiplier();
     return 0.0;
@@ -408,8 +408,9 @@ Eigenpairs sparse_solve(const SparseMatrix& W, const Eigen::VectorXd& B, Eigen::
   // check still finds any eigenvalue it missed.
   if (options.method == EigenMethod::Lanczos) {
     // Inside the wanted spectrum first (fewer steps; see lanczos_shift), then from below it.
+    // (Only over an LDL^T: CHOLMOD's LLT cannot factorise the indefinite W - sigma B.)
     std::vector<double> shifts;
-    if (options.lanczos_shift > 0.0)
+    if (std::is_same_v<Solver, LDLT> && options.lanczos_shift > 0.0)
       if (const std::optional<double> shift = inside_shift(op, B, k, options.lanczos_shift)) shifts.push_back(*shift);
     shifts.push_back(below_spectrum);
     for (const double shift : shifts)
