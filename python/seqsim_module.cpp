@@ -462,8 +462,9 @@ RunTransitions transitions_of(const PyRun& run, const std::string& descriptors, 
 }
 
 RunTransitions run_transitions(const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap,
-                               double threshold, double factor) {
+                               double threshold, double factor, int refine_frames) {
   TransitionParameters p;
+  p.refine_frames = refine_frames;
   p.fps = fps;
   p.window_seconds = window;
   p.min_gap_seconds = min_gap;
@@ -491,6 +492,11 @@ py::list transitions_list(const RunTransitions& t, const ClipLayout& layout) {
     d["cost"] = tr.cost;
     d["blend_frames"] = tr.blend_frames;
     d["in_graph"] = in_graph;
+    if (tr.search_from >= 0) {
+      d["search_from"] = row_dict(layout, tr.search_from);
+      d["search_to"] = row_dict(layout, tr.search_to);
+      d["frame_cost"] = tr.frame_cost;
+    }
     out.append(d);
   }
   return out;
@@ -792,21 +798,22 @@ PYBIND11_MODULE(_seqsim, m) {
   m.def(
       "transitions",
       [](const PyRun& run, const std::string& descriptors, double fps, double window, double min_gap, double threshold,
-         double factor) {
-        const RunTransitions t = run_transitions(run, descriptors, fps, window, min_gap, threshold, factor);
+         double factor, int refine_frames) {
+        const RunTransitions t = run_transitions(run, descriptors, fps, window, min_gap, threshold, factor, refine_frames);
         return transitions_list(t, layout_of(run.result));
       },
       py::arg("result"), py::arg("descriptors") = "auto", py::arg("fps") = 25.0, py::arg("window") = 1.0 / 3.0,
-      py::arg("min_gap") = 1.0, py::arg("threshold") = 0.0, py::arg("factor") = 1.5,
+      py::arg("min_gap") = 1.0, py::arg("threshold") = 0.0, py::arg("factor") = 1.5, py::arg("refine_frames") = 0,
       "Motion-graph transitions of a Result, as the CLI's default search finds them (docs/transitions.md): "
-      "a list of {from, to (each {row, clip, frame}), cost, blend_frames, in_graph}. descriptors: 'auto' or "
+      "a list of {from, to (each {row, clip, frame}), cost, blend_frames, in_graph}, with refine_frames > 0 also "
+      "search_from, search_to (the windowed minimum it was refined from) and frame_cost. descriptors: 'auto' or "
       "'NAME:W,NAME:W'; the others are the CLI's --fps, --window, --min-gap, --transition-threshold, "
-      "--transition-factor.");
+      "--transition-factor, --refine-frames.");
   m.def(
       "playlist",
       [](const PyRun& run, int walk, int start, int goal, std::uint64_t seed, const std::string& descriptors, double fps,
-         double window, double min_gap, double threshold, double factor, double penalty) {
-        const RunTransitions t = run_transitions(run, descriptors, fps, window, min_gap, threshold, factor);
+         double window, double min_gap, double threshold, double factor, double penalty, int refine_frames) {
+        const RunTransitions t = run_transitions(run, descriptors, fps, window, min_gap, threshold, factor, refine_frames);
         const ClipLayout layout = layout_of(run.result);
         std::vector<PlaylistEntry> playlist;
         if (walk > 0) {
@@ -825,10 +832,11 @@ PYBIND11_MODULE(_seqsim, m) {
       },
       py::arg("result"), py::arg("walk") = 0, py::arg("start") = -1, py::arg("goal") = -1, py::arg("seed") = 1,
       py::arg("descriptors") = "auto", py::arg("fps") = 25.0, py::arg("window") = 1.0 / 3.0, py::arg("min_gap") = 1.0,
-      py::arg("threshold") = 0.0, py::arg("factor") = 1.5, py::arg("penalty") = -1.0,
+      py::arg("threshold") = 0.0, py::arg("factor") = 1.5, py::arg("penalty") = -1.0, py::arg("refine_frames") = 0,
       "A playlist through the motion graph, as `seqsim path`: a random walk of `walk` frames from row `start` "
       "(default: the first row in the graph), or the cheapest path from row `start` to row `goal`. A list of "
-      "{row, clip, frame, via_transition, blend_from_row, blend_weight}.");
+      "{row, clip, frame, via_transition, blend_from_row, blend_weight}. The transition settings are those of "
+      "transitions().");
   m.def("_run", &run_frames, py::arg("frames"), py::arg("clips"), py::arg("descriptors"), py::arg("parameters"),
         py::arg("metrics"), py::arg("threads"), py::arg("seed"), py::arg("up"), py::arg("on_error"), py::arg("output"),
         py::arg("transitions"), py::arg("neighbors") = 0, py::arg("neighbors_approximate") = 0,

@@ -28,6 +28,9 @@ po::options_description transition_options_description(TransitionOptions& o) {
        "absolute threshold on the filtered distance, >= 0; 0 = relative (--transition-factor)")
       ("transition-factor", po::value(&p.threshold_factor)->default_value(p.threshold_factor, "1.5"),
        "relative threshold: this multiple, in (0, 1e6], of the median distance between consecutive frames")
+      ("refine-frames", po::value(&p.refine_frames)->default_value(p.refine_frames),
+       "move each transition to the pair of most alike single frames within this many frames of it, "
+       "in [0, 1000]; 0 = the windowed minima as found")
       ("transition-descriptor", po::value(&o.descriptors)->default_value(o.descriptors),
        "descriptor(s) driving transitions: auto (the paper's best present), NAME, or NAME:W,NAME:W (weights > 0)");
   return options;

@@ -60,6 +60,14 @@ void load_saved_parameters(const std::string& directory, TransitionOptions& opti
       throw InputError(path, 0, "parameters.neighbourhood_frames is not a frame count in [0, 1e9]");
     t.neighbourhood_frames = frames.get<int>();
   }
+  if (p.contains("refine_frames")) {
+    const nlohmann::json& frames = p["refine_frames"];
+    if (!frames.is_number_integer() || frames.get<long long>() < 0 ||
+        frames.get<long long>() > TransitionParameters::max_refine_frames)
+      throw InputError(path, 0, "parameters.refine_frames is not a frame count in [0, " +
+                                    std::to_string(TransitionParameters::max_refine_frames) + "]");
+    t.refine_frames = frames.get<int>();
+  }
   try {
     validate(t);
   } catch (const OptionError& error) {

@@ -95,10 +95,17 @@ void write_transition_outputs(const std::string& directory, const RunTransitions
                                       [&](const Transition& k) { return k.from == tr.from && k.to == tr.to; });
     csv << csv_field(from_clip) << "," << from_frame << "," << csv_field(to_clip) << "," << to_frame << "," << tr.cost
         << "," << window << "," << tr.blend_frames << "," << (in_graph ? 1 : 0) << "\n";
-    list.push_back({{"from_clip", from_clip}, {"from_frame", from_frame}, {"from_row", tr.from},
-                    {"to_clip", to_clip},     {"to_frame", to_frame},     {"to_row", tr.to},
-                    {"cost", tr.cost},        {"window", window},         {"blend_frames", tr.blend_frames},
-                    {"in_graph", in_graph}});
+    json entry = {{"from_clip", from_clip}, {"from_frame", from_frame}, {"from_row", tr.from},
+                  {"to_clip", to_clip},     {"to_frame", to_frame},     {"to_row", tr.to},
+                  {"cost", tr.cost},        {"window", window},         {"blend_frames", tr.blend_frames},
+                  {"in_graph", in_graph}};
+    if (tr.search_from >= 0) {
+      // Refined: the windowed minimum it came from (cost is D_w there) and D of the pair itself.
+      entry["search_from_row"] = tr.search_from;
+      entry["search_to_row"] = tr.search_to;
+      entry["frame_cost"] = tr.frame_cost;
+    }
+    list.push_back(std::move(entry));
   }
   json descriptors = json::array();
   for (const auto& d : t.descriptors) descriptors.push_back({{"name", d.name}, {"weight", d.weight}});
@@ -110,7 +117,8 @@ void write_transition_outputs(const std::string& directory, const RunTransitions
         {"min_gap_seconds", t.parameters.min_gap_seconds},
         {"threshold", t.parameters.threshold},
         {"threshold_factor", t.parameters.threshold_factor},
-        {"neighbourhood_frames", t.parameters.neighbourhood_frames}}},
+        {"neighbourhood_frames", t.parameters.neighbourhood_frames},
+        {"refine_frames", t.parameters.refine_frames}}},
       {"half_window_frames", t.search.half_window},
       {"min_gap_frames", t.search.min_gap_frames},
       {"threshold_used", t.search.threshold},

@@ -23,10 +23,42 @@ void require_range(double value, double low, double high, bool low_open, const c
   }
 }
 
+/// Whether rows a and b may be joined: not the same row, not within one clip's playback band.
+bool allowed_pair(const ClipLayout& layout, int min_gap_frames, int a, int b) {
+  if (a == b) return false;
+  if (layout.clip_of_row[static_cast<std::size_t>(a)] != layout.clip_of_row[static_cast<std::size_t>(b)]) return true;
+  return std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) >=
+         min_gap_frames;
+}
+
+/// The allowed pair (p, q), p within \p reach rows of i in its clip and q of j, of smallest
+/// D(p, q) (NaN left out); ties go to the pair nearer (i, j), then to the smaller rows. (i, j)
+/// itself is among them, so the result is never worse than it in D.
+std::pair<int, int> best_frame_pair(int i, int j, int reach, const ClipLayout& layout, int min_gap_frames,
+                                    const PairDistance& distance) {
+  std::tuple<double, int, int, int> best{distance(i, j), 0, i, j};
+  if (std::isnan(std::get<0>(best))) std::get<0>(best) = std::numeric_limits<double>::infinity();
+  for (int a = -reach; a <= reach; ++a) {
+    const int p = layout.row_at_offset(i, a);
+    if (p < 0) continue;
+    for (int b = -reach; b <= reach; ++b) {
+      const int q = layout.row_at_offset(j, b);
+      if (q < 0 || !allowed_pair(layout, min_gap_frames, p, q)) continue;
+      const double value = distance(p, q);
+      if (std::isnan(value)) continue;
+      best = std::min(best, std::tuple<double, int, int, int>{value, std::abs(a) + std::abs(b), p, q});
+    }
+  }
+  return {std::get<2>(best), std::get<3>(best)};
+}
+
 /// Sorts the local minima (cost, i, j) and keeps the first of each neighbourhood of \p radius
-/// frames (plateaus give several equal minima side by side), both directions of each.
+/// frames (plateaus give several equal minima side by side), both directions of each; with
+/// params.refine_frames > 0 each kept minimum is refined to its best single-frame pair by
+/// \p distance (D, not D_w).
 void keep_separated_minima(std::vector<std::tuple<double, int, int>>& candidates, const ClipLayout& layout,
-                           long radius, TransitionSearchResult& result) {
+                           long radius, const TransitionParameters& params, const PairDistance& distance,
+                           TransitionSearchResult& result) {
   std::sort(candidates.begin(), candidates.end());
   // Plateaus give several equal minima side by side: keep the first of each neighbourhood.
   std::vector<std::pair<int, int>> accepted;
@@ -40,20 +72,22 @@ void keep_separated_minima(std::vector<std::tuple<double, int, int>>& candidates
     if (suppressed) continue;
     accepted.emplace_back(i, j);
     const int blend = 2 * result.half_window + 1;
-    result.transitions.push_back({i, j, cost, blend});
-    result.transitions.push_back({j, i, cost, blend});
+    if (params.refine_frames <= 0) {
+      result.transitions.push_back({i, j, cost, blend});
+      result.transitions.push_back({j, i, cost, blend});
+      continue;
+    }
+    const auto [p, q] = best_frame_pair(i, j, params.refine_frames, layout, result.min_gap_frames, distance);
+    const bool repeated = std::any_of(result.transitions.begin(), result.transitions.end(),
+                                      [&, p = p, q = q](const Transition& t) { return t.from == p && t.to == q; });
+    if (repeated) continue;  // a better minimum nearby refined to the same pair
+    const double frame_cost = distance(p, q);
+    result.transitions.push_back({p, q, cost, blend, i, j, frame_cost});
+    result.transitions.push_back({q, p, cost, blend, j, i, frame_cost});
   }
   std::stable_sort(result.transitions.begin(), result.transitions.end(), [](const Transition& a, const Transition& b) {
     return std::tie(a.cost, a.from, a.to) < std::tie(b.cost, b.from, b.to);
   });
-}
-
-/// Whether rows a and b may be joined: not the same row, not within one clip's playback band.
-bool allowed_pair(const ClipLayout& layout, int min_gap_frames, int a, int b) {
-  if (a == b) return false;
-  if (layout.clip_of_row[static_cast<std::size_t>(a)] != layout.clip_of_row[static_cast<std::size_t>(b)]) return true;
-  return std::abs(layout.frame_of_row[static_cast<std::size_t>(a)] - layout.frame_of_row[static_cast<std::size_t>(b)]) >=
-         min_gap_frames;
 }
 
 }  // namespace
@@ -65,6 +99,9 @@ void validate(const TransitionParameters& p) {
   require_range(p.threshold, 0.0, std::numeric_limits<double>::max(), false, "--transition-threshold", "");
   require_range(p.threshold_factor, 0.0, 1e6, true, "--transition-factor", "");
   if (p.neighbourhood_frames < 0) throw OptionError("the transition neighbourhood must be 0 or more frames");
+  if (p.refine_frames < 0 || p.refine_frames > TransitionParameters::max_refine_frames)
+    throw OptionError("--refine-frames must be in [0, " + std::to_string(TransitionParameters::max_refine_frames) +
+                      "] frames, not " + std::to_string(p.refine_frames));
 }
 
 int TransitionParameters::half_window() const {
@@ -181,7 +218,8 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
       }
       if (minimum) candidates.emplace_back(cost, i, j);
     }
-  keep_separated_minima(candidates, layout, radius, result);
+  keep_separated_minima(candidates, layout, radius, params,
+                        [&distance](int a, int b) { return distance(a, b); }, result);
   return result;
 }
 
@@ -281,7 +319,7 @@ TransitionSearchResult find_transitions_among(const std::vector<std::pair<int, i
     if (!minimum_within(i, j, cost, std::min(1, search_radius)) || !minimum_within(i, j, cost, search_radius)) continue;
     minima.emplace_back(cost, i, j);
   }
-  keep_separated_minima(minima, layout, radius, result);
+  keep_separated_minima(minima, layout, radius, params, d, result);
   return result;
 }
 

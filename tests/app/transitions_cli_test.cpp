@@ -1,12 +1,14 @@
 // End-to-end: transitions written by a run, `seqsim transitions`, `seqsim path`.
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "seqsim/geometry/primitives.hpp"
 #include "seqsim/io/mesh_reader.hpp"
+#include "seqsim/io/npy.hpp"
 #include "seqsim/io/obj_writer.hpp"
 #include "seqsim/transitions/floor_alignment.hpp"
 #include "test_support.hpp"
@@ -55,6 +57,30 @@ TEST_CASE("a run of a repeating sequence writes transitions one cycle apart and 
   REQUIRE(test::run_cli("transitions " + out + " -q --transition-factor 0.5", &log) == 0);
   CHECK(nlohmann::json::parse(test::read_text(out + "/transitions.json"))["transitions"].size() <= t["transitions"].size());
   REQUIRE(test::run_cli("transitions " + out + " -q", &log) == 0);
+
+  // Refined: each pair within 3 frames of a windowed minimum found without refinement, never of
+  // larger single-frame distance, and the setting kept for `path`.
+  REQUIRE(test::run_cli("transitions " + out + " -q --refine-frames 3", &log) == 0);
+  const auto refined = nlohmann::json::parse(test::read_text(out + "/transitions.json"));
+  CHECK(refined["parameters"]["refine_frames"] == 3);
+  REQUIRE(refined["transitions"].size() >= 2);
+  const MatrixXfRowMajor d2 = read_npy(out + "/d2.npy");
+  for (const auto& tr : refined["transitions"]) {
+    INFO(tr.dump());
+    const int from = tr["from_row"], to = tr["to_row"], search_from = tr["search_from_row"], search_to = tr["search_to_row"];
+    CHECK(std::abs(from - search_from) <= 3);
+    CHECK(std::abs(to - search_to) <= 3);
+    CHECK(tr["frame_cost"].get<double>() == Approx(d2(from, to)));
+    CHECK(d2(from, to) <= d2(search_from, search_to));
+    CHECK(std::any_of(t["transitions"].begin(), t["transitions"].end(), [&](const auto& plain) {
+      return plain["from_row"] == search_from && plain["to_row"] == search_to;
+    }));
+  }
+  REQUIRE(test::run_cli("path " + out + " --walk 30 --seed 5 -q", &log) == 0);
+  CHECK(test::run_cli("transitions " + out + " -q --refine-frames -1", &log) == 2);
+  CHECK_THAT(log, Contains("--refine-frames"));
+  REQUIRE(test::run_cli("transitions " + out + " -q", &log) == 0);
+  CHECK(nlohmann::json::parse(test::read_text(out + "/transitions.json"))["transitions"] == t["transitions"]);
 
   // A random walk and the cheapest path, with blended OBJ frames of the right count and topology.
   REQUIRE(test::run_cli("path " + out + " --walk 120 --seed 5 -q", &log) == 0);

@@ -301,6 +301,17 @@ def test_transitions_and_playlists_equal_the_cli(tmp_path):
     assert [(p["frame"], p["via_transition"]) for p in mine] == [(w["frame"], w["via_transition"]) for w in walk]
     with pytest.raises(seqsim.OptionError):
         seqsim.transitions(result, descriptors="d2")
+    # Refined, as `seqsim transitions --refine-frames`.
+    cli("transitions", out, "--refine-frames", 3, "-q")
+    expected = json.loads((out / "transitions.json").read_text())["transitions"]
+    got = seqsim.transitions(result, refine_frames=3)
+    assert len(got) == len(expected) > 0
+    for g, e in zip(got, expected):
+        assert (g["from"]["row"], g["to"]["row"], g["search_from"]["row"], g["search_to"]["row"]) == (
+            e["from_row"], e["to_row"], e["search_from_row"], e["search_to_row"])
+        assert abs(g["frame_cost"] - e["frame_cost"]) <= 1e-12 * max(1.0, abs(e["frame_cost"]))
+    with pytest.raises(seqsim.OptionError, match="refine-frames"):
+        seqsim.transitions(result, refine_frames=-1)
     # A run with neighbour lists: transitions among the candidates it collected, as the CLI's
     # --neighbors run finds them; approximate lists with every frame a candidate are the exact ones.
     sparse_out = tmp_path / "sparse"

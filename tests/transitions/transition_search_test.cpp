@@ -107,6 +107,8 @@ TEST_CASE("transition parameters are checked against their ranges") {
   CHECK_THROWS_AS(refused([](auto& p) { p.threshold = -1; })(), OptionError);
   CHECK_THROWS_AS(refused([](auto& p) { p.threshold_factor = 0; })(), OptionError);
   CHECK_THROWS_AS(refused([](auto& p) { p.neighbourhood_frames = -1; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.refine_frames = -1; })(), OptionError);
+  CHECK_THROWS_AS(refused([](auto& p) { p.refine_frames = TransitionParameters::max_refine_frames + 1; })(), OptionError);
 }
 
 TEST_CASE("a window or neighbourhood longer than the run gives the result of one as long as the run") {
@@ -220,4 +222,109 @@ TEST_CASE("the transition search among candidate pairs equals the dense search w
   CHECK(calls < static_cast<long>(n) * (n + 1) / 2);  // fewer than every pair
   // No candidates, no transitions.
   CHECK(find_transitions_among({}, on_demand, layout, params).transitions.empty());
+}
+
+TEST_CASE("refinement moves a windowed minimum to the best single-frame pair near it") {
+  // Clip B replays clip A 20 frames on (B's k as A's k + 20, off by 0.01 + 0.002 |k - 25|, so
+  // the best window is near B's 25), except that B's frame 22 is an exact copy of A's frame 49:
+  // one matching frame whose window (the motion around it) does not match, so the windowed
+  // minimum stays near the shifted diagonal and only the refinement finds the copy.
+  std::vector<double> poses;
+  std::vector<std::string> clips;
+  std::vector<int> frames;
+  for (int k = 0; k < 60; ++k) poses.push_back(0.1 * k), clips.push_back("A"), frames.push_back(k);
+  for (int k = 0; k < 40; ++k)
+    poses.push_back(0.1 * (k + 20) + 0.01 + 0.002 * std::abs(k - 25)), clips.push_back("B"), frames.push_back(k);
+  const ClipLayout layout = ClipLayout::from_rows(clips, frames);
+  const int copy = 60 + 22;
+  poses[static_cast<std::size_t>(copy)] = poses[49];
+  const Eigen::MatrixXd d = pose_distances(poses);
+  TransitionParameters params;  // half window 4, neighbourhood 9
+  const TransitionSearchResult plain = find_transitions(d, layout, params);
+  REQUIRE_FALSE(plain.transitions.empty());
+  bool copy_found = false;
+  for (const Transition& t : plain.transitions) {
+    CHECK(t.search_from == -1);
+    CHECK(std::isnan(t.frame_cost));
+    copy_found = copy_found || (t.from == 49 && t.to == copy);
+  }
+  CHECK_FALSE(copy_found);
+  params.refine_frames = 12;
+  const TransitionSearchResult refined = find_transitions(d, layout, params);
+  REQUIRE_FALSE(refined.transitions.empty());
+  for (const Transition& t : refined.transitions) {
+    INFO(t.search_from << " -> " << t.search_to << " refined to " << t.from << " -> " << t.to);
+    // The smallest D over the allowed pairs within reach, by frames of the two clips.
+    double smallest = INFINITY;
+    for (int p = 0; p < layout.rows(); ++p)
+      for (int q = 0; q < layout.rows(); ++q) {
+        const bool near = layout.clip_of_row[p] == layout.clip_of_row[t.search_from] &&
+                          layout.clip_of_row[q] == layout.clip_of_row[t.search_to] &&
+                          std::abs(layout.frame_of_row[p] - layout.frame_of_row[t.search_from]) <= 12 &&
+                          std::abs(layout.frame_of_row[q] - layout.frame_of_row[t.search_to]) <= 12;
+        const bool allowed = layout.clip_of_row[p] != layout.clip_of_row[q] ||
+                             std::abs(layout.frame_of_row[p] - layout.frame_of_row[q]) >= refined.min_gap_frames;
+        if (near && allowed) smallest = std::min(smallest, d(p, q));
+      }
+    CHECK(t.frame_cost == d(t.from, t.to));
+    CHECK(t.frame_cost == smallest);
+    CHECK(t.cost == refined.filtered(t.search_from, t.search_to));
+    copy_found = copy_found || (t.from == 49 && t.to == copy);
+  }
+  CHECK(copy_found);
+  // The copy lies 5 frames from the minimum in B: out of reach at 4.
+  params.refine_frames = 4;
+  for (const Transition& t : find_transitions(d, layout, params).transitions) CHECK(t.to != copy);
+}
+
+TEST_CASE("refined transitions are never worse in D than the windowed minima, dense or among candidates") {
+  std::vector<double> poses;
+  std::vector<std::string> clips;
+  std::vector<int> frames;
+  for (int k = 0; k < 80; ++k)
+    poses.push_back(std::sin(k * 0.23) + 0.05 * std::cos(k * 2.9)), clips.push_back("A"), frames.push_back(k);
+  for (int k = 0; k < 50; ++k)
+    poses.push_back(std::sin(k * 0.2 + 0.7) + 0.04 * std::sin(k * 3.1)), clips.push_back("B"), frames.push_back(k);
+  Eigen::MatrixXd d = pose_distances(poses);
+  const int n = static_cast<int>(poses.size());
+  d.row(30).setConstant(std::nan(""));
+  d.col(30).setConstant(std::nan(""));
+  const ClipLayout layout = ClipLayout::from_rows(clips, frames);
+  std::vector<std::pair<int, int>> all;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) all.emplace_back(i, j);
+  const PairDistance on_demand = [&](int i, int j) { return d(i, j); };
+  for (const int reach : {1, 4, 12}) {
+    INFO("refine " << reach);
+    TransitionParameters params;
+    params.threshold_factor = 3.0;
+    const TransitionSearchResult plain = find_transitions(d, layout, params);
+    params.refine_frames = reach;
+    const TransitionSearchResult refined = find_transitions(d, layout, params);
+    REQUIRE_FALSE(refined.transitions.empty());
+    int moved = 0;
+    for (const Transition& t : refined.transitions) {
+      CHECK(t.frame_cost <= d(t.search_from, t.search_to));
+      CHECK(std::abs(layout.frame_of_row[t.from] - layout.frame_of_row[t.search_from]) <= reach);
+      CHECK(std::abs(layout.frame_of_row[t.to] - layout.frame_of_row[t.search_to]) <= reach);
+      CHECK_FALSE(std::isnan(t.frame_cost));
+      if (layout.clip_of_row[t.from] == layout.clip_of_row[t.to])
+        CHECK(std::abs(layout.frame_of_row[t.from] - layout.frame_of_row[t.to]) >= refined.min_gap_frames);
+      moved += (t.from != t.search_from || t.to != t.search_to) ? 1 : 0;
+      // The windowed minimum it came from is one of the unrefined search's transitions.
+      CHECK(std::any_of(plain.transitions.begin(), plain.transitions.end(), [&](const Transition& p) {
+        return p.from == t.search_from && p.to == t.search_to && p.cost == t.cost;
+      }));
+    }
+    CHECK(moved > 0);  // the noise puts single-frame minima off the windowed ones
+    // Among all pairs as candidates: the same refined pairs.
+    const TransitionSearchResult sparse = find_transitions_among(all, on_demand, layout, params);
+    REQUIRE(sparse.transitions.size() == refined.transitions.size());
+    for (std::size_t k = 0; k < sparse.transitions.size(); ++k) {
+      CHECK(sparse.transitions[k].from == refined.transitions[k].from);
+      CHECK(sparse.transitions[k].to == refined.transitions[k].to);
+      CHECK(sparse.transitions[k].search_from == refined.transitions[k].search_from);
+      CHECK(sparse.transitions[k].frame_cost == refined.transitions[k].frame_cost);
+    }
+  }
 }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,11 +34,17 @@ struct TransitionParameters {
   /// Minima closer than this many frames (in both indices) to a better one are dropped;
   /// 0 = the window length 2w + 1.
   int neighbourhood_frames = 0;
+  /// Refinement: each windowed minimum (i, j) moves to the allowed pair (p, q) of smallest
+  /// single-frame distance D(p, q) with p at most this many frames from i and q from j (rows of
+  /// their clips). The window compares motion; the refined pair is where the two clips look
+  /// most alike frame by frame. 0 = off: the pairs are the windowed minima.
+  int refine_frames = 0;
 
   /// Limits checked by validate(): a capture rate beyond any camera's, a window or gap beyond
   /// any motion's (they exist so that a typo cannot make the search run for hours).
   static constexpr double max_fps = 1000.0;
   static constexpr double max_seconds = 3600.0;
+  static constexpr int max_refine_frames = 1000;
 
   /// 2w + 1 rounded to frames: w = round(window_seconds * fps / 2), at least 0.
   int half_window() const;
@@ -55,6 +62,11 @@ struct Transition {
   int to = 0;
   double cost = 0.0;
   int blend_frames = 0;  ///< frames to cross-fade over (the window length)
+  /// With refinement (TransitionParameters::refine_frames > 0): the windowed minimum this pair
+  /// was refined from (cost is D_w there), and D(from, to). Otherwise -1, -1 and NaN.
+  int search_from = -1;
+  int search_to = -1;
+  double frame_cost = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// D_w(i, j) = sum_k c_k D(i+k, j+k) / sum_k c_k over k = -w..w with triangular weights
@@ -84,7 +96,9 @@ struct TransitionSearchResult {
 };
 
 /// Local minima of D_w below the threshold, outside each clip's playback band, with
-/// non-minimum suppression within the neighbourhood. Deterministic.
+/// non-minimum suppression within the neighbourhood, each refined to the best single-frame pair
+/// near it when params.refine_frames > 0 (never a pair of larger D than the minimum itself; two
+/// minima refined to one pair give it once). Deterministic.
 TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const ClipLayout& layout,
                                         const TransitionParameters& params);
 
