@@ -1,7 +1,6 @@
 #include "seqsim/descriptors/d2_shape_distribution.hpp"
 
 #include "seqsim/core/error.hpp"
-#include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/sampled_histogram.hpp"
 #include "seqsim/descriptors/shape_histogram.hpp"
 
@@ -26,16 +25,18 @@ std::string_view D2ShapeDistribution::citation() const {
 
 Eigen::VectorXd D2ShapeDistribution::compute(const FrameContext& frame) const {
   if (!(frame.total_area() > 0.0)) throw NumericalError("d2: the surface has zero area");
-  // N independent pairs, as Osada et al. draw them: point k of the frame's shared sample with
-  // point k of a second sample of D2's own. (Pairing the shared sample with itself, k with
-  // k + 1, would save the second sample, but neighbouring pairs would share a point.) The second
-  // sample is binned as it is drawn, never stored.
-  const Vertices& first = shared_surface_points(frame, params_.samples).points;
+  // N pairs of the frame's shared sample, point k with point k + 1 (the last with the first). The
+  // points are independent and uniform over the surface, so each pair is a pair of independent
+  // uniform points, as Osada et al. draw them; neighbouring pairs share a point, which on the
+  // captures left the histogram's sampling noise and the AP as they were with a second sample
+  // of D2's own, at half the draws (docs/descriptors.md).
+  const Vertices& points = shared_surface_points(frame, params_.samples).points;
+  const Eigen::Index count = points.rows();
   const double upper = params_.range * frame.reference_length();
-  return counted_surface_histogram(frame, params_.samples, hash_name(name()), params_.bins,
-                                   [&](int k, const Eigen::Vector3d& point) {
-                                     return clamped_bin((first.row(k) - point.transpose()).norm(), upper, params_.bins);
-                                   });
+  return counted_histogram(count, params_.bins, [&](Eigen::Index k) {
+    const Eigen::Index next = k + 1 == count ? 0 : k + 1;
+    return clamped_bin((points.row(k) - points.row(next)).norm(), upper, params_.bins);
+  });
 }
 
 }  // namespace seqsim

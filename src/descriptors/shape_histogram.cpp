@@ -20,7 +20,37 @@
 
 namespace seqsim {
 
-void throw_zero_area_sampling() { throw NumericalError("surface sampling: the surface has zero area"); }
+namespace {
+
+[[noreturn]] void throw_zero_area_sampling() {
+  throw NumericalError("surface sampling: the surface has zero area");
+}
+
+/// Draws the points surface_points(frame, samples, stream) holds and calls visit(k, point) for
+/// each, k its index: in parallel over pairs of chunks, each chunk's points in order by one task.
+template <class Visit>
+void visit_surface_points(const FrameContext& frame, int samples, std::uint64_t stream, const Visit& visit) {
+  if (!(frame.total_area() > 0.0)) throw_zero_area_sampling();
+  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
+  const int chunks = (samples + surface_point_chunk - 1) / surface_point_chunk;
+  // Two chunks per task, their draws interleaved: each generator is a chain of dependent steps,
+  // and two chains keep the core busier than one (the same points as one chunk at a time).
+  tbb::parallel_for(0, (chunks + 1) / 2, [&](int pair) {
+    const int chunk = 2 * pair;
+    Rng rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk)));
+    Rng next_rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk + 1)));
+    const int first = chunk * surface_point_chunk, last = std::min(samples, first + surface_point_chunk);
+    const int next_first = last, next_last = std::min(samples, next_first + surface_point_chunk);
+    const int together = std::min(last - first, next_last - next_first);
+    for (int i = 0; i < together; ++i) {
+      visit(first + i, sampler.sample(rng));
+      visit(next_first + i, sampler.sample(next_rng));
+    }
+    for (int k = first + together; k < last; ++k) visit(k, sampler.sample(rng));
+  });
+}
+
+}  // namespace
 
 WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint64_t stream) {
   WeightedPoints out;

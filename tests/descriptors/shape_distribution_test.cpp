@@ -146,15 +146,14 @@ TEST_CASE("D1 and D2 and the surface shell histogram bin the one shared surface 
   // Same points, same bins: the two histograms agree to the last bit.
   CHECK(d1.compute(frame) == shell.compute(frame));
 
-  // D2 pairs point k of that sample with point k of a sample of its own.
+  // D2 pairs point k of that sample with point k + 1, the last with the first.
   const D2ShapeDistribution d2;
   const Vertices& points = shared_surface_points(frame, 1'000'000).points;
   REQUIRE(points.rows() == 1'000'000);
-  const Vertices own = surface_points(frame, 1'000'000, hash_name("d2")).points;
   const double upper = 1.2 * frame.reference_length();
   Eigen::VectorXd expected = Eigen::VectorXd::Zero(64);
   for (Eigen::Index k = 0; k < points.rows(); ++k)
-    expected[clamped_bin((points.row(k) - own.row(k)).norm(), upper, 64)] += 1.0;
+    expected[clamped_bin((points.row(k) - points.row((k + 1) % points.rows())).norm(), upper, 64)] += 1.0;
   CHECK(d2.compute(frame) == expected / static_cast<double>(points.rows()));
 
   // Another seed draws another sample.

@@ -7,19 +7,14 @@
 /// classification in spatial databases", SSD 1999; Huang, Hilton, Starck, "Shape similarity for 3D
 /// video sequences of people", IJCV 2010, section 3.3 and 5.1.3.
 
-#include <tbb/parallel_for.h>
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "seqsim/core/random.hpp"
 #include "seqsim/descriptors/descriptor.hpp"
 #include "seqsim/descriptors/frame_context.hpp"
-#include "seqsim/descriptors/sampled_histogram.hpp"
-#include "seqsim/geometry/surface_sampler.hpp"
 
 namespace seqsim {
 
@@ -39,21 +34,6 @@ WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint6
 
 /// Points per chunk of surface_points (each chunk drawn by one generator of its own).
 constexpr int surface_point_chunk = 1 << 15;
-
-/// Draws the points surface_points(frame, samples, stream) holds and calls \p visit(k, point)
-/// for each, k its index, without storing them: in parallel over pairs of chunks, each chunk's
-/// points in order by one task (so \p visit may count into per-chunk storage, chunk k /
-/// surface_point_chunk, without locks). \throw NumericalError on a zero-area surface.
-template <class Visit>
-void visit_surface_points(const FrameContext& frame, int samples, std::uint64_t stream, const Visit& visit);
-
-/// The normalised histogram of \p bin_of(k, point) (in [0, bins)) over the points of
-/// visit_surface_points, counted per chunk of draws as counted_histogram counts: the result does
-/// not depend on the thread count, and no point is stored. \throw NumericalError when \p samples
-/// is not positive or the surface has zero area.
-template <class BinOf>
-Eigen::VectorXd counted_surface_histogram(const FrameContext& frame, int samples, std::uint64_t stream, int bins,
-                                          const BinOf& bin_of);
 
 /// The frame's one surface sample of \p samples points (surface_points with the stream
 /// "surface-points"), drawn once per frame and count as a per-frame product: d1, d2, the surface
@@ -185,42 +165,5 @@ inline constexpr const char* shape_histogram_citation =
     "Ankerst et al., 3D shape histograms, SSD 1999; Huang, Hilton, Starck, IJCV 2010, 3.3";
 
 // ---------------------------------------------------------------------------------------------
-
-[[noreturn]] void throw_zero_area_sampling();
-
-template <class Visit>
-void visit_surface_points(const FrameContext& frame, int samples, std::uint64_t stream, const Visit& visit) {
-  if (!(frame.total_area() > 0.0)) throw_zero_area_sampling();
-  const SurfaceSampler sampler(frame.mesh(), frame.face_areas());
-  const int chunks = (samples + surface_point_chunk - 1) / surface_point_chunk;
-  // Two chunks per task, their draws interleaved: each generator is a chain of dependent steps,
-  // and two chains keep the core busier than one (the same points as one chunk at a time).
-  tbb::parallel_for(0, (chunks + 1) / 2, [&](int pair) {
-    const int chunk = 2 * pair;
-    Rng rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk)));
-    Rng next_rng(derive_seed(frame.seed(), 0, stream, static_cast<std::uint64_t>(chunk + 1)));
-    const int first = chunk * surface_point_chunk, last = std::min(samples, first + surface_point_chunk);
-    const int next_first = last, next_last = std::min(samples, next_first + surface_point_chunk);
-    const int together = std::min(last - first, next_last - next_first);
-    for (int i = 0; i < together; ++i) {
-      visit(first + i, sampler.sample(rng));
-      visit(next_first + i, sampler.sample(next_rng));
-    }
-    for (int k = first + together; k < last; ++k) visit(k, sampler.sample(rng));
-  });
-}
-
-template <class BinOf>
-Eigen::VectorXd counted_surface_histogram(const FrameContext& frame, int samples, std::uint64_t stream, int bins,
-                                          const BinOf& bin_of) {
-  if (samples <= 0) throw_histogram_empty();
-  const auto chunks = (static_cast<std::size_t>(samples) + surface_point_chunk - 1) / surface_point_chunk;
-  const auto width = static_cast<std::size_t>(bins);
-  std::vector<std::int64_t> counts(chunks * width, 0);
-  visit_surface_points(frame, samples, stream, [&](int k, const Eigen::Vector3d& point) {
-    ++counts[static_cast<std::size_t>(k / surface_point_chunk) * width + static_cast<std::size_t>(bin_of(k, point))];
-  });
-  return histogram_of_counts(counts, bins, samples);
-}
 
 }  // namespace seqsim
