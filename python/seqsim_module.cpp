@@ -826,7 +826,7 @@ PYBIND11_MODULE(_seqsim, m) {
           assign_blend_weights(playlist, t.graph, layout);
         } else {
           if (start < 0 || goal < 0) throw OptionError("give walk=FRAMES, or start and goal rows");
-          playlist = shortest_playlist(t.graph, layout, t.search.filtered, start, goal, penalty >= 0 ? penalty : t.search.threshold);
+          playlist = shortest_playlist(t.graph, layout, t.search.playback, start, goal, penalty >= 0 ? penalty : t.search.threshold);
         }
         return playlist_list(playlist, layout);
       },

@@ -248,7 +248,7 @@ int path_command(const std::vector<std::string>& args) {
     assign_blend_weights(playlist, t.graph, run.layout);
   } else {
     const double hop = penalty >= 0.0 ? penalty : t.search.threshold;
-    playlist = shortest_playlist(t.graph, run.layout, t.search.filtered, graph_row(from, run, t.graph),
+    playlist = shortest_playlist(t.graph, run.layout, t.search.playback, graph_row(from, run, t.graph),
                                  graph_row(to, run, t.graph), hop);
   }
   std::vector<PlaylistPlacement> placements;

@@ -180,9 +180,12 @@ std::string motion_graph_dot(const MotionGraph& graph, const ClipLayout& layout)
 }
 
 std::vector<PlaylistEntry> shortest_playlist(const MotionGraph& graph, const ClipLayout& layout,
-                                             const Eigen::MatrixXd& filtered_distance, int start, int goal,
+                                             const std::vector<double>& playback_cost, int start, int goal,
                                              double transition_penalty) {
   const int n = static_cast<int>(graph.rows);
+  if (playback_cost.size() != graph.rows)
+    throw Error("cheapest path: " + std::to_string(playback_cost.size()) + " playback costs for " +
+                std::to_string(graph.rows) + " rows");
   for (int row : {start, goal})
     if (row < 0 || row >= n || !graph.kept[static_cast<std::size_t>(row)])
       throw Error("frame row " + std::to_string(row) + " is not in the pruned motion graph");
@@ -201,7 +204,7 @@ std::vector<PlaylistEntry> shortest_playlist(const MotionGraph& graph, const Cli
     for (int k : graph.out_edges(v)) {
       const MotionGraphEdge& e = graph.edges[static_cast<std::size_t>(k)];
       const double step = e.transition < 0
-                              ? filtered_distance(e.from, e.to)
+                              ? playback_cost[static_cast<std::size_t>(e.from)]  // e.to is next(e.from)
                               : graph.transitions[static_cast<std::size_t>(e.transition)].cost + transition_penalty;
       if (c + step < cost[static_cast<std::size_t>(e.to)]) {
         cost[static_cast<std::size_t>(e.to)] = c + step;

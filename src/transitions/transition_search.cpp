@@ -191,6 +191,9 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
   result.threshold =
       params.threshold > 0.0 ? params.threshold : params.threshold_factor * median_consecutive_distance(filtered, layout);
   const int n = layout.rows();
+  result.playback.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < n; ++i)
+    if (layout.next_row(i) >= 0) result.playback[static_cast<std::size_t>(i)] = filtered(i, layout.next_row(i));
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) result.missing_pairs += std::isnan(filtered(i, j)) ? 1 : 0;
   const long radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2L * result.half_window + 1;
@@ -269,17 +272,20 @@ TransitionSearchResult find_transitions_among(const std::vector<std::pair<int, i
     unmeasurable += measurable[static_cast<std::size_t>(i)] ? 0 : 1;
   }
   result.missing_pairs = unmeasurable * (static_cast<std::size_t>(n) - unmeasurable) + unmeasurable * (unmeasurable - 1) / 2;
+  // What playing on costs, row by row: the playback edges' costs and the relative threshold.
+  result.playback.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> steps;
+  for (int i = 0; i < n; ++i) {
+    const int next = layout.next_row(i);
+    if (next >= 0 && measurable[static_cast<std::size_t>(i)] && measurable[static_cast<std::size_t>(next)]) {
+      const double step = dw(i, next);
+      result.playback[static_cast<std::size_t>(i)] = step;
+      if (!std::isnan(step)) steps.push_back(step);
+    }
+  }
   if (params.threshold > 0.0) {
     result.threshold = params.threshold;
   } else {
-    std::vector<double> steps;
-    for (int i = 0; i < n; ++i) {
-      const int next = layout.next_row(i);
-      if (next >= 0 && measurable[static_cast<std::size_t>(i)] && measurable[static_cast<std::size_t>(next)]) {
-        const double step = dw(i, next);
-        if (!std::isnan(step)) steps.push_back(step);
-      }
-    }
     double median = 0.0;
     if (!steps.empty()) {
       auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);

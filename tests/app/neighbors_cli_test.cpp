@@ -90,6 +90,15 @@ TEST_CASE("seqsim --neighbors K writes N x K lists that agree with the dense run
   CHECK(test::read_text(sparse + "/transitions.csv") == run_transitions);
   REQUIRE(test::run_cli("path -q " + sparse + " --walk 40", &log) == 0);
   CHECK(fs::exists(sparse + "/playlist.csv"));
+  // The cheapest path between two frames of the graph (it once read the dense matrix that such a
+  // run does not have) is the dense run's.
+  const auto walk = nlohmann::json::parse(test::read_text(sparse + "/playlist.json"))["frames"];
+  const std::string ends = " --from " + std::to_string(walk.front()["frame"].get<int>()) + " --to " +
+                           std::to_string(walk.back()["frame"].get<int>());
+  REQUIRE(test::run_cli("path -q " + sparse + ends + " --name cheapest", &log) == 0);
+  REQUIRE(test::run_cli("path -q " + dense + ends + " --name cheapest", &log) == 0);
+  CHECK(nlohmann::json::parse(test::read_text(sparse + "/cheapest.json"))["frames"] ==
+        nlohmann::json::parse(test::read_text(dense + "/cheapest.json"))["frames"]);
   CHECK(test::run_cli("transitions " + sparse + " --transition-descriptor surface-spherical-rotation --fps 4 --min-gap 2",
                       &log) == 2);
   CHECK_THAT(log, Contains("playback band of 4 frames"));

@@ -57,18 +57,19 @@ TEST_CASE("the pruned motion graph is strongly connected and reports what prunin
 
 TEST_CASE("Dijkstra finds the known best path and pays the transition penalty") {
   const ClipLayout layout = two_clips();
-  Eigen::MatrixXd filtered = Eigen::MatrixXd::Constant(20, 20, 1.0);  // each frame step costs 1
+  const std::vector<double> playback(20, 1.0);  // each frame step costs 1
   // Two ways from A1 to B8: A7 -> B3 (then B4..B8), or A2 -> B6 (then B7, B8), cheaper in frames.
   const std::vector<Transition> transitions = {{7, 12, 0.1, 0}, {2, 15, 0.5, 0}, {18, 0, 0.2, 0}};
   const MotionGraph graph = build_motion_graph(layout, transitions);
-  const auto path = shortest_playlist(graph, layout, filtered, 1, 18, 0.0);
+  const auto path = shortest_playlist(graph, layout, playback, 1, 18, 0.0);
   std::vector<int> rows;
   for (const auto& e : path) rows.push_back(e.row);
   CHECK(rows == std::vector<int>{1, 2, 16, 17, 18});
   CHECK(path[2].via_transition);
   // A high penalty per hop does not change a path that needs exactly one hop.
-  CHECK(shortest_playlist(graph, layout, filtered, 1, 18, 50.0).size() == 5);
-  CHECK_THROWS_AS(shortest_playlist(graph, layout, filtered, 0, 18, 0.0), Error);  // A0 was pruned
+  CHECK(shortest_playlist(graph, layout, playback, 1, 18, 50.0).size() == 5);
+  CHECK_THROWS_AS(shortest_playlist(graph, layout, playback, 0, 18, 0.0), Error);  // A0 was pruned
+  CHECK_THROWS_AS(shortest_playlist(graph, layout, std::vector<double>(), 1, 18, 0.0), Error);  // no costs
 }
 
 TEST_CASE("a random walk is the same for the same seed, stays in the graph and blends after transitions") {

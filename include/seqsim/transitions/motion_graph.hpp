@@ -55,10 +55,12 @@ struct PlaylistEntry {
 };
 
 /// Cheapest frame sequence from \p start to \p goal (Dijkstra): playing on i -> next(i) costs
-/// D_w(i, next(i)), a transition costs its D_w plus \p transition_penalty, so a path hops only
-/// when it pays. \throw Error when goal cannot be reached from start in the pruned graph.
+/// \p playback_cost[i] (D_w(i, next(i)), TransitionSearchResult::playback), a transition costs
+/// its D_w plus \p transition_penalty, so a path hops only when it pays. \throw Error when
+/// goal cannot be reached from start in the pruned graph, or \p playback_cost is not one cost
+/// per row.
 std::vector<PlaylistEntry> shortest_playlist(const MotionGraph& graph, const ClipLayout& layout,
-                                             const Eigen::MatrixXd& filtered_distance, int start, int goal,
+                                             const std::vector<double>& playback_cost, int start, int goal,
                                              double transition_penalty);
 
 /// A walk of \p frames frames from \p start that avoids repeating itself: each step takes the

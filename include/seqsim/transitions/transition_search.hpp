@@ -56,14 +56,16 @@ struct TransitionParameters {
 void validate(const TransitionParameters& params);
 
 /// A transition: from row `from` jump to row `to`; the frames around them look alike, and
-/// playback continues with the frames after `to`. Cost is D_w(from, to).
+/// playback continues with the frames after `to`. Cost is D_w(from, to), or with refinement D_w
+/// of the windowed minimum it was refined from.
 struct Transition {
   int from = 0;
   int to = 0;
   double cost = 0.0;
   int blend_frames = 0;  ///< frames to cross-fade over (the window length)
   /// With refinement (TransitionParameters::refine_frames > 0): the windowed minimum this pair
-  /// was refined from (cost is D_w there), and D(from, to). Otherwise -1, -1 and NaN.
+  /// was refined from (cost is D_w there, not at (from, to)), and D(from, to). Otherwise -1,
+  /// -1 and NaN.
   int search_from = -1;
   int search_to = -1;
   double frame_cost = std::numeric_limits<double>::quiet_NaN();
@@ -87,7 +89,10 @@ Eigen::MatrixXd combine_normalised(const std::vector<std::pair<Eigen::MatrixXd, 
 double median_consecutive_distance(const Eigen::MatrixXd& filtered, const ClipLayout& layout);
 
 struct TransitionSearchResult {
-  Eigen::MatrixXd filtered;              ///< D_w
+  Eigen::MatrixXd filtered;              ///< D_w (empty from find_transitions_among)
+  /// D_w(i, next(i)) of each row i, what playing on costs (NaN at a clip's last row, or where a
+  /// distance is missing); made by both searches, for the cheapest paths through the graph.
+  std::vector<double> playback;
   std::vector<Transition> transitions;  ///< both directions of each pair, sorted by cost then rows
   double threshold = 0.0;               ///< the threshold used (absolute)
   int half_window = 0;
@@ -111,7 +116,9 @@ using PairDistance = std::function<double(int, int)>;
 /// nearest frames outside its playback band). A pair that is a transition of the dense search
 /// and a candidate here is found here; one that is not a candidate is not, so the result is the
 /// dense one restricted to the candidates, except that a dense transition outside them no longer
-/// suppresses its neighbours. result.filtered stays empty; missing_pairs counts the pairs of
+/// suppresses its neighbours. With params.refine_frames > 0 the refinement evaluates D also at
+/// pairs that are not candidates (up to (2 R + 1)^2 per transition). result.filtered stays
+/// empty (result.playback is filled); missing_pairs counts the pairs of
 /// rows of which one is not measurable (D(i, i) NaN).
 TransitionSearchResult find_transitions_among(const std::vector<std::pair<int, int>>& candidates,
                                               const PairDistance& distance, const ClipLayout& layout,
