@@ -7,7 +7,8 @@
 namespace seqsim {
 
 void describe(ParameterList& list, D2Parameters& p) {
-  list.integer("samples", p.samples, Range::at_least(1), "random point pairs (temporal-sequence paper 5.1.1: N = 1 million)");
+  // At least 2: one point would pair with itself.
+  list.integer("samples", p.samples, Range::at_least(2), "random point pairs (temporal-sequence paper 5.1.1: N = 1 million)");
   list.integer("bins", p.bins, Range::at_least(1), "histogram bins (Osada et al. 2002, 4.2: 64)");
   list.real("range", p.range, Range::positive(),
             "histogram covers [0, range x L], L = run length unit (first frame's centroid-ball diameter)");
