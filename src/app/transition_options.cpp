@@ -30,7 +30,7 @@ po::options_description transition_options_description(TransitionOptions& o) {
        "relative threshold: this multiple, in (0, 1e6], of the median distance between consecutive frames")
       ("refine-frames", po::value(&p.refine_frames)->default_value(p.refine_frames),
        "move each transition to the pair of most alike single frames within this many frames of it, "
-       "in [0, 1000]; 0 = the windowed minima as found")
+       "in [0, 100]; 0 = the windowed minima as found")
       ("transition-descriptor", po::value(&o.descriptors)->default_value(o.descriptors),
        "descriptor(s) driving transitions: auto (the paper's best present), NAME, or NAME:W,NAME:W (weights > 0)");
   return options;

@@ -79,7 +79,7 @@ TEST_CASE("number options outside their range are refused before any frame is re
   // Each of these used to hang, crash or fail only after the whole computation.
   for (const char* option : {"--threads 1073741824", "--threads -1", "--max-in-flight 1000000000", "--fps 0",
                              "--fps nan", "--fps 1e9", "--fps -3", "--window 1e7", "--window -1", "--min-gap inf",
-                             "--transition-factor 0", "--transition-threshold -1", "--refine-frames 1001",
+                             "--transition-factor 0", "--transition-threshold -1", "--refine-frames 101",
                              "--transition-descriptor no-such-descriptor", "--transition-descriptor d2:-1",
                              "--transition-descriptor d2:0", "-p d2.range=inf", "-p d2.range=nan",
                              "-p d2.range=1e-320", "-p d2.range=-1"}) {

@@ -310,6 +310,12 @@ def test_transitions_and_playlists_equal_the_cli(tmp_path):
         assert (g["from"]["row"], g["to"]["row"], g["search_from"]["row"], g["search_to"]["row"]) == (
             e["from_row"], e["to_row"], e["search_from_row"], e["search_to_row"])
         assert abs(g["frame_cost"] - e["frame_cost"]) <= 1e-12 * max(1.0, abs(e["frame_cost"]))
+    assert any((g["from"]["row"], g["to"]["row"]) != (g["search_from"]["row"], g["search_to"]["row"]) for g in got)
+    # `seqsim path` walks the refined graph the saved settings name, as playlist() does.
+    cli("path", out, "--walk", 120, "--seed", 3, "-q", "--name", "refined")
+    walk = json.loads((out / "refined.json").read_text())["frames"]
+    mine = seqsim.playlist(result, walk=120, seed=3, refine_frames=3)
+    assert [(p["frame"], p["via_transition"]) for p in mine] == [(w["frame"], w["via_transition"]) for w in walk]
     with pytest.raises(seqsim.OptionError, match="refine-frames"):
         seqsim.transitions(result, refine_frames=-1)
     # A run with neighbour lists: transitions among the candidates it collected, as the CLI's

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <set>
 #include <tuple>
 
 #include "seqsim/core/error.hpp"
@@ -317,6 +318,12 @@ TEST_CASE("refined transitions are never worse in D than the windowed minima, de
       }));
     }
     CHECK(moved > 0);  // the noise puts single-frame minima off the windowed ones
+    // Each pair once: minima that refine to one pair give it once.
+    std::set<std::pair<int, int>> distinct;
+    for (const Transition& t : refined.transitions) distinct.emplace(t.from, t.to);
+    CHECK(distinct.size() == refined.transitions.size());
+    INFO("plain " << plain.transitions.size() << " refined " << refined.transitions.size());
+    CHECK(refined.transitions.size() <= plain.transitions.size());
     // Among all pairs as candidates: the same refined pairs.
     const TransitionSearchResult sparse = find_transitions_among(all, on_demand, layout, params);
     REQUIRE(sparse.transitions.size() == refined.transitions.size());

@@ -35,8 +35,8 @@ struct TransitionParameters {
   /// 0 = the window length 2w + 1.
   int neighbourhood_frames = 0;
   /// Refinement: each windowed minimum (i, j) moves to the allowed pair (p, q) of smallest
-  /// single-frame distance D(p, q) with p at most this many frames from i and q from j (rows of
-  /// their clips). The window compares motion; the refined pair is where the two clips look
+  /// single-frame distance D(p, q) with p at most this many places from i in its clip's rows
+  /// and q from j (frames that failed have no row and are skipped, as in the neighbourhood). The window compares motion; the refined pair is where the two clips look
   /// most alike frame by frame. 0 = off: the pairs are the windowed minima.
   int refine_frames = 0;
 
@@ -44,7 +44,9 @@ struct TransitionParameters {
   /// any motion's (they exist so that a typo cannot make the search run for hours).
   static constexpr double max_fps = 1000.0;
   static constexpr double max_seconds = 3600.0;
-  static constexpr int max_refine_frames = 1000;
+  /// (2 R + 1)^2 single-frame distances per transition: at R = 100, 40,401, a second of
+  /// rotation-searched distances, where a neighbour-list run evaluates them on demand.
+  static constexpr int max_refine_frames = 100;
 
   /// 2w + 1 rounded to frames: w = round(window_seconds * fps / 2), at least 0.
   int half_window() const;
