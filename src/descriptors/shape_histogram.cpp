@@ -22,6 +22,9 @@ namespace seqsim {
 
 namespace {
 
+/// Points per chunk of surface_points (each chunk drawn by one generator of its own).
+constexpr int surface_point_chunk = 1 << 15;
+
 [[noreturn]] void throw_zero_area_sampling() {
   throw NumericalError("surface sampling: the surface has zero area");
 }

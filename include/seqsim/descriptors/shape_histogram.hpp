@@ -32,9 +32,6 @@ struct WeightedPoints {
 /// \throw NumericalError on a zero-area surface.
 WeightedPoints surface_points(const FrameContext& frame, int samples, std::uint64_t stream);
 
-/// Points per chunk of surface_points (each chunk drawn by one generator of its own).
-constexpr int surface_point_chunk = 1 << 15;
-
 /// The frame's one surface sample of \p samples points (surface_points with the stream
 /// "surface-points"), drawn once per frame and count as a per-frame product: d1, d2, the surface
 /// histograms and the spin image bin the same points instead of each drawing its own.
