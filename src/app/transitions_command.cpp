@@ -54,20 +54,16 @@ void load_saved_parameters(const std::string& directory, TransitionOptions& opti
   number("min_gap_seconds", t.min_gap_seconds);
   number("threshold", t.threshold);
   number("threshold_factor", t.threshold_factor);
-  if (p.contains("neighbourhood_frames")) {
-    const nlohmann::json& frames = p["neighbourhood_frames"];
-    if (!frames.is_number_integer() || frames.get<long long>() < 0 || frames.get<long long>() > 1'000'000'000)
-      throw InputError(path, 0, "parameters.neighbourhood_frames is not a frame count in [0, 1e9]");
-    t.neighbourhood_frames = frames.get<int>();
-  }
-  if (p.contains("refine_frames")) {
-    const nlohmann::json& frames = p["refine_frames"];
-    if (!frames.is_number_integer() || frames.get<long long>() < 0 ||
-        frames.get<long long>() > TransitionParameters::max_refine_frames)
-      throw InputError(path, 0, "parameters.refine_frames is not a frame count in [0, " +
-                                    std::to_string(TransitionParameters::max_refine_frames) + "]");
-    t.refine_frames = frames.get<int>();
-  }
+  const auto frame_count = [&](const char* key, int& field, int most, const std::string& range) {
+    if (!p.contains(key)) return;
+    const nlohmann::json& frames = p[key];
+    if (!frames.is_number_integer() || frames.get<long long>() < 0 || frames.get<long long>() > most)
+      throw InputError(path, 0, std::string("parameters.") + key + " is not a frame count in " + range);
+    field = frames.get<int>();
+  };
+  frame_count("neighbourhood_frames", t.neighbourhood_frames, 1'000'000'000, "[0, 1e9]");
+  frame_count("refine_frames", t.refine_frames, TransitionParameters::max_refine_frames,
+              "[0, " + std::to_string(TransitionParameters::max_refine_frames) + "]");
   try {
     validate(t);
   } catch (const OptionError& error) {

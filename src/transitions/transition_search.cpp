@@ -168,12 +168,10 @@ Eigen::MatrixXd combine_normalised(const std::vector<std::pair<Eigen::MatrixXd, 
   return combined;
 }
 
-double median_consecutive_distance(const Eigen::MatrixXd& filtered, const ClipLayout& layout) {
+double median_playback_cost(const std::vector<double>& playback) {
   std::vector<double> steps;
-  for (int i = 0; i < layout.rows(); ++i) {
-    const int next = layout.next_row(i);
-    if (next >= 0 && !std::isnan(filtered(i, next))) steps.push_back(filtered(i, next));
-  }
+  for (const double step : playback)
+    if (!std::isnan(step)) steps.push_back(step);
   if (steps.empty()) return 0.0;
   auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
   std::nth_element(steps.begin(), middle, steps.end());
@@ -188,12 +186,11 @@ TransitionSearchResult find_transitions(const Eigen::MatrixXd& distance, const C
   result.min_gap_frames = params.min_gap_frames();
   result.filtered = time_filtered_distance(distance, layout, result.half_window);
   const Eigen::MatrixXd& filtered = result.filtered;
-  result.threshold =
-      params.threshold > 0.0 ? params.threshold : params.threshold_factor * median_consecutive_distance(filtered, layout);
   const int n = layout.rows();
   result.playback.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
   for (int i = 0; i < n; ++i)
     if (layout.next_row(i) >= 0) result.playback[static_cast<std::size_t>(i)] = filtered(i, layout.next_row(i));
+  result.threshold = params.threshold > 0.0 ? params.threshold : params.threshold_factor * median_playback_cost(result.playback);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) result.missing_pairs += std::isnan(filtered(i, j)) ? 1 : 0;
   const long radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2L * result.half_window + 1;
@@ -274,26 +271,12 @@ TransitionSearchResult find_transitions_among(const std::vector<std::pair<int, i
   result.missing_pairs = unmeasurable * (static_cast<std::size_t>(n) - unmeasurable) + unmeasurable * (unmeasurable - 1) / 2;
   // What playing on costs, row by row: the playback edges' costs and the relative threshold.
   result.playback.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> steps;
   for (int i = 0; i < n; ++i) {
     const int next = layout.next_row(i);
-    if (next >= 0 && measurable[static_cast<std::size_t>(i)] && measurable[static_cast<std::size_t>(next)]) {
-      const double step = dw(i, next);
-      result.playback[static_cast<std::size_t>(i)] = step;
-      if (!std::isnan(step)) steps.push_back(step);
-    }
+    if (next >= 0 && measurable[static_cast<std::size_t>(i)] && measurable[static_cast<std::size_t>(next)])
+      result.playback[static_cast<std::size_t>(i)] = dw(i, next);
   }
-  if (params.threshold > 0.0) {
-    result.threshold = params.threshold;
-  } else {
-    double median = 0.0;
-    if (!steps.empty()) {
-      auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
-      std::nth_element(steps.begin(), middle, steps.end());
-      median = *middle;
-    }
-    result.threshold = params.threshold_factor * median;
-  }
+  result.threshold = params.threshold > 0.0 ? params.threshold : params.threshold_factor * median_playback_cost(result.playback);
   const long radius = params.neighbourhood_frames > 0 ? params.neighbourhood_frames : 2L * w + 1;
   const int search_radius = static_cast<int>(std::min<long>(radius, n));
   const auto allowed = [&](int a, int b) { return allowed_pair(layout, result.min_gap_frames, a, b); };

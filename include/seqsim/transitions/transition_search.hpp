@@ -36,8 +36,9 @@ struct TransitionParameters {
   int neighbourhood_frames = 0;
   /// Refinement: each windowed minimum (i, j) moves to the allowed pair (p, q) of smallest
   /// single-frame distance D(p, q) with p at most this many places from i in its clip's rows
-  /// and q from j (frames that failed have no row and are skipped, as in the neighbourhood). The window compares motion; the refined pair is where the two clips look
-  /// most alike frame by frame. 0 = off: the pairs are the windowed minima.
+  /// and q from j (frames that failed have no row and are skipped, as in the neighbourhood).
+  /// The window compares motion; the refined pair is where the two clips look most alike frame
+  /// by frame. 0 = off: the pairs are the windowed minima.
   int refine_frames = 0;
 
   /// Limits checked by validate(): a capture rate beyond any camera's, a window or gap beyond
@@ -87,8 +88,9 @@ Eigen::MatrixXd time_filtered_distance(const Eigen::MatrixXd& distance, const Cl
 /// \pre equal square sizes.
 Eigen::MatrixXd combine_normalised(const std::vector<std::pair<Eigen::MatrixXd, double>>& weighted);
 
-/// The median over rows of D_w(i, next(i)): what one frame of ordinary playback costs.
-double median_consecutive_distance(const Eigen::MatrixXd& filtered, const ClipLayout& layout);
+/// The median of the known entries of \p playback (TransitionSearchResult::playback, D_w(i,
+/// next(i)) by row): what one frame of ordinary playback costs; 0 when none is known.
+double median_playback_cost(const std::vector<double>& playback);
 
 struct TransitionSearchResult {
   Eigen::MatrixXd filtered;              ///< D_w (empty from find_transitions_among)
