@@ -19,6 +19,14 @@ Eigen::MatrixXd pose_distances(const std::vector<double>& poses) {
   return d;
 }
 
+/// Every ordered pair of n rows, as candidates of find_transitions_among.
+std::vector<std::pair<int, int>> every_pair(int n) {
+  std::vector<std::pair<int, int>> all;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) all.emplace_back(i, j);
+  return all;
+}
+
 }  // namespace
 
 TEST_CASE("time filtering averages aligned windows and clips them at clip ends") {
@@ -191,9 +199,7 @@ TEST_CASE("the transition search among candidate pairs equals the dense search w
   d.row(40).setConstant(std::nan(""));
   d.col(40).setConstant(std::nan(""));
   const ClipLayout layout = ClipLayout::from_rows(clips, frames);
-  std::vector<std::pair<int, int>> all;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) all.emplace_back(i, j);
+  const std::vector<std::pair<int, int>> all = every_pair(n);
   long calls = 0;
   const PairDistance on_demand = [&](int i, int j) {
     ++calls;
@@ -291,9 +297,7 @@ TEST_CASE("refined transitions are never worse in D than the windowed minima, de
   d.row(30).setConstant(std::nan(""));
   d.col(30).setConstant(std::nan(""));
   const ClipLayout layout = ClipLayout::from_rows(clips, frames);
-  std::vector<std::pair<int, int>> all;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) all.emplace_back(i, j);
+  const std::vector<std::pair<int, int>> all = every_pair(n);
   const PairDistance on_demand = [&](int i, int j) { return d(i, j); };
   for (const int reach : {1, 4, 12}) {
     INFO("refine " << reach);
